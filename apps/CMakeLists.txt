@@ -1,0 +1,19 @@
+add_executable(wavetank
+  main.cpp
+  cli_common.cpp
+  cmd_predict.cpp
+  cmd_fit.cpp
+  cmd_waves.cpp
+  cmd_thickness.cpp
+  cmd_twin.cpp
+  cmd_campaign.cpp
+  cmd_study.cpp
+  cmd_synth.cpp
+  cmd_calibrate.cpp
+  cmd_sweep.cpp
+)
+target_compile_definitions(wavetank PRIVATE WAVETANK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(wavetank PRIVATE
+  wavetank_core wavetank_waves wavetank_theory wavetank_transducers wavetank_video
+  wavetank_twin wavetank_report
+  CLI11::CLI11 OpenMP::OpenMP_CXX wavetank_warnings)

@@ -1,0 +1,15 @@
+// wavetank synth: placeholder until issue 3 lands. It says so and exits 1; it is not done.
+
+#include <stdexcept>
+
+#include "commands.hpp"
+
+namespace wavetank::app {
+
+void register_synth(CLI::App& app, AppState& /*state*/) {
+  auto* sub = app.add_subcommand("synth", "(not implemented yet: issue 3)");
+  sub->allow_extras();
+  sub->callback([] { throw std::runtime_error("'wavetank synth' is not implemented yet (issue 3)"); });
+}
+
+}  // namespace wavetank::app

@@ -1,0 +1,21 @@
+#pragma once
+// One register function per subcommand, each in its own apps/cmd_*.cpp.
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+
+namespace wavetank::app {
+
+void register_predict(CLI::App& app, AppState& state);
+void register_fit(CLI::App& app, AppState& state);
+void register_waves(CLI::App& app, AppState& state);
+void register_thickness(CLI::App& app, AppState& state);
+void register_twin(CLI::App& app, AppState& state);
+void register_campaign(CLI::App& app, AppState& state);
+void register_study(CLI::App& app, AppState& state);
+void register_synth(CLI::App& app, AppState& state);
+void register_calibrate(CLI::App& app, AppState& state);
+void register_sweep(CLI::App& app, AppState& state);
+
+}  // namespace wavetank::app

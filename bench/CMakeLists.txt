@@ -1,0 +1,1 @@
+# Google Benchmark kernels are added per part.

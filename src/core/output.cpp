@@ -1,0 +1,86 @@
+#include "core/output.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "core/error.hpp"
+
+namespace wavetank {
+
+void write_text_atomic(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  fs::path dir = target.parent_path();
+  if (!dir.empty() && !fs::is_directory(dir)) {
+    throw InputError(path, "", "output directory '" + dir.string() + "' does not exist");
+  }
+  std::random_device rd;
+  fs::path temp = target;
+  temp += ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(rd() & 0xffffff);
+  FILE* f = std::fopen(temp.c_str(), "wb");
+  if (!f) throw InputError(path, "", std::string("cannot write output: ") + std::strerror(errno));
+  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  ok = (std::fflush(f) == 0) && ok;
+  ok = (::fsync(::fileno(f)) == 0 || errno == EINVAL) && ok;
+  int saved_errno = errno;
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok) {
+    std::remove(temp.c_str());
+    throw InputError(path, "", std::string("cannot write output: ") + std::strerror(saved_errno));
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    std::remove(temp.c_str());
+    throw InputError(path, "", "cannot replace output: " + ec.message());
+  }
+}
+
+namespace {
+
+// Replaces non-finite numbers by null so the file stays valid JSON (nlohmann writes them as
+// null too, but we make it explicit and recursive).
+nlohmann::json sanitized(const nlohmann::json& value) {
+  if (value.is_number_float()) {
+    double v = value.get<double>();
+    return std::isfinite(v) ? value : nlohmann::json(nullptr);
+  }
+  if (value.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& item : value) out.push_back(sanitized(item));
+    return out;
+  }
+  if (value.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = value.begin(); it != value.end(); ++it) out[it.key()] = sanitized(it.value());
+    return out;
+  }
+  return value;
+}
+
+}  // namespace
+
+void write_json_atomic(const std::string& path, const nlohmann::json& value) {
+  write_text_atomic(path, sanitized(value).dump(2) + "\n");
+}
+
+void ensure_directory(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path)) {
+    throw InputError(path, "", "cannot create output directory: " + ec.message());
+  }
+}
+
+std::string resolve_beside(const std::string& file, const std::string& relative) {
+  std::filesystem::path rel(relative);
+  if (rel.is_absolute()) return relative;
+  return (std::filesystem::path(file).parent_path() / rel).lexically_normal().string();
+}
+
+}  // namespace wavetank

@@ -1,0 +1,25 @@
+#include <gtest/gtest.h>
+
+#include "support/cli.hpp"
+
+using wavetank::testing::run_cli;
+
+TEST(Cli, HelpAndVersion) {
+  auto help = run_cli("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* cmd : {"predict", "fit", "waves", "thickness", "twin", "campaign", "study",
+                          "synth", "calibrate", "sweep"}) {
+    EXPECT_NE(help.out.find(cmd), std::string::npos) << cmd;
+  }
+  auto version = run_cli("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("wavetank"), std::string::npos);
+  EXPECT_EQ(run_cli("predict --help").exit_code, 0);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_cli("").exit_code, 2);
+  EXPECT_EQ(run_cli("no-such-command").exit_code, 2);
+  EXPECT_EQ(run_cli("predict --no-such-option 1").exit_code, 2);
+  EXPECT_EQ(run_cli("predict --threads -1").exit_code, 2);
+}

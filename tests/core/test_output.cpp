@@ -1,0 +1,47 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "support/cli.hpp"
+
+using wavetank::testing::read_text;
+using wavetank::testing::ScratchDir;
+
+TEST(Output, WritesAtomicallyAndReplaces) {
+  ScratchDir dir;
+  const std::string path = dir.file("out.json");
+  wavetank::write_json_atomic(path, {{"a", 1}});
+  wavetank::write_json_atomic(path, {{"a", 2}, {"nan", std::nan("")}});
+  const std::string text = read_text(path);
+  EXPECT_NE(text.find("\"a\": 2"), std::string::npos);
+  EXPECT_NE(text.find("\"nan\": null"), std::string::npos);
+  // No temporary left behind.
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+TEST(Output, FailureLeavesExistingFileUntouched) {
+  ScratchDir dir;
+  EXPECT_THROW(wavetank::write_text_atomic(dir.file("missing/sub/out.txt"), "x"), wavetank::InputError);
+  const std::string path = dir.file("keep.txt");
+  wavetank::write_text_atomic(path, "original");
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_read |
+                                               std::filesystem::perms::owner_exec);
+  // Root ignores directory permissions; only assert the failure path when it applies.
+  if (::geteuid() != 0) {
+    EXPECT_THROW(wavetank::write_text_atomic(path, "new"), wavetank::InputError);
+  }
+  std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_all);
+  if (::geteuid() != 0) {
+    EXPECT_EQ(read_text(path), "original");
+  }
+}
+
+TEST(Output, ResolveBeside) {
+  EXPECT_EQ(wavetank::resolve_beside("a/b/run.yaml", "x.csv"), "a/b/x.csv");
+  EXPECT_EQ(wavetank::resolve_beside("a/b/run.yaml", "../../calib/t.yaml"), "calib/t.yaml");
+  EXPECT_EQ(wavetank::resolve_beside("a/run.yaml", "/abs/x"), "/abs/x");
+}

@@ -1,0 +1,1 @@
+# Tests of src/transducers land with the part.

@@ -1,0 +1,1 @@
+# Tests of src/video land with the part.
