@@ -11,6 +11,15 @@ add_executable(wavetank
   cmd_synth.cpp
   cmd_calibrate.cpp
   cmd_sweep.cpp
+  synth_waves.cpp
+  synth_video.cpp
+  synth_run.cpp
+  calibrate_transducers.cpp
+  calibrate_camera.cpp
+  calibrate_window.cpp
+  study_waves.cpp
+  study_thickness.cpp
+  study_twin.cpp
 )
 target_compile_definitions(wavetank PRIVATE WAVETANK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wavetank PRIVATE
