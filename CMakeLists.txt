@@ -49,6 +49,10 @@ if(WAVETANK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(WAVETANK_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(WAVETANK_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
