@@ -1,0 +1,52 @@
+#pragma once
+// Shared helpers of the libFuzzer targets: a per-process scratch directory for readers that
+// take a path, and the one rule every target enforces: bad input may only end in
+// InputError or NumericalError; any other exception escapes and libFuzzer reports it.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+namespace wavetank::fuzz {
+
+/// The fuzz input as text (may hold NUL bytes and invalid UTF-8 on purpose).
+inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
+  return {reinterpret_cast<const char*>(data), size};
+}
+
+/// A directory under the system temp dir, unique to this process, removed at exit.
+class ScratchDir {
+ public:
+  ScratchDir()
+      : path_(std::filesystem::temp_directory_path() /
+              ("wavetank-fuzz-" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+  /// Writes `content` to `name` inside the directory, replacing it; returns the path.
+  std::string write(const std::string& name, std::string_view content) const {
+    const std::string p = file(name);
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    return p;
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace wavetank::fuzz
