@@ -1,3 +1,10 @@
-# Placeholder until this part lands: an empty interface target so apps/ can link to it.
-add_library(wavetank_report INTERFACE)
-target_link_libraries(wavetank_report INTERFACE wavetank_core)
+add_library(wavetank_report
+  analysis.cpp
+  figures.cpp
+  document.cpp
+  cache.cpp
+)
+target_compile_definitions(wavetank_report PRIVATE WAVETANK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(wavetank_report
+  PUBLIC wavetank_theory wavetank_core
+  PRIVATE wavetank_warnings)

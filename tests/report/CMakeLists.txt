@@ -1,1 +1,3 @@
-# Tests of src/report land with the part.
+wavetank_add_test(test_report
+  SOURCES test_analysis.cpp test_document.cpp
+  LIBS wavetank_report)

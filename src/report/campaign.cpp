@@ -1,0 +1,271 @@
+#include "report/campaign.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "core/run_file.hpp"
+#include "report/analysis.hpp"
+#include "report/cache.hpp"
+#include "report/document.hpp"
+#include "report/figures.hpp"
+#include "theory/fit_table.hpp"
+#include "transducers/pipeline.hpp"
+#include "twin/twin.hpp"
+#include "video/pipeline.hpp"
+
+#ifndef WAVETANK_VERSION
+#define WAVETANK_VERSION "unknown"
+#endif
+
+namespace wavetank::report {
+namespace fs = std::filesystem;
+namespace {
+
+// Stage names, also the cache file infix.
+constexpr const char* kWaves = "waves";
+constexpr const char* kThickness = "thickness";
+constexpr const char* kTwin = "twin";
+
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+      std::size_t ei = i, ej = j;
+      while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
+      while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
+      const std::string na = a.substr(i, ei - i), nb = b.substr(j, ej - j);
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ei;
+      j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+twin::Fidelity parse_fidelity(const std::string& f) {
+  if (f == "low") return twin::Fidelity::kLow;
+  if (f == "full") return twin::Fidelity::kFull;
+  if (f == "default") return twin::Fidelity::kDefault;
+  throw InputError("", "--fidelity", "'" + f + "' is not one of: low | default | full");
+}
+
+// Runs one stage with the cache; a failure is recorded on the run, not thrown.
+template <typename Compute>
+nlohmann::json run_stage(const StageCache& cache, const char* stage, RunRecord& record,
+                         const std::string& key, Compute&& compute, std::size_t& reused) {
+  if (auto cached = cache.load(stage, record.id, key)) {
+    ++reused;
+    return *cached;
+  }
+  try {
+    nlohmann::json result = compute();
+    cache.store(stage, record.id, key, result);
+    return result;
+  } catch (const InputError& e) {
+    record.errors.push_back(std::string(stage) + ": bad input: " + e.what());
+  } catch (const NumericalError& e) {
+    record.errors.push_back(std::string(stage) + ": numerical failure: " + e.what());
+  } catch (const std::exception& e) {
+    record.errors.push_back(std::string(stage) + ": internal error: " + e.what());
+  }
+  return nullptr;
+}
+
+std::string figure_name(const std::string& id) {
+  std::string s = id;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::string> find_run_dirs(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir, "", "campaign directory does not exist");
+  std::vector<std::string> dirs;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+    if (it->is_regular_file() && it->path().filename() == "run.yaml") dirs.push_back(it->path().parent_path().string());
+  }
+  std::sort(dirs.begin(), dirs.end(), [](const std::string& a, const std::string& b) {
+    return natural_less(fs::path(a).filename().string(), fs::path(b).filename().string());
+  });
+  return dirs;
+}
+
+CampaignOutcome run_campaign(const CampaignOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const twin::Fidelity fidelity = parse_fidelity(o.fidelity);
+  std::vector<std::string> dirs = find_run_dirs(o.input_dir);
+  if (!o.only_runs.empty()) {
+    std::erase_if(dirs, [&](const std::string& d) {
+      return std::find(o.only_runs.begin(), o.only_runs.end(), fs::path(d).filename().string()) == o.only_runs.end();
+    });
+  }
+  if (dirs.empty()) throw InputError(o.input_dir, "", "no run directory (with a run.yaml) found");
+  ensure_directory(o.out_dir);
+  ensure_directory(o.out_dir + "/figures");
+  const StageCache cache(o.use_cache ? o.out_dir + "/cache" : "");
+  std::size_t reused = 0;
+
+  std::vector<RunRecord> records;
+  nlohmann::json broken = nlohmann::json::array();
+  nlohmann::json warnings = nlohmann::json::array();
+  Progress progress("campaign", static_cast<double>(dirs.size() * 3), o.verbosity);
+  double done = 0.0;
+  for (const auto& dir : dirs) {
+    RunRecord record;
+    record.dir = dir;
+    record.id = fs::path(dir).filename().string();
+    RunSpec run;
+    try {
+      run = read_run(dir);
+      record.id = run.id;
+    } catch (const InputError& e) {
+      broken.push_back({{"id", record.id}, {"dir", dir}, {"error", e.what()}});
+      record.errors.push_back(std::string("run.yaml: ") + e.what());
+      records.push_back(record);
+      done += 3;
+      progress.update(done, record.id + ": broken run.yaml");
+      continue;
+    }
+    record.floe_size_m = run.floes.size_m;
+    record.floe_thickness_m = run.floes.thickness_m;
+    record.incoming_concentration = run.floes.concentration;
+    record.friction = run.floes.friction;
+    record.water_depth_m = run.water_depth_m;
+    const std::string truth_path = dir + "/truth.json";
+    if (fs::exists(truth_path)) {
+      try {
+        record.truth = nlohmann::json::parse(read_file_text(truth_path));
+      } catch (const std::exception& e) {
+        warnings.push_back(record.id + ": truth.json unreadable: " + e.what());
+      }
+    }
+    ContentHash base;
+    base.add(WAVETANK_VERSION).add_file(run.path);
+    // Waves.
+    if (o.run_waves && run.transducers) {
+      record.transducer_file = run.transducers->file;
+      ContentHash key = base;
+      key.add(kWaves).add_file(run.transducers->file).add_file(run.transducers->calibration);
+      record.waves = run_stage(cache, kWaves, record, key.hex(), [&] {
+        return transducers::analyze_run(run, transducers::WavesOptions{});
+      }, reused);
+    }
+    done += 1;
+    progress.update(done, record.id + ": waves");
+    // Thickness from video (left out when the run has no video).
+    if (o.run_video && run.video) {
+      ContentHash key = base;
+      key.add(kThickness).add_file(run.video->file).add_file(run.video->camera);
+      record.thickness = run_stage(cache, kThickness, record, key.hex(), [&] {
+        return video::measure_run(run, video::ThicknessOptions{});
+      }, reused);
+    }
+    done += 1;
+    progress.update(done, record.id + ": thickness");
+    // Twin, driven by the measured waves.
+    if (o.run_twin) {
+      if (record.waves.is_object() && record.waves.contains("amplitude_m")) {
+        const double a = record.waves["amplitude_m"].get<double>();
+        const double f = record.waves["frequency_hz"].get<double>();
+        ContentHash key = base;
+        key.add(kTwin).add(o.fidelity).add(std::to_string(a)).add(std::to_string(f));
+        record.twin = run_stage(cache, kTwin, record, key.hex(), [&] {
+          twin::SimulationOptions sim;
+          sim.threads = o.threads;
+          sim.verbosity = Verbosity::kQuiet;
+          return twin::simulate(twin::scene_from_run(run, a, f, fidelity), sim);
+        }, reused);
+      } else {
+        warnings.push_back(record.id + ": no measured wave, twin not run");
+      }
+    }
+    done += 1;
+    progress.update(done, record.id + ": twin");
+    records.push_back(record);
+  }
+  progress.finish();
+
+  nlohmann::json field_fit = nullptr;
+  if (!o.field_table.empty()) field_fit = theory::fit_table_json(theory::read_fit_table(o.field_table));
+  const nlohmann::json analysis = compare_with_theory(records, AnalysisSettings{}, field_fit);
+
+  nlohmann::json runs = nlohmann::json::array();
+  std::size_t broken_count = 0;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const auto& r = records[i];
+    const bool any = !r.waves.is_null() || !r.thickness.is_null() || !r.twin.is_null();
+    const std::string status = r.errors.empty() ? "ok" : (any ? "partial" : "broken");
+    if (status != "ok") ++broken_count;
+    if (status == "partial") broken.push_back({{"id", r.id}, {"dir", r.dir}, {"error", r.errors.front()}});
+    runs.push_back({{"id", r.id}, {"dir", r.dir}, {"status", status}, {"errors", r.errors},
+                    {"waves", r.waves}, {"thickness", r.thickness}, {"twin", r.twin},
+                    {"truth", r.truth}, {"theory", analysis["runs"][i]}});
+  }
+
+  std::vector<Figure> figures;
+  auto figure = [&](const std::string& file, const std::string& caption, auto&& draw) {
+    try {
+      draw(o.out_dir + "/" + file);
+      figures.push_back({file, caption});
+    } catch (const std::exception& e) {
+      warnings.push_back("figure " + file + " not drawn: " + e.what());
+    }
+  };
+  figure("figures/regression.png", "log10 h' against log10 S D': lab and twin with the lab fit, its 95 % band and the slope-2 line",
+         [&](const std::string& p) { draw_regression(analysis, p); });
+  figure("figures/twin_vs_lab.png", "Twin equilibrium thickness against the lab (video) value",
+         [&](const std::string& p) { draw_twin_vs_lab(analysis, p); });
+  for (const auto& r : records) {
+    if (r.waves.is_null() && r.thickness.is_null() && r.twin.is_null()) continue;
+    figure("figures/run_" + figure_name(r.id) + ".png",
+           "Run " + r.id + ": transducer records with the steady window; plateau thickness and boundary x0 from video and twin",
+           [&](const std::string& p) { draw_run(r, p); });
+  }
+  const std::string studies = o.studies_dir.empty() ? o.input_dir + "/studies" : o.studies_dir;
+  if (fs::is_directory(studies)) {
+    std::vector<fs::path> pngs;
+    for (const auto& e : fs::directory_iterator(studies)) {
+      if (e.path().extension() == ".png") pngs.push_back(e.path());
+    }
+    std::sort(pngs.begin(), pngs.end());
+    for (const auto& p : pngs) {
+      const std::string file = "figures/study_" + p.filename().string();
+      write_text_atomic(o.out_dir + "/" + file, read_file_text(p.string()));
+      figures.push_back({file, "Error against run time: " + p.stem().string() + " (from wavetank study)"});
+    }
+  } else {
+    warnings.push_back("no study figures in " + studies + ": run `wavetank study waves|thickness|twin` to add them");
+  }
+
+  CampaignOutcome outcome;
+  outcome.broken_runs = broken_count;
+  nlohmann::json& results = outcome.results;
+  results["settings"] = {{"input_dir", o.input_dir}, {"out_dir", o.out_dir}, {"fidelity", o.fidelity},
+                         {"waves", o.run_waves}, {"video", o.run_video}, {"twin", o.run_twin},
+                         {"cache", o.use_cache}, {"field_table", o.field_table}, {"version", WAVETANK_VERSION}};
+  results["runs"] = runs;
+  results["analysis"] = analysis;
+  results["broken_runs"] = broken;
+  results["warnings"] = warnings;
+  results["cached_stages_reused"] = reused;
+  results["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_json_atomic(o.out_dir + "/results.json", results);
+  write_text_atomic(o.out_dir + "/results.csv", results_csv(results));
+  write_text_atomic(o.out_dir + "/report.md", markdown_report(results, figures));
+  write_text_atomic(o.out_dir + "/report.html", html_report(results, figures, o.out_dir));
+  return outcome;
+}
+
+}  // namespace wavetank::report

@@ -1,0 +1,42 @@
+#pragma once
+// `wavetank campaign`: every run in a directory through waves, thickness and twin, compared
+// with the theory, written as report.md, report.html, results.json, results.csv, figures/.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "core/progress.hpp"
+
+namespace wavetank::report {
+
+struct CampaignOptions {
+  std::string input_dir = "sample_data";
+  std::string out_dir = "results";
+  std::string fidelity = "default";  // low | default | full (the twin's setting)
+  bool run_waves = true;
+  bool run_video = true;
+  bool run_twin = true;
+  bool use_cache = true;
+  std::string field_table;           // a fit table (e.g. from `wavetank sweep`) for the field regression
+  std::string studies_dir;           // PNG/CSV outputs of `wavetank study` to include; default DIR/studies
+  std::vector<std::string> only_runs;  // run ids to process; empty: all
+  int threads = 0;
+  Verbosity verbosity = Verbosity::kNormal;
+};
+
+struct CampaignOutcome {
+  nlohmann::json results;   // what results.json holds
+  std::size_t broken_runs = 0;
+};
+
+/// Runs the campaign and writes every output atomically. A broken run is reported and the
+/// others still processed; throws InputError only when nothing can be done (no runs found,
+/// output directory unwritable).
+CampaignOutcome run_campaign(const CampaignOptions& options);
+
+/// Directories below `dir` holding a run.yaml, sorted by run id (natural order: run2 < run10).
+std::vector<std::string> find_run_dirs(const std::string& dir);
+
+}  // namespace wavetank::report

@@ -1,0 +1,333 @@
+#include "report/document.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/csv.hpp"
+
+namespace wavetank::report {
+namespace {
+
+// One column of the summary table: a header and a path into a per-run row of results.json.
+struct Column {
+  const char* header;
+  std::vector<const char*> path;
+  double scale;  // e.g. 1000 for m -> mm in the table
+  int precision;
+};
+
+const std::vector<Column>& summary_columns() {
+  static const std::vector<Column> columns = {
+      {"f (Hz)", {"waves", "frequency_hz"}, 1.0, 4},
+      {"k array (rad/m)", {"waves", "wave_number_array_rad_per_m"}, 1.0, 4},
+      {"k disp. (rad/m)", {"waves", "wave_number_dispersion_rad_per_m"}, 1.0, 4},
+      {"H (mm)", {"waves", "wave_height_m"}, 1000.0, 3},
+      {"Kr", {"waves", "reflection_coefficient"}, 1.0, 3},
+      {"h video (mm)", {"thickness", "equilibrium_thickness_m"}, 1000.0, 3},
+      {"layers", {"thickness", "layers"}, 1.0, 3},
+      {"dx0/dt video (mm/s)", {"thickness", "boundary_speed_m_per_s"}, 1000.0, 3},
+      {"h twin (mm)", {"twin", "equilibrium_thickness_m"}, 1000.0, 3},
+      {"dx0/dt twin (mm/s)", {"twin", "boundary_speed_m_per_s"}, 1000.0, 3},
+      {"drift twin (mm/s)", {"twin", "drift_speed_m_per_s"}, 1000.0, 3},
+      {"h eq16 (mm)", {"theory", "predicted_with_lab_kc", "small_amplitude_thickness_m"}, 1000.0, 3},
+      {"h exact (mm)", {"theory", "predicted_with_lab_kc", "exact_thickness_m"}, 1000.0, 3},
+      {"dx0/dt eq19 (mm/s)", {"theory", "boundary_speed_eq19_m_per_s"}, 1000.0, 3},
+  };
+  return columns;
+}
+
+const nlohmann::json* lookup(const nlohmann::json& row, const std::vector<const char*>& path) {
+  const nlohmann::json* j = &row;
+  for (const char* key : path) {
+    if (!j->is_object() || !j->contains(key)) return nullptr;
+    j = &(*j)[key];
+  }
+  return j;
+}
+
+std::string cell(const nlohmann::json& row, const Column& c) {
+  const nlohmann::json* v = lookup(row, c.path);
+  if (!v || !v->is_number()) return "-";
+  std::ostringstream out;
+  out.precision(c.precision);
+  out << v->get<double>() * c.scale;
+  return out.str();
+}
+
+std::string num(const nlohmann::json& j, const char* key, int precision = 4) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  std::ostringstream out;
+  out.precision(precision);
+  out << j[key].get<double>();
+  return out.str();
+}
+
+std::string interval(const nlohmann::json& j, const char* key, int precision = 3) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_array()) return "-";
+  std::ostringstream out;
+  out.precision(precision);
+  out << "(" << j[key][0].get<double>() << ", " << j[key][1].get<double>() << ")";
+  return out.str();
+}
+
+void regression_rows(std::ostringstream& md, const std::string& name, const nlohmann::json& fit) {
+  if (fit.contains("error")) {
+    md << "| " << name << " | " << fit.value("n", 0) << " | " << fit["error"].get<std::string>()
+       << " | | | | | |\n";
+    return;
+  }
+  md << "| " << name << " | " << fit.value("n", 0) << " | " << num(fit, "slope", 3) << " "
+     << interval(fit, "slope_ci95") << " | " << num(fit, "intercept", 3) << " "
+     << interval(fit, "intercept_ci95") << " | " << num(fit, "r2", 3) << " | "
+     << num(fit, "f_statistic", 4) << " vs " << num(fit, "f_critical_99", 4) << " | "
+     << num(fit, "kc_over_kr", 3) << " " << interval(fit, "kc_over_kr_ci95") << " |\n";
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A small Markdown-to-HTML pass for what markdown_report writes: headings, tables, lists,
+// paragraphs, images (embedded) and inline code.
+std::string inline_html(const std::string& text) {
+  std::string e = html_escape(text);
+  std::string out;
+  bool code = false;
+  for (char c : e) {
+    if (c == '`') {
+      out += code ? "</code>" : "<code>";
+      code = !code;
+    } else {
+      out += c;
+    }
+  }
+  if (code) out += "</code>";
+  return out;
+}
+
+}  // namespace
+
+std::string base64(const std::string& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) | static_cast<unsigned char>(bytes[i + 2]);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string markdown_report(const nlohmann::json& results, const std::vector<Figure>& figures) {
+  std::ostringstream md;
+  md << "# wavetank campaign report\n\n";
+  const auto& settings = results["settings"];
+  md << "Input `" << settings.value("input_dir", std::string("?")) << "`, fidelity `"
+     << settings.value("fidelity", std::string("?")) << "`, wavetank " << settings.value("version", std::string("?"))
+     << ", " << results["runs"].size() << " runs (" << results.value("broken_runs", nlohmann::json::array()).size()
+     << " broken), wall time " << num(results, "wall_s", 3) << " s.\n\n";
+  md << "## Summary\n\n| run | status |";
+  for (const auto& c : summary_columns()) md << " " << c.header << " |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < summary_columns().size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& row : results["runs"]) {
+    md << "| " << row["id"].get<std::string>() << " | " << row.value("status", std::string("?")) << " |";
+    for (const auto& c : summary_columns()) md << " " << cell(row, c) << " |";
+    md << "\n";
+  }
+  md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit (" << num(results["analysis"]["kc_over_kr"], "lab", 4)
+     << ", " << results["analysis"]["kc_over_kr"].value("lab_source", std::string()) << "). "
+     << "Negative boundary speeds move upwave.\n\n";
+  md << "## Regression of log10(h') on log10(S D')\n\n"
+     << "x = log10(A k^2 D) with the measured incident amplitude A and wave number k and the floe size D; "
+     << "y = log10(k h). CIs are 95 % (Student t, n - 2); F against F(1, n - 2) at 99 %; K_c/K_r' from the fit with "
+     << "the slope fixed at 2.\n\n"
+     << "| data | n | slope (95 % CI) | intercept (95 % CI) | r2 | F vs F crit 99 % | K_c/K_r' (95 % CI) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  const auto& regressions = results["analysis"]["regressions"];
+  for (auto it = regressions.begin(); it != regressions.end(); ++it) {
+    if (it.key() == "field" && it.value().is_object()) {
+      if (it.value().contains("slope")) regression_rows(md, "field (all)", it.value());
+      if (it.value().contains("groups")) {
+        for (auto g = it.value()["groups"].begin(); g != it.value()["groups"].end(); ++g) {
+          regression_rows(md, "field " + g.key(), g.value());
+        }
+      }
+      continue;
+    }
+    regression_rows(md, it.key(), it.value());
+  }
+  md << "\nThe paper states for its 8 tank runs slope 2.07 (1.2, 2.94), intercept -2.12 (-2.55, -1.69), "
+     << "F = 33.76; for its DEM slopes (1.46, 2.04) frictionless and (1.6, 2.07) frictional. Its quoted "
+     << "critical value 16.26 is F(0.99; 1, 5); with n - 2 = 6 degrees of freedom it is 13.75.\n\n";
+  const auto& forms = results["analysis"]["form_fits_lab"];
+  if (!forms.empty()) {
+    md << "## Which form of the theory fits the lab runs\n\nEach form fitted with one constant K_c/K_r' "
+       << "(least squares in log10 h'):\n\n| form | K_c/K_r' | rms log10 residual |\n|---|---|---|\n";
+    for (auto it = forms.begin(); it != forms.end(); ++it) {
+      md << "| " << it.key() << " | " << num(it.value(), "kc_over_kr", 4) << " | "
+         << num(it.value(), "rms_log10_residual", 4) << " |\n";
+    }
+    md << "\nBest: `" << results["analysis"].value("best_form_lab", std::string("-")) << "`.\n\n";
+  }
+  const auto& tvl = results["analysis"]["twin_vs_lab"];
+  md << "## Twin against lab\n\nRuns with both: " << tvl.value("n", 0) << "; mean relative error of h_eq "
+     << num(tvl, "mean_relative_error", 3) << ", rms " << num(tvl, "rms_relative_error", 3) << ".\n\n";
+  if (results.contains("broken_runs") && !results["broken_runs"].empty()) {
+    md << "## Broken runs\n\n";
+    for (const auto& b : results["broken_runs"]) {
+      md << "- `" << b["id"].get<std::string>() << "`: " << b["error"].get<std::string>() << "\n";
+    }
+    md << "\n";
+  }
+  if (results.contains("warnings") && !results["warnings"].empty()) {
+    md << "## Warnings\n\n";
+    for (const auto& w : results["warnings"]) md << "- " << w.get<std::string>() << "\n";
+    md << "\n";
+  }
+  md << "## Figures\n\n";
+  for (const auto& f : figures) md << "![" << f.caption << "](" << f.file << ")\n\n*" << f.caption << "*\n\n";
+  return md.str();
+}
+
+std::string html_report(const nlohmann::json& results, const std::vector<Figure>& figures,
+                        const std::string& out_dir) {
+  const std::string md = markdown_report(results, figures);
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wavetank campaign report</title>\n"
+       << "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}"
+       << "table{border-collapse:collapse;font-size:0.85em;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}"
+       << "td:first-child,th:first-child{text-align:left}th{background:#eef}img{max-width:100%;border:1px solid #ddd}"
+       << "code{background:#f4f4f4;padding:0 3px}figcaption{font-style:italic;margin-bottom:2em}</style></head><body>\n";
+  std::istringstream in(md);
+  std::string line;
+  bool in_table = false, in_list = false, header_row = false;
+  while (std::getline(in, line)) {
+    const bool table_line = !line.empty() && line[0] == '|';
+    if (in_table && !table_line) {
+      html << "</table>\n";
+      in_table = false;
+    }
+    if (in_list && line.rfind("- ", 0) != 0) {
+      html << "</ul>\n";
+      in_list = false;
+    }
+    if (table_line) {
+      if (line.find("|---") == 0) continue;
+      if (!in_table) {
+        html << "<table>\n";
+        in_table = true;
+        header_row = true;
+      }
+      html << "<tr>";
+      std::string cell_text;
+      std::istringstream cells(line.substr(1));
+      while (std::getline(cells, cell_text, '|')) {
+        html << (header_row ? "<th>" : "<td>") << inline_html(cell_text) << (header_row ? "</th>" : "</td>");
+      }
+      html << "</tr>\n";
+      header_row = false;
+    } else if (line.rfind("## ", 0) == 0) {
+      html << "<h2>" << inline_html(line.substr(3)) << "</h2>\n";
+    } else if (line.rfind("# ", 0) == 0) {
+      html << "<h1>" << inline_html(line.substr(2)) << "</h1>\n";
+    } else if (line.rfind("- ", 0) == 0) {
+      if (!in_list) html << "<ul>\n";
+      in_list = true;
+      html << "<li>" << inline_html(line.substr(2)) << "</li>\n";
+    } else if (line.rfind("![", 0) == 0) {
+      const auto open = line.find("](");
+      const std::string caption = line.substr(2, open - 2);
+      const std::string file = line.substr(open + 2, line.size() - open - 3);
+      std::string data;
+      try {
+        data = read_file_text(out_dir + "/" + file);
+      } catch (const std::exception&) {
+      }
+      html << "<figure><img alt=\"" << html_escape(caption) << "\" src=\"data:image/png;base64," << base64(data)
+           << "\"><figcaption>" << inline_html(caption) << "</figcaption></figure>\n";
+    } else if (line.size() > 2 && line.front() == '*' && line.back() == '*') {
+      continue;  // the caption line of a figure: already in <figcaption>
+    } else if (!line.empty()) {
+      html << "<p>" << inline_html(line) << "</p>\n";
+    }
+  }
+  if (in_table) html << "</table>\n";
+  if (in_list) html << "</ul>\n";
+  html << "</body></html>\n";
+  return html.str();
+}
+
+std::string results_csv(const nlohmann::json& results) {
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "run_id,status";
+  static const std::vector<std::pair<const char*, std::vector<const char*>>> fields = {
+      {"frequency_hz", {"waves", "frequency_hz"}},
+      {"wave_number_rad_per_m", {"waves", "wave_number_rad_per_m"}},
+      {"wave_number_array_rad_per_m", {"waves", "wave_number_array_rad_per_m"}},
+      {"wave_number_dispersion_rad_per_m", {"waves", "wave_number_dispersion_rad_per_m"}},
+      {"wave_height_m", {"waves", "wave_height_m"}},
+      {"amplitude_m", {"waves", "amplitude_m"}},
+      {"reflection_coefficient", {"waves", "reflection_coefficient"}},
+      {"steepness_ak", {"waves", "steepness_ak"}},
+      {"sd_prime", {"theory", "sd_prime"}},
+      {"thickness_video_m", {"thickness", "equilibrium_thickness_m"}},
+      {"thickness_video_sd_m", {"thickness", "equilibrium_thickness_sd_m"}},
+      {"layers_video", {"thickness", "layers"}},
+      {"boundary_speed_video_m_per_s", {"thickness", "boundary_speed_m_per_s"}},
+      {"thickness_twin_m", {"twin", "equilibrium_thickness_m"}},
+      {"boundary_speed_twin_m_per_s", {"twin", "boundary_speed_m_per_s"}},
+      {"drift_speed_twin_m_per_s", {"twin", "drift_speed_m_per_s"}},
+      {"thickness_eq16_m", {"theory", "predicted_with_lab_kc", "small_amplitude_thickness_m"}},
+      {"thickness_truncated_m", {"theory", "predicted_with_lab_kc", "truncated_thickness_m"}},
+      {"thickness_exact_m", {"theory", "predicted_with_lab_kc", "exact_thickness_m"}},
+      {"thickness_exact_twin_kc_m", {"theory", "predicted_with_twin_kc", "exact_thickness_m"}},
+      {"boundary_speed_eq19_m_per_s", {"theory", "boundary_speed_eq19_m_per_s"}},
+  };
+  for (const auto& f : fields) csv << "," << f.first;
+  csv << ",error\n";
+  for (const auto& row : results["runs"]) {
+    csv << row["id"].get<std::string>() << "," << row.value("status", std::string());
+    for (const auto& f : fields) {
+      const nlohmann::json* v = lookup(row, f.second);
+      csv << ",";
+      if (v && v->is_number()) csv << v->get<double>();
+    }
+    std::string error;
+    if (row.contains("errors")) {
+      for (const auto& e : row["errors"]) error += (error.empty() ? "" : "; ") + e.get<std::string>();
+    }
+    for (char& c : error) {
+      if (c == '"') c = '\'';
+    }
+    csv << ",\"" << error << "\"\n";
+  }
+  return csv.str();
+}
+
+}  // namespace wavetank::report
