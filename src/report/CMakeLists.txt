@@ -3,6 +3,7 @@ add_library(wavetank_report
   figures.cpp
   document.cpp
   cache.cpp
+  sweep.cpp
 )
 target_compile_definitions(wavetank_report PRIVATE WAVETANK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wavetank_report

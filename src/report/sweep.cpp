@@ -1,0 +1,157 @@
+#include "report/sweep.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "core/yaml_fields.hpp"
+#include "report/cache.hpp"
+
+namespace wavetank::report {
+namespace fs = std::filesystem;
+namespace {
+
+std::string case_file(const std::string& out_dir, const SweepCase& c) {
+  return out_dir + "/cases/" + c.name + ".json";
+}
+
+std::string scene_hash(const SweepCase& c) { return ContentHash().add_file(c.scene_path).add(c.group).hex(); }
+
+// A finished case file with the current scene hash, or null.
+nlohmann::json finished(const std::string& out_dir, const SweepCase& c) {
+  const std::string path = case_file(out_dir, c);
+  if (!fs::exists(path)) return nullptr;
+  try {
+    nlohmann::json j = nlohmann::json::parse(read_file_text(path));
+    if (j.value("scene_hash", std::string()) == scene_hash(c) && j.contains("result")) return j;
+  } catch (const std::exception&) {
+  }
+  return nullptr;  // stale or damaged: run again
+}
+
+std::optional<int> env_int(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return std::nullopt;
+  char* end = nullptr;
+  long x = std::strtol(v, &end, 10);
+  if (*end != '\0' || x < 0 || x > 1000000) return std::nullopt;
+  return static_cast<int>(x);
+}
+
+}  // namespace
+
+std::vector<SweepCase> read_cases(const std::string& path) {
+  YamlMap root = YamlMap::load_file(path);
+  std::vector<SweepCase> cases;
+  std::set<std::string> names;
+  for (const auto& entry : root.maps("cases")) {
+    SweepCase c;
+    c.scene_path = resolve_beside(path, entry.text("scene"));
+    if (!fs::exists(c.scene_path)) entry.fail("scene", "file '" + c.scene_path + "' does not exist");
+    c.name = entry.text_or("name", fs::path(c.scene_path).stem().string());
+    if (c.name.size() > 6 && c.name.substr(c.name.size() - 6) == ".scene") c.name.resize(c.name.size() - 6);
+    for (char ch : c.name) {
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') {
+        entry.fail("name", "'" + c.name + "' may hold only letters, digits, '-', '_' and '.'");
+      }
+    }
+    if (!names.insert(c.name).second) entry.fail("name", "duplicate case name '" + c.name + "'");
+    c.group = entry.text_or("group", "");
+    entry.finish();
+    cases.push_back(c);
+  }
+  root.finish();
+  if (cases.empty()) root.fail("cases", "expected at least one case");
+  return cases;
+}
+
+RankInfo detect_rank() {
+  const std::pair<const char*, const char*> sources[] = {
+      {"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, {"PMI_RANK", "PMI_SIZE"}, {"SLURM_PROCID", "SLURM_NTASKS"}};
+  for (auto [r, s] : sources) {
+    auto rank = env_int(r);
+    auto size = env_int(s);
+    if (rank && size && *size > 0 && *rank < *size) return {*rank, *size, r};
+  }
+  return {};
+}
+
+SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& out_dir,
+                       const RankInfo& rank, const CaseRunner& run_case, const RowExtractor& row_of) {
+  ensure_directory(out_dir + "/cases");
+  SweepOutcome outcome;
+  nlohmann::json failures = nlohmann::json::array();
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& c = cases[i];
+    if (static_cast<int>(i % rank.size) != rank.rank) {
+      ++outcome.other_ranks;
+      continue;
+    }
+    if (!finished(out_dir, c).is_null()) {
+      ++outcome.skipped;
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      nlohmann::json result = run_case(c);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      write_json_atomic(case_file(out_dir, c), {{"name", c.name}, {"scene", c.scene_path}, {"group", c.group},
+                                                {"scene_hash", scene_hash(c)}, {"rank", rank.rank},
+                                                {"case_wall_s", wall}, {"result", result}});
+      ++outcome.ran;
+    } catch (const std::exception& e) {
+      // A failed case is recorded and the sweep goes on; it is retried on the next start.
+      ++outcome.failed;
+      failures.push_back({{"name", c.name}, {"error", e.what()}});
+    }
+  }
+  // Whoever finds every case finished writes the table (identical content from any rank).
+  nlohmann::json rows = nlohmann::json::array();
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,floes\n";
+  bool complete = true;
+  double total_wall = 0.0;
+  for (const auto& c : cases) {
+    nlohmann::json done = finished(out_dir, c);
+    if (done.is_null()) {
+      complete = false;
+      continue;
+    }
+    nlohmann::json row = row_of(c, done["result"]);
+    row["name"] = c.name;
+    row["group"] = c.group;
+    row["case_wall_s"] = done["case_wall_s"];
+    total_wall += done["case_wall_s"].get<double>();
+    rows.push_back(row);
+    auto cell = [&](const char* key) -> std::string {
+      if (!row.contains(key) || !row[key].is_number()) return "";
+      std::ostringstream s;
+      s.precision(10);
+      s << row[key].get<double>();
+      return s.str();
+    };
+    csv << c.name << "," << c.group << "," << cell("wave_height_m") << "," << cell("wavelength_m") << ","
+        << cell("floe_diameter_m") << "," << cell("thickness_m") << "," << cell("case_wall_s") << ","
+        << cell("steps") << "," << cell("floes") << "\n";
+  }
+  outcome.summary = {{"cases", cases.size()}, {"ran", outcome.ran}, {"skipped_finished", outcome.skipped},
+                     {"failed", outcome.failed}, {"on_other_ranks", outcome.other_ranks},
+                     {"rank", rank.rank}, {"ranks", rank.size}, {"rank_source", rank.source},
+                     {"complete", complete}, {"failures", failures}};
+  if (complete) {
+    write_text_atomic(out_dir + "/results.csv", csv.str());
+    write_json_atomic(out_dir + "/results.json", {{"cases", rows}, {"total_case_wall_s", total_wall}});
+    outcome.table_written = true;
+    outcome.summary["results_csv"] = out_dir + "/results.csv";
+    outcome.summary["total_case_wall_s"] = total_wall;
+  }
+  return outcome;
+}
+
+}  // namespace wavetank::report

@@ -1,0 +1,53 @@
+#pragma once
+// `wavetank sweep CASES.yaml --out DIR`: many twin cases, resumable, spread over ranks.
+//
+// CASES.yaml:  cases: [{scene: path/to/a.scene.yaml, name: a, group: frictionless}, ...]
+// (paths relative to CASES.yaml; name defaults to the scene file's stem; group is optional).
+// Each finished case is DIR/cases/<name>.json, written atomically with the hash of its scene
+// file: a killed sweep restarted skips every case whose file exists with a matching hash.
+// Ranks: under mpirun (OMPI_COMM_WORLD_RANK/SIZE), an MPICH/Hydra launcher (PMI_RANK/SIZE) or
+// Slurm (SLURM_PROCID/NTASKS), case i runs on rank i mod size, with no MPI library needed;
+// whichever rank finds every case done writes DIR/results.csv and DIR/results.json.
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace wavetank::report {
+
+struct SweepCase {
+  std::string name;
+  std::string scene_path;
+  std::string group;
+};
+
+/// Reads and validates CASES.yaml (InputError naming the key on bad input).
+std::vector<SweepCase> read_cases(const std::string& path);
+
+struct RankInfo {
+  int rank = 0;
+  int size = 1;
+  std::string source = "local";  // which environment variables gave the rank
+};
+/// The rank of this process from the launcher's environment; local (0 of 1) otherwise.
+RankInfo detect_rank();
+
+/// Runs one case; returns the twin's JSON.
+using CaseRunner = std::function<nlohmann::json(const SweepCase&)>;
+/// Extracts the fit-table row (wave_height_m, wavelength_m, floe_diameter_m, thickness_m) from
+/// a case's result; fields it cannot find are left null.
+using RowExtractor = std::function<nlohmann::json(const SweepCase&, const nlohmann::json&)>;
+
+struct SweepOutcome {
+  std::size_t ran = 0, skipped = 0, failed = 0, other_ranks = 0;
+  bool table_written = false;
+  nlohmann::json summary;
+};
+
+SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& out_dir,
+                       const RankInfo& rank, const CaseRunner& run_case,
+                       const RowExtractor& row_of);
+
+}  // namespace wavetank::report
