@@ -1,3 +1,13 @@
-# Placeholder until this part lands: an empty interface target so apps/ can link to it.
-add_library(wavetank_transducers INTERFACE)
-target_link_libraries(wavetank_transducers INTERFACE wavetank_core)
+# Transducer array processing (issue 3): calibration, spectra (FFTW), harmonic fit, k from the
+# array, incident/reflected separation, pressure -> elevation, statistics, synthetic runs.
+add_library(wavetank_transducers
+  records.cpp
+  spectral.cpp
+  array_fit.cpp
+  statistics.cpp
+  pipeline.cpp
+  synth.cpp
+)
+target_link_libraries(wavetank_transducers
+  PUBLIC wavetank_core wavetank_waves PkgConfig::FFTW3
+  PRIVATE GSL::gsl Eigen3::Eigen wavetank_warnings)

@@ -1,0 +1,327 @@
+#include "transducers/spectral.hpp"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "core/error.hpp"
+#include "waves/dispersion.hpp"
+
+namespace wavetank::transducers {
+namespace {
+
+using waves::kPi;
+using cplx = std::complex<double>;
+
+// Coarse Welch segments: at most 2^14 samples (164 s at 100 Hz): enough resolution for a
+// starting guess that the refinement then takes far below one bin.
+constexpr std::size_t kMaxWelchSegment = 16384;
+// The refinement stops when the frequency moves by less than this, relative.
+constexpr double kFrequencyTolerance = 1e-12;
+// Demodulation passes: each one removes most of the block approximation error.
+constexpr int kMaxRefinePasses = 6;
+// Search half-width of the refinement, in bins of the analysis window.
+constexpr double kRefineHalfWidthBins = 1.5;
+
+// Maximises f on [lo, hi] with GSL Brent from a grid start; returns the arg max.
+double maximise(const std::function<double(double)>& f, double lo, double hi, int grid) {
+  double best_x = lo, best_f = -INFINITY;
+  for (int i = 0; i <= grid; ++i) {
+    const double x = lo + (hi - lo) * i / grid;
+    const double v = f(x);
+    if (v > best_f) best_f = v, best_x = x;
+  }
+  const double step = (hi - lo) / grid;
+  double a = std::max(lo, best_x - step), b = std::min(hi, best_x + step);
+  if (!(best_x > a && best_x < b)) return best_x;  // maximum at the edge of the search
+  const double fa = -f(a), fb = -f(b), fm = -best_f;
+  if (!(fm < fa && fm < fb)) return best_x;
+  struct Ctx {
+    const std::function<double(double)>* f;
+  } ctx{&f};
+  gsl_function g;
+  g.function = [](double x, void* p) { return -(*static_cast<Ctx*>(p)->f)(x); };
+  g.params = &ctx;
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  gsl_min_fminimizer* s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+  gsl_min_fminimizer_set_with_values(s, &g, best_x, fm, a, fa, b, fb);
+  double x = best_x;
+  for (int it = 0; it < 100; ++it) {
+    if (gsl_min_fminimizer_iterate(s) != GSL_SUCCESS) break;
+    x = gsl_min_fminimizer_x_minimum(s);
+    a = gsl_min_fminimizer_x_lower(s);
+    b = gsl_min_fminimizer_x_upper(s);
+    if (gsl_min_test_interval(a, b, 0.0, 1e-14) == GSL_SUCCESS) break;
+  }
+  gsl_min_fminimizer_free(s);
+  gsl_set_error_handler(old);
+  return x;
+}
+
+}  // namespace
+
+RealFft::RealFft(std::size_t n) : n_(n) {
+  if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
+  real_ = fftw_alloc_real(n);
+  spec_ = fftw_alloc_complex(n / 2 + 1);
+  forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
+  inverse_plan_ = fftw_plan_dft_c2r_1d(int(n), spec_, real_, FFTW_ESTIMATE);
+}
+
+RealFft::~RealFft() {
+  fftw_destroy_plan(forward_plan_);
+  fftw_destroy_plan(inverse_plan_);
+  fftw_free(real_);
+  fftw_free(spec_);
+}
+
+std::vector<cplx> RealFft::forward(const double* x) {
+  std::copy(x, x + n_, real_);
+  fftw_execute(forward_plan_);
+  std::vector<cplx> out(n_ / 2 + 1);
+  for (std::size_t m = 0; m < out.size(); ++m) out[m] = {spec_[m][0], spec_[m][1]};
+  return out;
+}
+
+std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
+  if (bins.size() != n_ / 2 + 1) throw NumericalError("inverse FFT: wrong bin count", "");
+  for (std::size_t m = 0; m < bins.size(); ++m)
+    spec_[m][0] = bins[m].real(), spec_[m][1] = bins[m].imag();
+  spec_[0][1] = 0.0;                        // DC is real
+  if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
+  fftw_execute(inverse_plan_);              // c2r destroys its input: bins were copied
+  std::vector<double> out(real_, real_ + n_);
+  for (double& v : out) v /= double(n_);
+  return out;
+}
+
+double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s) {
+  return double(m) / (double(n) * dt_s);
+}
+
+std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::size_t segment) {
+  segment = std::min(segment, x.size());
+  RealFft fft(segment);
+  std::vector<double> window(segment), buffer(segment);
+  double w2 = 0.0;
+  for (std::size_t i = 0; i < segment; ++i) {
+    window[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * double(i) / double(segment));
+    w2 += window[i] * window[i];
+  }
+  std::vector<double> psd(segment / 2 + 1, 0.0);
+  const std::size_t hop = std::max<std::size_t>(1, segment / 2);
+  std::size_t count = 0;
+  for (std::size_t start = 0; start + segment <= x.size(); start += hop) {
+    for (std::size_t i = 0; i < segment; ++i) buffer[i] = x[start + i] * window[i];
+    auto bins = fft.forward(buffer.data());
+    for (std::size_t m = 0; m < bins.size(); ++m) psd[m] += std::norm(bins[m]);
+    ++count;
+  }
+  // One-sided density: 2 |X|^2 dt / sum(w^2), DC and Nyquist not doubled.
+  for (std::size_t m = 0; m < psd.size(); ++m) {
+    const bool edge = m == 0 || (segment % 2 == 0 && m == segment / 2);
+    psd[m] *= (edge ? 1.0 : 2.0) * dt_s / (w2 * double(count));
+  }
+  return psd;
+}
+
+double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s) {
+  std::size_t segment = 1;
+  while (segment * 2 <= std::min(x.size(), kMaxWelchSegment)) segment *= 2;
+  auto psd = welch_psd(x, dt_s, segment);
+  std::size_t peak = 1;
+  for (std::size_t m = 2; m < psd.size(); ++m) {
+    if (psd[m] > psd[peak]) peak = m;
+  }
+  if (!(psd[peak] > 0.0)) {
+    throw NumericalError("flat signal: no spectral peak",
+                         "peak power " + std::to_string(psd[peak]));
+  }
+  double offset = 0.0;
+  if (peak + 1 < psd.size() && psd[peak - 1] > 0.0 && psd[peak + 1] > 0.0) {
+    const double a = std::log(psd[peak - 1]), b = std::log(psd[peak]), c = std::log(psd[peak + 1]);
+    const double den = a - 2.0 * b + c;
+    if (den < 0.0) offset = std::clamp(0.5 * (a - c) / den, -0.5, 0.5);
+  }
+  return (double(peak) + offset) / (double(segment) * dt_s);
+}
+
+SteadyWindow find_steady_window(const std::vector<std::vector<double>>& channels, double dt_s,
+                                double frequency_hz, double tolerance, std::size_t min_periods) {
+  const std::size_t n = channels.front().size();
+  const std::size_t block =
+      std::max<std::size_t>(2, std::size_t(std::lround(1.0 / (frequency_hz * dt_s))));
+  const std::size_t blocks = n / block;
+  SteadyWindow whole{0, n, false};
+  if (blocks < min_periods + 2) return whole;
+  std::vector<double> envelope(blocks, 0.0);
+  for (const auto& x : channels) {
+    std::vector<double> rms(blocks, 0.0);
+    double top = 0.0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+      double s = 0.0;
+      for (std::size_t i = b * block; i < (b + 1) * block; ++i) s += x[i] * x[i];
+      rms[b] = std::sqrt(s / double(block));
+      top = std::max(top, rms[b]);
+    }
+    if (top > 0.0) {
+      for (std::size_t b = 0; b < blocks; ++b)
+        envelope[b] += rms[b] / top / double(channels.size());
+    }
+  }
+  const double top = *std::max_element(envelope.begin(), envelope.end());
+  std::vector<double> strong;
+  for (double e : envelope) {
+    if (e > 0.5 * top) strong.push_back(e);
+  }
+  std::nth_element(strong.begin(), strong.begin() + strong.size() / 2, strong.end());
+  const double level = strong[strong.size() / 2];
+  std::size_t best_begin = 0, best_len = 0;
+  for (std::size_t b = 0; b < blocks;) {
+    if (std::abs(envelope[b] - level) > tolerance * level) {
+      ++b;
+      continue;
+    }
+    std::size_t e = b;
+    while (e < blocks && std::abs(envelope[e] - level) <= tolerance * level) ++e;
+    if (e - b > best_len) best_len = e - b, best_begin = b;
+    b = e;
+  }
+  if (best_len < min_periods + 2) return whole;
+  // Drop one period at each end: the envelope there is only just inside the tolerance.
+  return {(best_begin + 1) * block, (best_begin + best_len - 1) * block, true};
+}
+
+SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz) {
+  const double duration = double(w.end - w.begin) * dt_s;
+  const double periods = std::floor(duration * frequency_hz + 1e-9);
+  if (periods < 1.0) return w;
+  const std::size_t len = std::size_t(std::lround(periods / frequency_hz / dt_s));
+  w.end = std::min(w.end, w.begin + std::max<std::size_t>(len, 2));
+  return w;
+}
+
+double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
+                           const std::vector<double>& time_s, std::size_t begin, std::size_t end,
+                           double initial_hz) {
+  const std::size_t n = end - begin;
+  const double dt = (time_s[end - 1] - time_s[begin]) / double(n - 1);
+  const double window_s = double(n) * dt;
+  double f = initial_hz;
+  std::vector<cplx> phasor(n);
+  for (int pass = 0; pass < kMaxRefinePasses; ++pass) {
+    // Blocks of about one period: short enough that a residual offset of about one bin
+    // turns the phase by at most 2 pi / (periods in window) within a block.
+    const std::size_t block = std::max<std::size_t>(1, std::size_t(std::lround(1.0 / (f * dt))));
+    const std::size_t blocks = (n + block - 1) / block;
+    std::vector<double> centre(blocks, 0.0);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+      centre[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ph = 2.0 * kPi * f * time_s[begin + i];
+      phasor[i] = {std::cos(ph), -std::sin(ph)};
+    }
+    std::vector<std::vector<cplx>> z(channels.size(), std::vector<cplx>(blocks));
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const double* x = channels[c].data() + begin;
+      for (std::size_t b = 0; b < blocks; ++b) {
+        cplx s = 0.0;
+        const std::size_t i1 = std::min(n, (b + 1) * block);
+        for (std::size_t i = b * block; i < i1; ++i) s += x[i] * phasor[i];
+        z[c][b] = s;
+      }
+    }
+    auto power = [&](double delta) {
+      double p = 0.0;
+      for (const auto& zc : z) {
+        cplx s = 0.0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+          const double ph = 2.0 * kPi * delta * centre[b];
+          s += zc[b] * cplx(std::cos(ph), -std::sin(ph));
+        }
+        p += std::norm(s);
+      }
+      return p;
+    };
+    const double half = kRefineHalfWidthBins / window_s;
+    const double delta = maximise(power, -half, half, 30);
+    f += delta;
+    if (std::abs(delta) < kFrequencyTolerance * f) break;
+  }
+  require_finite(f, "refined frequency");
+  return f;
+}
+
+HarmonicBasis::HarmonicBasis(const std::vector<double>& time_s, std::size_t begin, std::size_t end,
+                             double frequency_hz, int harmonics)
+    : begin_(begin), end_(end), harmonics_(harmonics), columns_(2 + 2 * harmonics) {
+  const std::size_t n = end - begin;
+  const double t_mid = 0.5 * (time_s[begin] + time_s[end - 1]);
+  const double half = std::max(1e-30, 0.5 * (time_s[end - 1] - time_s[begin]));
+  const double omega = 2.0 * kPi * frequency_hz;
+  basis_.assign(n * std::size_t(columns_), 0.0);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(columns_, columns_);
+  for (std::size_t i = 0; i < n; ++i) {
+    double* row = &basis_[i * std::size_t(columns_)];
+    const double t = time_s[begin + i];
+    row[0] = 1.0;
+    row[1] = (t - t_mid) / half;
+    const double c1 = std::cos(omega * t), s1 = std::sin(omega * t);
+    double c = c1, s = s1;
+    for (int m = 0; m < harmonics; ++m) {
+      row[2 + 2 * m] = c;
+      row[3 + 2 * m] = s;
+      const double cn = c * c1 - s * s1;  // angle addition: cos((m+1) w t), sin((m+1) w t)
+      s = s * c1 + c * s1;
+      c = cn;
+    }
+    for (int a = 0; a < columns_; ++a) {
+      for (int b = a; b < columns_; ++b) normal(a, b) += row[a] * row[b];
+    }
+  }
+  for (int a = 0; a < columns_; ++a) {
+    for (int b = 0; b < a; ++b) normal(a, b) = normal(b, a);
+  }
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-12) {
+    throw NumericalError(
+        "harmonic fit is singular (window too short or harmonics above Nyquist)",
+        "f0 = " + std::to_string(frequency_hz) + " Hz, samples " + std::to_string(n));
+  }
+  Eigen::MatrixXd inv = ldlt.solve(Eigen::MatrixXd::Identity(columns_, columns_));
+  inverse_.assign(inv.data(), inv.data() + inv.size());
+}
+
+HarmonicFit HarmonicBasis::fit(const std::vector<double>& x) const {
+  const std::size_t n = end_ - begin_;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(columns_);
+  double xx = 0.0, xs = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = x[begin_ + i];
+    const double* row = &basis_[i * std::size_t(columns_)];
+    for (int a = 0; a < columns_; ++a) rhs[a] += row[a] * v;
+    xx += v * v;
+    xs += v;
+  }
+  Eigen::Map<const Eigen::MatrixXd> inv(inverse_.data(), columns_, columns_);
+  Eigen::VectorXd beta = inv * rhs;
+  HarmonicFit out;
+  const double dof = std::max(1.0, double(n) - columns_);
+  out.residual_variance = std::max(0.0, xx - beta.dot(rhs)) / dof;
+  out.signal_variance = (xx - xs * xs / double(n)) / double(n);
+  for (int m = 0; m < harmonics_; ++m) {
+    out.amplitude.emplace_back(beta[2 + 2 * m], beta[3 + 2 * m]);
+    out.variance.push_back(out.residual_variance *
+                           (inv(2 + 2 * m, 2 + 2 * m) + inv(3 + 2 * m, 3 + 2 * m)));
+  }
+  return out;
+}
+
+}  // namespace wavetank::transducers

@@ -1,0 +1,94 @@
+#pragma once
+// Steps 2-4 of `wavetank waves`: spectra (FFTW), the steady window, the frequency refined
+// far below one bin, and per-channel complex amplitudes at f0 and its harmonics.
+// Complex amplitude convention: x(t) = Re(a e^{-i omega t}) = |a| cos(omega t - arg a).
+
+#include <fftw3.h>
+
+#include <complex>
+#include <cstddef>
+#include <vector>
+
+namespace wavetank::transducers {
+
+/// A real-to-complex FFT of one size: the FFTW plans are made once, in the constructor
+/// (FFTW_ESTIMATE: no timing runs), and reused for every transform of that size.
+class RealFft {
+ public:
+  explicit RealFft(std::size_t n);
+  ~RealFft();
+  RealFft(const RealFft&) = delete;
+  RealFft& operator=(const RealFft&) = delete;
+
+  std::size_t size() const { return n_; }
+  /// Bins 0..n/2 of sum_j x_j e^{-2 pi i j m / n} (unnormalised, FFTW's convention).
+  std::vector<std::complex<double>> forward(const double* x);
+  /// The real signal of a one-sided spectrum of n/2 + 1 bins, divided by n (so
+  /// inverse(forward(x)) == x). Imaginary parts of DC and Nyquist are ignored (Hermitian).
+  std::vector<double> inverse(const std::vector<std::complex<double>>& bins);
+
+ private:
+  std::size_t n_;
+  double* real_;
+  fftw_complex* spec_;
+  fftw_plan forward_plan_;
+  fftw_plan inverse_plan_;
+};
+
+/// Frequency (Hz) of bin m for n samples at spacing dt: m / (n dt).
+double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s);
+
+/// Welch power spectral density (one-sided, units^2/Hz) with Hann segments of `segment`
+/// samples and 50 % overlap. Returns n/2+1 values on the grid bin_frequency_hz(m, segment).
+std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::size_t segment);
+
+/// Coarse peak frequency of x: Welch peak (excluding DC) refined by a parabola through the
+/// log-power of the peak bin and its neighbours.
+double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s);
+
+struct SteadyWindow {
+  std::size_t begin = 0;  // first sample
+  std::size_t end = 0;    // one past the last sample
+  bool found = true;      // false: no steady part long enough, a fallback was used
+};
+
+/// The longest stretch where the one-period RMS envelope (averaged over channels, each
+/// normalised) stays within `tolerance` of its typical level, less one period at each end.
+SteadyWindow find_steady_window(const std::vector<std::vector<double>>& channels, double dt_s,
+                                double frequency_hz, double tolerance, std::size_t min_periods);
+
+/// Shortens [begin, end) from its end to a whole number of periods of frequency_hz.
+SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz);
+
+/// The frequency maximising the summed periodogram of all channels over samples
+/// [begin, end), found from `initial_hz` (within about one bin) by iterated block
+/// demodulation and a GSL Brent maximiser; converged to a relative 1e-12.
+double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
+                           const std::vector<double>& time_s, std::size_t begin, std::size_t end,
+                           double initial_hz);
+
+struct HarmonicFit {
+  std::vector<std::complex<double>> amplitude;  // [m-1]: complex amplitude at m f0
+  std::vector<double> variance;                 // [m-1]: var(Re a) + var(Im a)
+  double residual_variance = 0.0;               // per sample, after the fit
+  double signal_variance = 0.0;                 // per sample, before the fit
+};
+
+/// Least-squares fit over samples [begin, end) of x = c0 + c1 tau + sum_m Re(a_m e^{-i m omega t}),
+/// m = 1..harmonics, with its covariance. The normal matrix is built once by `HarmonicBasis`.
+class HarmonicBasis {
+ public:
+  HarmonicBasis(const std::vector<double>& time_s, std::size_t begin, std::size_t end,
+                double frequency_hz, int harmonics);
+  HarmonicFit fit(const std::vector<double>& x) const;
+  int harmonics() const { return harmonics_; }
+
+ private:
+  std::size_t begin_, end_;
+  int harmonics_;
+  int columns_;
+  std::vector<double> basis_;    // row-major (samples x columns)
+  std::vector<double> inverse_;  // columns x columns, inverse normal matrix
+};
+
+}  // namespace wavetank::transducers

@@ -1,0 +1,109 @@
+#include "transducers/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numeric>
+
+#include "core/error.hpp"
+#include "transducers/spectral.hpp"
+#include "waves/dispersion.hpp"
+
+namespace wavetank::transducers {
+namespace {
+
+using cplx = std::complex<double>;
+
+// Apply `factor(f)` to each one-sided FFT bin of x (DC dropped: records are zero mean).
+std::vector<double> filter(const std::vector<double>& x, double dt_s,
+                           const std::function<double(double)>& factor) {
+  RealFft fft(x.size());
+  auto bins = fft.forward(x.data());
+  bins[0] = 0.0;
+  for (std::size_t m = 1; m < bins.size(); ++m)
+    bins[m] *= factor(bin_frequency_hz(m, x.size(), dt_s));
+  return fft.inverse(bins);
+}
+
+}  // namespace
+
+Reconstruction pressure_to_elevation(const std::vector<double>& head_m, double dt_s,
+                                     double water_depth_m, double sensor_depth_m,
+                                     const CutoffPolicy& policy) {
+  Reconstruction out;
+  bool below_floor = false;  // R(f) decreases with f: once below the floor, stays below
+  out.elevation_m = filter(head_m, dt_s, [&](double f) {
+    if (below_floor || (policy.max_frequency_hz > 0.0 && f > policy.max_frequency_hz)) return 0.0;
+    const double k = waves::wave_number(2.0 * waves::kPi * f, water_depth_m);
+    const double r = waves::pressure_response(k, water_depth_m, sensor_depth_m);
+    if (r < policy.response_floor) {
+      below_floor = true;
+      return 0.0;
+    }
+    out.cutoff_hz = std::max(out.cutoff_hz, f);
+    return 1.0 / r;
+  });
+  return out;
+}
+
+std::vector<double> elevation_to_pressure(const std::vector<double>& elevation_m, double dt_s,
+                                          double water_depth_m, double sensor_depth_m) {
+  return filter(elevation_m, dt_s, [&](double f) {
+    const double k = waves::wave_number(2.0 * waves::kPi * f, water_depth_m);
+    return waves::pressure_response(k, water_depth_m, sensor_depth_m);
+  });
+}
+
+WaveStatistics wave_statistics(const std::vector<double>& eta, double dt_s,
+                               double max_frequency_hz) {
+  WaveStatistics s;
+  std::vector<double> crossings;
+  std::vector<double> heights;
+  double hi = -INFINITY, lo = INFINITY;
+  for (std::size_t i = 1; i < eta.size(); ++i) {
+    hi = std::max(hi, eta[i]);
+    lo = std::min(lo, eta[i]);
+    if (eta[i - 1] < 0.0 && eta[i] >= 0.0) {
+      const double t = (double(i - 1) + eta[i - 1] / (eta[i - 1] - eta[i])) * dt_s;
+      if (!crossings.empty()) heights.push_back(hi - lo);
+      crossings.push_back(t);
+      hi = eta[i];
+      lo = eta[i];
+    }
+  }
+  s.waves = int(heights.size());
+  if (s.waves > 0) {
+    s.h_mean_m = std::accumulate(heights.begin(), heights.end(), 0.0) / s.waves;
+    double sq = 0.0;
+    for (double h : heights) sq += h * h;
+    s.h_rms_m = std::sqrt(sq / s.waves);
+    std::sort(heights.begin(), heights.end(), std::greater<>());
+    const std::size_t third = std::max<std::size_t>(1, heights.size() / 3);
+    s.h_one_third_m =
+        std::accumulate(heights.begin(), heights.begin() + long(third), 0.0) / double(third);
+    s.h_max_m = heights.front();
+    s.t_z_s = (crossings.back() - crossings.front()) / s.waves;
+  }
+  RealFft fft(eta.size());
+  auto bins = fft.forward(eta.data());
+  const double n = double(eta.size());
+  const double df = 1.0 / (n * dt_s);
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0, peak = 0.0, f_peak = 0.0;
+  for (std::size_t m = 1; m < bins.size(); ++m) {
+    const double f = double(m) * df;
+    if (max_frequency_hz > 0.0 && f > max_frequency_hz) break;
+    const bool nyquist = eta.size() % 2 == 0 && m == bins.size() - 1;
+    const double density = (nyquist ? 1.0 : 2.0) * std::norm(bins[m]) * dt_s / n;  // units^2/Hz
+    m0 += density * df;
+    m1 += density * f * df;
+    m2 += density * f * f * df;
+    if (density > peak) peak = density, f_peak = f;
+  }
+  s.hm0_m = 4.0 * std::sqrt(m0);
+  s.tp_s = f_peak > 0.0 ? 1.0 / f_peak : 0.0;
+  s.tm01_s = m1 > 0.0 ? m0 / m1 : 0.0;
+  s.tm02_s = m2 > 0.0 ? std::sqrt(m0 / m2) : 0.0;
+  return s;
+}
+
+}  // namespace wavetank::transducers
