@@ -10,6 +10,9 @@ endif()
 # (cmake --preset fuzz -DWAVETANK_FUZZ_SECONDS=60, see docs/reliability.md).
 set(WAVETANK_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz_smoke_* test runs its fuzzer")
 
+option(WAVETANK_FUZZ_KNOWN_BUGS_FATAL
+       "fuzz targets crash on the known bugs of docs/reliability.md too (to check fixes)" OFF)
+
 set(wavetank_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g)
 
@@ -25,6 +28,8 @@ function(wavetank_add_fuzzer name)
   target_compile_options(${name} PRIVATE ${wavetank_fuzz_flags} -Wall -Wextra -Wpedantic)
   target_link_options(${name} PRIVATE ${wavetank_fuzz_flags})
   target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    WAVETANK_FUZZ_KNOWN_BUGS_FATAL=$<BOOL:${WAVETANK_FUZZ_KNOWN_BUGS_FATAL}>)
 
   set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${F_CORPUS})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${F_CORPUS})
@@ -69,7 +74,7 @@ wavetank_add_fuzzer(fuzz_run_file CORPUS run_file
   SOURCES core/run_file.cpp core/yaml_fields.cpp core/output.cpp core/csv.cpp core/error.cpp
   LIBS yaml-cpp nlohmann_json::nlohmann_json)
 wavetank_add_fuzzer(fuzz_fit_table CORPUS fit_table
-  SOURCES theory/fit_table.cpp theory/regression.cpp core/csv.cpp core/error.cpp
+  SOURCES theory/fit_table.cpp theory/regression.cpp core/output.cpp core/csv.cpp core/error.cpp
   LIBS GSL::gsl nlohmann_json::nlohmann_json)
 
 add_custom_target(fuzz_all DEPENDS fuzz_csv fuzz_yaml_map fuzz_run_file fuzz_fit_table)

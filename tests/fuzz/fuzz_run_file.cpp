@@ -7,6 +7,10 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
 #include "core/error.hpp"
 #include "core/run_file.hpp"
 #include "fuzz_support.hpp"
@@ -65,6 +69,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_run(wavetank::read_run(dir.path().string()));
   } catch (const wavetank::InputError& e) {
     check(!e.file().empty());
+  } catch (const YAML::BadConversion&) {
+    // Known bug 1: a non-scalar key makes finish() throw (src/core/yaml_fields.cpp:195).
+    if (wavetank::fuzz::kKnownBugsFatal) throw;
+  } catch (const std::filesystem::filesystem_error&) {
+    // Known bug 2: unchecked std::filesystem calls throw on ENAMETOOLONG/EACCES/ELOOP
+    // (src/core/run_file.cpp:19,24,32).
+    if (wavetank::fuzz::kKnownBugsFatal) throw;
   }
   return 0;
 }

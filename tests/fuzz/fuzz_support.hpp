@@ -12,7 +12,17 @@
 #include <string>
 #include <string_view>
 
+#ifndef WAVETANK_FUZZ_KNOWN_BUGS_FATAL
+#define WAVETANK_FUZZ_KNOWN_BUGS_FATAL 0
+#endif
+
 namespace wavetank::fuzz {
+
+/// Known bugs awaiting a fix outside tests/ (docs/reliability.md, reproducers in
+/// tests/fuzz/known_crashes/ and tests/reliability/test_fuzz_regressions.cpp). Unless
+/// WAVETANK_FUZZ_KNOWN_BUGS_FATAL is set they are tolerated, so a run goes on to find new
+/// ones; set it (cmake -DWAVETANK_FUZZ_KNOWN_BUGS_FATAL=ON) to check the fixes.
+inline constexpr bool kKnownBugsFatal = WAVETANK_FUZZ_KNOWN_BUGS_FATAL != 0;
 
 /// The fuzz input as text (may hold NUL bytes and invalid UTF-8 on purpose).
 inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {

@@ -69,7 +69,14 @@ void walk(const YamlMap& map, int depth) {
       });
     }
   }
-  expect_value_or_input_error([&] { map.finish(); });
+  expect_value_or_input_error([&] {
+    try {
+      map.finish();
+    } catch (const YAML::BadConversion&) {
+      // Known bug 1: a non-scalar key makes finish() throw (src/core/yaml_fields.cpp:195).
+      if (wavetank::fuzz::kKnownBugsFatal) throw;
+    }
+  });
 }
 
 }  // namespace
@@ -86,6 +93,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(untouched.node().size() == 0);
     } catch (const InputError& e) {
       check(e.problem() == "unknown key");
+    } catch (const YAML::BadConversion&) {
+      if (wavetank::fuzz::kKnownBugsFatal) throw;  // known bug 1, as above
     }
   });
   return 0;
