@@ -1,3 +1,17 @@
-# Placeholder until this part lands: an empty interface target so apps/ can link to it.
-add_library(wavetank_twin INTERFACE)
-target_link_libraries(wavetank_twin INTERFACE wavetank_core)
+add_library(wavetank_twin
+  shapes.cpp
+  contact_normal.cpp
+  contact_friction.cpp
+  wave_field.cpp
+  buoyancy.cpp
+  drag.cpp
+  broad_phase.cpp
+  integrator.cpp
+  simulation.cpp
+  probes.cpp
+  scene.cpp
+  twin.cpp
+)
+target_link_libraries(wavetank_twin
+  PUBLIC wavetank_core wavetank_waves Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE wavetank_warnings)

@@ -1,0 +1,129 @@
+#include "twin/broad_phase.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wavetank::twin {
+
+BroadPhase::BroadPhase(double reach, double skin, double width, bool periodic)
+    : reach_(reach), skin_(skin), width_(width), periodic_(periodic) {}
+
+bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
+  if (x.size() != reference_.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    Eigen::Vector3d d = x[i] - reference_[i];
+    if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
+    if (d.squaredNorm() > limit2) return true;
+  }
+  return false;
+}
+
+void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
+  ++rebuilds_;
+  const std::size_t n = x.size();
+  reference_ = x;
+  const double cutoff = reach_ + skin_;
+  const double cutoff2 = cutoff * cutoff;
+  double x_lo = 0.0, x_hi = 0.0;
+  if (n > 0) {
+    x_lo = x_hi = x[0].x();
+    for (const auto& p : x) {
+      x_lo = std::min(x_lo, p.x());
+      x_hi = std::max(x_hi, p.x());
+    }
+  }
+  const int nx = std::max(1, static_cast<int>((x_hi - x_lo) / cutoff) + 1);
+  const int ny = std::max(1, static_cast<int>(width_ / cutoff));
+  const double cell_y = width_ / ny;
+  auto cell_index = [&](const Eigen::Vector3d& p, int& cx, int& cy) {
+    cx = std::clamp(static_cast<int>((p.x() - x_lo) / cutoff), 0, nx - 1);
+    double y = p.y();
+    if (periodic_) y -= width_ * std::floor(y / width_);
+    cy = std::clamp(static_cast<int>(y / cell_y), 0, ny - 1);
+  };
+  // Counting sort of floes into cells.
+  cell_start_.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int cx, cy;
+    cell_index(x[i], cx, cy);
+    cell_of_[i] = static_cast<std::uint32_t>(cx * ny + cy);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  scratch_.clear();
+  // Walls: cells beyond the ends are not neighbours; in y the grid wraps when periodic. With
+  // fewer than three cells across, several offsets reach the same cell: visit each once.
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = static_cast<int>(cell_of_[i]) / ny, cy = static_cast<int>(cell_of_[i]) % ny;
+    int seen[3] = {-1, -1, -1};
+    int seen_count = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      int ky = cy + dy;
+      if (periodic_) {
+        ky = ((ky % ny) + ny) % ny;
+      } else if (ky < 0 || ky >= ny) {
+        continue;
+      }
+      bool dup = false;
+      for (int s = 0; s < seen_count; ++s) dup = dup || seen[s] == ky;
+      if (dup) continue;
+      seen[seen_count++] = ky;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int kx = cx + dx;
+        if (kx < 0 || kx >= nx) continue;
+        const std::uint32_t cell = static_cast<std::uint32_t>(kx * ny + ky);
+        for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+          const std::uint32_t j = cell_items_[s];
+          if (j <= i) continue;
+          Eigen::Vector3d d = x[j] - x[i];
+          double shift = 0.0;
+          if (periodic_) {
+            shift = -width_ * std::round(d.y() / width_);
+            d.y() += shift;
+          }
+          if (d.squaredNorm() < cutoff2) {
+            PairEntry e;
+            e.i = static_cast<std::uint32_t>(i);
+            e.j = j;
+            e.shift_y_m = shift;
+            scratch_.push_back(e);
+          }
+        }
+      }
+    }
+  }
+  std::sort(scratch_.begin(), scratch_.end(), [](const PairEntry& a, const PairEntry& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  // Carry the tangential history over (both lists sorted).
+  std::size_t k = 0;
+  for (PairEntry& e : scratch_) {
+    while (k < pairs_.size() && (pairs_[k].i < e.i || (pairs_[k].i == e.i && pairs_[k].j < e.j)))
+      ++k;
+    if (k < pairs_.size() && pairs_[k].i == e.i && pairs_[k].j == e.j) e.spring = pairs_[k].spring;
+  }
+  pairs_.swap(scratch_);
+  // CSR membership, in pair order (deterministic accumulation).
+  offsets_.assign(n + 1, 0);
+  for (const PairEntry& e : pairs_) {
+    ++offsets_[e.i + 1];
+    ++offsets_[e.j + 1];
+  }
+  for (std::size_t i = 1; i <= n; ++i) offsets_[i] += offsets_[i - 1];
+  members_.resize(offsets_[n]);
+  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::size_t p = 0; p < pairs_.size(); ++p) {
+    members_[fill[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
+    members_[fill[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
+  }
+}
+
+}  // namespace wavetank::twin

@@ -1,0 +1,50 @@
+#pragma once
+// Broad phase: a cell grid in the horizontal plane (floes form a thin layer, so 2-D bins are
+// enough) builds a Verlet list of pairs whose bounding spheres come within a skin; the list is
+// kept until some floe has moved more than half the skin. Periodic width is handled with a
+// per-pair image shift. Pairs are sorted (i < j, then by j) so results do not depend on the
+// thread count, and the per-pair tangential history survives a rebuild.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace wavetank::twin {
+
+struct PairEntry {
+  std::uint32_t i = 0, j = 0;
+  double shift_y_m = 0.0;                            // add to j's y to get the nearest image
+  Eigen::Vector3d spring = Eigen::Vector3d::Zero();  // tangential history (friction only)
+};
+
+class BroadPhase {
+ public:
+  /// `reach_m`: centre distance below which two floes may touch (2 x bounding radius);
+  /// `skin_m`: extra margin; `width_m` and `periodic` describe the sides.
+  BroadPhase(double reach_m, double skin_m, double width_m, bool periodic);
+
+  /// True when the list must be rebuilt for the positions `x`.
+  bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
+  /// Rebuilds the pair list (keeping the history of pairs still listed).
+  void rebuild(const std::vector<Eigen::Vector3d>& x);
+
+  std::vector<PairEntry>& pairs() { return pairs_; }
+  const std::vector<PairEntry>& pairs() const { return pairs_; }
+  /// CSR lists of the pairs each floe is in: entries [offset[i], offset[i+1]) of `members`,
+  /// each a pair index; the floe is the pair's `i` when the pair's i equals it.
+  const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  const std::vector<std::uint32_t>& members() const { return members_; }
+  long rebuilds() const { return rebuilds_; }
+
+ private:
+  double reach_, skin_, width_;
+  bool periodic_;
+  std::vector<PairEntry> pairs_, scratch_;
+  std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
+  std::vector<std::uint32_t> offsets_, members_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  long rebuilds_ = 0;
+};
+
+}  // namespace wavetank::twin

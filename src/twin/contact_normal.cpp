@@ -1,0 +1,150 @@
+#include "twin/contact_normal.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wavetank::twin {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Golden-section steps refining the closest pair between two boundary samples: 0.618^30 of
+// the sample spacing is below 1e-6 of it, far finer than any overlap that matters.
+constexpr int kRefineSteps = 30;
+// Cores closer than this fraction of the margin are treated as intersecting (degenerate).
+constexpr double kIntersectFraction = 1e-9;
+
+struct PointCore {
+  double distance;
+  Eigen::Vector3d on_core;  // world
+};
+
+PointCore distance_to_core(const Shape& shape, const Pose& body, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d local = body.r.transpose() * (p - body.x);
+  const Eigen::Vector3d q = body.x + body.r * closest_on_core(shape, local);
+  return {(p - q).norm(), q};
+}
+
+// Closest approach of A's boundary curve to B's core near parameter s0 (within +-half_width).
+double refine(const Shape& shape, const Pose& a, const Pose& b, double s0, double half_width,
+              double& best_s) {
+  auto f = [&](double s) {
+    return distance_to_core(shape, b, a.x + a.r * core_boundary_point(shape, s)).distance;
+  };
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = s0 - half_width, hi = s0 + half_width;
+  double c = hi - kInvPhi * (hi - lo), d = lo + kInvPhi * (hi - lo);
+  double fc = f(c), fd = f(d);
+  for (int i = 0; i < kRefineSteps; ++i) {
+    if (fc < fd) {
+      hi = d;
+      d = c;
+      fd = fc;
+      c = hi - kInvPhi * (hi - lo);
+      fc = f(c);
+    } else {
+      lo = c;
+      c = d;
+      fc = fd;
+      d = lo + kInvPhi * (hi - lo);
+      fd = f(d);
+    }
+  }
+  best_s = 0.5 * (lo + hi);
+  return f(best_s);
+}
+
+}  // namespace
+
+double damping_ratio_from_restitution(double e) {
+  if (e <= 0.0) return 1.0;
+  if (e >= 1.0) return 0.0;
+  const double l = std::log(e);
+  return -l / std::sqrt(kPi * kPi + l * l);
+}
+
+double stiffness_from_collision_time(double tc, double m_eff, double zeta) {
+  // Damped oscillator half period: tc = pi / (omega_0 sqrt(1 - zeta^2)).
+  const double omega_d = kPi / tc;
+  const double one_minus = std::max(1.0 - zeta * zeta, 1e-6);
+  return m_eff * omega_d * omega_d / one_minus;
+}
+
+double NormalLaw::force(double overlap, double approach, double m_eff) const {
+  const double felt = std::min(overlap, overlap_cap_m);
+  const double c = 2.0 * damping_ratio * std::sqrt(stiffness_n_per_m * m_eff);
+  return stiffness_n_per_m * felt + c * approach;
+}
+
+ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                                const Pose& a, const Pose& b) {
+  ContactGeometry g;
+  const double reach = 2.0 * shape.margin_m;
+  if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0) {
+    const Eigen::Vector3d d = b.x - a.x;
+    const double dist = d.norm();
+    if (dist >= reach) return g;
+    g.touching = true;
+    g.overlap_m = reach - dist;
+    g.normal = dist > 0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
+    g.point = a.x + 0.5 * d;
+    return g;
+  }
+  // Samples of each boundary against the other core.
+  double best = std::numeric_limits<double>::infinity();
+  int best_side = 0, best_index = -1;
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double weight = 0.0;
+  const int n = static_cast<int>(samples.size());
+  for (int side = 0; side < 2; ++side) {
+    const Pose& p = side == 0 ? a : b;
+    const Pose& q = side == 0 ? b : a;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d w = p.x + p.r * samples[i];
+      const PointCore pc = distance_to_core(shape, q, w);
+      if (pc.distance < best) {
+        best = pc.distance;
+        best_side = side;
+        best_index = i;
+      }
+      if (pc.distance < reach) {
+        const double overlap = reach - pc.distance;
+        weighted += overlap * 0.5 * (w + pc.on_core);
+        weight += overlap;
+      }
+    }
+  }
+  const Pose& p = best_side == 0 ? a : b;
+  const Pose& q = best_side == 0 ? b : a;
+  const double period = core_boundary_period(shape);
+  const double s0 = period * best_index / n;
+  double s = s0;
+  const double refined = refine(shape, p, q, s0, period / n, s);
+  Eigen::Vector3d on_p, on_q;
+  if (refined < best) {
+    on_p = p.x + p.r * core_boundary_point(shape, s);
+    best = refined;
+  } else {
+    on_p = p.x + p.r * samples[best_index];
+  }
+  on_q = distance_to_core(shape, q, on_p).on_core;
+  if (best >= reach) return g;
+  g.touching = true;
+  g.overlap_m = reach - best;
+  if (best > kIntersectFraction * shape.margin_m) {
+    Eigen::Vector3d n_pq = (on_q - on_p) / best;
+    g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
+  } else {
+    // Cores intersect (spawned overlapping or coincident): separate along A's axis.
+    const Eigen::Vector3d axis = a.r.col(2);
+    const double h = (b.x - a.x).dot(axis);
+    g.normal = h >= 0 ? axis : Eigen::Vector3d(-axis);
+    g.overlap_m = reach - std::fabs(h);
+  }
+  const Eigen::Vector3d exact_point = 0.5 * (on_p + on_q);
+  weighted += g.overlap_m * exact_point;
+  weight += g.overlap_m;
+  g.point = weighted / weight;
+  return g;
+}
+
+}  // namespace wavetank::twin

@@ -1,0 +1,57 @@
+#pragma once
+// Normal contact between two floes of the same shape: the exact distance between the swept
+// cores (sampled boundary + 1-D refinement, analytic point-to-core distance) gives the normal
+// and overlap; the overlap-weighted centroid of all touching boundary samples is where the
+// force acts, so face-to-face stacks get the right torques. Linear spring-dashpot law with the
+// damping from the restitution coefficient.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <vector>
+
+#include "twin/shapes.hpp"
+
+namespace wavetank::twin {
+
+struct Pose {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();  // body -> world
+};
+
+struct ContactGeometry {
+  bool touching = false;
+  double overlap_m = 0.0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from A towards B
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world point where the force acts
+};
+
+/// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape).
+ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                                const Pose& a, const Pose& b);
+
+/// Damping ratio of a linear spring-dashpot giving restitution e:
+/// zeta = -ln e / sqrt(pi^2 + ln^2 e) (1 for e = 0).
+double damping_ratio_from_restitution(double restitution);
+
+/// Stiffness giving a binary collision of duration `collision_time_s` between bodies of
+/// effective mass `effective_mass_kg` at damping ratio `zeta`.
+double stiffness_from_collision_time(double collision_time_s, double effective_mass_kg,
+                                     double zeta);
+
+/// Overlap beyond this fraction of the floe thickness is felt as this much: a penalty cap so
+/// floes spawned overlapping separate gently instead of being shot apart. A physical pile
+/// never gets near it (docs/twin.md: overlaps stay below a few per cent of d).
+inline constexpr double kOverlapCapFraction = 0.2;
+
+struct NormalLaw {
+  double stiffness_n_per_m = 0.0;
+  double damping_ratio = 0.0;
+  double overlap_cap_m = 0.0;
+  /// Scalar normal force (positive repulsive) for overlap and approach speed; the dashpot uses
+  /// c = 2 zeta sqrt(k m_eff). It may pull briefly at the end of a contact, as the analytic
+  /// spring-dashpot whose restitution is e does.
+  double force(double overlap_m, double approach_speed_m_per_s, double effective_mass_kg) const;
+};
+
+}  // namespace wavetank::twin

@@ -1,0 +1,39 @@
+#pragma once
+// Time stepping: velocity Verlet for translation; for rotation the angular momentum (world
+// frame) is kicked like a velocity and the orientation quaternion is advanced by the exact
+// rotation exp(omega dt) with omega = R I^-1 R^T L. The stable step comes from the stiffest
+// oscillator in the scene: contact (translational and rocking) and hydrostatic heave/pitch.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace wavetank::twin {
+
+struct StabilityInputs {
+  double contact_stiffness_n_per_m = 0.0;
+  double contact_damping_ratio = 0.0;
+  double mass_kg = 0.0;
+  double inertia_lateral_kg_m2 = 0.0;
+  double inertia_axial_kg_m2 = 0.0;
+  double bounding_radius_m = 0.0;
+  double hydrostatic_stiffness_n_per_m = 0.0;  // rho_w g A_footprint
+  double hydro_damping_n_s_per_m = 0.0;
+};
+
+struct StabilityLimit {
+  double dt_limit_s = 0.0;  // 2 / omega_max x (sqrt(1 + zeta^2) - zeta): the Verlet bound
+  double omega_max_rad_per_s = 0.0;
+  const char* limited_by = "";  // "contact", "contact rocking" or "hydrostatic"
+};
+
+/// Stability limit of velocity Verlet for the scene's stiffest mode.
+StabilityLimit stability_limit(const StabilityInputs& in);
+
+/// Advances orientation q by the rotation with angular velocity omega (world) over dt.
+Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt_s);
+
+/// World angular velocity from world angular momentum for an axisymmetric body.
+Eigen::Vector3d angular_velocity(const Eigen::Matrix3d& r, const Eigen::Vector3d& l,
+                                 double inverse_lateral, double inverse_axial);
+
+}  // namespace wavetank::twin

@@ -1,0 +1,155 @@
+#include "twin/probes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace wavetank::twin {
+namespace {
+// A zone must be this much thicker than the incoming cover to count as rafted.
+constexpr double kZoneFactor = 1.5;
+// Fixed-point iterations of (threshold -> x0 -> zone mean): converges in 2-3 in practice.
+constexpr int kZoneIterations = 4;
+// Floes within this many floe sizes of the barrier form the first zone estimate.
+constexpr double kZoneSeedSizes = 3.0;
+}  // namespace
+
+Profile thickness_profile(const Simulation& sim, int points, double x_from, double x_to,
+                          double smoothing, int lines) {
+  Profile p;
+  const auto& x = sim.floes().x;
+  const std::size_t n = x.size();
+  const double width = sim.scene().domain.width_m;
+  // Bin floes by x so each probe point only looks at its neighbours.
+  const double rb = sim.shape().bounding_radius_m();
+  const double bin = 2.0 * rb;
+  const int bins = std::max(1, static_cast<int>((x_to - x_from) / bin) + 1);
+  std::vector<std::vector<std::uint32_t>> by_bin(bins);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int b = static_cast<int>(std::floor((x[i].x() - x_from) / bin));
+    if (b >= -1 && b <= bins)
+      by_bin[std::clamp(b, 0, bins - 1)].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<double> raw(points, 0.0);
+  const double dx = points > 1 ? (x_to - x_from) / (points - 1) : 0.0;
+  for (int k = 0; k < points; ++k) {
+    const double xp = x_from + k * dx;
+    const int b = std::clamp(static_cast<int>(std::floor((xp - x_from) / bin)), 0, bins - 1);
+    double sum = 0.0;
+    for (int line = 0; line < lines; ++line) {
+      const double yp = width * (line + 0.5) / lines;
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int nb = std::max(0, b - 1); nb <= std::min(bins - 1, b + 1); ++nb) {
+        for (std::uint32_t i : by_bin[nb]) {
+          double bottom, top;
+          if (sim.vertical_extent(i, xp, yp, bottom, top)) {
+            lo = std::min(lo, bottom);
+            hi = std::max(hi, top);
+          }
+        }
+      }
+      if (hi > lo) sum += hi - lo;
+    }
+    raw[k] = sum / lines;
+  }
+  // Running average over the smoothing window.
+  const int half = dx > 0 ? static_cast<int>(std::round(0.5 * smoothing / dx)) : 0;
+  p.x_m.resize(points);
+  p.thickness_m.resize(points);
+  for (int k = 0; k < points; ++k) {
+    const int a = std::max(0, k - half), e = std::min(points - 1, k + half);
+    double s = 0.0;
+    for (int j = a; j <= e; ++j) s += raw[j];
+    p.x_m[k] = x_from + k * dx;
+    p.thickness_m[k] = s / (e - a + 1);
+  }
+  return p;
+}
+
+RaftedZone rafted_zone(const Profile& p, double cover, double floe_size) {
+  RaftedZone z;
+  const std::size_t n = p.x_m.size();
+  if (n < 2) return z;
+  const double barrier = p.x_m.back();
+  z.x0_m = barrier;
+  double ref = 0.0;
+  int count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (p.x_m[k] >= barrier - kZoneSeedSizes * floe_size) {
+      ref += p.thickness_m[k];
+      ++count;
+    }
+  }
+  ref = count ? ref / count : 0.0;
+  if (!(ref > kZoneFactor * cover)) {
+    z.thickness_m = ref;
+    return z;
+  }
+  for (int it = 0; it < kZoneIterations; ++it) {
+    const double threshold = 0.5 * (ref + cover);
+    std::size_t k = n - 1;
+    while (k > 0 && p.thickness_m[k - 1] >= threshold) --k;
+    double x0 = p.x_m[k];
+    if (k > 0) {  // interpolate the crossing between k-1 (below) and k (above)
+      const double h0 = p.thickness_m[k - 1], h1 = p.thickness_m[k];
+      const double f = h1 > h0 ? (threshold - h0) / (h1 - h0) : 0.0;
+      x0 = p.x_m[k - 1] + f * (p.x_m[k] - p.x_m[k - 1]);
+    }
+    double s = 0.0;
+    int c = 0;
+    for (std::size_t j = k; j < n; ++j) {
+      s += p.thickness_m[j];
+      ++c;
+    }
+    z.x0_m = x0;
+    ref = c ? s / c : ref;
+  }
+  z.present = true;
+  z.thickness_m = ref;
+  return z;
+}
+
+double trend(const std::vector<double>& t, const std::vector<double>& y) {
+  const std::size_t n = t.size();
+  if (n < 3) return std::numeric_limits<double>::quiet_NaN();
+  double mt = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mt += t[i];
+    my += y[i];
+  }
+  mt /= n;
+  my /= n;
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (t[i] - mt) * (y[i] - my);
+    sxx += (t[i] - mt) * (t[i] - mt);
+  }
+  return sxx > 0 ? sxy / sxx : std::numeric_limits<double>::quiet_NaN();
+}
+
+Plateau plateau(const std::vector<double>& t, const std::vector<double>& h, double window,
+                double tolerance) {
+  Plateau p;
+  p.window_s = window;
+  if (t.empty()) return p;
+  std::vector<double> tw, hw;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= t.back() - window) {
+      tw.push_back(t[i]);
+      hw.push_back(h[i]);
+    }
+  }
+  double mean = 0.0;
+  for (double v : hw) mean += v;
+  mean /= hw.size();
+  double var = 0.0;
+  for (double v : hw) var += (v - mean) * (v - mean);
+  p.mean_m = mean;
+  p.sd_m = hw.size() > 1 ? std::sqrt(var / (hw.size() - 1)) : 0.0;
+  const double slope = trend(tw, hw);
+  p.relative_change = mean > 0 && std::isfinite(slope) ? std::fabs(slope * window) / mean : 1.0;
+  p.reached = hw.size() >= 3 && p.relative_change < tolerance;
+  return p;
+}
+
+}  // namespace wavetank::twin

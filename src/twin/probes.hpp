@@ -1,0 +1,47 @@
+#pragma once
+// Probes as in the paper: pile thickness (top of the topmost minus bottom of the bottommost
+// floe) at points along the centre line, running-average smoothed; the rafted zone's
+// thickness and its upwave boundary x0 (midpoint of the transition, where h crosses
+// (h_zone + C0 d) / 2); the plateau test for equilibrium; free-floe drift speed.
+
+#include <string>
+#include <vector>
+
+#include "twin/simulation.hpp"
+
+namespace wavetank::twin {
+
+struct Profile {
+  std::vector<double> x_m, thickness_m;
+};
+
+struct RaftedZone {
+  bool present = false;  // a zone thicker than 1.5 x the incoming cover is at the barrier
+  double thickness_m = 0.0;
+  double x0_m = 0.0;  // tank coordinate of the boundary (barrier when no zone)
+};
+
+struct Plateau {
+  bool reached = false;
+  double mean_m = 0.0, sd_m = 0.0;
+  double relative_change = 0.0;  // trend across the window / mean
+  double window_s = 0.0;
+};
+
+/// Smoothed thickness profile of the current state. Across the width `lines` parallel lines
+/// are sampled and averaged (a periodic strip a few floes wide is noisy on one line).
+Profile thickness_profile(const Simulation& sim, int points, double x_from_m, double x_to_m,
+                          double smoothing_m, int lines);
+
+/// Rafted zone against the barrier for a profile; `cover_m` = C0 d of the incoming floes.
+RaftedZone rafted_zone(const Profile& profile, double cover_m, double floe_size_m);
+
+/// Plateau test on a history: over the last `window_s`, the least-squares trend times the
+/// window must stay below `tolerance` of the mean.
+Plateau plateau(const std::vector<double>& t_s, const std::vector<double>& h_m, double window_s,
+                double tolerance);
+
+/// Least-squares slope of y(t) (NaN when fewer than 3 points).
+double trend(const std::vector<double>& t, const std::vector<double>& y);
+
+}  // namespace wavetank::twin

@@ -1,0 +1,317 @@
+#include "twin/scene.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/yaml_fields.hpp"
+#include "waves/dispersion.hpp"
+
+namespace wavetank::twin {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A field case is at most a few km long; anything larger is a units mistake.
+constexpr double kMaxLengthM = 1.0e5;
+// Densities outside this range are a units mistake (kg/m^3, not g/cm^3).
+constexpr Range kDensityRange{1.0, 2.0e4};
+
+// Tank scenes (scene_from_run) by fidelity: strip width in floe sizes, strip length before
+// the barrier in wavelengths, simulated wave periods, probe points, quadrature order.
+struct TankPreset {
+  double width_floes, length_wavelengths, periods;
+  int probe_points, quadrature;
+  double collision_time_s;
+};
+// Collision time: the plastic's real stiffness would need microsecond steps; these keep the
+// largest static overlap in a tank pile at a few per cent of d (docs/twin.md).
+constexpr TankPreset kTankLow{4.0, 0.6, 12.0, 200, 1, 0.02};
+constexpr TankPreset kTankDefault{4.0, 0.8, 40.0, 300, 2, 0.012};
+constexpr double kDefaultTankBarrierXm = 15.0;
+constexpr TankPreset kTankFull{12.0, 1.5, 400.0, 1000, 3, 0.004};
+
+ShapeKind parse_shape(const YamlMap& m, const std::string& key, const std::string& fallback) {
+  const std::string s = m.choice_or(key, {"square", "disc", "sphere"}, fallback);
+  if (s == "disc") return ShapeKind::kDisc;
+  if (s == "sphere") return ShapeKind::kSphere;
+  return ShapeKind::kSquare;
+}
+
+void fail(const Scene& s, const std::string& key, const std::string& problem) {
+  throw InputError(s.source, key, problem);
+}
+
+}  // namespace
+
+const char* fidelity_name(Fidelity f) {
+  switch (f) {
+    case Fidelity::kLow:
+      return "low";
+    case Fidelity::kDefault:
+      return "default";
+    case Fidelity::kFull:
+      return "full";
+  }
+  return "default";
+}
+
+Fidelity parse_fidelity(const std::string& text) {
+  if (text == "low") return Fidelity::kLow;
+  if (text == "default") return Fidelity::kDefault;
+  if (text == "full") return Fidelity::kFull;
+  throw InputError("", "--fidelity", "'" + text + "' is not one of: low | default | full");
+}
+
+void validate_scene(const Scene& s) {
+  const double rho_w = s.hydro.water_density_kg_m3;
+  if (!(s.floes.density_kg_m3 > 0)) fail(s, "floes.density_kg_m3", "expected a positive density");
+  if (s.hydro.buoyancy && !(s.floes.density_kg_m3 < rho_w)) {
+    fail(s, "floes.density_kg_m3",
+         "floe density " + std::to_string(s.floes.density_kg_m3) +
+             " kg/m^3 is not below the water density " + std::to_string(rho_w) +
+             " kg/m^3: the floe would sink");
+  }
+  if (!(s.floes.restitution >= 0 && s.floes.restitution <= 1)) {
+    fail(s, "floes.restitution", "expected a value in [0, 1]");
+  }
+  if (s.floes.shape != ShapeKind::kSphere && !(s.floes.thickness_m < s.floes.size_m)) {
+    fail(s, "floes.thickness_m", "a plate must be thinner than its size");
+  }
+  if (!(s.domain.barrier_x_m > s.domain.x_min_m + 2.0 * s.floes.size_m)) {
+    fail(s, "domain.barrier_x_m",
+         "the barrier must be at least two floe sizes beyond domain.x_min_m");
+  }
+  if (!(s.domain.width_m >= s.floes.size_m)) fail(s, "domain.width_m", "narrower than one floe");
+  if (s.supply.initial_concentration > 0 &&
+      !(s.supply.initial_x_to_m > s.supply.initial_x_from_m)) {
+    fail(s, "supply.initial.x_to_m", "expected x_to_m > x_from_m");
+  }
+  if (s.supply.initial_concentration > 0 && (s.supply.initial_x_from_m < s.domain.x_min_m ||
+                                             s.supply.initial_x_to_m > s.domain.barrier_x_m)) {
+    fail(s, "supply.initial",
+         "initial cover must lie between domain.x_min_m and domain.barrier_x_m");
+  }
+  if (s.supply.feeder && (s.supply.feeder_x_m < s.domain.x_min_m + 0.5 * s.floes.size_m ||
+                          s.supply.feeder_x_m > s.domain.barrier_x_m - s.floes.size_m)) {
+    fail(s, "supply.feeder.x_m",
+         "the feed line must lie inside the domain, half a floe from x_min_m");
+  }
+  if (s.wave.amplitude_m > 0 && !(s.wave.frequency_hz > 0)) {
+    fail(s, "wave.frequency_hz", "expected a positive frequency");
+  }
+  if (s.probes.x_to_m < s.probes.x_from_m) fail(s, "probes.x_to_m", "expected x_to_m >= x_from_m");
+}
+
+Scene parse_scene(const std::string& text, const std::string& path) {
+  Scene s;
+  s.source = path;
+  YamlMap root = YamlMap::parse(text, path);
+  s.name = root.text_or("name", "scene");
+  s.fidelity = parse_fidelity(root.choice_or("fidelity", {"low", "default", "full"}, "default"));
+
+  YamlMap dom = root.map("domain");
+  s.domain.x_min_m = dom.number_or("x_min_m", 0.0, {-kMaxLengthM, kMaxLengthM});
+  s.domain.barrier_x_m = dom.number("barrier_x_m", {-kMaxLengthM, kMaxLengthM});
+  s.domain.width_m = dom.number("width_m", {0.0, kMaxLengthM, true, false});
+  s.domain.sides = dom.choice_or("sides", {"periodic", "walls"}, "periodic") == "walls"
+                       ? SideBoundary::kWalls
+                       : SideBoundary::kPeriodic;
+  s.domain.wall_friction = dom.number_or("wall_friction", 0.0, {0.0, 10.0});
+  if (dom.has("water_depth_m") && dom.node()["water_depth_m"].IsScalar() &&
+      dom.node()["water_depth_m"].Scalar() == "deep") {
+    dom.text("water_depth_m");
+    s.domain.water_depth_m = kInf;
+  } else {
+    s.domain.water_depth_m = dom.number("water_depth_m", {0.0, kMaxLengthM, true, false});
+  }
+  dom.finish();
+
+  YamlMap w = root.map("wave");
+  const auto amp = w.optional_number("amplitude_m", Range::non_negative());
+  const auto height = w.optional_number("height_m", Range::non_negative());
+  if (amp.has_value() == height.has_value())
+    w.fail("amplitude_m", "give exactly one of amplitude_m and height_m");
+  s.wave.amplitude_m = amp ? *amp : 0.5 * *height;
+  const auto freq = w.optional_number("frequency_hz", Range::positive());
+  const auto wavelength = w.optional_number("wavelength_m", Range::positive());
+  if (freq.has_value() == wavelength.has_value()) {
+    w.fail("frequency_hz", "give exactly one of frequency_hz and wavelength_m");
+  }
+  if (freq) {
+    s.wave.frequency_hz = *freq;
+  } else {
+    const double k = 2.0 * waves::kPi / *wavelength;
+    s.wave.frequency_hz = waves::angular_frequency(k, s.domain.water_depth_m) / (2.0 * waves::kPi);
+  }
+  s.wave.ramp_periods = w.number_or("ramp_periods", 3.0, Range::non_negative());
+  s.wave.phase_rad = w.number_or("phase_rad", 0.0);
+  s.wave.stokes_drift = w.boolean_or("stokes_drift", false);
+  w.choice_or("theory", {"linear"}, "linear");
+  w.finish();
+
+  YamlMap f = root.map("floes");
+  s.floes.shape = parse_shape(f, "shape", "square");
+  s.floes.size_m = f.number("size_m", Range::positive());
+  s.floes.thickness_m = s.floes.shape == ShapeKind::kSphere
+                            ? f.number_or("thickness_m", s.floes.size_m, Range::positive())
+                            : f.number("thickness_m", Range::positive());
+  s.floes.density_kg_m3 = f.number_or("density_kg_m3", 900.0, kDensityRange);
+  s.floes.friction = f.number_or("friction", 0.0, {0.0, 10.0});
+  s.floes.restitution = f.number_or("restitution", 0.25, Range::unit());
+  s.floes.stiffness_n_per_m = f.optional_number("stiffness_n_per_m", Range::positive());
+  s.floes.collision_time_s = f.optional_number("collision_time_s", Range::positive());
+  if (s.floes.stiffness_n_per_m && s.floes.collision_time_s) {
+    f.fail("stiffness_n_per_m", "give at most one of stiffness_n_per_m and collision_time_s");
+  }
+  s.floes.tangential_stiffness_ratio =
+      f.number_or("tangential_stiffness_ratio", 2.0 / 7.0, {0.0, 10.0, true, false});
+  f.finish();
+
+  if (root.has("supply")) {
+    YamlMap sup = root.map("supply");
+    s.supply.seed = static_cast<unsigned>(sup.integer_or("seed", 1, {0, 4.0e9}));
+    s.supply.position_jitter = sup.number_or("position_jitter", 0.1, {0.0, 0.5});
+    if (sup.has("initial")) {
+      YamlMap in = sup.map("initial");
+      s.supply.initial_concentration = in.number("concentration", {0.0, 1.0, true, false});
+      s.supply.initial_x_from_m = in.number("x_from_m", {-kMaxLengthM, kMaxLengthM});
+      s.supply.initial_x_to_m = in.number("x_to_m", {-kMaxLengthM, kMaxLengthM});
+      s.supply.initial_layers = static_cast<int>(in.integer_or("layers", 1, {1, 100}));
+      in.finish();
+    }
+    if (sup.has("feeder")) {
+      YamlMap fe = sup.map("feeder");
+      s.supply.feeder = fe.boolean_or("enabled", true);
+      s.supply.feeder_concentration = fe.number_or("concentration", 0.8, {0.0, 1.0, true, false});
+      s.supply.feeder_x_m =
+          fe.number_or("x_m", s.domain.x_min_m + s.floes.size_m, {-kMaxLengthM, kMaxLengthM});
+      fe.finish();
+    }
+    if (sup.has("placed")) {
+      for (const YamlMap& p : sup.maps("placed")) {
+        PlacedFloe pf;
+        const auto pos = p.numbers("position_m");
+        if (pos.size() != 3) p.fail("position_m", "expected [x, y, z]");
+        pf.x_m = pos[0];
+        pf.y_m = pos[1];
+        pf.z_m = pos[2];
+        if (p.has("velocity_m_per_s")) {
+          const auto v = p.numbers("velocity_m_per_s");
+          if (v.size() != 3) p.fail("velocity_m_per_s", "expected [vx, vy, vz]");
+          pf.vx_m_per_s = v[0];
+          pf.vy_m_per_s = v[1];
+          pf.vz_m_per_s = v[2];
+        }
+        pf.tilt_rad = p.number_or("tilt_deg", 0.0, {-180.0, 180.0}) * waves::kPi / 180.0;
+        pf.yaw_rad = p.number_or("yaw_deg", 0.0, {-360.0, 360.0}) * waves::kPi / 180.0;
+        pf.fixed = p.boolean_or("fixed", false);
+        p.finish();
+        s.supply.placed.push_back(pf);
+      }
+    }
+    sup.finish();
+  }
+
+  if (root.has("hydrodynamics")) {
+    YamlMap h = root.map("hydrodynamics");
+    s.hydro.water_density_kg_m3 = h.number_or("water_density_kg_m3", 1000.0, kDensityRange);
+    s.hydro.buoyancy = h.boolean_or("buoyancy", true);
+    s.hydro.froude_krylov = h.boolean_or("froude_krylov", true);
+    s.hydro.form_drag = h.number_or("form_drag", 0.6, {0.0, 10.0});
+    s.hydro.skin_drag = h.number_or("skin_drag", 0.003, {0.0, 1.0});
+    s.hydro.vertical_drag = h.number_or("vertical_drag", 0.0, {0.0, 10.0});
+    s.hydro.linear_damping = h.number_or("linear_damping", 0.4, {0.0, 10.0});
+    s.hydro.drag_on =
+        h.choice_or("drag_on", {"all_wetted", "bottom_layer"}, "all_wetted") == "bottom_layer"
+            ? DragOn::kBottomLayer
+            : DragOn::kAllWetted;
+    s.hydro.quadrature = static_cast<int>(h.integer_or("quadrature", 2, {1, 5}));
+    h.finish();
+  }
+
+  s.run.duration_s = 10.0;
+  if (root.has("run")) {
+    YamlMap r = root.map("run");
+    s.run.duration_s = r.number("duration_s", Range::positive());
+    if (r.has("dt_s") && r.node()["dt_s"].IsScalar() && r.node()["dt_s"].Scalar() == "auto") {
+      r.text("dt_s");
+    } else if (r.has("dt_s")) {
+      s.run.dt_s = r.number("dt_s", Range::positive());
+    }
+    s.run.dt_safety = r.number_or("dt_safety", 0.2, {0.0, 1.0, true, false});
+    s.run.gravity_m_per_s2 = r.number_or("gravity_m_per_s2", 9.81, Range::positive());
+    r.finish();
+  }
+
+  if (root.has("probes")) {
+    YamlMap p = root.map("probes");
+    s.probes.points = static_cast<int>(p.integer_or("points", 500, {2, 1.0e6}));
+    s.probes.x_from_m = p.number_or("x_from_m", 0.0, {-kMaxLengthM, kMaxLengthM});
+    s.probes.x_to_m = p.number_or("x_to_m", 0.0, {-kMaxLengthM, kMaxLengthM});
+    s.probes.smoothing_m = p.number_or("smoothing_m", 0.0, Range::non_negative());
+    s.probes.interval_s = p.number_or("interval_s", 0.5, Range::positive());
+    s.probes.plateau_window_s = p.number_or("plateau_window_s", 0.0, Range::non_negative());
+    s.probes.plateau_tolerance = p.number_or("plateau_tolerance", 0.05, Range::positive());
+    p.finish();
+  }
+  root.finish();
+  validate_scene(s);
+  return s;
+}
+
+Scene read_scene(const std::string& path) { return parse_scene(read_file_text(path), path); }
+
+Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz,
+                     Fidelity fidelity) {
+  if (!(amplitude_m >= 0 && std::isfinite(amplitude_m))) {
+    throw InputError(run.path, "amplitude_m", "expected a non-negative wave amplitude");
+  }
+  if (!(frequency_hz > 0 && std::isfinite(frequency_hz))) {
+    throw InputError(run.path, "frequency_hz", "expected a positive wave frequency");
+  }
+  const TankPreset& preset = fidelity == Fidelity::kLow    ? kTankLow
+                             : fidelity == Fidelity::kFull ? kTankFull
+                                                           : kTankDefault;
+  Scene s;
+  s.name = run.id;
+  s.source = run.path;
+  s.fidelity = fidelity;
+  s.floes.shape = run.floes.shape == "disc"     ? ShapeKind::kDisc
+                  : run.floes.shape == "sphere" ? ShapeKind::kSphere
+                                                : ShapeKind::kSquare;
+  s.floes.size_m = run.floes.size_m;
+  s.floes.thickness_m = run.floes.thickness_m;
+  s.floes.density_kg_m3 = run.floes.density_kg_m3;
+  s.floes.friction = run.floes.friction;
+  s.floes.restitution = 0.25;  // Table 4's value; the plastic's is not given
+  s.floes.collision_time_s = preset.collision_time_s;
+  s.hydro.water_density_kg_m3 = run.water_density_kg_m3;
+  s.hydro.quadrature = preset.quadrature;
+  s.domain.water_depth_m = run.water_depth_m;
+  // run.yaml without barrier_x_m: the Clarkson barrier stands 15 m from the paddle (flume 18 m).
+  s.domain.barrier_x_m = run.barrier_x_m > 0 ? run.barrier_x_m : kDefaultTankBarrierXm;
+  const double k = waves::wave_number(2.0 * waves::kPi * frequency_hz, run.water_depth_m);
+  const double wavelength = 2.0 * waves::kPi / k;
+  const double length = std::max(8.0 * run.floes.size_m, preset.length_wavelengths * wavelength);
+  s.domain.x_min_m = s.domain.barrier_x_m - length;
+  s.domain.width_m = preset.width_floes * run.floes.size_m;
+  s.domain.sides = SideBoundary::kPeriodic;
+  s.wave.amplitude_m = amplitude_m;
+  s.wave.frequency_hz = frequency_hz;
+  s.wave.ramp_periods = 2.0;
+  const double c0 = run.floes.concentration < 1.0 ? run.floes.concentration : 0.8;
+  s.supply.initial_concentration = c0;
+  s.supply.initial_x_from_m = s.domain.x_min_m + run.floes.size_m;
+  s.supply.initial_x_to_m = s.domain.barrier_x_m;
+  s.supply.feeder = true;
+  s.supply.feeder_concentration = c0;
+  s.supply.feeder_x_m = s.domain.x_min_m + run.floes.size_m;
+  s.run.duration_s = preset.periods / frequency_hz;
+  s.probes.points = preset.probe_points;
+  s.probes.interval_s = 0.25 / frequency_hz;
+  validate_scene(s);
+  return s;
+}
+
+}  // namespace wavetank::twin

@@ -1,0 +1,126 @@
+#pragma once
+// A twin scene (`*.scene.yaml`, docs/scenes.md): what is simulated. A value type; the
+// simulation derives its numerics (damping, time step) from it and reports what it derived.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/run_file.hpp"
+#include "twin/shapes.hpp"
+
+namespace wavetank::twin {
+
+enum class Fidelity { kLow, kDefault, kFull };
+enum class SideBoundary { kPeriodic, kWalls };
+enum class DragOn { kAllWetted, kBottomLayer };
+
+struct DomainSpec {
+  double x_min_m = 0.0;       // upwave end of the simulated strip (a soft wall floes cannot pass)
+  double barrier_x_m = 10.0;  // the barrier (or pack-ice edge): stops floes, waves pass
+  double width_m = 1.0;       // across the flume, y in [0, width)
+  SideBoundary sides = SideBoundary::kPeriodic;
+  double wall_friction = 0.0;  // Coulomb coefficient of side walls and barrier
+  double water_depth_m = 1.0;  // +inf for deep water
+};
+
+struct WaveSpec {
+  double amplitude_m = 0.0;
+  double frequency_hz = 1.0;
+  double ramp_periods = 3.0;  // smooth start-up (1 - cos) ramp over this many periods
+  double phase_rad = 0.0;
+  bool stokes_drift = false;  // add the surface Stokes drift to the water velocity felt by floes
+};
+
+struct PlacedFloe {  // an explicitly placed floe (tests, demos)
+  double x_m = 0.0, y_m = 0.0, z_m = 0.0;
+  double vx_m_per_s = 0.0, vy_m_per_s = 0.0, vz_m_per_s = 0.0;
+  double tilt_rad = 0.0;  // rotation about the body... world y axis
+  double yaw_rad = 0.0;   // rotation about z
+  bool fixed = false;     // infinitely massive, never moves
+};
+
+struct FloeSpec {
+  ShapeKind shape = ShapeKind::kSquare;
+  double size_m = 0.05;        // side (square) or diameter (disc, sphere)
+  double thickness_m = 0.006;  // ignored for spheres
+  double density_kg_m3 = 900.0;
+  double friction = 0.0;  // floe-floe Coulomb coefficient
+  double restitution = 0.25;
+  std::optional<double> stiffness_n_per_m;        // normal contact stiffness, or ...
+  std::optional<double> collision_time_s;         // ... the duration of a binary collision
+  double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n: the usual DEM choice
+};
+
+struct SupplySpec {
+  double initial_concentration = 0.0;  // areal cover C0 of the initial floes in [x_from, x_to]
+  double initial_x_from_m = 0.0, initial_x_to_m = 0.0;
+  int initial_layers = 1;
+  bool feeder = false;                // place rows of floes at the upwave end as space frees
+  double feeder_concentration = 0.8;  // C0 of the fed floes
+  double feeder_x_m = 0.0;
+  double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
+  unsigned seed = 1;
+  std::vector<PlacedFloe> placed;
+};
+
+struct HydroSpec {
+  double water_density_kg_m3 = 1000.0;
+  bool buoyancy = true;
+  bool froude_krylov = true;
+  double form_drag = 0.6;       // Table 4
+  double skin_drag = 0.003;     // our choice: a smooth flat plate in turbulent flow (docs/twin.md)
+  double vertical_drag = 0.0;   // quadratic heave drag coefficient on the footprint
+  double linear_damping = 0.4;  // Table 4: fraction of critical heave and pitch damping
+  DragOn drag_on = DragOn::kAllWetted;
+  int quadrature = 2;  // Gauss points per direction in core and rim regions
+};
+
+struct ProbeSpec {
+  int points = 500;                     // thickness sampling points along the centre line
+  double x_from_m = 0.0, x_to_m = 0.0;  // sampled range (0, 0: whole domain)
+  double smoothing_m = 0.0;             // running-average window (0: two floe sizes)
+  double interval_s = 0.5;              // thickness history sampling interval
+  double plateau_window_s = 0.0;        // plateau test window (0: a quarter of the duration)
+  double plateau_tolerance = 0.05;      // relative change allowed across the window
+};
+
+struct RunControl {
+  double duration_s = 10.0;
+  std::optional<double> dt_s;  // none: auto
+  double dt_safety = 0.2;      // auto dt = safety x stability limit
+  double gravity_m_per_s2 = 9.81;
+};
+
+struct Scene {
+  std::string name = "scene";
+  std::string source;  // file it came from (messages)
+  Fidelity fidelity = Fidelity::kDefault;
+  DomainSpec domain;
+  WaveSpec wave;
+  FloeSpec floes;
+  SupplySpec supply;
+  HydroSpec hydro;
+  ProbeSpec probes;
+  RunControl run;
+};
+
+/// Reads and validates a `*.scene.yaml` (unknown keys, missing or nonphysical values ->
+/// InputError naming the key).
+Scene read_scene(const std::string& path);
+/// Parses scene YAML text; `path` is used in messages only.
+Scene parse_scene(const std::string& text, const std::string& path);
+
+/// A tank scene for a run: run.yaml (depth, floes, barrier) plus the measured waves. The strip
+/// simulated and its duration depend on `fidelity` (docs/twin.md).
+Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz,
+                     Fidelity fidelity);
+
+/// Checks cross-field consistency (floe lighter than water, barrier beyond x_min, ...);
+/// throws InputError naming the key. read_scene and scene_from_run call it.
+void validate_scene(const Scene& scene);
+
+const char* fidelity_name(Fidelity f);
+Fidelity parse_fidelity(const std::string& text);  // low | default | full, else InputError
+
+}  // namespace wavetank::twin

@@ -1,0 +1,598 @@
+#include "twin/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace wavetank::twin {
+namespace {
+
+// Boundary samples per core: 16 puts one on every square corner and three along each edge,
+// and keeps a disc's sample chord sag below 2 % of its radius before the exact refinement.
+constexpr int kBoundarySamples = 16;
+// Verlet skin as a fraction of the bounding diameter: rebuilds every few wave-induced strokes.
+constexpr double kSkinFraction = 0.15;
+// A contact normal with |n_z| above this is "one floe on top of the other" (bottom layer test).
+constexpr double kStackedNormalZ = 0.5;
+// Runaway: a floe faster than this many times the scene's reference speed (orbital speed plus
+// the free-fall speed over one floe size) has been shot out by an instability.
+constexpr double kRunawayFactor = 50.0;
+// Regularisation speed of wall friction (Coulomb with a viscous core below it).
+constexpr double kWallSlipSpeedM = 1e-4;
+// Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
+constexpr int kDraftBisections = 60;
+
+Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
+  if (periodic) d.y() -= width * std::round(d.y() / width);
+  return d;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene)
+    : scene_(scene),
+      shape_(Shape::make(scene.floes.shape, scene.floes.size_m, scene.floes.thickness_m)),
+      wave_(scene.wave, scene.domain.water_depth_m, scene.run.gravity_m_per_s2),
+      broad_(1.0, 1.0, 1.0, false),
+      rng_(scene.supply.seed) {
+  derived_.mass = mass_properties(shape_, scene.floes.density_kg_m3);
+  columns_ = footprint_columns(shape_, scene.hydro.quadrature);
+  samples_ = core_boundary_samples(shape_, kBoundarySamples);
+  const double m = derived_.mass.mass_kg;
+  const double m_eff = 0.5 * m;
+  derived_.damping_ratio = damping_ratio_from_restitution(scene.floes.restitution);
+  const double zeta = derived_.damping_ratio;
+  if (scene.floes.stiffness_n_per_m) {
+    derived_.stiffness_n_per_m = *scene.floes.stiffness_n_per_m;
+  } else {
+    derived_.stiffness_n_per_m =
+        stiffness_from_collision_time(scene.floes.collision_time_s.value_or(0.01), m_eff, zeta);
+  }
+  const double k = derived_.stiffness_n_per_m;
+  derived_.collision_time_s =
+      3.14159265358979323846 / (std::sqrt(k / m_eff) * std::sqrt(std::max(1e-12, 1 - zeta * zeta)));
+  normal_.stiffness_n_per_m = k;
+  normal_.damping_ratio = zeta;
+  normal_.overlap_cap_m = kOverlapCapFraction * shape_.thickness_m();
+  tangential_.stiffness_n_per_m = scene.floes.tangential_stiffness_ratio * k;
+  tangential_.damping_ratio = zeta;
+  tangential_.friction = scene.floes.friction;
+  drag_ = make_drag_model(scene, shape_, derived_.mass, columns_);
+  inv_mass_ = 1.0 / m;
+  inv_lateral_ = 1.0 / derived_.mass.inertia_lateral_kg_m2;
+  inv_axial_ = 1.0 / derived_.mass.inertia_axial_kg_m2;
+  const auto& wp = wave_.wave().parameters();
+  derived_.wave_number_rad_per_m = wp.wave_number_rad_per_m;
+  derived_.omega_rad_per_s = wp.omega_rad_per_s;
+
+  StabilityInputs si;
+  si.contact_stiffness_n_per_m = k;
+  si.contact_damping_ratio = zeta;
+  si.mass_kg = m;
+  si.inertia_lateral_kg_m2 = derived_.mass.inertia_lateral_kg_m2;
+  si.inertia_axial_kg_m2 = derived_.mass.inertia_axial_kg_m2;
+  si.bounding_radius_m = shape_.bounding_radius_m();
+  if (scene.hydro.buoyancy) {
+    si.hydrostatic_stiffness_n_per_m =
+        scene.hydro.water_density_kg_m3 * scene.run.gravity_m_per_s2 * shape_.footprint_area_m2();
+    si.hydro_damping_n_s_per_m = drag_.heave_damping_n_s_per_m;
+  }
+  derived_.limit = stability_limit(si);
+  if (scene.run.dt_s) {
+    if (*scene.run.dt_s > derived_.limit.dt_limit_s) {
+      std::ostringstream msg;
+      msg << "dt " << *scene.run.dt_s << " s exceeds the stability limit "
+          << derived_.limit.dt_limit_s << " s (limited by " << derived_.limit.limited_by
+          << "); use a smaller dt or 'auto'";
+      throw InputError(scene.source, "run.dt_s", msg.str());
+    }
+    derived_.dt_s = *scene.run.dt_s;
+  } else {
+    derived_.dt_s = scene.run.dt_safety * derived_.limit.dt_limit_s;
+  }
+  const double reach = 2.0 * shape_.bounding_radius_m();
+  const double skin = kSkinFraction * reach;
+  const bool periodic = scene.domain.sides == SideBoundary::kPeriodic;
+  if (periodic && scene.domain.width_m < 2.0 * (reach + skin)) {
+    std::ostringstream msg;
+    msg << "a periodic width must be at least " << 2.0 * (reach + skin)
+        << " m (two neighbour-search ranges of this floe size)";
+    throw InputError(scene.source, "domain.width_m", msg.str());
+  }
+  broad_ = BroadPhase(reach, skin, scene.domain.width_m, periodic);
+  const double a = scene.wave.amplitude_m;
+  runaway_speed_ = kRunawayFactor * (a * wp.omega_rad_per_s * 2.0 +
+                                     std::sqrt(scene.run.gravity_m_per_s2 * scene.floes.size_m));
+
+  // Still-water floating height of a lone level floe (bisection on the column model).
+  if (scene.hydro.buoyancy) {
+    WaveSpec calm = scene.wave;
+    calm.amplitude_m = 0.0;
+    const WaveField still(calm, scene.domain.water_depth_m, scene.run.gravity_m_per_s2);
+    const double rho = scene.hydro.water_density_kg_m3;
+    double lo = -2.0 * shape_.margin_m, hi = 2.0 * shape_.margin_m;  // centre heights
+    for (int it = 0; it < kDraftBisections; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      Pose p;
+      p.x = Eigen::Vector3d(0, 0, mid);
+      const double v = wet_state(shape_, columns_, p, still, 0.0).volume_m3;
+      (rho * v > m ? lo : hi) = mid;
+    }
+    derived_.equilibrium_draft_m = shape_.margin_m - 0.5 * (lo + hi);
+  } else {
+    derived_.equilibrium_draft_m = 0.0;
+  }
+  feeder_last_row_x_ = scene.supply.feeder_x_m;
+}
+
+Pose Simulation::pose(std::size_t i) const {
+  Pose p;
+  p.x = floes_.x[i];
+  p.r = floes_.q[i].toRotationMatrix();
+  return p;
+}
+
+void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
+                          const Eigen::Quaterniond& q, bool fixed) {
+  floes_.x.push_back(x);
+  floes_.v.push_back(fixed ? Eigen::Vector3d::Zero() : v);
+  floes_.l.push_back(Eigen::Vector3d::Zero());
+  floes_.q.push_back(q.normalized());
+  floes_.f.push_back(Eigen::Vector3d::Zero());
+  floes_.tau.push_back(Eigen::Vector3d::Zero());
+  floes_.fixed.push_back(fixed ? 1 : 0);
+  floes_.has_floe_below.push_back(0);
+  floes_.in_contact.push_back(0);
+  f_prev_.push_back(Eigen::Vector3d::Zero());
+  tau_prev_.push_back(Eigen::Vector3d::Zero());
+}
+
+Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
+  const Eigen::Vector3d& x = floes_.x[i];
+  if (shape_.kind == ShapeKind::kSphere) return x;
+  const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+  if (shape_.kind == ShapeKind::kDisc) {
+    const Eigen::Vector3d n = r.col(2);
+    const Eigen::Vector3d d = dir - dir.dot(n) * n;
+    const double len = d.norm();
+    return len > 1e-12 ? Eigen::Vector3d(x + shape_.core_half_m * d / len) : x;
+  }
+  const double a = shape_.core_half_m;
+  const double s1 = dir.dot(r.col(0)) >= 0 ? a : -a;
+  const double s2 = dir.dot(r.col(1)) >= 0 ? a : -a;
+  return x + s1 * r.col(0) + s2 * r.col(1);
+}
+
+void Simulation::contact_pass() {
+  const std::size_t n = floes_.size();
+  if (broad_.needs_rebuild(floes_.x)) {
+    broad_.rebuild(floes_.x);
+    const std::size_t np = broad_.pairs().size();
+    pair_force_.assign(np, Eigen::Vector3d::Zero());
+    pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
+    pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
+    pair_active_.assign(np, 0);
+    pair_below_.assign(np, 0);
+  }
+  auto& pairs = broad_.pairs();
+  const long np = static_cast<long>(pairs.size());
+  const double width = scene_.domain.width_m;
+  const bool periodic = scene_.domain.sides == SideBoundary::kPeriodic;
+  const double m = derived_.mass.mass_kg;
+  const bool friction = tangential_.friction > 0.0;
+  const double dt = derived_.dt_s;
+  long contacts = 0;
+  double max_overlap = 0.0;
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap)
+  for (long p = 0; p < np; ++p) {
+    PairEntry& e = pairs[p];
+    Pose a = pose(e.i), b = pose(e.j);
+    const Eigen::Vector3d d = min_image(b.x - a.x, width, periodic);
+    b.x = a.x + d;
+    pair_active_[p] = 0;
+    if (d.squaredNorm() >= 4.0 * shape_.bounding_radius_m() * shape_.bounding_radius_m()) {
+      e.spring.setZero();
+      continue;
+    }
+    const ContactGeometry g = contact_between(shape_, samples_, a, b);
+    if (!g.touching) {
+      e.spring.setZero();
+      continue;
+    }
+    const bool fi = floes_.fixed[e.i] != 0, fj = floes_.fixed[e.j] != 0;
+    if (fi && fj) continue;
+    const double m_eff = (fi || fj) ? m : 0.5 * m;
+    const Eigen::Vector3d wa =
+        angular_velocity(a.r, floes_.l[e.i], fi ? 0.0 : inv_lateral_, fi ? 0.0 : inv_axial_);
+    const Eigen::Vector3d wb =
+        angular_velocity(b.r, floes_.l[e.j], fj ? 0.0 : inv_lateral_, fj ? 0.0 : inv_axial_);
+    const Eigen::Vector3d va = floes_.v[e.i] + wa.cross(g.point - a.x);
+    const Eigen::Vector3d vb = floes_.v[e.j] + wb.cross(g.point - b.x);
+    const Eigen::Vector3d v_rel = vb - va;
+    const double f_n = normal_.force(g.overlap_m, -v_rel.dot(g.normal), m_eff);
+    Eigen::Vector3d force = f_n * g.normal;  // on B
+    if (friction) force += tangential_.force(e.spring, g.normal, v_rel, f_n, m_eff, dt);
+    pair_force_[p] = force;
+    pair_torque_i_[p] = (g.point - a.x).cross(-force);
+    pair_torque_j_[p] = (g.point - b.x).cross(force);
+    pair_active_[p] = 1;
+    pair_below_[p] = g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
+    ++contacts;
+    max_overlap = std::max(max_overlap, g.overlap_m);
+  }
+  stats_.contacts = contacts;
+  stats_.max_overlap_m = max_overlap;
+  const auto& offsets = broad_.offsets();
+  const auto& members = broad_.members();
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < nl; ++k) {
+    unsigned char below = 0, touching = 0;
+    for (std::uint32_t s = offsets[k]; s < offsets[k + 1]; ++s) {
+      const std::uint32_t p = members[s];
+      if (!pair_active_[p]) continue;
+      touching = 1;
+      if (pairs[p].i == static_cast<std::uint32_t>(k)) {
+        floes_.f[k] -= pair_force_[p];
+        floes_.tau[k] += pair_torque_i_[p];
+        below |= pair_below_[p] == 2;
+      } else {
+        floes_.f[k] += pair_force_[p];
+        floes_.tau[k] += pair_torque_j_[p];
+        below |= pair_below_[p] == 1;
+      }
+    }
+    floes_.has_floe_below[k] = below;
+    floes_.in_contact[k] = touching;
+  }
+}
+
+void Simulation::hydro_pass() {
+  const HydroSpec& h = scene_.hydro;
+  if (!h.buoyancy && !h.froude_krylov && !drag_.any()) return;
+  const long n = static_cast<long>(floes_.size());
+  const double rho = h.water_density_kg_m3, g = scene_.run.gravity_m_per_s2;
+  const bool drag = drag_.any();
+  const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
+  const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (floes_.fixed[i]) continue;
+    const Pose p = pose(i);
+    const WetState wet = wet_state(shape_, columns_, p, wave_, t_);
+    if (wet.volume_m3 <= 0.0) continue;
+    if (h.buoyancy || h.froude_krylov) {
+      HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
+      if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
+        const Eigen::Vector3d hydrostatic(0, 0, rho * wet.volume_m3 * g);
+        b.force -= hydrostatic;
+        b.torque -= (wet.centre - p.x).cross(hydrostatic);
+      }
+      floes_.f[i] += b.force;
+      floes_.tau[i] += b.torque;
+    }
+    if (drag && !(bottom_only && floes_.has_floe_below[i])) {
+      const Eigen::Vector3d w = angular_velocity(p.r, floes_.l[i], inv_lateral_, inv_axial_);
+      const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], w, k_omega);
+      floes_.f[i] += d.force;
+      floes_.tau[i] += d.torque;
+    }
+  }
+}
+
+void Simulation::wall_pass() {
+  const DomainSpec& dom = scene_.domain;
+  const long n = static_cast<long>(floes_.size());
+  const double r = shape_.margin_m;
+  const double k = normal_.stiffness_n_per_m;
+  const double c = 2.0 * normal_.damping_ratio * std::sqrt(k * derived_.mass.mass_kg);
+  const double mu = dom.wall_friction;
+  const bool walls = dom.sides == SideBoundary::kWalls;
+  struct Plane {
+    Eigen::Vector3d outward;  // direction out of the domain
+    double position;          // plane: outward . x = position
+  };
+  Plane planes[4] = {{Eigen::Vector3d::UnitX(), dom.barrier_x_m},
+                     {-Eigen::Vector3d::UnitX(), -dom.x_min_m},
+                     {Eigen::Vector3d::UnitY(), dom.width_m},
+                     {-Eigen::Vector3d::UnitY(), 0.0}};
+  const int count = walls ? 4 : 2;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (floes_.fixed[i]) continue;
+    for (int w = 0; w < count; ++w) {
+      const Plane& pl = planes[w];
+      const Eigen::Vector3d s = core_support(i, pl.outward);
+      const double overlap = pl.outward.dot(s) + r - pl.position;
+      if (overlap <= 0.0) continue;
+      const Eigen::Vector3d point = s + (r - 0.5 * overlap) * pl.outward;
+      const Eigen::Matrix3d rot = floes_.q[i].toRotationMatrix();
+      const Eigen::Vector3d om = angular_velocity(rot, floes_.l[i], inv_lateral_, inv_axial_);
+      const Eigen::Vector3d vp = floes_.v[i] + om.cross(point - floes_.x[i]);
+      const double approach = vp.dot(pl.outward);
+      const double f_n = k * std::min(overlap, normal_.overlap_cap_m) + c * approach;
+      Eigen::Vector3d force = -f_n * pl.outward;
+      if (mu > 0.0) {
+        const Eigen::Vector3d vt = vp - approach * pl.outward;
+        force -= mu * std::fabs(f_n) * vt / std::max(vt.norm(), kWallSlipSpeedM);
+      }
+      floes_.f[i] += force;
+      floes_.tau[i] += (point - floes_.x[i]).cross(force);
+    }
+  }
+}
+
+void Simulation::compute_forces() {
+  const long n = static_cast<long>(floes_.size());
+  const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
+  for (long i = 0; i < n; ++i) {
+    floes_.f[i] = Eigen::Vector3d(0, 0, floes_.fixed[i] ? 0.0 : -weight);
+    floes_.tau[i].setZero();
+  }
+  hydro_pass();
+  contact_pass();
+  wall_pass();
+}
+
+void Simulation::step() {
+  const double dt = derived_.dt_s;
+  const long n = static_cast<long>(floes_.size());
+  // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
+  std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
+  std::vector<Eigen::Vector3d>& lh = tau_prev_;
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (floes_.fixed[i]) {
+      vh[i].setZero();
+      lh[i].setZero();
+      continue;
+    }
+    vh[i] = floes_.v[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
+    const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+    floes_.x[i] += dt * vh[i];
+    floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
+    floes_.v[i] = vh[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
+    if (scene_.domain.sides == SideBoundary::kPeriodic) {
+      const double w = scene_.domain.width_m;
+      floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
+    }
+  }
+  t_ += dt;
+  compute_forces();
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    if (floes_.fixed[i]) continue;
+    floes_.v[i] = vh[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
+  }
+  ++steps_;
+  check_state();
+}
+
+void Simulation::check_state() const {
+  const std::size_t n = floes_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double speed = floes_.v[i].norm();
+    const bool bad = !std::isfinite(speed) || !floes_.x[i].allFinite();
+    if (!bad && speed <= runaway_speed_) continue;
+    std::ostringstream state;
+    state << "floe " << i << " at t = " << t_ << " s (step " << steps_ << "), x = ("
+          << floes_.x[i].x() << ", " << floes_.x[i].y() << ", " << floes_.x[i].z() << ") m, speed "
+          << speed << " m/s, dt " << derived_.dt_s << " s, "
+          << (floes_.in_contact[i] ? "in contact" : "not in contact");
+    const std::string cause = bad ? "non-finite floe state" : "runaway speed (energy blow-up)";
+    const std::string likely =
+        floes_.in_contact[i] ? ": contact forces; the time step is too large for the stiffness"
+                             : ": hydrodynamic forces";
+    throw NumericalError(cause + likely, state.str());
+  }
+}
+
+double Simulation::kinetic_energy_j() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    if (floes_.fixed[i]) continue;
+    const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+    const Eigen::Vector3d w = angular_velocity(r, floes_.l[i], inv_lateral_, inv_axial_);
+    e += 0.5 * derived_.mass.mass_kg * floes_.v[i].squaredNorm() + 0.5 * w.dot(floes_.l[i]);
+  }
+  return e;
+}
+
+bool Simulation::vertical_extent(std::size_t i, double x, double y, double& bottom,
+                                 double& top) const {
+  Eigen::Vector3d c = floes_.x[i];
+  if (scene_.domain.sides == SideBoundary::kPeriodic) {
+    const double w = scene_.domain.width_m;
+    c.y() = y + (c.y() - y) - w * std::round((c.y() - y) / w);
+  }
+  const double rb = shape_.bounding_radius_m();
+  if (std::fabs(c.x() - x) > rb || std::fabs(c.y() - y) > rb) return false;
+  if (shape_.kind == ShapeKind::kSphere) {
+    const double d2 = (c.x() - x) * (c.x() - x) + (c.y() - y) * (c.y() - y);
+    const double r2 = shape_.margin_m * shape_.margin_m;
+    if (d2 > r2) return false;
+    const double h = std::sqrt(r2 - d2);
+    bottom = c.z() - h;
+    top = c.z() + h;
+    return true;
+  }
+  const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+  const Eigen::Vector3d n = r.col(2);
+  if (std::fabs(n.z()) < 0.2) {  // on edge: use the bounding box
+    bottom = c.z() - rb * std::sqrt(1 - n.z() * n.z()) - shape_.margin_m;
+    top = c.z() + rb * std::sqrt(1 - n.z() * n.z()) + shape_.margin_m;
+    return true;
+  }
+  // The vertical line meets the core plane at z_p; the solid spans +- r / |n_z| about it.
+  const double zp = c.z() - (n.x() * (x - c.x()) + n.y() * (y - c.y())) / n.z();
+  const Eigen::Vector3d local = r.transpose() * (Eigen::Vector3d(x, y, zp) - c);
+  const Eigen::Vector3d on = closest_on_core(shape_, local);
+  const double off = std::hypot(local.x() - on.x(), local.y() - on.y());
+  if (off > shape_.margin_m) return false;
+  const double half = std::sqrt(shape_.margin_m * shape_.margin_m - off * off) / std::fabs(n.z());
+  bottom = zp - half;
+  top = zp + half;
+  return true;
+}
+
+void Simulation::place_initial_cover() {
+  const SupplySpec& s = scene_.supply;
+  for (const PlacedFloe& p : s.placed) {
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ())) *
+        Eigen::Quaterniond(Eigen::AngleAxisd(p.tilt_rad, Eigen::Vector3d::UnitY()));
+    add_floe({p.x_m, p.y_m, p.z_m}, {p.vx_m_per_s, p.vy_m_per_s, p.vz_m_per_s}, q, p.fixed);
+  }
+  if (s.initial_concentration <= 0.0) return;
+  const double size = scene_.floes.size_m;
+  const double spacing = size / std::sqrt(s.initial_concentration);
+  const double width = scene_.domain.width_m;
+  const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
+  const double dy = width / across;
+  const int rows =
+      std::max(1, static_cast<int>(std::floor((s.initial_x_to_m - s.initial_x_from_m) / spacing)));
+  std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
+  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
+  for (int layer = 0; layer < s.initial_layers; ++layer) {
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < across; ++c) {
+        const double x = s.initial_x_from_m + (r + 0.5) * spacing + jitter(rng_) * (spacing - size);
+        const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
+        const double z = z0 + layer * shape_.thickness_m() * (1.0 + 1e-3);
+        add_floe({x, y, z}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+      }
+    }
+  }
+}
+
+void Simulation::feed() {
+  const SupplySpec& s = scene_.supply;
+  if (!s.feeder) return;
+  const double size = scene_.floes.size_m;
+  const double spacing = size / std::sqrt(s.feeder_concentration);
+  // Room for a new row: every floe's mean position (displaced position minus the orbital
+  // excursion) lies at least one row spacing downwave of the feed line.
+  double upwave_most = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
+    upwave_most = std::min(upwave_most, mean_x);
+  }
+  if (upwave_most < s.feeder_x_m + spacing) return;
+  const double width = scene_.domain.width_m;
+  const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
+  const double dy = width / across;
+  std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
+  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
+  const double drift = wave_.stokes_drift_m_per_s();
+  for (int c = 0; c < across; ++c) {
+    const double x_mean = s.feeder_x_m + jitter(rng_) * (spacing - size);
+    const double x = x_mean + wave_.surface_displacement_x_m(x_mean, t_);
+    const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
+    const waves::Kinematics k = wave_.kinematics(x, 0.0, t_);
+    add_floe({x, y, z0 + k.eta_m}, {k.u_m_per_s + drift, 0.0, k.w_m_per_s},
+             Eigen::Quaterniond::Identity());
+  }
+  ++feeder_rows_;
+}
+
+std::string Simulation::serialize() const {
+  std::ostringstream out(std::ios::binary);
+  auto put = [&](const void* p, std::size_t bytes) {
+    out.write(static_cast<const char*>(p), bytes);
+  };
+  const std::uint64_t n = floes_.size();
+  put(&t_, sizeof t_);
+  put(&steps_, sizeof steps_);
+  put(&feeder_rows_, sizeof feeder_rows_);
+  put(&n, sizeof n);
+  for (std::size_t i = 0; i < n; ++i) {
+    put(floes_.x[i].data(), 3 * sizeof(double));
+    put(floes_.v[i].data(), 3 * sizeof(double));
+    put(floes_.l[i].data(), 3 * sizeof(double));
+    put(floes_.q[i].coeffs().data(), 4 * sizeof(double));
+    put(floes_.f[i].data(), 3 * sizeof(double));
+    put(floes_.tau[i].data(), 3 * sizeof(double));
+    put(&floes_.fixed[i], 1);
+    put(&floes_.has_floe_below[i], 1);
+    put(&floes_.in_contact[i], 1);
+  }
+  std::uint64_t springs = 0;
+  for (const PairEntry& e : broad_.pairs()) springs += e.spring.squaredNorm() > 0 ? 1 : 0;
+  put(&springs, sizeof springs);
+  for (const PairEntry& e : broad_.pairs()) {
+    if (e.spring.squaredNorm() == 0) continue;
+    put(&e.i, sizeof e.i);
+    put(&e.j, sizeof e.j);
+    put(e.spring.data(), 3 * sizeof(double));
+  }
+  std::ostringstream rng;
+  rng << rng_;
+  const std::string r = rng.str();
+  const std::uint64_t rl = r.size();
+  put(&rl, sizeof rl);
+  put(r.data(), r.size());
+  return out.str();
+}
+
+void Simulation::deserialize(const std::string& bytes) {
+  std::size_t pos = 0;
+  auto get = [&](void* p, std::size_t count) {
+    if (pos + count > bytes.size()) throw InputError("", "checkpoint", "truncated checkpoint data");
+    std::memcpy(p, bytes.data() + pos, count);
+    pos += count;
+  };
+  std::uint64_t n = 0;
+  get(&t_, sizeof t_);
+  get(&steps_, sizeof steps_);
+  get(&feeder_rows_, sizeof feeder_rows_);
+  get(&n, sizeof n);
+  floes_ = FloeArrays{};
+  f_prev_.clear();
+  tau_prev_.clear();
+  for (std::uint64_t i = 0; i < n; ++i) {
+    add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    get(floes_.x[i].data(), 3 * sizeof(double));
+    get(floes_.v[i].data(), 3 * sizeof(double));
+    get(floes_.l[i].data(), 3 * sizeof(double));
+    get(floes_.q[i].coeffs().data(), 4 * sizeof(double));
+    get(floes_.f[i].data(), 3 * sizeof(double));
+    get(floes_.tau[i].data(), 3 * sizeof(double));
+    get(&floes_.fixed[i], 1);
+    get(&floes_.has_floe_below[i], 1);
+    get(&floes_.in_contact[i], 1);
+  }
+  std::uint64_t springs = 0;
+  get(&springs, sizeof springs);
+  broad_.rebuild(floes_.x);
+  auto& pairs = broad_.pairs();
+  for (std::uint64_t s = 0; s < springs; ++s) {
+    std::uint32_t i = 0, j = 0;
+    Eigen::Vector3d spring;
+    get(&i, sizeof i);
+    get(&j, sizeof j);
+    get(spring.data(), 3 * sizeof(double));
+    for (PairEntry& e : pairs) {
+      if (e.i == i && e.j == j) e.spring = spring;
+    }
+  }
+  std::uint64_t rl = 0;
+  get(&rl, sizeof rl);
+  std::string r(rl, '\0');
+  get(r.data(), rl);
+  std::istringstream rng(r);
+  rng >> rng_;
+  const std::size_t np = pairs.size();
+  pair_force_.assign(np, Eigen::Vector3d::Zero());
+  pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
+  pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
+  pair_active_.assign(np, 0);
+  pair_below_.assign(np, 0);
+}
+
+}  // namespace wavetank::twin

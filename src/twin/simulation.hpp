@@ -1,0 +1,119 @@
+#pragma once
+// The simulation (how): floe state as structure-of-arrays, derived numerics, the force pass
+// and the time step. simulate() in twin.hpp drives it; tests use it directly for single-floe
+// and two-floe experiments.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "twin/broad_phase.hpp"
+#include "twin/buoyancy.hpp"
+#include "twin/contact_friction.hpp"
+#include "twin/contact_normal.hpp"
+#include "twin/drag.hpp"
+#include "twin/integrator.hpp"
+#include "twin/scene.hpp"
+#include "twin/wave_field.hpp"
+
+namespace wavetank::twin {
+
+/// Numbers the simulation derived from the scene (reported in the JSON "settings").
+struct Derived {
+  MassProperties mass;
+  double stiffness_n_per_m = 0.0;
+  double damping_ratio = 0.0;
+  double collision_time_s = 0.0;
+  double dt_s = 0.0;
+  StabilityLimit limit;
+  double wave_number_rad_per_m = 0.0;
+  double omega_rad_per_s = 0.0;
+  double equilibrium_draft_m = 0.0;  // still-water draft of a lone floe (for placement)
+};
+
+struct FloeArrays {
+  std::vector<Eigen::Vector3d> x, v, l;  // position, velocity, angular momentum (world)
+  std::vector<Eigen::Quaterniond> q;
+  std::vector<Eigen::Vector3d> f, tau;  // force, torque (current)
+  std::vector<unsigned char> fixed, has_floe_below, in_contact;
+  std::size_t size() const { return x.size(); }
+};
+
+struct StepStats {
+  long contacts = 0;
+  double max_overlap_m = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+
+  const Scene& scene() const { return scene_; }
+  const Derived& derived() const { return derived_; }
+  const Shape& shape() const { return shape_; }
+  const WaveField& wave() const { return wave_; }
+  FloeArrays& floes() { return floes_; }
+  const FloeArrays& floes() const { return floes_; }
+  double time_s() const { return t_; }
+  long steps() const { return steps_; }
+  const StepStats& last_stats() const { return stats_; }
+
+  /// Adds a floe (body z axis = world z rotated by `q`).
+  void add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Quaterniond& q,
+                bool fixed = false);
+  /// Recomputes forces at the current state (called once before the first step).
+  void compute_forces();
+  /// One velocity-Verlet step of dt (derived().dt_s). Throws NumericalError on NaN/runaway.
+  void step();
+  /// Places initial cover and runs the feeder check (called by simulate()).
+  void place_initial_cover();
+  void feed();
+  /// Kinetic energy (translation + rotation) of all floes.
+  double kinetic_energy_j() const;
+  /// World pose of floe i.
+  Pose pose(std::size_t i) const;
+  /// Surface z of the top and bottom of floe i along the vertical through (x, y), if covered.
+  bool vertical_extent(std::size_t i, double x_m, double y_m, double& bottom_m,
+                       double& top_m) const;
+
+  /// Binary state for checkpoints (bitwise continuation).
+  std::string serialize() const;
+  void deserialize(const std::string& bytes);
+
+ private:
+  void contact_pass();
+  void hydro_pass();
+  void wall_pass();
+  void check_state() const;
+  Eigen::Vector3d core_support(std::size_t i, const Eigen::Vector3d& direction) const;
+
+  Scene scene_;
+  Derived derived_;
+  Shape shape_;
+  WaveField wave_;
+  std::vector<Eigen::Vector3d> samples_;
+  std::vector<Column> columns_;
+  NormalLaw normal_;
+  TangentialLaw tangential_;
+  DragModel drag_;
+  BroadPhase broad_;
+  FloeArrays floes_;
+  // Per-pair results of the contact pass (indexed like the pair list).
+  std::vector<Eigen::Vector3d> pair_force_, pair_torque_i_, pair_torque_j_;
+  std::vector<unsigned char> pair_active_, pair_below_;
+  std::vector<Eigen::Vector3d> f_prev_, tau_prev_;
+  std::mt19937_64 rng_;
+  double t_ = 0.0;
+  long steps_ = 0;
+  double inv_mass_ = 0.0, inv_lateral_ = 0.0, inv_axial_ = 0.0;
+  double runaway_speed_ = 0.0;
+  double feeder_last_row_x_ = 0.0;
+  long feeder_rows_ = 0;
+  StepStats stats_;
+};
+
+}  // namespace wavetank::twin

@@ -1,0 +1,348 @@
+#include "twin/twin.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/output.hpp"
+#include "twin/probes.hpp"
+#include "twin/simulation.hpp"
+
+namespace wavetank::twin {
+namespace {
+
+constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-1";
+// Feeder checks per wave period: frequent enough that rows enter at their spacing.
+constexpr int kFeedChecksPerPeriod = 20;
+// Thickness lines across the width (strip average, probes.hpp).
+constexpr int kProfileLines = 4;
+
+struct Accumulators {
+  std::vector<double> t, h, x0_t, x0;
+  double drift_sum = 0.0, drift_weight = 0.0;
+  double kinetic_max = 0.0;
+  long contact_samples = 0;
+  double contacts_per_floe_sum = 0.0;
+  double max_overlap = 0.0;
+};
+
+void put_vector(std::ostringstream& out, const std::vector<double>& v) {
+  const std::uint64_t n = v.size();
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(v.data()), n * sizeof(double));
+}
+
+std::string serialize(const Accumulators& a) {
+  std::ostringstream out(std::ios::binary);
+  put_vector(out, a.t);
+  put_vector(out, a.h);
+  put_vector(out, a.x0_t);
+  put_vector(out, a.x0);
+  const double scalars[] = {a.drift_sum,
+                            a.drift_weight,
+                            a.kinetic_max,
+                            static_cast<double>(a.contact_samples),
+                            a.contacts_per_floe_sum,
+                            a.max_overlap};
+  out.write(reinterpret_cast<const char*>(scalars), sizeof scalars);
+  return out.str();
+}
+
+Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
+  auto get = [&](void* p, std::size_t n) {
+    if (pos + n > s.size()) throw InputError("", "checkpoint", "truncated checkpoint");
+    std::memcpy(p, s.data() + pos, n);
+    pos += n;
+  };
+  auto vec = [&](std::vector<double>& v) {
+    std::uint64_t n = 0;
+    get(&n, sizeof n);
+    v.resize(n);
+    get(v.data(), n * sizeof(double));
+  };
+  Accumulators a;
+  vec(a.t);
+  vec(a.h);
+  vec(a.x0_t);
+  vec(a.x0);
+  double scalars[6];
+  get(scalars, sizeof scalars);
+  a.drift_sum = scalars[0];
+  a.drift_weight = scalars[1];
+  a.kinetic_max = scalars[2];
+  a.contact_samples = static_cast<long>(scalars[3]);
+  a.contacts_per_floe_sum = scalars[4];
+  a.max_overlap = scalars[5];
+  return a;
+}
+
+void write_checkpoint(const std::string& path, const Scene& scene, const Simulation& sim,
+                      const Accumulators& acc) {
+  const std::string body = sim.serialize();
+  const std::string probes = serialize(acc);
+  std::ostringstream out(std::ios::binary);
+  out << kCheckpointMagic << '\n' << scene.name << '\n';
+  const std::uint64_t sizes[2] = {body.size(), probes.size()};
+  out.write(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  out << body << probes;
+  write_text_atomic(path, out.str());
+}
+
+void read_checkpoint(const std::string& path, const Scene& scene, Simulation& sim,
+                     Accumulators& acc) {
+  const std::string data = read_file_text(path);
+  std::istringstream in(data);
+  std::string magic, name;
+  std::getline(in, magic);
+  std::getline(in, name);
+  if (magic != kCheckpointMagic) throw InputError(path, "", "not a twin checkpoint");
+  if (name != scene.name) {
+    throw InputError(path, "", "checkpoint of scene '" + name + "', not '" + scene.name + "'");
+  }
+  std::size_t pos = magic.size() + name.size() + 2;
+  std::uint64_t sizes[2];
+  if (pos + sizeof sizes > data.size()) throw InputError(path, "", "truncated checkpoint");
+  std::memcpy(sizes, data.data() + pos, sizeof sizes);
+  pos += sizeof sizes;
+  if (pos + sizes[0] + sizes[1] > data.size()) throw InputError(path, "", "truncated checkpoint");
+  sim.deserialize(data.substr(pos, sizes[0]));
+  std::size_t p2 = 0;
+  acc = deserialize_accumulators(data.substr(pos + sizes[0], sizes[1]), p2);
+}
+
+void write_vtp(const std::string& path, const Simulation& sim) {
+  const auto& f = sim.floes();
+  std::ostringstream o;
+  o.precision(9);
+  const std::size_t n = f.size();
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
+       "byte_order=\"LittleEndian\">\n"
+       "<PolyData><Piece NumberOfPoints=\""
+    << n << "\" NumberOfVerts=\"" << n << "\">\n<PointData Vectors=\"velocity_m_per_s\">\n";
+  auto vec_array = [&](const char* name, auto get) {
+    o << "<DataArray type=\"Float64\" Name=\"" << name
+      << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d v = get(i);
+      o << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
+    }
+    o << "</DataArray>\n";
+  };
+  vec_array("velocity_m_per_s", [&](std::size_t i) { return f.v[i]; });
+  vec_array("axis",
+            [&](std::size_t i) { return Eigen::Vector3d(f.q[i].toRotationMatrix().col(2)); });
+  vec_array("body_x",
+            [&](std::size_t i) { return Eigen::Vector3d(f.q[i].toRotationMatrix().col(0)); });
+  o << "<DataArray type=\"Float64\" Name=\"size_m\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << sim.scene().floes.size_m << '\n';
+  o << "</DataArray>\n<DataArray type=\"Float64\" Name=\"thickness_m\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << sim.shape().thickness_m() << '\n';
+  o << "</DataArray>\n<DataArray type=\"Int32\" Name=\"shape\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << static_cast<int>(sim.shape().kind) << '\n';
+  o << "</DataArray>\n</PointData>\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i)
+    o << f.x[i].x() << ' ' << f.x[i].y() << ' ' << f.x[i].z() << '\n';
+  o << "</DataArray></Points>\n<Verts><DataArray type=\"Int64\" Name=\"connectivity\" "
+       "format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i << '\n';
+  o << "</DataArray><DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) o << i + 1 << '\n';
+  o << "</DataArray></Verts>\n</Piece></PolyData></VTKFile>\n";
+  write_text_atomic(path, o.str());
+}
+
+long steps_for(double interval_s, double dt) {
+  return std::max(1L, static_cast<long>(std::llround(interval_s / dt)));
+}
+
+}  // namespace
+
+nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const int previous_threads = omp_get_max_threads();
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  struct RestoreThreads {
+    int n;
+    ~RestoreThreads() { omp_set_num_threads(n); }
+  } restore{previous_threads};
+
+  Simulation sim(scene);
+  const Derived& d = sim.derived();
+  const double dt = d.dt_s;
+  Accumulators acc;
+  if (!options.resume_path.empty()) {
+    read_checkpoint(options.resume_path, scene, sim, acc);  // forces restored, not recomputed
+  } else {
+    sim.place_initial_cover();
+    sim.compute_forces();
+  }
+  nlohmann::json warnings = nlohmann::json::array();
+  const double period = sim.wave().period_s();
+  const long total = static_cast<long>(std::ceil(scene.run.duration_s / dt - 1e-9));
+  const long stop =
+      options.stop_after_s > 0
+          ? std::min(total, static_cast<long>(std::llround(options.stop_after_s / dt)))
+          : total;
+  const long probe_every = steps_for(scene.probes.interval_s, dt);
+  const long feed_every = steps_for(period / kFeedChecksPerPeriod, dt);
+  const long vtk_every =
+      steps_for(options.vtk_every_s > 0 ? options.vtk_every_s : scene.probes.interval_s, dt);
+  const long checkpoint_every =
+      options.checkpoint_every_s > 0 ? steps_for(options.checkpoint_every_s, dt) : 0;
+  if (!options.vtk_dir.empty()) ensure_directory(options.vtk_dir);
+  const double ramp_end = scene.wave.ramp_periods * period;
+  const double x_from =
+      scene.probes.x_from_m < scene.probes.x_to_m ? scene.probes.x_from_m : scene.domain.x_min_m;
+  const double x_to =
+      scene.probes.x_from_m < scene.probes.x_to_m ? scene.probes.x_to_m : scene.domain.barrier_x_m;
+  const double smoothing =
+      scene.probes.smoothing_m > 0 ? scene.probes.smoothing_m : 2.0 * scene.floes.size_m;
+  const double cover = (scene.supply.feeder ? scene.supply.feeder_concentration
+                                            : std::max(scene.supply.initial_concentration, 1e-9)) *
+                       sim.shape().thickness_m();
+
+  Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
+  while (sim.steps() < stop) {
+    if (scene.supply.feeder && sim.steps() % feed_every == 0) {
+      sim.feed();  // new floes start with zero force: their first half kick is a free drift
+    }
+    sim.step();
+    const long s = sim.steps();
+    // Free-floe drift: time-weighted mean x velocity of wet floes touching nothing.
+    if (sim.time_s() > ramp_end) {
+      const auto& f = sim.floes();
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        if (!f.in_contact[i] && !f.fixed[i] && f.x[i].z() < sim.shape().margin_m) {
+          acc.drift_sum += f.v[i].x() * dt;
+          acc.drift_weight += dt;
+        }
+      }
+    }
+    if (s % probe_every == 0) {
+      const Profile p =
+          thickness_profile(sim, scene.probes.points, x_from, x_to, smoothing, kProfileLines);
+      const RaftedZone z = rafted_zone(p, cover, scene.floes.size_m);
+      acc.t.push_back(sim.time_s());
+      acc.h.push_back(z.thickness_m);
+      if (z.present) {
+        acc.x0_t.push_back(sim.time_s());
+        acc.x0.push_back(z.x0_m);
+      }
+      acc.kinetic_max = std::max(acc.kinetic_max, sim.kinetic_energy_j());
+      acc.contacts_per_floe_sum +=
+          sim.floes().size() ? 2.0 * sim.last_stats().contacts / sim.floes().size() : 0.0;
+      ++acc.contact_samples;
+      acc.max_overlap = std::max(acc.max_overlap, sim.last_stats().max_overlap_m);
+      std::ostringstream detail;
+      detail << "t " << sim.time_s() << " s, " << sim.floes().size() << " floes";
+      progress.update(sim.time_s(), detail.str());
+    }
+    if (!options.vtk_dir.empty() && s % vtk_every == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "frame_%06ld.vtp", s / vtk_every);
+      write_vtp((std::filesystem::path(options.vtk_dir) / name).string(), sim);
+    }
+    if (checkpoint_every > 0 && !options.checkpoint_path.empty() && s % checkpoint_every == 0) {
+      write_checkpoint(options.checkpoint_path, scene, sim, acc);
+    }
+  }
+  progress.finish();
+
+  nlohmann::json out;
+  const Profile final_profile =
+      thickness_profile(sim, scene.probes.points, x_from, x_to, smoothing, kProfileLines);
+  const double window = scene.probes.plateau_window_s > 0 ? scene.probes.plateau_window_s
+                                                          : 0.25 * scene.run.duration_s;
+  const Plateau pl = plateau(acc.t, acc.h, window, scene.probes.plateau_tolerance);
+  out["equilibrium_thickness_m"] = pl.mean_m;
+  out["equilibrium_thickness_sd_m"] = pl.sd_m;
+  out["equilibrium_reached"] = pl.reached;
+  out["plateau"] = {{"window_s", pl.window_s},
+                    {"relative_change", pl.relative_change},
+                    {"tolerance", scene.probes.plateau_tolerance}};
+  if (!pl.reached) {
+    std::ostringstream w;
+    w << "no plateau: the rafted-zone thickness changed by " << 100 * pl.relative_change
+      << " % over the last " << window << " s (tolerance " << 100 * scene.probes.plateau_tolerance
+      << " %); equilibrium_thickness_m is the mean over that window";
+    warnings.push_back(w.str());
+  }
+  out["profile"] = {{"x_m", final_profile.x_m}, {"thickness_m", final_profile.thickness_m}};
+  out["thickness_history"] = {{"t_s", acc.t}, {"h_m", acc.h}};
+  out["boundary"] = {{"t_s", acc.x0_t}, {"x0_m", acc.x0}};
+  // Upwave advance of x0 over the second half of the record (after the zone has formed).
+  std::vector<double> bt, bx;
+  for (std::size_t i = 0; i < acc.x0_t.size(); ++i) {
+    if (acc.x0_t[i] >= 0.5 * sim.time_s()) {
+      bt.push_back(acc.x0_t[i]);
+      bx.push_back(acc.x0[i]);
+    }
+  }
+  const double slope = trend(bt, bx);
+  out["boundary_speed_m_per_s"] =
+      std::isfinite(slope) ? nlohmann::json(-slope) : nlohmann::json(nullptr);
+  if (!std::isfinite(slope))
+    warnings.push_back("no rafted zone long enough to measure a boundary speed");
+  out["drift_speed_m_per_s"] = acc.drift_weight > 0
+                                   ? nlohmann::json(acc.drift_sum / acc.drift_weight)
+                                   : nlohmann::json(nullptr);
+  if (acc.drift_weight <= 0)
+    warnings.push_back("no free floe after the ramp: drift speed not measured");
+  out["floes"] = sim.floes().size();
+  out["steps"] = sim.steps();
+  out["dt_s"] = dt;
+  out["simulated_s"] = sim.time_s();
+  const double wave_steepness =
+      2.0 * scene.wave.amplitude_m * d.wave_number_rad_per_m / (2.0 * 3.14159265358979323846);
+  const double depth = scene.domain.water_depth_m;
+  const double miche =
+      0.142 * (std::isinf(depth) ? 1.0 : std::tanh(d.wave_number_rad_per_m * depth));
+  if (wave_steepness > miche)
+    warnings.push_back(
+        "wave steeper than the Miche breaking limit H/lambda = 0.142 tanh kh: linear kinematics "
+        "are outside their range");
+  if (acc.max_overlap > 0.05 * sim.shape().thickness_m()) {
+    std::ostringstream w;
+    w << "largest contact overlap " << 100 * acc.max_overlap / sim.shape().thickness_m()
+      << " % of the floe thickness (soft contacts: raise stiffness for accuracy)";
+    warnings.push_back(w.str());
+  }
+  out["settings"] = {{"fidelity", fidelity_name(scene.fidelity)},
+                     {"dispersion", std::isinf(depth) ? "deep" : "finite_depth"},
+                     {"wave_number_rad_per_m", d.wave_number_rad_per_m},
+                     {"kh", std::isinf(depth) ? nlohmann::json(nullptr)
+                                              : nlohmann::json(d.wave_number_rad_per_m * depth)},
+                     {"floe_mass_kg", d.mass.mass_kg},
+                     {"floe_volume_m3", d.mass.volume_m3},
+                     {"contact_stiffness_n_per_m", d.stiffness_n_per_m},
+                     {"contact_damping_ratio", d.damping_ratio},
+                     {"collision_time_s", d.collision_time_s},
+                     {"dt_limit_s", d.limit.dt_limit_s},
+                     {"dt_limited_by", d.limit.limited_by},
+                     {"dt_mode", scene.run.dt_s ? "fixed" : "auto"},
+                     {"still_water_draft_m", d.equilibrium_draft_m},
+                     {"stokes_drift_surface_m_per_s", sim.wave().stokes_drift_m_per_s()},
+                     {"domain_length_m", scene.domain.barrier_x_m - scene.domain.x_min_m},
+                     {"domain_width_m", scene.domain.width_m},
+                     {"duration_s", scene.run.duration_s},
+                     {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()}};
+  out["contacts"] = {
+      {"mean_per_floe",
+       acc.contact_samples ? acc.contacts_per_floe_sum / acc.contact_samples : 0.0},
+      {"max_overlap_m", acc.max_overlap},
+      {"max_overlap_fraction_of_thickness", acc.max_overlap / sim.shape().thickness_m()}};
+  out["energy"] = {{"kinetic_final_j", sim.kinetic_energy_j()}, {"kinetic_max_j", acc.kinetic_max}};
+  out["warnings"] = warnings;
+  out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace wavetank::twin
