@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -34,6 +35,8 @@ constexpr double kTable1NoiseM = 3e-4;
 constexpr double kTable1DriftMPerS = 2e-6;
 constexpr double kTable1QuantumV = 20.0 / 65536.0;
 constexpr double kTable1SecondHarmonic = 0.02;
+// Beyond this kh the flap transfer function uses its exponential asymptote.
+constexpr double kFlapAsymptoticKh = 20.0;
 // Significant digits in the CSV: enough that rounding stays far below the noise.
 constexpr int kCsvDigits = 9;
 
@@ -70,6 +73,21 @@ double incident_amplitude(const SynthOptions& o, double k) {
   auto [p, ec] = std::from_chars(b, e, stroke);
   if (ec != std::errc() || p != e) stroke = paddle_stroke_m(o.paddle_stroke);
   return 0.5 * stroke * flap_height_per_stroke(k * o.water_depth_m);
+}
+
+// Shortest decimal that reads back to the same double, as a YAML scalar (yaml-cpp would
+// write 17 digits: 0.51500000000000001).
+YAML::Node yaml_number(double v) {
+  char buf[32];
+  auto* end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return YAML::Node(std::string(buf, end));
+}
+
+YAML::Node yaml_numbers(const std::vector<double>& values) {
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (double v : values) list.push_back(yaml_number(v));
+  list.SetStyle(YAML::EmitterStyle::Flow);
+  return list;
 }
 
 std::string relative_path(const std::string& target, const std::string& from_dir) {
@@ -116,7 +134,9 @@ void validate(const SynthOptions& o) {
 }  // namespace
 
 double flap_height_per_stroke(double kh) {
-  if (kh > 50.0) return 2.0;  // deep-water limit of the expression
+  // Deep water: sinh kh ~ cosh kh ~ e^kh / 2 gives 2 (kh - 1) / kh to a relative 1/sinh(kh)
+  // (< 1e-8 beyond kh = 20), and avoids sinh(2 kh) overflowing.
+  if (kh > kFlapAsymptoticKh) return 2.0 * (kh - 1.0) / kh;
   return 4.0 * (std::sinh(kh) / kh) * (kh * std::sinh(kh) - std::cosh(kh) + 1.0) /
          (std::sinh(2.0 * kh) + 2.0 * kh);
 }
@@ -278,9 +298,9 @@ nlohmann::json write_synthetic_run(const SynthOptions& o) {
       fs::exists(run_path) ? YAML::LoadFile(run_path.string()) : YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
   root["id"] = o.id;
-  root["water_depth_m"] = o.water_depth_m;
+  root["water_depth_m"] = yaml_number(o.water_depth_m);
   YAML::Node wave(YAML::NodeType::Map);
-  wave["frequency_hz"] = o.frequency_hz;
+  wave["frequency_hz"] = yaml_number(o.frequency_hz);
   wave["paddle_stroke"] = o.paddle_stroke;
   root["wave"] = wave;
   YAML::Node tr(YAML::NodeType::Map);
@@ -289,29 +309,24 @@ nlohmann::json write_synthetic_run(const SynthOptions& o) {
   tr["units"] = o.units;
   if (o.units == "volt") tr["calibration"] = relative_path(o.calibration, o.out_dir);
   if (o.kind == "pressure") {
-    YAML::Node d(YAML::NodeType::Sequence);
-    for (double v : z) d.push_back(v);
-    tr["depth_m"] = d;
+    const bool same = std::all_of(z.begin(), z.end(), [&](double v) { return v == z[0]; });
+    tr["depth_m"] = same ? yaml_number(z[0]) : yaml_numbers(z);
   }
-  YAML::Node xs(YAML::NodeType::Sequence);
-  for (double v : x) xs.push_back(v);
-  tr["x_m"] = xs;
-  tr["depth_m"].SetStyle(YAML::EmitterStyle::Flow);
-  tr["x_m"].SetStyle(YAML::EmitterStyle::Flow);
+  tr["x_m"] = yaml_numbers(x);
   root["transducers"] = tr;
-  if (o.water_density_kg_m3 != 1000.0) root["water_density_kg_m3"] = o.water_density_kg_m3;
+  if (o.water_density_kg_m3 != 1000.0)
+    root["water_density_kg_m3"] = yaml_number(o.water_density_kg_m3);
   if (!root["floes"]) {
     YAML::Node f(YAML::NodeType::Map);
     f["shape"] = "square";
-    f["size_m"] = 0.05;
-    f["thickness_m"] = 0.006;
-    f["density_kg_m3"] = 900.0;
-    f["friction"] = 0.0;
+    f["size_m"] = yaml_number(0.05);  // PHYSICS.md s. 4: 5 cm plastic squares, 6 mm thick
+    f["thickness_m"] = yaml_number(0.006);
+    f["density_kg_m3"] = yaml_number(900.0);  // not given in the paper: 900 assumed
+    f["friction"] = yaml_number(0.0);
     root["floes"] = f;
   }
-  if (!root["barrier_x_m"]) root["barrier_x_m"] = o.barrier_x_m;
+  if (!root["barrier_x_m"]) root["barrier_x_m"] = yaml_number(o.barrier_x_m);
   YAML::Emitter emitter;
-  emitter.SetDoublePrecision(12);
   emitter << root;
   write_text_atomic(run_path.string(),
                     std::string("# written by wavetank synth waves\n") + emitter.c_str() + "\n");

@@ -1,1 +1,10 @@
-# Tests of src/transducers land with the part.
+# Transducer part (issue 3): unit tests of each processing step against analytic truth, and
+# end-to-end tests of `wavetank waves` on runs written by `wavetank synth waves`.
+wavetank_add_test(test_transducers_steps
+  SOURCES test_records.cpp test_spectral.cpp test_array_fit.cpp test_statistics.cpp test_synth.cpp
+  LIBS wavetank_transducers
+  LABELS transducers)
+wavetank_add_test(test_transducers_cli
+  SOURCES test_waves_cli.cpp
+  LIBS wavetank_transducers
+  LABELS transducers e2e)

@@ -1,0 +1,131 @@
+// Steps 2-4: FFT grid, steady window, frequency refinement, harmonic fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "transducers/spectral.hpp"
+#include "waves/dispersion.hpp"
+
+using namespace wavetank::transducers;
+using wavetank::waves::kPi;
+
+namespace {
+std::vector<double> times(std::size_t n, double dt) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = double(i) * dt;
+  return t;
+}
+}  // namespace
+
+TEST(Spectral, FftGridAndRoundTrip) {
+  const std::size_t n = 1000;
+  const double dt = 0.02;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = std::cos(2 * kPi * 7.0 * double(i) / double(n)) + 0.25;
+  RealFft fft(n);
+  auto bins = fft.forward(x.data());
+  EXPECT_NEAR(bins[7].real(), 0.5 * n, 1e-9 * n);  // a cosine on bin 7: n/2 there, nothing else
+  EXPECT_NEAR(bins[0].real(), 0.25 * n, 1e-9 * n);
+  EXPECT_NEAR(std::abs(bins[8]), 0.0, 1e-9 * n);
+  EXPECT_DOUBLE_EQ(bin_frequency_hz(7, n, dt), 7.0 / (n * dt));
+  auto back = fft.inverse(bins);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(back[i], x[i], 1e-13);
+}
+
+TEST(Spectral, WelchPsdIntegratesToVariance) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 0.5);
+  std::vector<double> x(1 << 16);
+  for (double& v : x) v = g(rng);
+  const double dt = 0.01;
+  auto psd = welch_psd(x, dt, 1024);
+  double var = 0.0;
+  for (double p : psd) var += p / (1024 * dt);
+  // Parseval for white noise: sum PSD df = sigma^2 = 0.25; 127 averaged segments -> ~1 % scatter.
+  EXPECT_NEAR(var, 0.25, 0.01);
+}
+
+TEST(Spectral, FrequencyRefinedFarBelowOneBin) {
+  const double dt = 0.02, f = 0.8613;
+  const std::size_t n = 6000;  // 120 s: one bin is 1/120 Hz
+  auto t = times(n, dt);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g(0.0, 0.002);
+  std::vector<std::vector<double>> ch(3, std::vector<double>(n));
+  for (int c = 0; c < 3; ++c) {
+    for (std::size_t i = 0; i < n; ++i) ch[c][i] = 0.02 * std::cos(2 * kPi * f * t[i] - c) + g(rng);
+  }
+  const double coarse = coarse_peak_frequency_hz(ch[0], dt);
+  EXPECT_NEAR(coarse, f, 0.5 / (8192 * dt));  // parabolic peak within half a Welch bin
+  const double fine = refine_frequency_hz(ch, t, 0, n, coarse);
+  // Cramer-Rao: sigma_f = sqrt(12/(eta N^3))/(2 pi dt) with eta = 3 x 50 -> 2.6e-6 Hz; 5 sigma.
+  EXPECT_NEAR(fine, f, 1.3e-5);
+}
+
+TEST(Spectral, HarmonicFitRecoversAmplitudesAndPhases) {
+  const double dt = 0.02, f = 0.9;
+  const std::size_t n = 5000;
+  auto t = times(n, dt);
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = 2 * kPi * f * t[i];
+    x[i] = 0.003 + 1e-4 * t[i] + 0.02 * std::cos(w - 0.4) + 0.004 * std::cos(2 * w + 1.0) +
+           0.001 * std::sin(3 * w);
+  }
+  HarmonicBasis basis(t, 0, n, f, 3);
+  HarmonicFit fit = basis.fit(x);
+  // Noise-free data in the model: the LS fit is exact to rounding.
+  EXPECT_NEAR(std::abs(fit.amplitude[0]), 0.02, 1e-12);
+  EXPECT_NEAR(std::arg(fit.amplitude[0]), 0.4, 1e-9);  // x = |a| cos(w t - arg a)
+  EXPECT_NEAR(std::abs(fit.amplitude[1]), 0.004, 1e-12);
+  EXPECT_NEAR(std::arg(fit.amplitude[1]), -1.0, 1e-9);
+  EXPECT_NEAR(std::abs(fit.amplitude[2]), 0.001, 1e-12);
+  EXPECT_NEAR(fit.residual_variance, 0.0, 1e-20);
+}
+
+TEST(Spectral, HarmonicFitVarianceMatchesNoise) {
+  const double dt = 0.02, f = 0.9, sigma = 0.01;
+  const std::size_t n = 4000;
+  auto t = times(n, dt);
+  HarmonicBasis basis(t, 0, n, f, 2);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g(0.0, sigma);
+  double predicted = 0.0, scatter = 0.0;
+  const int trials = 400;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = 0.05 * std::cos(2 * kPi * f * t[i]) + g(rng);
+    HarmonicFit fit = basis.fit(x);
+    predicted += fit.variance[0] / trials;
+    scatter += std::norm(fit.amplitude[0] - std::complex<double>(0.05, 0.0)) / trials;
+  }
+  // var(Re)+var(Im) = 2 sigma^2 / (N/2)... the fit's own estimate must match the scatter of
+  // 400 trials (relative sampling error sqrt(1/400) = 5 %; 15 % is 3 sigma).
+  EXPECT_NEAR(scatter / predicted, 1.0, 0.15);
+  EXPECT_NEAR(predicted, 4 * sigma * sigma / n, 0.05 * predicted);  // analytic 2 x 2 sigma^2/N
+}
+
+TEST(Spectral, SteadyWindowExcludesRamps) {
+  const double dt = 0.02, f = 0.86, ramp = 10.0, duration = 120.0;
+  const std::size_t n = std::size_t(duration / dt) + 1;
+  std::vector<std::vector<double>> ch(2, std::vector<double>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = double(i) * dt;
+    const double up = std::clamp(t / ramp, 0.0, 1.0),
+                 down = std::clamp((duration - t) / ramp, 0.0, 1.0);
+    const double g = 0.25 * (1 - std::cos(kPi * up)) * (1 - std::cos(kPi * down));
+    ch[0][i] = g * std::cos(2 * kPi * f * t);
+    ch[1][i] = 0.5 * g * std::sin(2 * kPi * f * t);
+  }
+  SteadyWindow w = find_steady_window(ch, dt, f, 0.1, 8);
+  ASSERT_TRUE(w.found);
+  // The envelope exceeds 90 % of full only after about 0.8 of the ramp: the window must start
+  // after 0.7 ramp and end before the ramp down, and cover most of the steady part.
+  EXPECT_GT(double(w.begin) * dt, 0.7 * ramp);
+  EXPECT_LT(double(w.end) * dt, duration - 0.7 * ramp);
+  EXPECT_GT(double(w.end - w.begin) * dt, duration - 2 * ramp - 6.0);
+  SteadyWindow trimmed = trim_to_periods(w, dt, f);
+  const double periods = double(trimmed.end - trimmed.begin) * dt * f;
+  EXPECT_NEAR(periods, std::round(periods), 0.5 * dt * f);  // whole periods to one sample
+}
