@@ -159,7 +159,7 @@ TEST(FuzzRegression, FitGroupNameNotUtf8IsRefusedOrWrittenAsValidJson) {
   try {
     const auto fit = wavetank::theory::fit_table_json(wavetank::theory::read_fit_table(path));
     wavetank::write_json_atomic(dir.file("fit.json"), fit);
-    EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(dir.file("fit.json"))));
+    EXPECT_TRUE(nlohmann::json::accept(read_text(dir.file("fit.json"))));
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_NE(e.field().find("group"), std::string::npos) << e.what();
