@@ -1,3 +1,17 @@
-# Placeholder until this part lands: an empty interface target so apps/ can link to it.
-add_library(wavetank_video INTERFACE)
-target_link_libraries(wavetank_video INTERFACE wavetank_core)
+# Side-window video: camera/window calibration, frames, segmentation, thickness, boundary, and
+# the synthetic renderer. Depends on core only (DESIGN.md); GSL for the Student-t interval.
+add_library(wavetank_video
+  camera.cpp
+  calibration.cpp
+  frames.cpp
+  grid.cpp
+  segmentation.cpp
+  analysis.cpp
+  pipeline.cpp
+  synth.cpp
+)
+# SYSTEM: OpenCV 4.6 headers trip C++20 enum-arithmetic deprecation warnings that are not ours.
+target_include_directories(wavetank_video SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(wavetank_video
+  PUBLIC wavetank_core ${OpenCV_LIBS}
+  PRIVATE GSL::gsl wavetank_warnings)

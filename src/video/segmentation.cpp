@@ -1,0 +1,315 @@
+#include "video/segmentation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace wavetank::video {
+namespace {
+
+constexpr int kFitIterations = 4;          // labels settle after 2-3 refits on tank scenes
+constexpr double kSeedBand = 0.08;         // top/bottom fraction of the rows seeding air/water
+constexpr int kTargetSamplesPerSide = 96;  // fit on a ~96 x 96 subsample: ample for 6 terms
+constexpr int kMinClassSamples = 24;       // fewer samples cannot pin a quadratic field
+constexpr int kEdgeReach = 3;              // samples each side of an edge for its two levels
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+struct Sample {
+  float x, z;  // normalised [-1, 1]
+  std::array<float, 3> colour;
+  int label;  // 0 air, 1 water, 2 ice/unknown
+};
+
+int basis_size(int level) { return level == 0 ? 3 : (level == 1 ? 4 : 6); }
+
+void basis(float x, float z, int level, double* b) {
+  b[0] = 1.0;
+  b[1] = x;
+  b[2] = x * x;
+  if (level >= 1) b[3] = z;
+  if (level >= 2) {
+    b[4] = x * z;
+    b[5] = z * z;
+  }
+}
+
+struct Field {
+  int level = 0;
+  cv::Mat coef;  // basis_size x 3
+  std::array<float, 3> at(float x, float z) const {
+    double b[6];
+    basis(x, z, level, b);
+    std::array<float, 3> out{};
+    for (int c = 0; c < 3; ++c) {
+      double v = 0;
+      for (int k = 0; k < basis_size(level); ++k) v += b[k] * coef.at<double>(k, c);
+      out[c] = static_cast<float>(v);
+    }
+    return out;
+  }
+};
+
+bool fit_field(const std::vector<Sample>& samples, int label, bool allow_z, Field& field) {
+  float z_lo = 1e9f, z_hi = -1e9f;
+  int n = 0;
+  for (const auto& s : samples) {
+    if (s.label != label) continue;
+    ++n;
+    z_lo = std::min(z_lo, s.z);
+    z_hi = std::max(z_hi, s.z);
+  }
+  if (n < kMinClassSamples) return false;
+  // Only fit a z dependence the samples actually span; extrapolating a band's z curvature
+  // across the frame would invent background.
+  const float span = z_hi - z_lo;
+  field.level = !allow_z ? 0 : (span >= 0.5f ? 2 : (span >= 0.2f ? 1 : 0));
+  const int m = basis_size(field.level);
+  cv::Mat a(n, m, CV_64F), y(n, 3, CV_64F);
+  int r = 0;
+  for (const auto& s : samples) {
+    if (s.label != label) continue;
+    basis(s.x, s.z, field.level, a.ptr<double>(r));
+    for (int c = 0; c < 3; ++c) y.at<double>(r, c) = s.colour[c];
+    ++r;
+  }
+  return cv::solve(a, y, field.coef, cv::DECOMP_QR);
+}
+
+double distance(const std::array<float, 3>& p, const std::array<float, 3>& q) {
+  double s = 0;
+  for (int c = 0; c < 3; ++c) s += (p[c] - q[c]) * (p[c] - q[c]);
+  return std::sqrt(s);
+}
+
+// Squared distance of colour p (8-bit) to the segment a + t v, t in [0, 1].
+inline float segment_distance2(const uchar* p, const float* a, const float* v, float inv_vv) {
+  const float d0 = p[0] - a[0], d1 = p[1] - a[1], d2 = p[2] - a[2];
+  float t = (d0 * v[0] + d1 * v[1] + d2 * v[2]) * inv_vv;
+  t = std::clamp(t, 0.0f, 1.0f);
+  const float e0 = d0 - t * v[0], e1 = d1 - t * v[1], e2 = d2 - t * v[2];
+  return e0 * e0 + e1 * e1 + e2 * e2;
+}
+
+struct ColumnView {
+  const uchar* pixels;
+  const float* air;
+  const float* seg;
+  const float* inv;
+  float d(int i) const {
+    return std::sqrt(segment_distance2(pixels + 3 * i, air + 3 * i, seg + 3 * i, inv[i]));
+  }
+  float d2(int i) const {
+    return segment_distance2(pixels + 3 * i, air + 3 * i, seg + 3 * i, inv[i]);
+  }
+};
+
+// Sub-sample position where the contrast crosses half way between the background level (the
+// samples beyond the run start `i0` in direction `out`) and the ice level (from i0 inwards).
+float refine_edge(const ColumnView& col, int rows, int i0, int out) {
+  auto inside = [rows](int i) { return i >= 0 && i < rows; };
+  float lo = std::numeric_limits<float>::max(), hi = 0.0f;
+  int reach = 0;
+  for (int k = 1; k <= kEdgeReach && inside(i0 + out * k); ++k) {
+    lo = std::min(lo, col.d(i0 + out * k));
+    reach = k;
+  }
+  if (reach == 0) return static_cast<float>(i0) + 0.5f * out;  // ice reaches the grid end
+  for (int k = 0; k <= kEdgeReach && inside(i0 - out * k); ++k)
+    hi = std::max(hi, col.d(i0 - out * k));
+  const float level = 0.5f * (lo + hi);
+  int prev_pos = i0 + out * reach;
+  float prev = col.d(prev_pos);
+  for (int k = reach - 1; k >= -kEdgeReach && inside(i0 + out * k); --k) {
+    const int pos = i0 + out * k;
+    const float cur = col.d(pos);
+    if (cur >= level && prev < level) {
+      return static_cast<float>(prev_pos) - out * (level - prev) / (cur - prev);
+    }
+    prev = cur;
+    prev_pos = pos;
+  }
+  return static_cast<float>(i0) + 0.5f * out;
+}
+
+// Running median over `width` columns of the finite values (NaN columns stay NaN).
+void median_filter(std::vector<float>& v, int width) {
+  if (width < 3) return;
+  const int half = width / 2, n = static_cast<int>(v.size());
+  const std::vector<float> in = v;
+  float buf[64];
+  for (int j = 0; j < n; ++j) {
+    if (std::isnan(in[j])) continue;
+    int c = 0;
+    for (int k = std::max(0, j - half); k <= std::min(n - 1, j + half) && c < 64; ++k) {
+      if (!std::isnan(in[k])) buf[c++] = in[k];
+    }
+    std::nth_element(buf, buf + c / 2, buf + c);
+    v[j] = buf[c / 2];
+  }
+}
+
+}  // namespace
+
+BackgroundModel fit_background(const cv::Mat& rect, const SegmentationOptions& options) {
+  CV_Assert(rect.type() == CV_8UC3);
+  const int columns = rect.rows, rows = rect.cols;  // transposed layout (grid.hpp)
+  const int sj = std::max(1, columns / kTargetSamplesPerSide);
+  const int si = std::max(1, rows / kTargetSamplesPerSide);
+  std::vector<Sample> samples;
+  for (int j = 0; j < columns; j += sj) {
+    const uchar* p = rect.ptr<uchar>(j);
+    for (int i = 0; i < rows; i += si) {
+      Sample s;
+      s.x = columns > 1 ? 2.0f * j / (columns - 1) - 1.0f : 0.0f;
+      s.z = rows > 1 ? 1.0f - 2.0f * i / (rows - 1) : 0.0f;
+      for (int c = 0; c < 3; ++c) s.colour[c] = p[3 * i + c];
+      s.label = i < kSeedBand * rows ? 0 : (i > (1.0 - kSeedBand) * rows ? 1 : 2);
+      samples.push_back(s);
+    }
+  }
+  Field air, water;
+  double threshold = options.min_contrast, noise = 0.0;
+  for (int it = 0; it < kFitIterations; ++it) {
+    if (!fit_field(samples, 0, it > 0, air) || !fit_field(samples, 1, it > 0, water)) {
+      throw NumericalError("no usable air or water background in the frame",
+                           "the top and bottom of the window must show background (air above, "
+                           "water below the pile); check the camera file's window homography");
+    }
+    std::vector<float> best;
+    best.reserve(samples.size());
+    std::vector<std::array<double, 2>> dist(samples.size());
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const auto& s = samples[k];
+      dist[k] = {distance(s.colour, air.at(s.x, s.z)), distance(s.colour, water.at(s.x, s.z))};
+      if (s.label != 2) best.push_back(static_cast<float>(std::min(dist[k][0], dist[k][1])));
+    }
+    std::nth_element(best.begin(), best.begin() + best.size() / 2, best.end());
+    noise = best[best.size() / 2];
+    threshold = std::max(options.min_contrast, options.noise_factor * noise);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      auto& s = samples[k];
+      const double da = dist[k][0], dw = dist[k][1];
+      if (std::min(da, dw) > threshold) {
+        s.label = 2;
+      } else {
+        s.label = da <= dw ? 0 : 1;
+      }
+    }
+  }
+  BackgroundModel m;
+  m.threshold = threshold;
+  m.noise_l2 = noise;
+  for (const auto& s : samples) {
+    (s.label == 0 ? m.air_samples : (s.label == 1 ? m.water_samples : m.ice_samples))++;
+  }
+  m.air.create(columns, rows, CV_32FC3);
+  m.water.create(columns, rows, CV_32FC3);
+  m.segment.create(columns, rows, CV_32FC3);
+  m.inv_length2.create(columns, rows, CV_32F);
+  for (int j = 0; j < columns; ++j) {
+    float* a = m.air.ptr<float>(j);
+    float* w = m.water.ptr<float>(j);
+    float* v = m.segment.ptr<float>(j);
+    float* inv = m.inv_length2.ptr<float>(j);
+    const float x = columns > 1 ? 2.0f * j / (columns - 1) - 1.0f : 0.0f;
+    for (int i = 0; i < rows; ++i) {
+      const float z = rows > 1 ? 1.0f - 2.0f * i / (rows - 1) : 0.0f;
+      const auto ca = air.at(x, z), cw = water.at(x, z);
+      float vv = 0;
+      for (int c = 0; c < 3; ++c) {
+        a[3 * i + c] = ca[c];
+        w[3 * i + c] = cw[c];
+        v[3 * i + c] = cw[c] - ca[c];
+        vv += v[3 * i + c] * v[3 * i + c];
+      }
+      inv[i] = vv > 1e-6f ? 1.0f / vv : 0.0f;
+    }
+  }
+  return m;
+}
+
+void ice_distance(const cv::Mat& rect, const BackgroundModel& m, cv::Mat& out) {
+  out.create(rect.rows, rect.cols, CV_32F);
+  for (int j = 0; j < rect.rows; ++j) {
+    ColumnView col{rect.ptr<uchar>(j), m.air.ptr<float>(j), m.segment.ptr<float>(j),
+                   m.inv_length2.ptr<float>(j)};
+    float* o = out.ptr<float>(j);
+    for (int i = 0; i < rect.cols; ++i) o[i] = col.d(i);
+  }
+}
+
+void find_edges(const cv::Mat& rect, const BackgroundModel& m, const SegmentationOptions& o,
+                ColumnEdges& edges, const cv::Mat& bottom_source,
+                const BackgroundModel* bottom_model) {
+  const int columns = rect.rows, rows = rect.cols;
+  edges.top_row.assign(columns, kNaN);
+  edges.bottom_row.assign(columns, kNaN);
+  const float t2 = static_cast<float>(m.threshold * m.threshold);
+  const bool separate = !bottom_source.empty() && bottom_model != nullptr;
+  const cv::Mat& bsrc = separate ? bottom_source : rect;
+  const BackgroundModel& bm = separate ? *bottom_model : m;
+  const float bt2 = static_cast<float>(bm.threshold * bm.threshold);
+  const int min_run = std::max(1, o.min_run);
+  for (int j = 0; j < columns; ++j) {
+    ColumnView col{rect.ptr<uchar>(j), m.air.ptr<float>(j), m.segment.ptr<float>(j),
+                   m.inv_length2.ptr<float>(j)};
+    int run = 0, top_start = -1;
+    for (int i = 0; i < rows; ++i) {
+      run = col.d2(i) > t2 ? run + 1 : 0;
+      if (run >= min_run) {
+        top_start = i - min_run + 1;
+        break;
+      }
+    }
+    if (top_start < 0) continue;  // no ice in this column
+    ColumnView bcol{bsrc.ptr<uchar>(j), bm.air.ptr<float>(j), bm.segment.ptr<float>(j),
+                    bm.inv_length2.ptr<float>(j)};
+    run = 0;
+    int bottom_start = -1;
+    for (int i = rows - 1; i >= 0; --i) {
+      run = bcol.d2(i) > bt2 ? run + 1 : 0;
+      if (run >= min_run) {
+        bottom_start = i + min_run - 1;
+        break;
+      }
+    }
+    if (bottom_start < 0) continue;
+    const float top = refine_edge(col, rows, top_start, -1);
+    const float bottom = refine_edge(bcol, rows, bottom_start, +1);
+    if (!(bottom > top)) continue;
+    edges.top_row[j] = top;
+    edges.bottom_row[j] = bottom;
+  }
+  median_filter(edges.top_row, o.median_columns);
+  median_filter(edges.bottom_row, o.median_columns);
+}
+
+std::vector<float> find_waterline(const cv::Mat& rect, const BackgroundModel& m,
+                                  const ColumnEdges& edges) {
+  const int columns = rect.rows, rows = rect.cols;
+  std::vector<float> line(columns, kNaN);
+  for (int j = 0; j < columns; ++j) {
+    if (!std::isnan(edges.top_row[j])) continue;  // hidden behind the pile
+    const uchar* p = rect.ptr<uchar>(j);
+    const float* a = m.air.ptr<float>(j);
+    const float* v = m.segment.ptr<float>(j);
+    const float* inv = m.inv_length2.ptr<float>(j);
+    float prev_t = 0.0f;
+    for (int i = 0; i < rows; ++i) {
+      float t = 0;
+      for (int c = 0; c < 3; ++c) t += (p[3 * i + c] - a[3 * i + c]) * v[3 * i + c];
+      t *= inv[i];
+      if (t >= 0.5f && i > 0) {
+        line[j] = static_cast<float>(i - 1) + (0.5f - prev_t) / std::max(t - prev_t, 1e-6f);
+        break;
+      }
+      prev_t = t;
+    }
+  }
+  return line;
+}
+
+}  // namespace wavetank::video
