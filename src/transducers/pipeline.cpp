@@ -34,6 +34,8 @@ constexpr double kMicheCoefficient = 0.142;
 constexpr double kUrsellLinearLimit = 26.0;
 // k_array and k_dispersion disagreeing by more than 3 % is worth a warning (issue 3).
 constexpr double kKDisagreement = 0.03;
+// k_array and the dispersion k within 3 combined sigma are one k, measured twice.
+constexpr double kConsistentSigma = 3.0;
 // Channels with SNR below 20 dB are flagged: the accuracy targets assume at least that.
 constexpr double kLowSnrDb = 20.0;
 // A channel whose surface amplitude misfits the array model by more than 5 sigma and 5 %.
@@ -267,11 +269,24 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     const double k_edge = 0.999 * options.k_search * k_disp;
     if (rel_sd <= options.max_array_k_relative_sd &&
         std::abs(af.best.k_rad_per_m - k_disp) < k_edge) {
-      k_best = af.best.k_rad_per_m;
-      k_best_sd = af.k_sd_rad_per_m;
-      k_source = "array";
-      separation = af.best;
-      amplitude_sd = af.amplitude_sd_m;
+      const double z =
+          std::abs(af.best.k_rad_per_m - k_disp) / std::hypot(af.k_sd_rad_per_m, k_disp_sd);
+      if (z <= kConsistentSigma && k_disp_sd > 0.0) {
+        // Two consistent measurements of one k: the inverse-variance mean.
+        const double wa = 1.0 / (af.k_sd_rad_per_m * af.k_sd_rad_per_m);
+        const double wd = 1.0 / (k_disp_sd * k_disp_sd);
+        k_best = (wa * af.best.k_rad_per_m + wd * k_disp) / (wa + wd);
+        k_best_sd = 1.0 / std::sqrt(wa + wd);
+        k_source = "combined";
+      } else {
+        k_best = af.best.k_rad_per_m;
+        k_best_sd = af.k_sd_rad_per_m;
+        k_source = "array";
+        separation = af.best;
+        amplitude_sd = af.amplitude_sd_m;
+        warnings.push_back("k_array differs from the dispersion k by " + fmt(z, 3) +
+                           " sigma: the array k is used (current, depth error or nonlinearity?)");
+      }
     } else {
       warnings.push_back("k_array is poorly determined (1-sigma " + fmt(100 * rel_sd, 3) +
                          " %): the dispersion k is used");
@@ -304,12 +319,15 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
                          "): spacing near a multiple of half a wavelength?");
     }
     if (!std::isfinite(amplitude_sd)) amplitude_sd = 0.0;
-    if (k_source == "dispersion") {  // add the k uncertainty through |incident|(k)
+    if (k_source !=
+        "array") {  // at fixed k: scale by the misfit, add k's uncertainty via |incident|(k)
+      const int dof = int(2 * nfit) - 4;
+      const double scale = dof > 0 ? std::max(1.0, separation->chi2 / dof) : 1.0;
       const double dk = 1e-4 * k_best;
       const double da = (std::abs(separate(setup, k_best + dk).incident) -
                          std::abs(separate(setup, k_best - dk).incident)) /
                         (2 * dk);
-      amplitude_sd = std::hypot(amplitude_sd, da * k_best_sd);
+      amplitude_sd = std::hypot(amplitude_sd * std::sqrt(scale), da * k_best_sd);
     }
   } else {
     const std::size_t c = setup_channel.front();

@@ -68,7 +68,9 @@ TEST(WavesCli, Table1RunFiveInVolts) {
   Outcome o = synth_and_analyse(dir, "--table1-run 5");
   expect_accurate(o, "run5");
   const json& r = o.result;
-  EXPECT_EQ(r["wave_number_source"], "array");
+  // Array and dispersion agree (no current, depth known): their inverse-variance mean.
+  EXPECT_EQ(r["wave_number_source"], "combined");
+  EXPECT_LT(rel(r["wave_number_array_rad_per_m"], o.truth["wave_number_rad_per_m"]), kTolK);
   EXPECT_EQ(r["channels"].size(), 8u);
   // PHYSICS.md s. 4: k = 3.204 for run 5 (dispersion from 0.86 Hz, 0.515 m).
   EXPECT_NEAR(r["wave_number_dispersion_rad_per_m"].get<double>(), 3.204, 2e-3);
@@ -159,8 +161,10 @@ TEST(WavesCli, AcrossKhChannelsSpacingAndUnits) {
        true},
       // k 2 % off dispersion (e.g. a current or a depth error): the array must find the truth.
       {"k_off", "--k-factor 1.02 --reflection 0.1 --noise-m 1e-4", true},
-      // Noisy: SNR about 20 dB per sensor.
-      {"snr20", "--amplitude-m 0.01 --noise-m 7e-4 --reflection 0.1 --seed 7", true},
+      // Same with only 3 sensors spanning a third of a wavelength.
+      {"k_off3", "--k-factor 1.02 --reflection 0.1 --noise-m 1e-4 --x-m 12,12.27,12.6", true},
+      // Noisy: SNR 20 dB per sensor (pressure amplitude 5.4 mm, noise 3.8 mm / sqrt(100)).
+      {"snr20", "--amplitude-m 0.01 --noise-m 3.8e-4 --reflection 0.1 --seed 7", true},
   };
   for (const auto& c : cases) {
     ScratchDir dir;
