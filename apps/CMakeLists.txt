@@ -25,4 +25,4 @@ target_compile_definitions(wavetank PRIVATE WAVETANK_VERSION="${PROJECT_VERSION}
 target_link_libraries(wavetank PRIVATE
   wavetank_core wavetank_waves wavetank_theory wavetank_transducers wavetank_video
   wavetank_twin wavetank_report
-  CLI11::CLI11 OpenMP::OpenMP_CXX wavetank_warnings)
+  CLI11::CLI11 GSL::gsl OpenMP::OpenMP_CXX wavetank_warnings)

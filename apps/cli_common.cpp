@@ -20,7 +20,7 @@ std::string scalar_text(const nlohmann::json& v) {
     return out.str();
   }
   if (v.is_string()) return v.get<std::string>();
-  return v.dump();
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace

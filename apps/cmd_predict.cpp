@@ -40,6 +40,10 @@ void require_positive(const std::optional<double>& v, const std::string& option)
   if (v && !(*v > 0.0 && std::isfinite(*v))) fail(option, "expected a positive finite value");
 }
 
+void require_finite(double v, const std::string& option) {
+  if (!std::isfinite(v)) fail(option, "expected a finite value");
+}
+
 nlohmann::json predict(const PredictOptions& o) {
   using namespace waves;
   require_positive(o.amplitude_m, "--amplitude-m");
@@ -51,7 +55,12 @@ nlohmann::json predict(const PredictOptions& o) {
   require_positive(o.floe_thickness_m, "--floe-thickness-m");
   require_positive(o.kc_over_kr, "--kc-over-kr");
   require_positive(o.kc, "--kc");
-  if (!(o.floe_diameter_m > 0)) fail("--floe-diameter-m", "expected a positive value");
+  if (!(o.floe_diameter_m > 0) || !std::isfinite(o.floe_diameter_m)) {
+    fail("--floe-diameter-m", "expected a positive finite value");
+  }
+  require_finite(o.water_density, "--water-density-kg-m3");
+  require_finite(o.ice_density, "--ice-density-kg-m3");
+  if (o.drift_speed_m_per_s) require_finite(*o.drift_speed_m_per_s, "--drift-speed-m-per-s");
   if (!(o.porosity >= 0 && o.porosity < 1)) fail("--porosity", "expected a value in [0, 1)");
   if (!(o.friction_angle_deg >= 0 && o.friction_angle_deg < 90)) {
     fail("--friction-angle-deg", "expected an angle in [0, 90) degrees");

@@ -2,6 +2,7 @@
 // to the exit codes of DESIGN.md: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 
 #include <CLI/CLI.hpp>
+#include <gsl/gsl_errno.h>
 
 #include <cstdio>
 #include <exception>
@@ -15,6 +16,8 @@
 
 int main(int argc, char** argv) {
   using namespace wavetank;
+  // GSL's default handler calls abort(); every GSL call in src/ checks its status instead.
+  gsl_set_error_handler_off();
   CLI::App app{"wavetank: waves, pile thickness and a digital twin of pancake-ice rafting "
                "experiments, compared with Dai et al. (2004)"};
   app.set_version_flag("--version", std::string("wavetank ") + WAVETANK_VERSION);

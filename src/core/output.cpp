@@ -16,7 +16,8 @@ void write_text_atomic(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   fs::path target(path);
   fs::path dir = target.parent_path();
-  if (!dir.empty() && !fs::is_directory(dir)) {
+  std::error_code dir_ec;
+  if (!dir.empty() && !fs::is_directory(dir, dir_ec)) {
     throw InputError(path, "", "output directory '" + dir.string() + "' does not exist");
   }
   std::random_device rd;
@@ -66,13 +67,16 @@ nlohmann::json sanitized(const nlohmann::json& value) {
 }  // namespace
 
 void write_json_atomic(const std::string& path, const nlohmann::json& value) {
-  write_text_atomic(path, sanitized(value).dump(2) + "\n");
+  // Text from lab files may not be UTF-8 (a Latin-1 group name): replace such bytes with
+  // U+FFFD rather than fail, so the file is always valid JSON.
+  write_text_atomic(path, sanitized(value).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 void ensure_directory(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(path, ec);
-  if (ec || !std::filesystem::is_directory(path)) {
+  std::error_code query_ec;
+  if (ec || !std::filesystem::is_directory(path, query_ec)) {
     throw InputError(path, "", "cannot create output directory: " + ec.message());
   }
 }

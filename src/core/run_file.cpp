@@ -14,14 +14,24 @@ constexpr double kMaxWaterDepthM = 1.0e4;
 // Transducer records longer than a day are not a tank run.
 constexpr double kMaxPositionM = 1.0e5;
 
+// std::filesystem queries that report failure (e.g. ENAMETOOLONG) as "no" instead of throwing.
+bool is_directory_quiet(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec);
+}
+
+bool is_file_quiet(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
 std::string run_yaml_path(const std::string& path_or_dir) {
-  namespace fs = std::filesystem;
-  if (fs::is_directory(path_or_dir)) return (fs::path(path_or_dir) / "run.yaml").string();
+  if (is_directory_quiet(path_or_dir)) return (std::filesystem::path(path_or_dir) / "run.yaml").string();
   return path_or_dir;
 }
 
 void require_file(const YamlMap& map, const std::string& key, const std::string& resolved) {
-  if (!std::filesystem::exists(resolved)) map.fail(key, "file '" + resolved + "' does not exist");
+  if (!is_file_quiet(resolved)) map.fail(key, "file '" + resolved + "' does not exist or is not a file");
 }
 
 }  // namespace
@@ -29,7 +39,7 @@ void require_file(const YamlMap& map, const std::string& key, const std::string&
 RunSpec read_run(const std::string& path_or_dir) {
   RunSpec run;
   run.path = run_yaml_path(path_or_dir);
-  if (!std::filesystem::exists(run.path)) throw InputError(run.path, "", "run file does not exist");
+  if (!is_file_quiet(run.path)) throw InputError(run.path, "", "run file does not exist");
   run.dir = std::filesystem::path(run.path).parent_path().string();
   YamlMap root = YamlMap::load_file(run.path);
   run.id = root.text_or("id", std::filesystem::path(run.dir).filename().string());

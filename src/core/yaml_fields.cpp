@@ -192,7 +192,13 @@ std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
 
 void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    if (!it->first.IsScalar()) {
+      const int line = it->first.Mark().line;
+      throw InputError(file_, (prefix_.empty() ? std::string("top level") : prefix_) +
+                                  (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
+                       "a key must be a plain name, not a list or map");
+    }
+    const std::string key = it->first.Scalar();
     if (!used_.count(key)) fail(key, "unknown key");
   }
 }

@@ -91,7 +91,8 @@ std::string figure_name(const std::string& id) {
 }  // namespace
 
 std::vector<std::string> find_run_dirs(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw InputError(dir, "", "campaign directory does not exist");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "campaign directory does not exist");
   std::vector<std::string> dirs;
   for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
     if (it->is_regular_file() && it->path().filename() == "run.yaml") dirs.push_back(it->path().parent_path().string());
@@ -234,7 +235,8 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
            [&](const std::string& p) { draw_run(r, p); });
   }
   const std::string studies = o.studies_dir.empty() ? o.input_dir + "/studies" : o.studies_dir;
-  if (fs::is_directory(studies)) {
+  std::error_code studies_ec;
+  if (fs::is_directory(studies, studies_ec)) {
     std::vector<fs::path> pngs;
     for (const auto& e : fs::directory_iterator(studies)) {
       if (e.path().extension() == ".png") pngs.push_back(e.path());

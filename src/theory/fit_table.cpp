@@ -45,6 +45,7 @@ FitTable read_fit_table(const std::string& path) {
   const bool height = !t.has("amplitude_m");
   const bool wavelength = t.has("wavelength_m");
   FitTable table;
+  table.path = path;
   table.has_groups = t.has("group");
   for (std::size_t i = 0; i < t.rows(); ++i) {
     RaftingObservation r;
@@ -52,7 +53,18 @@ FitTable read_fit_table(const std::string& path) {
     r.wave_number_rad_per_m = wavelength ? kTwoPi / wave[i] : wave[i];
     r.floe_diameter_m = diameter[i];
     r.thickness_m = thickness[i];
+    // The regression variables must be finite: positive finite inputs can still overflow
+    // (k h = 1e200 * 1e200) or underflow to zero, and would give a silent NaN fit.
+    const double x = std::log10(r.amplitude_m * r.wave_number_rad_per_m * r.wave_number_rad_per_m *
+                                r.floe_diameter_m);
+    const double y = std::log10(r.wave_number_rad_per_m * r.thickness_m);
+    if (!std::isfinite(x) || !std::isfinite(y)) {
+      throw InputError(path, "line " + std::to_string(t.line_of_row[i]),
+                       "log10(S D') or log10(k h) is not finite: the values overflow or underflow "
+                       "double precision (check the units)");
+    }
     table.rows.push_back(r);
+    table.lines.push_back(t.line_of_row[i]);
     table.groups.push_back(table.has_groups ? t.text_column("group")[i] : "");
   }
   if (table.rows.size() < 3) {
@@ -87,7 +99,12 @@ nlohmann::json to_json(const LineFit& f) {
 nlohmann::json fit_table_json(const FitTable& table) {
   std::vector<double> x, y;
   regression_variables(table.rows, x, y);
-  nlohmann::json out = to_json(fit_line(x, y));
+  nlohmann::json out;
+  try {
+    out = to_json(fit_line(x, y));
+  } catch (const InputError& e) {
+    throw InputError(table.path, e.field(), e.problem());  // name the table, not just the fit
+  }
   out["x_definition"] = "log10(S D') = log10(A k^2 D)";
   out["y_definition"] = "log10(h') = log10(k h)";
   out["warnings"] = nlohmann::json::array();

@@ -15,6 +15,8 @@ namespace wavetank::theory {
 struct FitTable {
   std::vector<RaftingObservation> rows;
   std::vector<std::string> groups;  // empty strings when the table has no group column
+  std::vector<std::size_t> lines;   // file line of each row, for messages
+  std::string path;
   bool has_groups = false;
 };
 

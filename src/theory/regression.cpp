@@ -52,7 +52,10 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, dou
   const double ssr = syy - sse;
   fit.r2 = syy > 0.0 ? ssr / syy : 1.0;
   fit.f_statistic = sse > 0.0 ? ssr / s2 : INFINITY;
-  fit.f_critical_99 = gsl_cdf_fdist_Pinv(0.99, 1.0, dof);
+  // F(0.99; 1, v) = t(0.995; v)^2 exactly. gsl_cdf_fdist_Pinv itself fails to converge for
+  // many v >= 597 (and GSL's default handler aborts); the t quantile converges for every v.
+  const double t995 = gsl_cdf_tdist_Pinv(0.995, dof);
+  fit.f_critical_99 = t995 * t995;
 
   fit.fixed_slope = fixed_slope;
   double mc = 0.0;
