@@ -19,7 +19,7 @@
 namespace wavetank::fuzz {
 
 /// Known bugs awaiting a fix outside tests/ (docs/reliability.md, reproducers in
-/// tests/fuzz/known_crashes/ and tests/reliability/test_fuzz_regressions.cpp). Unless
+/// tests/fuzz/regressions/ and tests/reliability/test_fuzz_regressions.cpp). Unless
 /// WAVETANK_FUZZ_KNOWN_BUGS_FATAL is set they are tolerated, so a run goes on to find new
 /// ones; set it (cmake -DWAVETANK_FUZZ_KNOWN_BUGS_FATAL=ON) to check the fixes.
 inline constexpr bool kKnownBugsFatal = WAVETANK_FUZZ_KNOWN_BUGS_FATAL != 0;

@@ -200,6 +200,7 @@ TEST(BadInputBattery, FitTableOf599RowsIsFitted) {
   // Truth: F(1, 597) at 0.99 = t(597) at 0.995 squared = 2.58409^2 = 6.67752, checked
   // independently by P(F <= 6.67752) = 0.99000 (gsl_cdf_fdist_P); 1e-3 covers the 6 digits
   // quoted and any root-finder tolerance.
+  ASSERT_TRUE(j["f_critical_99"].is_number()) << "silent NaN: " << j["f_critical_99"];
   EXPECT_NEAR(j["f_critical_99"].get<double>(), 6.67752, 1e-3);
 }
 

@@ -63,7 +63,7 @@ TEST(FuzzRegression, YamlMapWithSequenceKeyIsInputError) {
 TEST(FuzzRegression, RunYamlWithSequenceKeyIsInputError) {
   ScratchDir dir;
   write_text(dir.file("run.yaml"),
-             read_text(source_path("tests/fuzz/known_crashes/run_file/sequence_key.yaml")));
+             read_text(source_path("tests/fuzz/regressions/run_file/sequence_key.yaml")));
   try {
     (void)wavetank::read_run(dir.path().string());
     ADD_FAILURE() << "a run.yaml with a sequence as key was accepted";
@@ -129,7 +129,7 @@ TEST(FuzzRegression, OverlongOutputPathIsInputError) {
 // Truth: 1e200 * 1e200 = inf in IEEE double, while A k^2 D = 1e-300*1e200*1e200*1e-100 = 1.
 TEST(FuzzRegression, FitTableOverflowIsRefusedNotSilentNaN) {
   const std::string path =
-      source_path("tests/fuzz/known_crashes/fit_table/overflow_silent_nan.csv");
+      source_path("tests/fuzz/regressions/fit_table/overflow_silent_nan.csv");
   bool silent_nan = false;
   try {
     const auto table = wavetank::theory::read_fit_table(path);
