@@ -32,6 +32,9 @@ constexpr double kBarrierMarginM = 0.01;
 constexpr double kBackgroundRefreshS = 2.0;
 // Shortest accepted ice run as a fraction of one floe thickness (see min_run).
 constexpr double kMinRunFloeFraction = 0.75;
+// Background inside a pile (seams, joints) is shorter than this fraction of a floe thickness;
+// a longer stretch of water ends the pile.
+constexpr double kMaxGapFloeFraction = 1.0;
 // The largest useful stride: beyond it a wave period holds too few frames to average.
 constexpr int kMaxStride = 1000;
 
@@ -246,6 +249,8 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
   seg.min_run =
       std::max(seg.min_run,
                static_cast<int>(std::floor(kMinRunFloeFraction * in.floe_thickness_m / g.dz_m)));
+  seg.max_gap = std::max(
+      2, static_cast<int>(std::lround(kMaxGapFloeFraction * in.floe_thickness_m / g.dz_m)));
   const double expected =
       m.frames_in_video > 0 ? std::min<double>(m.frames_in_video, last + 1.0) - first : 0.0;
   Progress progress("thickness", std::max(1.0, expected), o.verbosity);

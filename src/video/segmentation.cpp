@@ -253,6 +253,7 @@ void find_edges(const cv::Mat& rect, const BackgroundModel& m, const Segmentatio
   const BackgroundModel& bm = separate ? *bottom_model : m;
   const float bt2 = static_cast<float>(bm.threshold * bm.threshold);
   const int min_run = std::max(1, o.min_run);
+  const int max_gap = std::max(0, o.max_gap);
   for (int j = 0; j < columns; ++j) {
     ColumnView col{rect.ptr<uchar>(j), m.air.ptr<float>(j), m.segment.ptr<float>(j),
                    m.inv_length2.ptr<float>(j)};
@@ -267,12 +268,12 @@ void find_edges(const cv::Mat& rect, const BackgroundModel& m, const Segmentatio
     if (top_start < 0) continue;  // no ice in this column
     ColumnView bcol{bsrc.ptr<uchar>(j), bm.air.ptr<float>(j), bm.segment.ptr<float>(j),
                     bm.inv_length2.ptr<float>(j)};
-    run = 0;
-    int bottom_start = -1;
-    for (int i = rows - 1; i >= 0; --i) {
-      run = bcol.d2(i) > bt2 ? run + 1 : 0;
-      if (run >= min_run) {
-        bottom_start = i + min_run - 1;
+    int bottom_start = -1, gap = 0;
+    for (int i = top_start; i < rows; ++i) {
+      if (bcol.d2(i) > bt2) {
+        bottom_start = i;
+        gap = 0;
+      } else if (++gap > max_gap) {
         break;
       }
     }

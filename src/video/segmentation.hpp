@@ -11,9 +11,11 @@
 // and water at the waterline (and the meniscus line, shorter than `min_run` rows) are not ice.
 //
 // Interfaces: per column, the top of the topmost floe is the first run of at least `min_run`
-// ice samples from the top, the bottom of the bottommost floe the first such run from the
-// bottom; each edge is refined to sub-sample precision where the contrast crosses half way
-// between its background and ice levels (OpenLIF-style). Columns without ice give NaN.
+// ice samples from the top; the pile then continues downwards until more than `max_gap`
+// background samples in a row (floes in a pile touch; a bubble or a floe drifting below it
+// does not), and its last ice sample is the bottom of the bottommost floe. Each edge is refined to
+// sub-sample precision where the contrast crosses half way between its background and ice levels
+// (OpenLIF-style). Columns without ice give NaN.
 
 #include <opencv2/core.hpp>
 
@@ -42,6 +44,8 @@ struct SegmentationOptions {
   // Shortest run of ice samples accepted as a floe edge (rows); shorter runs are meniscus,
   // bubbles or noise.
   int min_run = 3;
+  // Longest run of background samples inside the pile (seams between floes, dark joints).
+  int max_gap = 4;
   // Columns in the running median that removes one- or two-column spikes (a bubble or a
   // droplet under the pile); edges of the pile itself span many columns and survive it.
   int median_columns = 7;
