@@ -7,6 +7,7 @@ add_library(wavetank_transducers
   statistics.cpp
   pipeline.cpp
   synth.cpp
+  static_calibration.cpp
 )
 target_link_libraries(wavetank_transducers
   PUBLIC wavetank_core wavetank_waves PkgConfig::FFTW3

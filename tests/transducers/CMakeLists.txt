@@ -5,6 +5,6 @@ wavetank_add_test(test_transducers_steps
   LIBS wavetank_transducers
   LABELS transducers)
 wavetank_add_test(test_transducers_cli
-  SOURCES test_waves_cli.cpp
+  SOURCES test_waves_cli.cpp test_calibrate_cli.cpp
   LIBS wavetank_transducers
   LABELS transducers e2e)
