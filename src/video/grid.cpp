@@ -63,7 +63,10 @@ void build_maps(const CameraModel& camera, const cv::Matx33d& h, const WorldGrid
       my.at<float>(j, i) = static_cast<float>(p.y);
     }
   }
-  cv::convertMaps(mx, my, map1, map2, CV_16SC2);
+  // remap reads the source along each output row: a row per z keeps those reads on one image
+  // line (cache friendly), and rectify() transposes the small result afterwards.
+  cv::Mat mxt = mx.t(), myt = my.t();
+  cv::convertMaps(mxt, myt, map1, map2, CV_16SC2);
   if (fx) *fx = mx;
   if (fy) *fy = my;
 }
@@ -124,10 +127,12 @@ WorldGrid make_grid(const CameraModel& camera, const GridOptions& o) {
   return g;
 }
 
-void rectify(const cv::Mat& frame, const WorldGrid& grid, cv::Mat& out, bool below_water) {
+void rectify(const cv::Mat& frame, const WorldGrid& grid, cv::Mat& out, cv::Mat& scratch,
+             bool below_water) {
   const cv::Mat& m1 = below_water && grid.has_water_map() ? grid.water_map1 : grid.map1;
   const cv::Mat& m2 = below_water && grid.has_water_map() ? grid.water_map2 : grid.map2;
-  cv::remap(frame, out, m1, m2, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::remap(frame, scratch, m1, m2, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::transpose(scratch, out);
 }
 
 cv::Point2f grid_to_pixel(const WorldGrid& g, double column, double row) {

@@ -42,7 +42,9 @@ WorldGrid make_grid(const CameraModel& camera, const GridOptions& options);
 
 /// Samples `frame` onto the grid (bilinear): out is columns x rows (transposed, see above);
 /// `below_water` uses the water map.
-void rectify(const cv::Mat& frame, const WorldGrid& grid, cv::Mat& out, bool below_water = false);
+/// `scratch` is a caller-kept buffer, so no frame allocates (allocation costs page faults).
+void rectify(const cv::Mat& frame, const WorldGrid& grid, cv::Mat& out, cv::Mat& scratch,
+             bool below_water = false);
 
 /// Raw-image pixel of the grid point (column, row), with bilinear interpolation of the map.
 cv::Point2f grid_to_pixel(const WorldGrid& grid, double column, double row);

@@ -27,14 +27,17 @@ namespace fs = std::filesystem;
 // Columns this close to the barrier are masked: the comb's teeth and the floes jammed into
 // them are not the pile.
 constexpr double kBarrierMarginM = 0.01;
-// The background fields are refitted every 2 s of video: lighting drifts slowly, and a refit
-// costs about as much as a few frames.
-constexpr double kBackgroundRefreshS = 2.0;
+// The background fields are refitted every 5 s of video: tank lighting drifts slowly, and a
+// refit costs about as much as a few frames.
+constexpr double kBackgroundRefreshS = 5.0;
 // Shortest accepted ice run as a fraction of one floe thickness (see min_run).
 constexpr double kMinRunFloeFraction = 0.75;
 // Background inside a pile (seams, joints) is shorter than this fraction of a floe thickness;
 // a longer stretch of water ends the pile.
 constexpr double kMaxGapFloeFraction = 1.0;
+// Width of the running median across columns: wider than two bubbles (3 mm each) side by
+// side, narrower than a floe (5 cm), so spikes go and the pile's shape stays.
+constexpr double kSpikeMedianWidthM = 0.012;
 // The largest useful stride: beyond it a wave period holds too few frames to average.
 constexpr int kMaxStride = 1000;
 
@@ -165,13 +168,13 @@ void write_overlay(const VideoInputs& in, const ThicknessOptions& o, const Measu
     if (!writer.isOpened())
       throw InputError(o.overlay_path, "--overlay", "cannot write the overlay video");
   }
-  cv::Mat frame, rect;
+  cv::Mat frame, rect, scratch;
   for (std::size_t k : which) {
     if (!src.seek(m.frame_index[k]) || !src.read(frame)) {
       throw InputError(in.video_path, "frame " + std::to_string(m.frame_index[k]),
                        "could not be read again for the overlay");
     }
-    rectify(frame, m.grid, rect);
+    rectify(frame, m.grid, rect, scratch);
     const BackgroundModel model = fit_background(rect, seg);
     ColumnEdges edges;
     edges.top_row.resize(m.grid.columns);
@@ -251,10 +254,12 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
                static_cast<int>(std::floor(kMinRunFloeFraction * in.floe_thickness_m / g.dz_m)));
   seg.max_gap = std::max(
       2, static_cast<int>(std::lround(kMaxGapFloeFraction * in.floe_thickness_m / g.dz_m)));
+  seg.median_columns = 2 * static_cast<int>(std::lround(0.5 * kSpikeMedianWidthM / g.dx_m)) + 1;
+  seg.median_columns = std::max(3, seg.median_columns);
   const double expected =
       m.frames_in_video > 0 ? std::min<double>(m.frames_in_video, last + 1.0) - first : 0.0;
   Progress progress("thickness", std::max(1.0, expected), o.verbosity);
-  cv::Mat frame, rect, rect_water;
+  cv::Mat frame, rect, rect_water, scratch;
   BackgroundModel model, water_model;
   double model_time = -std::numeric_limits<double>::max();
   if (src.seek(first)) {
@@ -265,11 +270,11 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
       }
       if (!src.read(frame)) break;
       const double t = in.t0_s + idx / m.fps;
-      rectify(frame, g, rect);
-      if (g.has_water_map()) rectify(frame, g, rect_water, true);
+      rectify(frame, g, rect, scratch);
+      if (g.has_water_map()) rectify(frame, g, rect_water, scratch, true);
       if (t - model_time >= kBackgroundRefreshS) {
-        model = fit_background(rect, seg);
-        if (g.has_water_map()) water_model = fit_background(rect_water, seg);
+        fit_background(rect, seg, model);
+        if (g.has_water_map()) fit_background(rect_water, seg, water_model);
         model_time = t;
       }
       ColumnEdges edges;

@@ -12,7 +12,7 @@ namespace {
 
 constexpr int kFitIterations = 4;          // labels settle after 2-3 refits on tank scenes
 constexpr double kSeedBand = 0.08;         // top/bottom fraction of the rows seeding air/water
-constexpr int kTargetSamplesPerSide = 96;  // fit on a ~96 x 96 subsample: ample for 6 terms
+constexpr int kTargetSamplesPerSide = 48;  // fit on a ~48 x 48 subsample: ample for 6 terms
 constexpr int kMinClassSamples = 24;       // fewer samples cannot pin a quadratic field
 constexpr int kEdgeReach = 3;              // samples each side of an edge for its two levels
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -38,14 +38,22 @@ void basis(float x, float z, int level, double* b) {
 
 struct Field {
   int level = 0;
-  cv::Mat coef;  // basis_size x 3
+  double coef[6][3] = {};  // basis term x channel
+  // Coefficients of the quadratic in z along a column at x: v = q[0] + q[1] z + q[2] z^2.
+  void along_column(float x, double q[3][3]) const {
+    for (int c = 0; c < 3; ++c) {
+      q[c][0] = coef[0][c] + coef[1][c] * x + coef[2][c] * x * x;
+      q[c][1] = level >= 1 ? coef[3][c] + (level >= 2 ? coef[4][c] * x : 0.0) : 0.0;
+      q[c][2] = level >= 2 ? coef[5][c] : 0.0;
+    }
+  }
   std::array<float, 3> at(float x, float z) const {
     double b[6];
     basis(x, z, level, b);
     std::array<float, 3> out{};
     for (int c = 0; c < 3; ++c) {
       double v = 0;
-      for (int k = 0; k < basis_size(level); ++k) v += b[k] * coef.at<double>(k, c);
+      for (int k = 0; k < basis_size(level); ++k) v += b[k] * coef[k][c];
       out[c] = static_cast<float>(v);
     }
     return out;
@@ -75,7 +83,12 @@ bool fit_field(const std::vector<Sample>& samples, int label, bool allow_z, Fiel
     for (int c = 0; c < 3; ++c) y.at<double>(r, c) = s.colour[c];
     ++r;
   }
-  return cv::solve(a, y, field.coef, cv::DECOMP_QR);
+  cv::Mat coef;
+  if (!cv::solve(a, y, coef, cv::DECOMP_QR)) return false;
+  for (int k = 0; k < m; ++k) {
+    for (int c = 0; c < 3; ++c) field.coef[k][c] = coef.at<double>(k, c);
+  }
+  return true;
 }
 
 double distance(const std::array<float, 3>& p, const std::array<float, 3>& q) {
@@ -154,6 +167,12 @@ void median_filter(std::vector<float>& v, int width) {
 }  // namespace
 
 BackgroundModel fit_background(const cv::Mat& rect, const SegmentationOptions& options) {
+  BackgroundModel m;
+  fit_background(rect, options, m);
+  return m;
+}
+
+void fit_background(const cv::Mat& rect, const SegmentationOptions& options, BackgroundModel& m) {
   CV_Assert(rect.type() == CV_8UC3);
   const int columns = rect.rows, rows = rect.cols;  // transposed layout (grid.hpp)
   const int sj = std::max(1, columns / kTargetSamplesPerSide);
@@ -199,9 +218,9 @@ BackgroundModel fit_background(const cv::Mat& rect, const SegmentationOptions& o
       }
     }
   }
-  BackgroundModel m;
   m.threshold = threshold;
   m.noise_l2 = noise;
+  m.air_samples = m.water_samples = m.ice_samples = 0;
   for (const auto& s : samples) {
     (s.label == 0 ? m.air_samples : (s.label == 1 ? m.water_samples : m.ice_samples))++;
   }
@@ -215,20 +234,23 @@ BackgroundModel fit_background(const cv::Mat& rect, const SegmentationOptions& o
     float* v = m.segment.ptr<float>(j);
     float* inv = m.inv_length2.ptr<float>(j);
     const float x = columns > 1 ? 2.0f * j / (columns - 1) - 1.0f : 0.0f;
+    double qa[3][3], qw[3][3];
+    air.along_column(x, qa);
+    water.along_column(x, qw);
     for (int i = 0; i < rows; ++i) {
-      const float z = rows > 1 ? 1.0f - 2.0f * i / (rows - 1) : 0.0f;
-      const auto ca = air.at(x, z), cw = water.at(x, z);
+      const double z = rows > 1 ? 1.0 - 2.0 * i / (rows - 1) : 0.0;
       float vv = 0;
       for (int c = 0; c < 3; ++c) {
-        a[3 * i + c] = ca[c];
-        w[3 * i + c] = cw[c];
-        v[3 * i + c] = cw[c] - ca[c];
+        const float ca = static_cast<float>(qa[c][0] + z * (qa[c][1] + z * qa[c][2]));
+        const float cw = static_cast<float>(qw[c][0] + z * (qw[c][1] + z * qw[c][2]));
+        a[3 * i + c] = ca;
+        w[3 * i + c] = cw;
+        v[3 * i + c] = cw - ca;
         vv += v[3 * i + c] * v[3 * i + c];
       }
       inv[i] = vv > 1e-6f ? 1.0f / vv : 0.0f;
     }
   }
-  return m;
 }
 
 void ice_distance(const cv::Mat& rect, const BackgroundModel& m, cv::Mat& out) {

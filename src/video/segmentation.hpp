@@ -54,6 +54,9 @@ struct SegmentationOptions {
 /// Fits the background fields to `rectified` (CV_8UC3). Throws NumericalError when the frame
 /// has no usable air or water background.
 BackgroundModel fit_background(const cv::Mat& rectified, const SegmentationOptions& options);
+/// The same, refitting `model` in place (its buffers are reused: no allocation per refit).
+void fit_background(const cv::Mat& rectified, const SegmentationOptions& options,
+                    BackgroundModel& model);
 
 /// Per-column ice distance image (CV_32F): distance of each sample to the air-water segment.
 void ice_distance(const cv::Mat& rectified, const BackgroundModel& model, cv::Mat& distance);
