@@ -4,6 +4,8 @@
 // number (never a silent NaN: DESIGN.md), n must equal the rows read, and the result must
 // be writable the way `fit --json` writes it (write_json_atomic).
 
+#include <gsl/gsl_errno.h>
+
 #include <cmath>
 #include <cstdlib>
 
@@ -26,6 +28,12 @@ void check_finite(const nlohmann::json& fit, const char* key) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const wavetank::fuzz::ScratchDir dir;
+  // As apps/main.cpp: GSL reports failures by status/NaN instead of abort().
+  static const bool gsl_quiet = [] {
+    gsl_set_error_handler_off();
+    return true;
+  }();
+  (void)gsl_quiet;
   const std::string path = dir.write("table.csv", wavetank::fuzz::as_text(data, size));
   try {
     const auto table = wavetank::theory::read_fit_table(path);
@@ -41,6 +49,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check_finite(fit, "slope");
       check_finite(fit, "intercept");
       check_finite(fit, "fixed_slope_intercept");
+    }
+    // Known bug 5: F(1, n - 2) at 0.99 does not converge in GSL for many n >= 599 (NaN, or
+    // abort with GSL's default handler), src/theory/regression.cpp:63.
+    if (std::isfinite(fit["f_critical_99"].get<double>()) || wavetank::fuzz::kKnownBugsFatal) {
+      check_finite(fit, "f_critical_99");
     }
     try {
       wavetank::write_json_atomic(dir.file("fit.json"), fit);

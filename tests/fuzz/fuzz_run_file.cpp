@@ -46,7 +46,14 @@ void check_run(const wavetank::RunSpec& run) {
   check(run.water_density_kg_m3 > 0.0);
   check(std::isfinite(run.barrier_x_m));
   check(run.floes.size_m > 0.0 && run.floes.thickness_m > 0.0);
-  check(run.floes.density_kg_m3 < run.water_density_kg_m3);
+  // Known bug 6: without a floes: section the default floe density (900) is not checked
+  // against water_density_kg_m3 (500..2000), src/core/run_file.cpp (floes block).
+  const wavetank::FloeSpec defaults;
+  const bool default_floes = run.floes.density_kg_m3 == defaults.density_kg_m3 &&
+                             run.floes.size_m == defaults.size_m &&
+                             run.floes.shape == defaults.shape;
+  check(run.floes.density_kg_m3 < run.water_density_kg_m3 ||
+        (default_floes && !wavetank::fuzz::kKnownBugsFatal));
   check(run.floes.concentration > 0.0 && run.floes.concentration <= 1.0);
   if (run.transducers) {
     const auto& t = *run.transducers;

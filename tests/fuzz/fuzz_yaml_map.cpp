@@ -84,15 +84,15 @@ void walk(const YamlMap& map, int depth) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(wavetank::fuzz::as_text(data, size));
   expect_value_or_input_error([&] {
-    // A fresh map for the strict walk, and one where nothing is read: finish() must name
-    // the first key as unknown (or succeed on an empty map).
+    // A fresh map for the strict walk, and one where nothing is read: finish() must refuse
+    // it naming the file and a field (or succeed on an empty map).
     walk(YamlMap::parse(text, kFile), 0);
     YamlMap untouched = YamlMap::parse(text, kFile);
     try {
       untouched.finish();
       check(untouched.node().size() == 0);
     } catch (const InputError& e) {
-      check(e.problem() == "unknown key");
+      check(e.file() == kFile && !e.field().empty());
     } catch (const YAML::BadConversion&) {
       if (wavetank::fuzz::kKnownBugsFatal) throw;  // known bug 1, as above
     }

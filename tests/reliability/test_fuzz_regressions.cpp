@@ -128,8 +128,7 @@ TEST(FuzzRegression, OverlongOutputPathIsInputError) {
 // the slope is NaN, and `fit` exited 0 with nulls (a silent NaN, DESIGN.md forbids it).
 // Truth: 1e200 * 1e200 = inf in IEEE double, while A k^2 D = 1e-300*1e200*1e200*1e-100 = 1.
 TEST(FuzzRegression, FitTableOverflowIsRefusedNotSilentNaN) {
-  const std::string path =
-      source_path("tests/fuzz/regressions/fit_table/overflow_silent_nan.csv");
+  const std::string path = source_path("tests/fuzz/regressions/fit_table/overflow_silent_nan.csv");
   bool silent_nan = false;
   try {
     const auto table = wavetank::theory::read_fit_table(path);
@@ -169,4 +168,40 @@ TEST(FuzzRegression, FitGroupNameNotUtf8IsRefusedOrWrittenAsValidJson) {
                          "src/core/csv.cpp (refuse non-UTF-8 text cells)");
     ADD_FAILURE() << e.what();
   }
+}
+
+// fuzz_run_file crash-a0d56c66cba5...: without a floes: section the default floe density
+// (900 kg/m^3) is never checked against water_density_kg_m3 (allowed from 500): a run with
+// floes denser than its water was accepted. The check in the floes block of
+// src/core/run_file.cpp must also run for the defaults.
+TEST(FuzzRegression, DefaultFloesMustBeLighterThanWater) {
+  ScratchDir dir;
+  write_text(dir.file("run.yaml"), "water_depth_m: 0.515\nwater_density_kg_m3: 515\n");
+  bool accepted = false;
+  try {
+    const auto run = wavetank::read_run(dir.path().string());
+    accepted = true;
+    EXPECT_LT(run.floes.density_kg_m3, run.water_density_kg_m3) << "nonphysical run accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.file("run.yaml"));
+    EXPECT_NE(std::string(e.what()).find("density"), std::string::npos) << e.what();
+  }
+  WAVETANK_PENDING_FIX(accepted, "src/core/run_file.cpp floes block (check the defaults too)");
+}
+
+// Same input: yaml-cpp keeps duplicate keys and node[key] returns the first, so a run.yaml
+// with a key given twice silently used the first value. YAML 1.2 requires unique keys; the
+// fix is a duplicate check in YamlMap::finish() (src/core/yaml_fields.cpp:193).
+TEST(FuzzRegression, DuplicateKeyIsInputError) {
+  ScratchDir dir;
+  write_text(dir.file("run.yaml"), "water_depth_m: 0.515\nwater_depth_m: 0.56\n");
+  bool accepted = false;
+  try {
+    (void)wavetank::read_run(dir.path().string());
+    accepted = true;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.file("run.yaml"));
+    EXPECT_NE(std::string(e.what()).find("water_depth_m"), std::string::npos) << e.what();
+  }
+  WAVETANK_PENDING_FIX(accepted, "src/core/yaml_fields.cpp:193 (finish: refuse duplicate keys)");
 }
