@@ -8,6 +8,7 @@ add_library(wavetank_transducers
   pipeline.cpp
   synth.cpp
   static_calibration.cpp
+  study.cpp
 )
 target_link_libraries(wavetank_transducers
   PUBLIC wavetank_core wavetank_waves PkgConfig::FFTW3

@@ -168,9 +168,9 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     window.end =
         std::min(n, std::size_t(std::floor((t1 - rec.time_s.front()) / rec.dt_s + 1e-9)) + 1);
   } else {
-    std::vector<std::vector<double>> live_channels;
+    ChannelViews live_channels;
     for (std::size_t c = 0; c < nch; ++c) {
-      if (live[c]) live_channels.push_back(rec.head_m[c]);
+      if (live[c]) live_channels.emplace_back(rec.head_m[c]);
     }
     window = find_steady_window(live_channels, rec.dt_s, f_coarse, options.steady_tolerance,
                                 std::size_t(options.min_steady_periods));
@@ -188,9 +188,10 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   }
 
   // Step 3: frequency, refined on the window, which is then cut to whole periods.
-  std::vector<std::vector<double>> fit_channels;
+  ChannelViews fit_channels, all_channels;
   for (std::size_t c = 0; c < nch; ++c) {
-    if (live[c]) fit_channels.push_back(rec.head_m[c]);
+    all_channels.emplace_back(rec.head_m[c]);
+    if (live[c]) fit_channels.emplace_back(rec.head_m[c]);
   }
   double f0 = refine_frequency_hz(fit_channels, rec.time_s, window.begin, window.end, f_coarse);
   window = trim_to_periods(window, rec.dt_s, f0);
@@ -206,9 +207,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     warnings.push_back("harmonics above Nyquist (" + fmt(nyquist) +
                        " Hz) not fitted: aliasing possible");
   }
-  HarmonicBasis basis(rec.time_s, window.begin, window.end, f0, harmonics);
-  std::vector<HarmonicFit> fits;
-  for (std::size_t c = 0; c < nch; ++c) fits.push_back(basis.fit(rec.head_m[c]));
+  const std::vector<HarmonicFit> fits =
+      fit_harmonics(all_channels, rec.time_s, window.begin, window.end, f0, harmonics);
 
   // Step 5: dispersion.
   const double omega = 2.0 * kPi * f0;
@@ -250,7 +250,7 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   std::string k_source = "dispersion";
   std::optional<SeparationFit> separation;
   double amplitude_sd = 0.0;
-  if (nfit >= 3 && distinct_positions) {
+  if (nfit >= 3 && distinct_positions && options.fit_array_k) {
     ArrayFit af = fit_wave_number(setup, k_disp, options.k_search);
     k_array = af.best.k_rad_per_m;
     json scan_k = af.scan_k, scan_chi2 = af.scan_chi2;
@@ -291,6 +291,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
       warnings.push_back("k_array is poorly determined (1-sigma " + fmt(100 * rel_sd, 3) +
                          " %): the dispersion k is used");
     }
+  } else if (nfit >= 3 && distinct_positions) {
+    warnings.push_back("array k fit switched off: k from dispersion");
   } else if (nfit >= 2 && distinct_positions) {
     warnings.push_back(
         "fewer than 3 channels: k from dispersion, reflection from 2 sensors (Goda & Suzuki)");

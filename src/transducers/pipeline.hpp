@@ -23,6 +23,8 @@ struct WavesOptions {
   double steady_tolerance = 0.1;
   /// Steady window: at least this many periods, else the whole record is used (warned).
   int min_steady_periods = 8;
+  /// false: skip the k fit and use the dispersion k (the incident/reflected split still runs).
+  bool fit_array_k = true;
   /// Array fit: k searched over k_dispersion (1 +- k_search).
   double k_search = 0.3;
   /// k_array becomes the best estimate when its relative 1-sigma is at most this.

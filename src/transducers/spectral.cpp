@@ -151,8 +151,8 @@ double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s) {
   return (double(peak) + offset) / (double(segment) * dt_s);
 }
 
-SteadyWindow find_steady_window(const std::vector<std::vector<double>>& channels, double dt_s,
-                                double frequency_hz, double tolerance, std::size_t min_periods) {
+SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
+                                double tolerance, std::size_t min_periods) {
   const std::size_t n = channels.front().size();
   const std::size_t block =
       std::max<std::size_t>(2, std::size_t(std::lround(1.0 / (frequency_hz * dt_s))));
@@ -160,7 +160,7 @@ SteadyWindow find_steady_window(const std::vector<std::vector<double>>& channels
   SteadyWindow whole{0, n, false};
   if (blocks < min_periods + 2) return whole;
   std::vector<double> envelope(blocks, 0.0);
-  for (const auto& x : channels) {
+  for (const auto x : channels) {
     std::vector<double> rms(blocks, 0.0);
     double top = 0.0;
     for (std::size_t b = 0; b < blocks; ++b) {
@@ -206,9 +206,8 @@ SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz) {
   return w;
 }
 
-double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
-                           const std::vector<double>& time_s, std::size_t begin, std::size_t end,
-                           double initial_hz) {
+double refine_frequency_hz(const ChannelViews& channels, const std::vector<double>& time_s,
+                           std::size_t begin, std::size_t end, double initial_hz) {
   const std::size_t n = end - begin;
   const double dt = (time_s[end - 1] - time_s[begin]) / double(n - 1);
   const double window_s = double(n) * dt;
@@ -224,9 +223,13 @@ double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
       const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
       centre[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]);
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ph = 2.0 * kPi * f * time_s[begin + i];
-      phasor[i] = {std::cos(ph), -std::sin(ph)};
+    // e^{-i omega t} by rotation within a block, exact (sincos) at each block start: one
+    // sincos a block instead of one a sample, rounding reset before it can grow.
+    const cplx step = std::polar(1.0, -2.0 * kPi * f * dt);
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+      phasor[i0] = std::polar(1.0, -2.0 * kPi * f * time_s[begin + i0]);
+      for (std::size_t i = i0 + 1; i < i1; ++i) phasor[i] = phasor[i - 1] * step;
     }
     std::vector<std::vector<cplx>> z(channels.size(), std::vector<cplx>(blocks));
     for (std::size_t c = 0; c < channels.size(); ++c) {
@@ -238,14 +241,16 @@ double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
         z[c][b] = s;
       }
     }
+    std::vector<cplx> turn(blocks);
     auto power = [&](double delta) {
+      for (std::size_t b = 0; b < blocks; ++b) {  // shared by all channels
+        const double ph = 2.0 * kPi * delta * (centre[b] - centre[0]);
+        turn[b] = {std::cos(ph), -std::sin(ph)};
+      }
       double p = 0.0;
       for (const auto& zc : z) {
         cplx s = 0.0;
-        for (std::size_t b = 0; b < blocks; ++b) {
-          const double ph = 2.0 * kPi * delta * centre[b];
-          s += zc[b] * cplx(std::cos(ph), -std::sin(ph));
-        }
+        for (std::size_t b = 0; b < blocks; ++b) s += zc[b] * turn[b];
         p += std::norm(s);
       }
       return p;
@@ -259,34 +264,43 @@ double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
   return f;
 }
 
-HarmonicBasis::HarmonicBasis(const std::vector<double>& time_s, std::size_t begin, std::size_t end,
-                             double frequency_hz, int harmonics)
-    : begin_(begin), end_(end), harmonics_(harmonics), columns_(2 + 2 * harmonics) {
+std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
+                                       const std::vector<double>& time_s, std::size_t begin,
+                                       std::size_t end, double frequency_hz, int harmonics) {
   const std::size_t n = end - begin;
+  const int columns = 2 + 2 * harmonics;
+  const std::size_t nch = channels.size();
   const double t_mid = 0.5 * (time_s[begin] + time_s[end - 1]);
   const double half = std::max(1e-30, 0.5 * (time_s[end - 1] - time_s[begin]));
   const double omega = 2.0 * kPi * frequency_hz;
-  basis_.assign(n * std::size_t(columns_), 0.0);
-  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(columns_, columns_);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(columns, columns);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(columns, Eigen::Index(nch));
+  std::vector<double> xx(nch, 0.0), xs(nch, 0.0);
+  std::vector<double> row(std::size_t(columns), 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    double* row = &basis_[i * std::size_t(columns_)];
     const double t = time_s[begin + i];
     row[0] = 1.0;
     row[1] = (t - t_mid) / half;
     const double c1 = std::cos(omega * t), s1 = std::sin(omega * t);
     double c = c1, s = s1;
     for (int m = 0; m < harmonics; ++m) {
-      row[2 + 2 * m] = c;
-      row[3 + 2 * m] = s;
+      row[std::size_t(2 + 2 * m)] = c;
+      row[std::size_t(3 + 2 * m)] = s;
       const double cn = c * c1 - s * s1;  // angle addition: cos((m+1) w t), sin((m+1) w t)
       s = s * c1 + c * s1;
       c = cn;
     }
-    for (int a = 0; a < columns_; ++a) {
-      for (int b = a; b < columns_; ++b) normal(a, b) += row[a] * row[b];
+    for (int a = 0; a < columns; ++a) {
+      for (int b = a; b < columns; ++b) normal(a, b) += row[std::size_t(a)] * row[std::size_t(b)];
+    }
+    for (std::size_t ch = 0; ch < nch; ++ch) {
+      const double v = channels[ch][begin + i];
+      for (int a = 0; a < columns; ++a) rhs(a, Eigen::Index(ch)) += row[std::size_t(a)] * v;
+      xx[ch] += v * v;
+      xs[ch] += v;
     }
   }
-  for (int a = 0; a < columns_; ++a) {
+  for (int a = 0; a < columns; ++a) {
     for (int b = 0; b < a; ++b) normal(a, b) = normal(b, a);
   }
   Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
@@ -295,31 +309,20 @@ HarmonicBasis::HarmonicBasis(const std::vector<double>& time_s, std::size_t begi
         "harmonic fit is singular (window too short or harmonics above Nyquist)",
         "f0 = " + std::to_string(frequency_hz) + " Hz, samples " + std::to_string(n));
   }
-  Eigen::MatrixXd inv = ldlt.solve(Eigen::MatrixXd::Identity(columns_, columns_));
-  inverse_.assign(inv.data(), inv.data() + inv.size());
-}
-
-HarmonicFit HarmonicBasis::fit(const std::vector<double>& x) const {
-  const std::size_t n = end_ - begin_;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(columns_);
-  double xx = 0.0, xs = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double v = x[begin_ + i];
-    const double* row = &basis_[i * std::size_t(columns_)];
-    for (int a = 0; a < columns_; ++a) rhs[a] += row[a] * v;
-    xx += v * v;
-    xs += v;
-  }
-  Eigen::Map<const Eigen::MatrixXd> inv(inverse_.data(), columns_, columns_);
-  Eigen::VectorXd beta = inv * rhs;
-  HarmonicFit out;
-  const double dof = std::max(1.0, double(n) - columns_);
-  out.residual_variance = std::max(0.0, xx - beta.dot(rhs)) / dof;
-  out.signal_variance = (xx - xs * xs / double(n)) / double(n);
-  for (int m = 0; m < harmonics_; ++m) {
-    out.amplitude.emplace_back(beta[2 + 2 * m], beta[3 + 2 * m]);
-    out.variance.push_back(out.residual_variance *
-                           (inv(2 + 2 * m, 2 + 2 * m) + inv(3 + 2 * m, 3 + 2 * m)));
+  const Eigen::MatrixXd inv = ldlt.solve(Eigen::MatrixXd::Identity(columns, columns));
+  std::vector<HarmonicFit> out(nch);
+  const double dof = std::max(1.0, double(n) - columns);
+  for (std::size_t ch = 0; ch < nch; ++ch) {
+    const Eigen::VectorXd r = rhs.col(Eigen::Index(ch));
+    const Eigen::VectorXd beta = inv * r;
+    HarmonicFit& fit = out[ch];
+    fit.residual_variance = std::max(0.0, xx[ch] - beta.dot(r)) / dof;
+    fit.signal_variance = (xx[ch] - xs[ch] * xs[ch] / double(n)) / double(n);
+    for (int m = 0; m < harmonics; ++m) {
+      fit.amplitude.emplace_back(beta[2 + 2 * m], beta[3 + 2 * m]);
+      fit.variance.push_back(fit.residual_variance *
+                             (inv(2 + 2 * m, 2 + 2 * m) + inv(3 + 2 * m, 3 + 2 * m)));
+    }
   }
   return out;
 }

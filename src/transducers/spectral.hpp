@@ -7,9 +7,13 @@
 
 #include <complex>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 namespace wavetank::transducers {
+
+/// Read-only views of channel records (no copies of long records).
+using ChannelViews = std::vector<std::span<const double>>;
 
 /// A real-to-complex FFT of one size: the FFTW plans are made once, in the constructor
 /// (FFTW_ESTIMATE: no timing runs), and reused for every transform of that size.
@@ -54,8 +58,8 @@ struct SteadyWindow {
 
 /// The longest stretch where the one-period RMS envelope (averaged over channels, each
 /// normalised) stays within `tolerance` of its typical level, less one period at each end.
-SteadyWindow find_steady_window(const std::vector<std::vector<double>>& channels, double dt_s,
-                                double frequency_hz, double tolerance, std::size_t min_periods);
+SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
+                                double tolerance, std::size_t min_periods);
 
 /// Shortens [begin, end) from its end to a whole number of periods of frequency_hz.
 SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz);
@@ -63,9 +67,8 @@ SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz);
 /// The frequency maximising the summed periodogram of all channels over samples
 /// [begin, end), found from `initial_hz` (within about one bin) by iterated block
 /// demodulation and a GSL Brent maximiser; converged to a relative 1e-12.
-double refine_frequency_hz(const std::vector<std::vector<double>>& channels,
-                           const std::vector<double>& time_s, std::size_t begin, std::size_t end,
-                           double initial_hz);
+double refine_frequency_hz(const ChannelViews& channels, const std::vector<double>& time_s,
+                           std::size_t begin, std::size_t end, double initial_hz);
 
 struct HarmonicFit {
   std::vector<std::complex<double>> amplitude;  // [m-1]: complex amplitude at m f0
@@ -75,20 +78,10 @@ struct HarmonicFit {
 };
 
 /// Least-squares fit over samples [begin, end) of x = c0 + c1 tau + sum_m Re(a_m e^{-i m omega t}),
-/// m = 1..harmonics, with its covariance. The normal matrix is built once by `HarmonicBasis`.
-class HarmonicBasis {
- public:
-  HarmonicBasis(const std::vector<double>& time_s, std::size_t begin, std::size_t end,
-                double frequency_hz, int harmonics);
-  HarmonicFit fit(const std::vector<double>& x) const;
-  int harmonics() const { return harmonics_; }
-
- private:
-  std::size_t begin_, end_;
-  int harmonics_;
-  int columns_;
-  std::vector<double> basis_;    // row-major (samples x columns)
-  std::vector<double> inverse_;  // columns x columns, inverse normal matrix
-};
+/// m = 1..harmonics, with its covariance, for every channel in one pass over the samples (the
+/// basis is generated on the fly: no samples x columns matrix is stored).
+std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
+                                       const std::vector<double>& time_s, std::size_t begin,
+                                       std::size_t end, double frequency_hz, int harmonics);
 
 }  // namespace wavetank::transducers

@@ -56,9 +56,10 @@ TEST(Spectral, FrequencyRefinedFarBelowOneBin) {
   for (int c = 0; c < 3; ++c) {
     for (std::size_t i = 0; i < n; ++i) ch[c][i] = 0.02 * std::cos(2 * kPi * f * t[i] - c) + g(rng);
   }
+  ChannelViews views(ch.begin(), ch.end());
   const double coarse = coarse_peak_frequency_hz(ch[0], dt);
   EXPECT_NEAR(coarse, f, 0.5 / (8192 * dt));  // parabolic peak within half a Welch bin
-  const double fine = refine_frequency_hz(ch, t, 0, n, coarse);
+  const double fine = refine_frequency_hz(views, t, 0, n, coarse);
   // Cramer-Rao: sigma_f = sqrt(12/(eta N^3))/(2 pi dt) with eta = 3 x 50 -> 2.6e-6 Hz; 5 sigma.
   EXPECT_NEAR(fine, f, 1.3e-5);
 }
@@ -73,8 +74,7 @@ TEST(Spectral, HarmonicFitRecoversAmplitudesAndPhases) {
     x[i] = 0.003 + 1e-4 * t[i] + 0.02 * std::cos(w - 0.4) + 0.004 * std::cos(2 * w + 1.0) +
            0.001 * std::sin(3 * w);
   }
-  HarmonicBasis basis(t, 0, n, f, 3);
-  HarmonicFit fit = basis.fit(x);
+  HarmonicFit fit = fit_harmonics({x}, t, 0, n, f, 3)[0];
   // Noise-free data in the model: the LS fit is exact to rounding.
   EXPECT_NEAR(std::abs(fit.amplitude[0]), 0.02, 1e-12);
   EXPECT_NEAR(std::arg(fit.amplitude[0]), 0.4, 1e-9);  // x = |a| cos(w t - arg a)
@@ -88,7 +88,6 @@ TEST(Spectral, HarmonicFitVarianceMatchesNoise) {
   const double dt = 0.02, f = 0.9, sigma = 0.01;
   const std::size_t n = 4000;
   auto t = times(n, dt);
-  HarmonicBasis basis(t, 0, n, f, 2);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> g(0.0, sigma);
   double predicted = 0.0, scatter = 0.0;
@@ -96,7 +95,7 @@ TEST(Spectral, HarmonicFitVarianceMatchesNoise) {
   for (int k = 0; k < trials; ++k) {
     std::vector<double> x(n);
     for (std::size_t i = 0; i < n; ++i) x[i] = 0.05 * std::cos(2 * kPi * f * t[i]) + g(rng);
-    HarmonicFit fit = basis.fit(x);
+    HarmonicFit fit = fit_harmonics({x}, t, 0, n, f, 2)[0];
     predicted += fit.variance[0] / trials;
     scatter += std::norm(fit.amplitude[0] - std::complex<double>(0.05, 0.0)) / trials;
   }
@@ -118,7 +117,7 @@ TEST(Spectral, SteadyWindowExcludesRamps) {
     ch[0][i] = g * std::cos(2 * kPi * f * t);
     ch[1][i] = 0.5 * g * std::sin(2 * kPi * f * t);
   }
-  SteadyWindow w = find_steady_window(ch, dt, f, 0.1, 8);
+  SteadyWindow w = find_steady_window(ChannelViews(ch.begin(), ch.end()), dt, f, 0.1, 8);
   ASSERT_TRUE(w.found);
   // The envelope exceeds 90 % of full only after about 0.8 of the ramp: the window must start
   // after 0.7 ramp and end before the ramp down, and cover most of the steady part.
