@@ -106,14 +106,20 @@ RunSpec read_run(const std::string& path_or_dir) {
     run.floes.density_kg_m3 = f.number_or("density_kg_m3", run.floes.density_kg_m3, Range::positive());
     run.floes.friction = f.number_or("friction", run.floes.friction, Range::non_negative());
     run.floes.concentration = f.number_or("concentration", run.floes.concentration, {0.0, 1.0, true, false});
-    if (!(run.floes.density_kg_m3 < run.water_density_kg_m3)) {
-      f.fail("density_kg_m3", "floes must be lighter than water (" +
-                                  std::to_string(run.water_density_kg_m3) + " kg/m^3)");
-    }
     if (!(run.floes.thickness_m < run.floes.size_m) && run.floes.shape != "sphere") {
       f.fail("thickness_m", "expected a floe thinner than its size");
     }
     f.finish();
+  }
+  // Checked after the floes block so that the default density is checked too.
+  if (!(run.floes.density_kg_m3 < run.water_density_kg_m3)) {
+    const std::string problem = "floes (" + std::to_string(run.floes.density_kg_m3) +
+                                " kg/m^3) must be lighter than the water (" +
+                                std::to_string(run.water_density_kg_m3) + " kg/m^3)";
+    if (root.has("floes") && root.map("floes").has("density_kg_m3")) {
+      root.map("floes").fail("density_kg_m3", problem);
+    }
+    root.fail("water_density_kg_m3", problem);
   }
   run.barrier_x_m = root.number_or("barrier_x_m", 0.0, {-kMaxPositionM, kMaxPositionM});
   root.finish();

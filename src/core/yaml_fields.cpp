@@ -191,6 +191,7 @@ std::vector<YamlMap> YamlMap::maps(const std::string& key) const {
 }
 
 void YamlMap::finish() const {
+  std::set<std::string> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     if (!it->first.IsScalar()) {
       const int line = it->first.Mark().line;
@@ -199,6 +200,12 @@ void YamlMap::finish() const {
                        "a key must be a plain name, not a list or map");
     }
     const std::string key = it->first.Scalar();
+    // yaml-cpp keeps duplicates and node[key] returns the first: YAML requires unique keys.
+    if (!seen.insert(key).second) {
+      const int line = it->first.Mark().line;
+      throw InputError(file_, field(key) + (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
+                       "key given twice");
+    }
     if (!used_.count(key)) fail(key, "unknown key");
   }
 }
