@@ -17,12 +17,13 @@ WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const
   const Eigen::Matrix3d r = sphere ? Eigen::Matrix3d::Identity() : pose.r;
   const Eigen::Vector3d axis = r.col(2);
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  const LocalSurface surface = wave.local(pose.x.x(), t, shape.bounding_radius_m());
   for (const Column& c : columns) {
     const Eigen::Vector3d mid = pose.x + c.u_m * r.col(0) + c.v_m * r.col(1);
     const Eigen::Vector3d half = 0.5 * c.height_m * axis;
     Eigen::Vector3d bottom = mid - half, top = mid + half;
     if (top.z() < bottom.z()) std::swap(top, bottom);
-    const double eta = wave.elevation(mid.x(), t);
+    const double eta = surface.elevation(mid.x());
     if (bottom.z() >= eta) continue;
     const double span = top.z() - bottom.z();
     double fraction = 1.0;

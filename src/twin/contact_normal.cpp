@@ -7,9 +7,10 @@ namespace wavetank::twin {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Golden-section steps refining the closest pair between two boundary samples: 0.618^30 of
-// the sample spacing is below 1e-6 of it, far finer than any overlap that matters.
-constexpr int kRefineSteps = 30;
+// Golden-section steps refining the closest pair between two boundary samples: 0.618^22 of
+// the sample spacing is 2.5e-5 of it (a micrometre on a 5 cm block), finer than any overlap
+// that matters.
+constexpr int kRefineSteps = 22;
 // Cores closer than this fraction of the margin are treated as intersecting (degenerate).
 constexpr double kIntersectFraction = 1e-9;
 
@@ -89,6 +90,23 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
     g.point = a.x + 0.5 * d;
     return g;
   }
+  // Separating axes of the two bounding boxes (face normals only: a conservative test).
+  {
+    const double ext[3] = {shape.core_half_m + shape.margin_m, shape.core_half_m + shape.margin_m,
+                           shape.margin_m};
+    const Eigen::Vector3d d = b.x - a.x;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Matrix3d& r0 = side == 0 ? a.r : b.r;
+      const Eigen::Matrix3d& r1 = side == 0 ? b.r : a.r;
+      for (int axis = 0; axis < 3; ++axis) {
+        const Eigen::Vector3d u = r0.col(axis);
+        const double other = ext[0] * std::fabs(u.dot(r1.col(0))) +
+                             ext[1] * std::fabs(u.dot(r1.col(1))) +
+                             ext[2] * std::fabs(u.dot(r1.col(2)));
+        if (std::fabs(d.dot(u)) > ext[axis] + other) return g;
+      }
+    }
+  }
   // Samples of each boundary against the other core.
   double best = std::numeric_limits<double>::infinity();
   int best_side = 0, best_index = -1;
@@ -113,9 +131,13 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
       }
     }
   }
+  const double period = core_boundary_period(shape);
+  // The distance is 1-Lipschitz along the boundary: nothing between samples can come closer
+  // than the best sample minus half the sample spacing (arc length).
+  const double spacing = (shape.kind == ShapeKind::kDisc ? shape.core_half_m : 1.0) * period / n;
+  if (best >= reach + 0.5 * spacing) return g;
   const Pose& p = best_side == 0 ? a : b;
   const Pose& q = best_side == 0 ? b : a;
-  const double period = core_boundary_period(shape);
   const double s0 = period * best_index / n;
   double s = s0;
   const double refined = refine(shape, p, q, s0, period / n, s);

@@ -26,8 +26,8 @@ struct TankPreset {
 };
 // Collision time: the plastic's real stiffness would need microsecond steps; these keep the
 // largest static overlap in a tank pile at a few per cent of d (docs/twin.md).
-constexpr TankPreset kTankLow{4.0, 0.6, 12.0, 200, 1, 0.02};
-constexpr TankPreset kTankDefault{4.0, 0.8, 40.0, 300, 2, 0.012};
+constexpr TankPreset kTankLow{4.0, 0.5, 10.0, 200, 1, 0.02};
+constexpr TankPreset kTankDefault{4.0, 0.6, 30.0, 300, 1, 0.015};
 constexpr double kDefaultTankBarrierXm = 15.0;
 constexpr TankPreset kTankFull{12.0, 1.5, 400.0, 1000, 3, 0.004};
 

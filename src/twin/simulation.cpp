@@ -22,6 +22,9 @@ constexpr double kStackedNormalZ = 0.5;
 constexpr double kRunawayFactor = 50.0;
 // Regularisation speed of wall friction (Coulomb with a viscous core below it).
 constexpr double kWallSlipSpeedM = 1e-4;
+// Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
+// saves, and on a shared 2-core machine idle spinning threads slow everyone down.
+constexpr long kMinParallelItems = 256;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 
@@ -186,7 +189,7 @@ void Simulation::contact_pass() {
   const double dt = derived_.dt_s;
   long contacts = 0;
   double max_overlap = 0.0;
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap)
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap) if (np > kMinParallelItems)
   for (long p = 0; p < np; ++p) {
     PairEntry& e = pairs[p];
     Pose a = pose(e.i), b = pose(e.j);
@@ -228,7 +231,7 @@ void Simulation::contact_pass() {
   const auto& offsets = broad_.offsets();
   const auto& members = broad_.members();
   const long nl = static_cast<long>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nl > kMinParallelItems)
   for (long k = 0; k < nl; ++k) {
     unsigned char below = 0, touching = 0;
     for (std::uint32_t s = offsets[k]; s < offsets[k + 1]; ++s) {
@@ -258,7 +261,7 @@ void Simulation::hydro_pass() {
   const bool drag = drag_.any();
   const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
     const Pose p = pose(i);
@@ -300,7 +303,7 @@ void Simulation::wall_pass() {
                      {Eigen::Vector3d::UnitY(), dom.width_m},
                      {-Eigen::Vector3d::UnitY(), 0.0}};
   const int count = walls ? 4 : 2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
     for (int w = 0; w < count; ++w) {
@@ -343,7 +346,7 @@ void Simulation::step() {
   // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
   std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
   std::vector<Eigen::Vector3d>& lh = tau_prev_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) {
       vh[i].setZero();
@@ -364,7 +367,7 @@ void Simulation::step() {
   }
   t_ += dt;
   compute_forces();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
     floes_.v[i] = vh[i] + 0.5 * dt * inv_mass_ * floes_.f[i];

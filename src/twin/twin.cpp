@@ -220,7 +220,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     if (sim.time_s() > ramp_end) {
       const auto& f = sim.floes();
       for (std::size_t i = 0; i < f.size(); ++i) {
-        if (!f.in_contact[i] && !f.fixed[i] && f.x[i].z() < sim.shape().margin_m) {
+        if (!f.in_contact[i] && !f.fixed[i]) {
           acc.drift_sum += f.v[i].x() * dt;
           acc.drift_weight += dt;
         }

@@ -1,1 +1,8 @@
-# Tests of src/twin land with the part.
+wavetank_add_test(test_twin
+  SOURCES test_shapes.cpp test_hydrostatics.cpp test_contacts.cpp test_waves_response.cpp
+          test_stability.cpp
+  LIBS wavetank_twin GSL::gsl)
+wavetank_add_test(test_twin_cli
+  SOURCES test_twin_cli.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json
+  LABELS e2e)

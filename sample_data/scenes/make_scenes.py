@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""Writes the shipped twin scenes (docs/scenes.md): the 8 Table-1 tank runs and the 27
+field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
+Run from this directory: python3 make_scenes.py"""
+
+TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
+    (3, 0.515, 0.78, "maximum"), (4, 0.515, 0.82, "maximum"), (1, 0.560, 0.86, "maximum"),
+    (5, 0.515, 0.86, "maximum"), (2, 0.515, 0.90, "middle"), (8, 0.515, 0.90, "middle"),
+    (6, 0.515, 1.02, "middle"), (7, 0.515, 1.13, "low"),
+]
+# Nominal amplitudes per paddle stroke: placeholders until the measured waves replace them
+# (`wavetank twin RUN_DIR --amplitude-m`, or the campaign); chosen for a steepness ak ~ 0.05-0.08.
+STROKE_AMPLITUDE_M = {"maximum": 0.025, "middle": 0.018, "low": 0.012}
+
+FIELD_FRICTIONLESS = [  # H, wavelength, duration
+    (3.0, 60, 8000), (1.0, 80, 8000), (2.5, 80, 8000), (3.0, 80, 8000), (3.5, 80, 8000),
+    (4.0, 80, 8000), (4.5, 80, 8000), (5.0, 80, 4800), (1.0, 100, 12000), (2.5, 100, 12000),
+    (3.0, 100, 8000), (3.5, 100, 8000), (4.0, 100, 8000), (4.5, 100, 8000), (5.0, 100, 8000),
+    (4.0, 120, 8000),
+]
+FIELD_FRICTIONAL = [
+    (2.5, 80), (3.5, 80), (2.5, 100), (3.0, 100), (3.5, 100), (4.0, 100), (4.5, 100),
+    (3.0, 120), (3.5, 120), (4.0, 120), (4.5, 120),
+]
+
+import math
+
+
+def tank(run, depth, freq, stroke):
+    g = 9.81
+    omega = 2 * math.pi * freq
+    k = omega * omega / g
+    for _ in range(100):  # Newton on omega^2 = g k tanh(k h)
+        f = g * k * math.tanh(k * depth) - omega * omega
+        df = g * math.tanh(k * depth) + g * k * depth / math.cosh(k * depth) ** 2
+        k -= f / df
+    wavelength = 2 * math.pi / k
+    barrier = 15.0
+    length = max(0.4, round(0.6 * wavelength, 3))
+    x_min = round(barrier - length, 3)
+    return f"""# Tank run {run} (PHYSICS.md Table 1): water depth {depth} m, {freq} Hz, paddle stroke {stroke}.
+# Default-fidelity tank strip (docs/twin.md): the last {length} m before the barrier, periodic
+# width of four blocks, {30} wave periods. The amplitude is a nominal value for the stroke;
+# the campaign replaces it with the measured incident amplitude.
+name: run{run}
+fidelity: default
+domain:
+  x_min_m: {x_min}
+  barrier_x_m: {barrier}
+  width_m: 0.2
+  sides: periodic
+  water_depth_m: {depth}
+wave:
+  amplitude_m: {STROKE_AMPLITUDE_M[stroke]}
+  frequency_hz: {freq}
+  ramp_periods: 2
+floes:
+  shape: square
+  size_m: 0.05
+  thickness_m: 0.006
+  density_kg_m3: 900     # not given for the plastic: 900 assumed (PHYSICS.md s. 4)
+  friction: 0.0
+  restitution: 0.25
+  collision_time_s: 0.015
+supply:
+  initial: {{concentration: 0.8, x_from_m: {round(x_min + 0.05, 3)}, x_to_m: {barrier}}}
+  feeder: {{concentration: 0.8, x_m: {round(x_min + 0.05, 3)}}}
+hydrodynamics:
+  quadrature: 1
+run:
+  duration_s: {round(30 / freq, 3)}
+  dt_s: auto
+probes:
+  points: 300
+  interval_s: {round(0.25 / freq, 4)}
+"""
+
+
+def field(index, height, wavelength, duration, friction):
+    tag = "mu035" if friction > 0 else "mu0"
+    return f"""# Field-scale DEM case {index} (PHYSICS.md s. 5, Table 4 common values): H = {height} m,
+# wavelength {wavelength} m (deep water), floe friction {friction}, {duration} s simulated.
+# Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
+name: field_{tag}_H{height}_L{wavelength}
+fidelity: full
+domain:
+  x_min_m: 0.0
+  barrier_x_m: 600.0
+  width_m: 3.75
+  sides: periodic
+  water_depth_m: deep
+wave:
+  height_m: {height}
+  wavelength_m: {wavelength}
+  ramp_periods: 3
+floes:
+  shape: disc
+  size_m: 1.0
+  thickness_m: 0.167
+  density_kg_m3: 900
+  friction: {friction}
+  restitution: 0.25
+  stiffness_n_per_m: 167000
+supply:
+  feeder: {{concentration: 0.8, x_m: 1.0}}
+hydrodynamics:
+  water_density_kg_m3: 1000
+  form_drag: 0.6
+  linear_damping: 0.4
+  drag_on: bottom_layer   # only the bottom layer felt drag in the original model
+  quadrature: 2
+run:
+  duration_s: {duration}
+  dt_s: auto
+probes:
+  points: 5000
+  interval_s: 10
+  smoothing_m: 2.0
+"""
+
+
+def main():
+    for run, depth, freq, stroke in TANK:
+        with open(f"tank_run{run}.scene.yaml", "w") as out:
+            out.write(tank(run, depth, freq, stroke))
+    i = 0
+    for h, wl, dur in FIELD_FRICTIONLESS:
+        i += 1
+        with open(f"field_mu0_H{h}_L{wl}.scene.yaml", "w") as out:
+            out.write(field(i, h, wl, dur, 0.0))
+    for h, wl in FIELD_FRICTIONAL:
+        i += 1
+        with open(f"field_mu035_H{h}_L{wl}.scene.yaml", "w") as out:
+            out.write(field(i, h, wl, 8000, 0.35))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,47 @@
+#pragma once
+// Small scenes for the twin's tests: a still or wavy basin with water or none at all.
+
+#include "twin/scene.hpp"
+
+namespace wavetank::twin::testing {
+
+/// A wide basin, deep water, no wave, default hydrodynamics; no floes placed.
+inline Scene basin(ShapeKind shape, double size_m, double thickness_m, double density = 900.0) {
+  Scene s;
+  s.name = "test";
+  s.domain.x_min_m = -20.0;
+  s.domain.barrier_x_m = 20.0;
+  s.domain.width_m = 40.0;
+  s.domain.sides = SideBoundary::kPeriodic;  // floes at y = 0 touch no wall
+  s.domain.water_depth_m = 10.0;
+  s.wave.amplitude_m = 0.0;
+  s.wave.frequency_hz = 1.0;
+  s.floes.shape = shape;
+  s.floes.size_m = size_m;
+  s.floes.thickness_m = thickness_m;
+  s.floes.density_kg_m3 = density;
+  s.floes.collision_time_s = 0.01;
+  s.hydro.quadrature = 4;
+  s.run.duration_s = 1.0;
+  return s;
+}
+
+/// Hydrodynamics switched off entirely (contact experiments in air).
+inline void dry(Scene& s) {
+  s.hydro.buoyancy = false;
+  s.hydro.froude_krylov = false;
+  s.hydro.form_drag = 0.0;
+  s.hydro.skin_drag = 0.0;
+  s.hydro.vertical_drag = 0.0;
+  s.hydro.linear_damping = 0.0;
+}
+
+/// All dissipation off (energy tests), buoyancy and Froude-Krylov kept.
+inline void inviscid(Scene& s) {
+  s.hydro.form_drag = 0.0;
+  s.hydro.skin_drag = 0.0;
+  s.hydro.vertical_drag = 0.0;
+  s.hydro.linear_damping = 0.0;
+}
+
+}  // namespace wavetank::twin::testing

@@ -1,0 +1,125 @@
+// Floating equilibrium (Archimedes, by an independent GSL integral of the solid's sections),
+// a stack of N floes, and the heave natural period against the analytic value.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "archimedes.hpp"
+#include "scene_helpers.hpp"
+#include "twin/simulation.hpp"
+
+using namespace wavetank::twin;
+using namespace wavetank::twin::testing;
+
+namespace {
+
+void run_until(Simulation& sim, double t_s) {
+  while (sim.time_s() < t_s) sim.step();
+}
+
+}  // namespace
+
+TEST(Hydrostatics, SettledDraftOfEachShapeIsArchimedes) {
+  struct Case {
+    ShapeKind kind;
+    double size, thickness;
+  };
+  for (const Case c : {Case{ShapeKind::kSphere, 0.05, 0.05}, Case{ShapeKind::kDisc, 1.0, 0.167},
+                       Case{ShapeKind::kSquare, 0.05, 0.006}}) {
+    Scene s = basin(c.kind, c.size, c.thickness);
+    Simulation sim(s);
+    // Dropped 30 % of the thickness too high; damping (40 % of critical) settles it.
+    sim.add_floe({0, 0, 0.3 * c.thickness}, Eigen::Vector3d::Zero(),
+                 Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    run_until(sim, 40.0 * std::sqrt(c.thickness / 9.81) + 2.0);
+    const Shape& shape = sim.shape();
+    const double draft = shape.margin_m - sim.floes().x[0].z();
+    const double truth = archimedes_draft(shape, sim.derived().mass.mass_kg, 1000.0);
+    // The column model resolves the rounded rim's sections with 4 Gauss points: the waterline
+    // cuts the rim, where the discrete columns approximate the section area to ~0.5 % for the
+    // plates (mostly flat core) and ~0.6 % for the sphere (all rim): tolerances 0.3 % / 1 %.
+    const double tol = c.kind == ShapeKind::kSphere ? 1e-2 : 3e-3;
+    EXPECT_NEAR(draft / truth, 1.0, tol) << "shape " << static_cast<int>(c.kind);
+    EXPECT_LT(sim.floes().v[0].norm(), 1e-4);  // at rest
+  }
+}
+
+TEST(Hydrostatics, StackOfFloesFloatsAtTheArchimedesDepth) {
+  for (int n : {2, 4}) {
+    Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+    s.floes.collision_time_s.reset();
+    s.floes.stiffness_n_per_m = 2.0e4;  // stiff: overlaps ~ load / k < 1e-5 m
+    // A buoyant floe pinned under others is unstable to sliding out sideways; friction holds
+    // the stack as it holds a real one.
+    s.floes.friction = 0.5;
+    Simulation sim(s);
+    const double d = 0.006;
+    for (int k = 0; k < n; ++k) {
+      sim.add_floe({0, 0, -0.5 * d + k * d * 1.0001 + 0.3 * d}, Eigen::Vector3d::Zero(),
+                   Eigen::Quaterniond::Identity());
+    }
+    sim.compute_forces();
+    run_until(sim, 4.0);
+    const Shape& shape = sim.shape();
+    const double m = sim.derived().mass.mass_kg;
+    const double v_floe = sim.derived().mass.volume_m3;
+    // Archimedes for the stack: n m = rho_w (full floes below + the partial one).
+    const double wet_volume = n * m / 1000.0;
+    const int full = static_cast<int>(std::floor(wet_volume / v_floe));
+    const double partial = archimedes_draft(shape, (wet_volume - full * v_floe) * 1000.0, 1000.0);
+    const double bottom_truth = -(full * d + partial);
+    const double bottom = sim.floes().x[0].z() - shape.margin_m;
+    // Each contact overlaps by its load / k (< 1.5e-5 m here) and the column model is
+    // good to 0.5 % of a draft (test above): 6e-5 m covers both for four floes.
+    EXPECT_NEAR(bottom, bottom_truth, 6e-5) << n << " floes";
+    for (int k = 0; k < n; ++k) EXPECT_LT(sim.floes().v[k].norm(), 1e-3);
+  }
+}
+
+TEST(Hydrostatics, HeavePeriodIsAnalytic) {
+  // Density 500: the waterline sits on the mid-plane, where every column crosses it and the
+  // waterplane is the whole footprint: omega^2 = rho_w g A / m (no added mass in the model).
+  for (ShapeKind kind : {ShapeKind::kDisc, ShapeKind::kSquare}) {
+    Scene s = basin(kind, 0.5, 0.1, 500.0);
+    inviscid(s);
+    Simulation sim(s);
+    const double a0 = 0.005;  // 10 % of the half thickness: stays on the linear stretch
+    sim.add_floe({0, 0, a0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    double area = 0;
+    for (const Column& c : footprint_columns(sim.shape(), s.hydro.quadrature)) area += c.area_m2;
+    const double omega = std::sqrt(1000.0 * 9.81 * area / sim.derived().mass.mass_kg);
+    const double period = 2 * 3.14159265358979323846 / omega;
+    std::vector<double> up_crossings;
+    double previous = sim.floes().x[0].z();
+    while (sim.time_s() < 10.5 * period) {
+      const double t0 = sim.time_s();
+      sim.step();
+      const double z = sim.floes().x[0].z();
+      if (previous < 0 && z >= 0) {
+        up_crossings.push_back(t0 + sim.derived().dt_s * (-previous) / (z - previous));
+      }
+      previous = z;
+    }
+    ASSERT_GE(up_crossings.size(), 9u);
+    const double measured =
+        (up_crossings.back() - up_crossings.front()) / (up_crossings.size() - 1);
+    // Velocity Verlet's phase error is (omega dt)^2 / 24 ~ 1e-4 at the auto step.
+    EXPECT_NEAR(measured / period, 1.0, 1e-3);
+    // And the analytic waterplane area is the footprint (quadrature converged to 1e-4).
+    EXPECT_NEAR(area / sim.shape().footprint_area_m2(), 1.0, 1e-4);
+  }
+}
+
+TEST(Hydrostatics, FloeOutOfWaterFeelsNoWater) {
+  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+  Simulation sim(s);
+  sim.add_floe({0, 0, 0.5}, {0.3, 0, 0}, Eigen::Quaterniond::Identity());
+  sim.compute_forces();
+  const double m = sim.derived().mass.mass_kg;
+  EXPECT_DOUBLE_EQ(sim.floes().f[0].x(), 0.0);
+  EXPECT_DOUBLE_EQ(sim.floes().f[0].z(), -m * 9.81);
+}

@@ -1,0 +1,160 @@
+// Stiff and extreme: stiffness x1000 with dt auto stays stable; a fixed dt above the limit is
+// refused naming the limit; floes spawned coincident or overlapping separate gently; results
+// do not depend on floe order or thread count; checkpoint + resume continues bitwise.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "scene_helpers.hpp"
+#include "twin/simulation.hpp"
+#include "twin/twin.hpp"
+
+using namespace wavetank::twin;
+using namespace wavetank::twin::testing;
+
+namespace {
+
+Scene small_tank() {
+  Scene s;
+  s.name = "small_tank";
+  s.domain.x_min_m = 14.2;
+  s.domain.barrier_x_m = 15.0;
+  s.domain.width_m = 0.2;
+  s.domain.water_depth_m = 0.515;
+  s.wave.amplitude_m = 0.02;
+  s.wave.frequency_hz = 0.86;
+  s.wave.ramp_periods = 1.0;
+  s.floes.collision_time_s = 0.02;
+  s.supply.initial_concentration = 0.85;
+  s.supply.initial_x_from_m = 14.25;
+  s.supply.initial_x_to_m = 15.0;
+  s.supply.feeder = true;
+  s.supply.feeder_concentration = 0.85;
+  s.supply.feeder_x_m = 14.25;
+  s.hydro.quadrature = 1;
+  s.run.duration_s = 2.0;
+  s.probes.points = 50;
+  s.probes.interval_s = 0.25;
+  return s;
+}
+
+}  // namespace
+
+TEST(Stability, StiffnessTimesThousandWithAutoDtStaysStable) {
+  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.0e3;
+  const double dt_soft = Simulation(s).derived().dt_s;
+  s.floes.stiffness_n_per_m = 1.0e6;
+  Simulation sim(s);
+  // The auto step shrinks as 1 / sqrt(k): x1000 stiffness -> dt / 31.6.
+  EXPECT_NEAR(dt_soft / sim.derived().dt_s, std::sqrt(1000.0), 1e-6 * std::sqrt(1000.0));
+  for (int k = 0; k < 3; ++k) {
+    sim.add_floe({0.01 * k, 0, 0.006 * k}, {0.05, 0, -0.05}, Eigen::Quaterniond::Identity());
+  }
+  sim.compute_forces();
+  EXPECT_NO_THROW(while (sim.time_s() < 0.3) sim.step());
+  EXPECT_LT(sim.kinetic_energy_j(), 1e-3);
+}
+
+TEST(Stability, TooLargeFixedDtIsRefusedWithTheLimit) {
+  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+  const double limit = Simulation(s).derived().limit.dt_limit_s;
+  s.run.dt_s = 1.01 * limit;
+  try {
+    Simulation sim(s);
+    FAIL() << "dt above the limit accepted";
+  } catch (const wavetank::InputError& e) {
+    EXPECT_EQ(e.field(), "run.dt_s");
+    char text[64];
+    std::snprintf(text, sizeof text, "%g", limit);
+    EXPECT_NE(e.problem().find("stability limit"), std::string::npos) << e.problem();
+  }
+  s.run.dt_s = 0.99 * limit;
+  EXPECT_NO_THROW(Simulation{s});
+}
+
+TEST(Stability, CoincidentAndOverlappingSpawnsResolveGently) {
+  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+  Simulation sim(s);
+  const double z = sim.shape().margin_m - sim.derived().equilibrium_draft_m;
+  for (int k = 0; k < 3; ++k)
+    sim.add_floe({0, 0, z}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  for (int k = 0; k < 4; ++k) {
+    sim.add_floe({0.2 + 0.02 * k, 0, z + 0.001 * k}, Eigen::Vector3d::Zero(),
+                 Eigen::Quaterniond::Identity());
+  }
+  sim.compute_forces();
+  double fastest = 0;
+  EXPECT_NO_THROW(while (sim.time_s() < 5.0) {
+    sim.step();
+    for (const auto& v : sim.floes().v) fastest = std::max(fastest, v.norm());
+  });
+  // Overlap cap: the release energy is at most k (0.2 d)^2 per pair -> well under 1 m/s.
+  EXPECT_LT(fastest, 1.0);
+  EXPECT_LT(sim.last_stats().max_overlap_m, 0.05 * 0.006);  // separated into a resting pile
+}
+
+TEST(Stability, IndependentOfThreadCountAndFloeOrder) {
+  Scene s = small_tank();
+  SimulationOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = simulate(s, one);
+  const auto b = simulate(s, two);
+  // Deterministic reductions: bitwise equal.
+  EXPECT_EQ(a["thickness_history"], b["thickness_history"]);
+  EXPECT_EQ(a["energy"], b["energy"]);
+  // Floe order: the same floes placed in reverse order (a rafting row: chaotic), short run.
+  // Summation order changes the last bit and contacts amplify it; over 0.3 s it stays below
+  // 1e-9 m (a million times below the floe thickness).
+  Scene fwd = basin(ShapeKind::kSquare, 0.05, 0.006);
+  fwd.wave.amplitude_m = 0.01;
+  fwd.wave.frequency_hz = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    PlacedFloe p;
+    p.x_m = 0.045 * k;
+    p.z_m = (k % 2) * 0.006;
+    fwd.supply.placed.push_back(p);
+  }
+  Scene rev = fwd;
+  std::reverse(rev.supply.placed.begin(), rev.supply.placed.end());
+  Simulation sf(fwd), sr(rev);
+  sf.place_initial_cover();
+  sr.place_initial_cover();
+  sf.compute_forces();
+  sr.compute_forces();
+  while (sf.time_s() < 0.3) {
+    sf.step();
+    sr.step();
+  }
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR((sf.floes().x[k] - sr.floes().x[5 - k]).norm(), 0.0, 1e-9) << k;
+  }
+}
+
+TEST(Stability, CheckpointResumeIsBitwise) {
+  Scene s = small_tank();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("twin-ckpt-" + std::to_string(::getpid())))
+          .string();
+  SimulationOptions full;
+  const auto whole = simulate(s, full);
+  SimulationOptions first;
+  first.checkpoint_path = path;
+  first.checkpoint_every_s = 1.0;
+  first.stop_after_s = 1.0;
+  simulate(s, first);
+  SimulationOptions second;
+  second.resume_path = path;
+  const auto resumed = simulate(s, second);
+  std::filesystem::remove(path);
+  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
+  EXPECT_EQ(whole["profile"], resumed["profile"]);
+  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
+  EXPECT_EQ(whole["steps"], resumed["steps"]);
+}

@@ -1,0 +1,83 @@
+// End to end: `wavetank twin` on scenes and a run directory; bad scene files exit 2 naming the
+// key; a short tank run rafts against the barrier.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli.hpp"
+
+using wavetank::testing::read_text;
+using wavetank::testing::run_cli;
+using wavetank::testing::ScratchDir;
+using wavetank::testing::write_text;
+
+namespace {
+
+const char* kGood = R"(name: good
+domain: {x_min_m: 14.2, barrier_x_m: 15.0, width_m: 0.2, water_depth_m: 0.515}
+wave: {amplitude_m: 0.02, frequency_hz: 0.86, ramp_periods: 1}
+floes: {shape: square, size_m: 0.05, thickness_m: 0.006, density_kg_m3: 900, collision_time_s: 0.02}
+supply:
+  initial: {concentration: 0.85, x_from_m: 14.25, x_to_m: 15.0}
+hydrodynamics: {quadrature: 1}
+run: {duration_s: 1.0}
+probes: {points: 50, interval_s: 0.25}
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+}  // namespace
+
+TEST(TwinCli, SceneRunsAndWritesTheContractKeys) {
+  ScratchDir dir;
+  write_text(dir.file("good.scene.yaml"), kGood);
+  auto r = run_cli("twin " + dir.file("good.scene.yaml") + " -q --json " + dir.file("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
+  for (const char* key : {"equilibrium_thickness_m", "profile", "thickness_history", "boundary",
+                          "boundary_speed_m_per_s", "drift_speed_m_per_s", "floes", "steps", "dt_s",
+                          "wall_s", "warnings", "equilibrium_thickness_sd_m", "settings"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["profile"]["x_m"].size(), 50u);
+  EXPECT_EQ(j["settings"]["dispersion"], "finite_depth");
+}
+
+TEST(TwinCli, BadSceneFilesExitTwoNamingTheKey) {
+  ScratchDir dir;
+  struct Case {
+    std::string from, to, key;
+  };
+  const Case cases[] = {
+      {"ramp_periods: 1", "ramp_periods: 1, colour: red", "wave.colour"},
+      {"density_kg_m3: 900", "density_kg_m3: -900", "floes.density_kg_m3"},
+      {"density_kg_m3: 900", "density_kg_m3: 1100", "floes.density_kg_m3"},
+      {"collision_time_s: 0.02", "collision_time_s: 0.02, restitution: 1.5", "floes.restitution"},
+      {"size_m: 0.05, ", "", "floes.size_m"},
+      {"run: {duration_s: 1.0}", "run: {duration_s: 1.0, dt_s: 0.5}", "run.dt_s"},
+      {"water_depth_m: 0.515", "water_depth_m: shallow", "domain.water_depth_m"},
+      {"shape: square", "shape: hexagon", "floes.shape"},
+  };
+  for (const Case& c : cases) {
+    write_text(dir.file("bad.scene.yaml"), replace(kGood, c.from, c.to));
+    auto r = run_cli("twin " + dir.file("bad.scene.yaml") + " -q");
+    EXPECT_EQ(r.exit_code, 2) << c.key << ": " << r.err;
+    EXPECT_NE(r.err.find(c.key), std::string::npos) << c.key << ": " << r.err;
+  }
+}
+
+TEST(TwinCli, RunDirectoryNeedsAnAmplitude) {
+  ScratchDir dir;
+  write_text(dir.file("run.yaml"),
+             "id: r\nwater_depth_m: 0.515\nwave: {frequency_hz: 0.86}\n"
+             "barrier_x_m: 15.0\n");
+  auto r = run_cli("twin " + dir.path().string() + " -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--amplitude-m"), std::string::npos) << r.err;
+}
