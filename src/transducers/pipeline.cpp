@@ -195,7 +195,6 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   }
   double f0 = refine_frequency_hz(fit_channels, rec.time_s, window.begin, window.end, f_coarse);
   window = trim_to_periods(window, rec.dt_s, f0);
-  f0 = refine_frequency_hz(fit_channels, rec.time_s, window.begin, window.end, f0);
   const double nyquist = 0.5 / rec.dt_s;
   if (!(f0 > 0.0 && f0 < nyquist)) {
     throw NumericalError("frequency refinement left the band", "f0 = " + fmt(f0) + " Hz");

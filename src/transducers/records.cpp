@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/yaml_fields.hpp"
+#include "transducers/record_csv.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -110,38 +110,25 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
     throw InputError(run.path, "transducers.units",
                      "wave staffs (kind: elevation) must be in metre, not " + spec.units);
   }
-  CsvOptions csv_options;
-  csv_options.allow_nan = true;
-  csv_options.increasing_column = "time_s";
-  csv_options.required_columns = {"time_s"};
-  CsvTable table = read_csv(spec.file, csv_options);
+  RecordTable table = read_record_csv(spec.file);
   Records r;
   r.file = spec.file;
-  const std::size_t time_col = *table.find("time_s");
-  for (std::size_t c = 0; c < table.header.size(); ++c) {
-    if (c != time_col) r.names.push_back(table.header[c]);
-  }
+  const std::size_t time_col = 0;
+  for (std::size_t c = 1; c < table.header.size(); ++c) r.names.push_back(table.header[c]);
   if (r.names.size() != spec.x_m.size()) {
     throw InputError(spec.file, "header",
                      std::to_string(r.names.size()) + " channel columns but transducers.x_m in " +
                          run.path + " lists " + std::to_string(spec.x_m.size()) + " positions");
   }
   if (table.rows() < 16) throw InputError(spec.file, "rows", "expected at least 16 samples");
-  r.time_s = table.numeric[time_col];
-  for (std::size_t i = 0; i < r.time_s.size(); ++i) {
-    if (std::isnan(r.time_s[i])) {
-      throw InputError(spec.file,
-                       "line " + std::to_string(table.line_of_row[i]) + ", column 'time_s'",
-                       "missing time");
-    }
-  }
+  r.time_s = std::move(table.columns[time_col]);
   const std::size_t n = r.time_s.size();
   r.dt_s = (r.time_s.back() - r.time_s.front()) / double(n - 1);
   for (std::size_t i = 1; i < n; ++i) {
     const double step = r.time_s[i] - r.time_s[i - 1];
     if (std::abs(step - r.dt_s) > kSamplingJitter * r.dt_s) {
       throw InputError(spec.file,
-                       "line " + std::to_string(table.line_of_row[i]) + ", column 'time_s'",
+                       "line " + std::to_string(table.line_of_row(i)) + ", column 'time_s'",
                        "non-uniform sampling: step " + std::to_string(step) + " s, expected " +
                            std::to_string(r.dt_s) + " s");
     }
@@ -154,7 +141,7 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
   for (std::size_t c = 0; c < table.header.size(); ++c) {
     if (c == time_col) continue;
     const std::string& name = table.header[c];
-    std::vector<double> x = std::move(table.numeric[c]);
+    std::vector<double> x = std::move(table.columns[c]);
     // Clipping: count samples at the raw extremes before any scaling.
     double lo = INFINITY, hi = -INFINITY;
     for (double v : x) {
@@ -181,7 +168,7 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
       x[i] = scale * (x[i] - offset);
       if (!(std::abs(x[i]) <= kMaxHeadM)) {
         throw InputError(spec.file,
-                         "line " + std::to_string(table.line_of_row[i]) + ", column '" + name + "'",
+                         "line " + std::to_string(table.line_of_row(i)) + ", column '" + name + "'",
                          "value is " + std::to_string(x[i]) +
                              " m of water after calibration, "
                              "beyond " +

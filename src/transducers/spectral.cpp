@@ -25,6 +25,11 @@ constexpr std::size_t kMaxWelchSegment = 16384;
 constexpr double kFrequencyTolerance = 1e-12;
 // Demodulation passes: each one removes most of the block approximation error.
 constexpr int kMaxRefinePasses = 6;
+// The coarse (Welch) peak is within 1 % of f0: its bin is below 0.6 % for tank waves.
+constexpr double kCoarseRelativeError = 0.01;
+// Grid step of the first refinement search, in window bins: the periodogram peak is about
+// one bin wide, so a quarter bin cannot step over it.
+constexpr double kGridStepBins = 0.25;
 // Search half-width of the refinement, in bins of the analysis window.
 constexpr double kRefineHalfWidthBins = 1.5;
 
@@ -209,54 +214,63 @@ SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz) {
 double refine_frequency_hz(const ChannelViews& channels, const std::vector<double>& time_s,
                            std::size_t begin, std::size_t end, double initial_hz) {
   const std::size_t n = end - begin;
+  const std::size_t nch = channels.size();
   const double dt = (time_s[end - 1] - time_s[begin]) / double(n - 1);
   const double window_s = double(n) * dt;
   double f = initial_hz;
-  std::vector<cplx> phasor(n);
   for (int pass = 0; pass < kMaxRefinePasses; ++pass) {
-    // Blocks of about one period: short enough that a residual offset of about one bin
-    // turns the phase by at most 2 pi / (periods in window) within a block.
+    // Blocks of about one period: within a block a residual offset delta turns the phase by
+    // 2 pi delta / f, so block sums stand for the samples while delta << f.
     const std::size_t block = std::max<std::size_t>(1, std::size_t(std::lround(1.0 / (f * dt))));
     const std::size_t blocks = (n + block - 1) / block;
     std::vector<double> centre(blocks, 0.0);
+    std::vector<double> zr(nch * blocks, 0.0), zi(nch * blocks, 0.0);  // block sums [c][b]
+    const double sr = std::cos(2.0 * kPi * f * dt), si = -std::sin(2.0 * kPi * f * dt);
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
       centre[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]);
-    }
-    // e^{-i omega t} by rotation within a block, exact (sincos) at each block start: one
-    // sincos a block instead of one a sample, rounding reset before it can grow.
-    const cplx step = std::polar(1.0, -2.0 * kPi * f * dt);
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      phasor[i0] = std::polar(1.0, -2.0 * kPi * f * time_s[begin + i0]);
-      for (std::size_t i = i0 + 1; i < i1; ++i) phasor[i] = phasor[i - 1] * step;
-    }
-    std::vector<std::vector<cplx>> z(channels.size(), std::vector<cplx>(blocks));
-    for (std::size_t c = 0; c < channels.size(); ++c) {
-      const double* x = channels[c].data() + begin;
-      for (std::size_t b = 0; b < blocks; ++b) {
-        cplx s = 0.0;
-        const std::size_t i1 = std::min(n, (b + 1) * block);
-        for (std::size_t i = b * block; i < i1; ++i) s += x[i] * phasor[i];
-        z[c][b] = s;
+      // e^{-i omega t}: exact at the block start, then rotated sample by sample (one sincos
+      // a block, rounding reset before it can grow).
+      double pr = std::cos(2.0 * kPi * f * time_s[begin + i0]);
+      double pi = -std::sin(2.0 * kPi * f * time_s[begin + i0]);
+      for (std::size_t i = i0; i < i1; ++i) {
+        for (std::size_t c = 0; c < nch; ++c) {
+          const double x = channels[c][begin + i];
+          zr[c * blocks + b] += x * pr;
+          zi[c * blocks + b] += x * pi;
+        }
+        const double nr = pr * sr - pi * si;
+        pi = pr * si + pi * sr;
+        pr = nr;
       }
     }
-    std::vector<cplx> turn(blocks);
+    std::vector<double> tr(blocks), ti(blocks);
     auto power = [&](double delta) {
       for (std::size_t b = 0; b < blocks; ++b) {  // shared by all channels
         const double ph = 2.0 * kPi * delta * (centre[b] - centre[0]);
-        turn[b] = {std::cos(ph), -std::sin(ph)};
+        tr[b] = std::cos(ph);
+        ti[b] = -std::sin(ph);
       }
       double p = 0.0;
-      for (const auto& zc : z) {
-        cplx s = 0.0;
-        for (std::size_t b = 0; b < blocks; ++b) s += zc[b] * turn[b];
-        p += std::norm(s);
+      for (std::size_t c = 0; c < nch; ++c) {
+        const double* ar = &zr[c * blocks];
+        const double* ai = &zi[c * blocks];
+        double re = 0.0, im = 0.0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+          re += ar[b] * tr[b] - ai[b] * ti[b];
+          im += ar[b] * ti[b] + ai[b] * tr[b];
+        }
+        p += re * re + im * im;
       }
       return p;
     };
-    const double half = kRefineHalfWidthBins / window_s;
-    const double delta = maximise(power, -half, half, 30);
+    // First pass: the coarse estimate may be several window bins off, so search +-1 % of f
+    // on a grid of a quarter bin; then +-1.5 bins around the current value.
+    const double bin = 1.0 / window_s;
+    const double half = pass == 0 ? std::max(kRefineHalfWidthBins * bin, kCoarseRelativeError * f)
+                                  : kRefineHalfWidthBins * bin;
+    const int grid = std::max(30, int(std::ceil(2.0 * half / (kGridStepBins * bin))));
+    const double delta = maximise(power, -half, half, grid);
     f += delta;
     if (std::abs(delta) < kFrequencyTolerance * f) break;
   }
