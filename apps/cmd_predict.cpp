@@ -11,8 +11,7 @@
 namespace wavetank::app {
 namespace {
 
-// Default K_c/K_r' = 10^-2.12: the intercept of the paper's tank regression (PHYSICS.md s. 3).
-constexpr double kDefaultKcOverKr = 0.0075857757502918;
+using theory::kDefaultKcOverKr;
 
 struct PredictOptions {
   std::optional<double> amplitude_m, wave_height_m;
@@ -188,7 +187,7 @@ void register_predict(CLI::App& app, AppState& /*state*/) {
   sub->add_option("--water-density-kg-m3", o.water_density, "water density")->capture_default_str();
   sub->add_option("--porosity", o.porosity, "pile porosity n")->capture_default_str();
   sub->add_option("--friction-angle-deg", o.friction_angle_deg, "pile friction angle phi")->capture_default_str();
-  sub->add_option("--kc-over-kr", o.kc_over_kr, "K_c/K_r' (default 10^-2.12, the paper's tank intercept)");
+  sub->add_option("--kc-over-kr", o.kc_over_kr, "K_c/K_r' (default 10^2.64, the paper's frictionless DEM intercept)");
   sub->add_option("--kc", o.kc, "K_c (then K_c/K_r' = K_c / K_r' from n and phi)");
   sub->add_option("--concentration", o.concentration, "areal concentration C in the rafted zone")->capture_default_str();
   sub->add_option("--drift-speed-m-per-s", o.drift_speed_m_per_s, "free drift speed V of incoming floes");

@@ -168,9 +168,9 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
   const double kc_lab = kc_from(regressions["lab"]);
   const double kc_twin = kc_from(regressions["twin"]);
   out["kc_over_kr"] = {{"lab", kc_lab},
-                       {"lab_source", regressions["lab"].contains("kc_over_kr") ? "lab slope-2 fit" : "fallback 10^-2.12"},
+                       {"lab_source", regressions["lab"].contains("kc_over_kr") ? "lab slope-2 fit" : "fallback 10^2.64"},
                        {"twin", kc_twin},
-                       {"twin_source", regressions["twin"].contains("kc_over_kr") ? "twin slope-2 fit" : "fallback 10^-2.12"}};
+                       {"twin_source", regressions["twin"].contains("kc_over_kr") ? "twin slope-2 fit" : "fallback 10^2.64"}};
 
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!std::isfinite(pending[i].sd)) continue;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "theory/equilibrium.hpp"
+
 namespace wavetank::report {
 
 /// Everything the campaign knows about one run. A stage that was skipped or failed is null.
@@ -31,8 +33,8 @@ struct RunRecord {
 };
 
 struct AnalysisSettings {
-  /// K_c/K_r' used when too few lab runs exist to fit one: 10^-2.12, the paper's tank intercept.
-  double fallback_kc_over_kr = 0.0075857757502918;
+  /// K_c/K_r' used when too few lab runs exist to fit one (theory::kDefaultKcOverKr, 10^2.64).
+  double fallback_kc_over_kr = theory::kDefaultKcOverKr;
   /// Areal concentration in the rafted zone (C in beta); PHYSICS.md: 1.
   double rafted_concentration = 1.0;
 };

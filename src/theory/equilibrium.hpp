@@ -7,6 +7,12 @@
 
 namespace wavetank::theory {
 
+/// Default K_c/K_r' = 10^2.64: the intercept of the paper's frictionless DEM regression
+/// (PHYSICS.md section 3), whose variables are h' = k h, S = A k, D' = k D as here. The
+/// paper's tank intercept (-2.12) cannot be on this footing: with it a tank run (A = 2.6 cm,
+/// k = 3.2 /m, D = 5 cm) would raft to h ~ 1e-6 m, while the tank piles were several layers.
+inline constexpr double kDefaultKcOverKr = 436.5158322401661;
+
 struct PileProperties {
   double porosity = 0.4;               // n; default: a loose pile of flat floes (assumption)
   double friction_angle_rad = 0.7854;  // phi; default 45 degrees (assumption)

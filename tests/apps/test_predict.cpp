@@ -21,10 +21,13 @@ TEST(Predict, TankRunFiveEndToEnd) {
   EXPECT_NEAR(j["wave_number_rad_per_m"].get<double>(), 3.204, 6e-4);  // PHYSICS.md s. 4
   EXPECT_EQ(j["dispersion"], "finite_depth");
   const double k = j["wave_number_rad_per_m"];
-  const double beta = 0.0075857757502918 * std::pow(0.02 * k * k * 0.05, 2);
+  const double beta = 436.5158322401661 * std::pow(0.02 * k * k * 0.05, 2);
   EXPECT_NEAR(j["beta"].get<double>(), beta, 1e-15);
-  // Small beta: exact ~ beta (1 - beta); h = u / k.
-  EXPECT_NEAR(j["equilibrium_thickness_m"].get<double>(), beta * (1 - beta) / k, 1e-4 * beta / k);
+  // The exact thickness satisfies the balance u^2 = (beta/2)(1 - e^{-2u}) with u = k h, and
+  // beta ~ 0.08 here: the truncation beta/(1+beta) is within a few percent of it.
+  const double u = k * j["equilibrium_thickness_m"].get<double>();
+  EXPECT_NEAR(u * u, 0.5 * beta * (-std::expm1(-2.0 * u)), 1e-14);
+  EXPECT_NEAR(u, beta / (1 + beta), 0.05 * u);
   EXPECT_NEAR(j["forms"]["small_amplitude"]["thickness_m"].get<double>(), beta / k, 1e-15);
   EXPECT_TRUE(j.contains("boundary_speed_m_per_s"));
   EXPECT_NE(r.out.find("equilibrium_thickness_m"), std::string::npos);  // summary on stdout

@@ -86,7 +86,7 @@ TEST(Analysis, TooFewRunsFallBackToThePaperConstant) {
   runs.resize(2);
   auto out = r::compare_with_theory(runs, {});
   EXPECT_TRUE(out["regressions"]["lab"].contains("error"));
-  EXPECT_NEAR(out["kc_over_kr"]["lab"].get<double>(), std::pow(10.0, -2.12), 1e-12);
+  EXPECT_NEAR(out["kc_over_kr"]["lab"].get<double>(), std::pow(10.0, 2.64), 1e-9);
 }
 
 TEST(Analysis, UncertaintyPropagation) {
