@@ -15,6 +15,10 @@ namespace {
 constexpr int kSubPixHalfWindow = 5;
 const cv::TermCriteria kSubPixCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-3);
 
+// Point sets whose spread across their main direction is below 1e-9 of the spread along it
+// are collinear for any practical purpose.
+constexpr double kCollinearRatio = 1e-9;
+
 }  // namespace
 
 std::optional<std::vector<cv::Point2f>> find_board(const cv::Mat& image, cv::Size inner) {
@@ -94,6 +98,22 @@ HomographyFit fit_homography(const CameraModel& camera, const std::vector<cv::Po
   if (raw.size() < 4) throw InputError("", "points", "a homography needs at least 4 points");
   std::vector<cv::Point2d> und(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) und[i] = undistort_pixel(camera, raw[i]);
+  // Collinear pixels (or world points) leave the homography undetermined.
+  auto require_spread = [](const std::vector<cv::Point2d>& pts) {
+    cv::Mat m(static_cast<int>(pts.size()), 2, CV_64F);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      m.at<double>(static_cast<int>(i), 0) = pts[i].x;
+      m.at<double>(static_cast<int>(i), 1) = pts[i].y;
+    }
+    cv::Mat cov, mean, ev;
+    cv::calcCovarMatrix(m, cov, mean, cv::COVAR_NORMAL | cv::COVAR_ROWS);
+    cv::eigen(cov, ev);
+    if (!(ev.at<double>(1) > kCollinearRatio * ev.at<double>(0))) {
+      throw InputError("", "points", "the points are collinear: a homography needs a 2-D layout");
+    }
+  };
+  require_spread(und);
+  require_spread(world);
   cv::Mat h = cv::findHomography(und, world, 0);
   if (h.empty()) throw InputError("", "points", "degenerate point layout (collinear points?)");
   HomographyFit fit;

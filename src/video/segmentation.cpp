@@ -14,7 +14,7 @@ constexpr int kFitIterations = 4;          // labels settle after 2-3 refits on 
 constexpr double kSeedBand = 0.08;         // top/bottom fraction of the rows seeding air/water
 constexpr int kTargetSamplesPerSide = 48;  // fit on a ~48 x 48 subsample: ample for 6 terms
 constexpr int kMinClassSamples = 24;       // fewer samples cannot pin a quadratic field
-constexpr int kEdgeReach = 3;              // samples each side of an edge for its two levels
+constexpr int kEdgeReach = 2;  // samples each side of an edge for its two levels (blur ~1 sample)
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 struct Sample {
