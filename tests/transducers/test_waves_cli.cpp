@@ -124,51 +124,22 @@ TEST(WavesCli, Table1RunFiveInVolts) {
   EXPECT_NEAR(r["statistics"]["t_z_s"].get<double>(), 1 / 0.86, 0.01);
 }
 
-TEST(WavesCli, AllTable1RunsRecovered) {
-  for (int run = 1; run <= 8; ++run) {
+TEST(WavesCli, FewChannelsAndStaffsThroughTheCli) {
+  // The full parameter sweep runs in process (test_pipeline_accuracy.cpp); here two cases
+  // go through both executables: wave staffs, and 3 uneven pressure sensors in pascal.
+  {
     ScratchDir dir;
-    expect_accurate(synth_and_analyse(dir, "--table1-run " + std::to_string(run)),
-                    "run" + std::to_string(run));
+    expect_accurate(
+        synth_and_analyse(dir, "--kind elevation --x-m 12,12.21,12.47,12.6,12.93 --reflection 0.3"),
+        "staffs");
   }
-}
-
-TEST(WavesCli, AcrossKhChannelsSpacingAndUnits) {
-  struct Case {
-    const char* label;
-    const char* args;
-    bool reflection;
-  };
-  const Case cases[] = {
-      // kh = 0.3: f 0.205 Hz, lambda 10.8 m; 8 uneven sensors over 3.7 m.
-      {"kh0.3",
-       "--frequency-hz 0.205 --amplitude-m 0.01 --duration-s 400 --ramp-s 25 --sample-rate-hz 20 "
-       "--x-m 10,10.4,11.1,11.5,12.3,12.6,13.2,13.7 --depth-m 0.1,0.2,0.3,0.175,0.25,0.4,0.1,0.2 "
-       "--units pascal",
-       true},
-      // kh = 6 in 0.515 m: f 1.70 Hz, lambda 0.54 m; span 1.62 m = 3 wavelengths, shallow sensors.
-      {"kh6",
-       "--frequency-hz 1.70 --amplitude-m 0.008 --noise-m 1e-4 --x-m "
-       "12,12.13,12.37,12.52,12.8,13.05,13.3,13.62 "
-       "--depth-m 0.03,0.05,0.04,0.06,0.03,0.05,0.04,0.02 --units metre --sample-rate-hz 50",
-       true},
-      // 3 sensors (Mansard & Funke), uneven depths.
-      {"three", "--x-m 12,12.3,12.75 --depth-m 0.1,0.175,0.25 --reflection 0.2 --units pascal",
-       true},
-      // 2 sensors: dispersion k and Goda & Suzuki.
-      {"two", "--x-m 12,12.3 --depth-m 0.175 --reflection 0.1 --units metre", true},
-      // Wave staffs at the surface.
-      {"staffs", "--kind elevation --x-m 12,12.21,12.47,12.6,12.93 --reflection 0.3 --noise-m 5e-4",
-       true},
-      // k 2 % off dispersion (e.g. a current or a depth error): the array must find the truth.
-      {"k_off", "--k-factor 1.02 --reflection 0.1 --noise-m 1e-4", true},
-      // Same with only 3 sensors spanning a third of a wavelength.
-      {"k_off3", "--k-factor 1.02 --reflection 0.1 --noise-m 1e-4 --x-m 12,12.27,12.6", true},
-      // Noisy: SNR 20 dB per sensor (pressure amplitude 5.4 mm, noise 3.8 mm / sqrt(100)).
-      {"snr20", "--amplitude-m 0.01 --noise-m 3.8e-4 --reflection 0.1 --seed 7", true},
-  };
-  for (const auto& c : cases) {
+  {
     ScratchDir dir;
-    expect_accurate(synth_and_analyse(dir, c.args), c.label, c.reflection);
+    expect_accurate(
+        synth_and_analyse(dir,
+                          "--x-m 12,12.3,12.75 --depth-m 0.1,0.175,0.25 --reflection 0.2 "
+                          "--units pascal"),
+        "three");
   }
 }
 
@@ -185,35 +156,13 @@ TEST(WavesCli, SingleChannelFallsBackToDispersionWithWarning) {
   EXPECT_TRUE(warned);
 }
 
-TEST(WavesCli, Extremes) {
-  {  // kh -> 0: kh = 0.03 (f 0.021 Hz), lambda 110 m, a 12 m array.
-    ScratchDir dir;
-    Outcome o = synth_and_analyse(
-        dir,
-        "--frequency-hz 0.0206 --amplitude-m 0.005 --duration-s 2400 --ramp-s 200 "
-        "--sample-rate-hz 4 --x-m 0,2,4,6,8,10,12 --depth-m 0.3 --units metre --noise-m 1e-4");
-    expect_accurate(o, "kh->0", false);
-    EXPECT_LT(o.result["kh"].get<double>(), 0.05);
-  }
-  {  // kh -> 1e3: 1000 m deep, 1 Hz; pressure sensors 0.1-0.3 m down.
-    ScratchDir dir;
-    Outcome o = synth_and_analyse(
-        dir,
-        "--water-depth-m 1000 --frequency-hz 1.0 --amplitude-m 0.01 --units pascal "
-        "--x-m 0,0.3,0.5,0.9,1.2,1.6 --depth-m 0.1,0.2,0.3,0.1,0.2,0.3");
-    expect_accurate(o, "kh->1e3");
-    EXPECT_GT(o.result["kh"].get<double>(), 1e3);
-    // Deep water: the finite-depth and deep k agree to rounding.
-    EXPECT_NEAR(o.result["wave_number_dispersion_rad_per_m"].get<double>(),
-                o.result["wave_number_deep_rad_per_m"].get<double>(), 1e-12);
-  }
-  {  // Sensors at the surface: response 1, the pressure head is the elevation.
-    ScratchDir dir;
-    Outcome o = synth_and_analyse(dir, "--depth-m 0 --units metre");
-    expect_accurate(o, "surface");
-    for (const auto& ch : o.result["channels"])
-      EXPECT_DOUBLE_EQ(ch["response_factor"].get<double>(), 1.0);
-  }
+TEST(WavesCli, SensorAtTheSurfaceHasResponseOne) {
+  // kh -> 0 and kh -> 1e3 run in process (test_pipeline_accuracy.cpp).
+  ScratchDir dir;
+  Outcome o = synth_and_analyse(dir, "--depth-m 0 --units metre");
+  expect_accurate(o, "surface");
+  for (const auto& ch : o.result["channels"])
+    EXPECT_DOUBLE_EQ(ch["response_factor"].get<double>(), 1.0);
 }
 
 TEST(WavesCli, SteepWaveIsWarned) {
