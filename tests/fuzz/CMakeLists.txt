@@ -10,8 +10,10 @@ endif()
 # (cmake --preset fuzz -DWAVETANK_FUZZ_SECONDS=60, see docs/reliability.md).
 set(WAVETANK_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz_smoke_* test runs its fuzzer")
 
-option(WAVETANK_FUZZ_KNOWN_BUGS_FATAL
-       "fuzz targets crash on the known bugs of docs/reliability.md too (to check fixes)" OFF)
+# The bugs of docs/reliability.md are fixed (c7d9891, 2302a40), so they crash like any other.
+# OFF tolerates them again (one commented catch per bug in the targets), for fuzzing an old
+# tree or past a newly found bug until its fix lands.
+option(WAVETANK_FUZZ_KNOWN_BUGS_FATAL "fuzz targets crash on the known bugs too" ON)
 
 set(wavetank_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g)

@@ -13,15 +13,14 @@
 #include <string_view>
 
 #ifndef WAVETANK_FUZZ_KNOWN_BUGS_FATAL
-#define WAVETANK_FUZZ_KNOWN_BUGS_FATAL 0
+#define WAVETANK_FUZZ_KNOWN_BUGS_FATAL 1
 #endif
 
 namespace wavetank::fuzz {
 
-/// Known bugs awaiting a fix outside tests/ (docs/reliability.md, reproducers in
-/// tests/fuzz/regressions/ and tests/reliability/test_fuzz_regressions.cpp). Unless
-/// WAVETANK_FUZZ_KNOWN_BUGS_FATAL is set they are tolerated, so a run goes on to find new
-/// ones; set it (cmake -DWAVETANK_FUZZ_KNOWN_BUGS_FATAL=ON) to check the fixes.
+/// Known bugs (docs/reliability.md, reproducers in tests/fuzz/regressions/ and
+/// tests/reliability/): fixed, so by default (WAVETANK_FUZZ_KNOWN_BUGS_FATAL=ON) they crash
+/// like any other bug; OFF tolerates them, to fuzz past one while its fix is pending.
 inline constexpr bool kKnownBugsFatal = WAVETANK_FUZZ_KNOWN_BUGS_FATAL != 0;
 
 /// The fuzz input as text (may hold NUL bytes and invalid UTF-8 on purpose).

@@ -9,8 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "support/cli.hpp"
 
@@ -30,6 +32,33 @@ inline std::string stray_files(const std::filesystem::path& dir, const std::stri
     if (name != keep) stray += name + " ";
   }
   return stray;
+}
+
+/// Runs `wavetank ARGS` for every entry of `args` concurrently (one shell, `&` and `wait`)
+/// and returns the results in order. The executable's start-up dominates a bad-input case;
+/// run one by one, the battery would take minutes on the loaded shared machine.
+inline std::vector<CliResult> run_cli_all(const std::vector<std::string>& args) {
+  ScratchDir io;
+  std::string script;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string n = std::to_string(i);
+    script += "('" + std::string(WAVETANK_EXE) + "' " + args[i] + " >'" + io.file("out" + n) +
+              "' 2>'" + io.file("err" + n) + "' </dev/null; echo $? >'" + io.file("rc" + n) +
+              "') &\n";
+  }
+  script += "wait\n";
+  write_text(io.file("run.sh"), script);
+  const std::string command = "sh '" + io.file("run.sh") + "'";
+  std::vector<CliResult> results(args.size());
+  if (std::system(command.c_str()) != 0) return results;  // exit_code stays -1: tests fail
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string n = std::to_string(i);
+    const std::string rc = read_text(io.file("rc" + n));
+    results[i].exit_code = rc.empty() ? -1 : std::atoi(rc.c_str());
+    results[i].out = read_text(io.file("out" + n));
+    results[i].err = read_text(io.file("err" + n));
+  }
+  return results;
 }
 
 /// A valid fit table (the regression needs >= 3 rows with distinct A k^2 D).

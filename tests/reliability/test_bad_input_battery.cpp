@@ -11,6 +11,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -25,6 +26,7 @@ using wavetank::testing::good_fit_table;
 using wavetank::testing::kPreviousOutput;
 using wavetank::testing::read_text;
 using wavetank::testing::run_cli;
+using wavetank::testing::run_cli_all;
 using wavetank::testing::ScratchDir;
 using wavetank::testing::stray_files;
 using wavetank::testing::write_text;
@@ -34,8 +36,8 @@ namespace {
 constexpr int kExitBadInput = 2;
 
 // "Huge": far beyond any tank table (a few hundred rows) yet quick to write and parse;
-// 24 MB keeps the battery within its ~30 s budget on a shared 2-core machine.
-constexpr std::size_t kHugeBytes = 24u << 20;
+// 16 MiB keeps the battery within its ~30 s budget on a shared 2-core machine.
+constexpr std::size_t kHugeBytes = 16u << 20;
 
 struct FitCase {
   std::string name;     // what is wrong, for the failure message
@@ -60,25 +62,37 @@ void expect_fit_table_refused(const FitCase& c) {
   }
 }
 
-// Runs `fit` on `content` with an existing --json file; checks exit 2, the message and that
-// the output directory holds exactly the untouched previous output.
-void expect_fit_refused(const FitCase& c) {
-  ScratchDir dir;
-  const std::string table = dir.file("bad.csv");
-  write_text(table, c.content);
-  ScratchDir out_dir;
-  const std::string out = out_dir.file("fit.json");
-  write_text(out, kPreviousOutput);
-  const auto r = run_cli("fit '" + table + "' -q --json '" + out + "'");
-  EXPECT_EQ(r.exit_code, kExitBadInput) << c.name << ": " << r.err;
-  EXPECT_NE(r.err.find(table), std::string::npos) << c.name << " must name the file: " << r.err;
-  if (!c.field.empty()) {
-    EXPECT_NE(r.err.find(c.field), std::string::npos)
-        << c.name << " must name " << c.field << ": " << r.err;
+// Runs `fit` on each case's content with an existing --json file (concurrently); checks
+// exit 2, the message and that each output directory holds exactly the untouched previous
+// output.
+void expect_fit_refused_all(const std::vector<FitCase>& cases) {
+  std::vector<std::unique_ptr<ScratchDir>> dirs;
+  std::vector<std::string> args;
+  for (const auto& c : cases) {
+    dirs.push_back(std::make_unique<ScratchDir>());
+    write_text(dirs.back()->file("bad.csv"), c.content);
+    write_text(dirs.back()->file("fit.json"), kPreviousOutput);
+    args.push_back("fit '" + dirs.back()->file("bad.csv") + "' -q --json '" +
+                   dirs.back()->file("fit.json") + "'");
   }
-  EXPECT_EQ(read_text(out), kPreviousOutput) << c.name << ": previous output changed";
-  EXPECT_EQ(stray_files(out_dir.path(), "fit.json"), "") << c.name;
+  const auto results = run_cli_all(args);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& c = cases[i];
+    const auto& r = results[i];
+    const std::string table = dirs[i]->file("bad.csv");
+    EXPECT_EQ(r.exit_code, kExitBadInput) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(table), std::string::npos) << c.name << " must name the file: " << r.err;
+    if (!c.field.empty()) {
+      EXPECT_NE(r.err.find(c.field), std::string::npos)
+          << c.name << " must name " << c.field << ": " << r.err;
+    }
+    EXPECT_EQ(read_text(dirs[i]->file("fit.json")), kPreviousOutput)
+        << c.name << ": previous output changed";
+    EXPECT_EQ(stray_files(dirs[i]->path(), "bad.csv"), "fit.json ") << c.name;
+  }
 }
+
+void expect_fit_refused(const FitCase& c) { expect_fit_refused_all({c}); }
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);
@@ -164,10 +178,12 @@ TEST(BadInputBattery, FitMalformedTables) {
       {"duplicate column", replace(good, "floe_diameter_m", "amplitude_m"), "amplitude_m"},
       {"empty column name", replace(good, "floe_diameter_m,", ","), "line 1"},
   };
+  std::vector<FitCase> e2e;
   for (const auto& c : cases) {
     expect_fit_table_refused(c);
-    if (c.e2e) expect_fit_refused(c);
+    if (c.e2e) e2e.push_back(c);
   }
+  expect_fit_refused_all(e2e);
 }
 
 // Found by this battery: `fit` aborted (SIGABRT, exit 134) on tables of 599 rows or more:
@@ -251,16 +267,24 @@ struct PredictCase {
   std::string option;  // the option the message must name
 };
 
-void expect_predict_refused(const PredictCase& c) {
-  ScratchDir out_dir;
-  const std::string out = out_dir.file("p.json");
-  write_text(out, kPreviousOutput);
-  const auto r = run_cli("predict -q " + c.args + " --json '" + out + "'");
-  EXPECT_EQ(r.exit_code, kExitBadInput) << c.args << ": " << r.err;
-  EXPECT_NE(r.err.find(c.option), std::string::npos)
-      << c.args << " must name " << c.option << ": " << r.err;
-  EXPECT_EQ(read_text(out), kPreviousOutput) << c.args;
-  EXPECT_EQ(stray_files(out_dir.path(), "p.json"), "") << c.args;
+void expect_predict_refused_all(const std::vector<PredictCase>& cases) {
+  std::vector<std::unique_ptr<ScratchDir>> dirs;
+  std::vector<std::string> args;
+  for (const auto& c : cases) {
+    dirs.push_back(std::make_unique<ScratchDir>());
+    write_text(dirs.back()->file("p.json"), kPreviousOutput);
+    args.push_back("predict -q " + c.args + " --json '" + dirs.back()->file("p.json") + "'");
+  }
+  const auto results = run_cli_all(args);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& c = cases[i];
+    const auto& r = results[i];
+    EXPECT_EQ(r.exit_code, kExitBadInput) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.option), std::string::npos)
+        << c.args << " must name " << c.option << ": " << r.err;
+    EXPECT_EQ(read_text(dirs[i]->file("p.json")), kPreviousOutput) << c.args;
+    EXPECT_EQ(stray_files(dirs[i]->path(), "p.json"), "") << c.args;
+  }
 }
 
 }  // namespace
@@ -295,7 +319,7 @@ TEST(BadInputBattery, PredictBadOptions) {
       {kValid + " --no-such-option 1", "--no-such-option"},
       {kValid + " --threads -1", "--threads"},
   };
-  for (const auto& c : cases) expect_predict_refused(c);
+  expect_predict_refused_all(cases);
 }
 
 // Found by this battery: values that pass predict's checks although nonphysical. The fix
