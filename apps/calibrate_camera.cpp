@@ -27,7 +27,8 @@ cv::Size parse_board(const std::string& text) {
   char x = 0;
   std::istringstream in(text);
   if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2) {
-    throw InputError("", "--board", "expected inner corners as COLSxROWS, e.g. 9x6, got '" + text + "'");
+    throw InputError("", "--board",
+                     "expected inner corners as COLSxROWS, e.g. 9x6, got '" + text + "'");
   }
   return {w, h};
 }
@@ -63,7 +64,8 @@ nlohmann::json run(const CameraArgs& a) {
   j["fy_px"] = cal.camera.camera_matrix(1, 1);
   j["cx_px"] = cal.camera.camera_matrix(0, 2);
   j["cy_px"] = cal.camera.camera_matrix(1, 2);
-  std::vector<double> dist(cal.camera.distortion.begin<double>(), cal.camera.distortion.end<double>());
+  std::vector<double> dist(cal.camera.distortion.begin<double>(),
+                           cal.camera.distortion.end<double>());
   j["distortion_coefficients"] = dist;
   j["rms_px"] = cal.rms_px;
   j["avg_reprojection_error_px"] = cal.camera.avg_reprojection_error_px;
@@ -81,13 +83,15 @@ nlohmann::json run(const CameraArgs& a) {
 }  // namespace
 
 void register_calibrate_camera(CLI::App& calibrate, AppState& /*state*/) {
-  auto* sub = calibrate.add_subcommand("camera", "camera intrinsics and lens distortion from checkerboard images");
+  auto* sub = calibrate.add_subcommand(
+      "camera", "camera intrinsics and lens distortion from checkerboard images");
   auto args = std::make_shared<CameraArgs>();
   auto common = std::make_shared<CommonOptions>();
   add_common_options(*sub, *common);
   sub->add_option("images", args->images, "checkerboard images (PNG, JPEG, ...)")->required();
   sub->add_option("--board", args->board, "inner corners COLSxROWS")->capture_default_str();
-  sub->add_option("--square-m", args->square_m, "checkerboard square size (m)")->capture_default_str();
+  sub->add_option("--square-m", args->square_m, "checkerboard square size (m)")
+      ->capture_default_str();
   sub->add_flag("--k3", args->k3, "also fit the sixth-order radial term k3");
   sub->add_option("--out", args->out, "camera file to write (OpenCV FileStorage YAML)")->required();
   sub->callback([args, common] {

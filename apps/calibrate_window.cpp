@@ -55,18 +55,21 @@ nlohmann::json run(const WindowArgs& a) {
         air_px.push_back(px);
         air_m.push_back(w);
       } else {
-        throw InputError(a.points_csv, "line " + std::to_string(t.line_of_row[r]) + ", column 'medium'",
+        throw InputError(a.points_csv,
+                         "line " + std::to_string(t.line_of_row[r]) + ", column 'medium'",
                          "expected air or water, got '" + medium + "'");
       }
     }
   } else {
     if (!a.origin_x_m || !a.origin_z_m) {
-      throw InputError("", "--origin-x-m/--origin-z-m", "needed with --image: the target's top-left inner corner");
+      throw InputError("", "--origin-x-m/--origin-z-m",
+                       "needed with --image: the target's top-left inner corner");
     }
     int w = 0, h = 0;
     char x = 0;
     std::istringstream in(a.board);
-    if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2) throw InputError("", "--board", "expected COLSxROWS");
+    if (!(in >> w >> x >> h) || x != 'x' || w < 2 || h < 2)
+      throw InputError("", "--board", "expected COLSxROWS");
     const cv::Mat img = cv::imread(a.image, cv::IMREAD_GRAYSCALE);
     if (img.empty()) throw InputError(a.image, "", "cannot read the image");
     if (img.cols != cam.image_width || img.rows != cam.image_height) {
@@ -94,19 +97,22 @@ nlohmann::json run(const WindowArgs& a) {
 }  // namespace
 
 void register_calibrate_window(CLI::App& calibrate, AppState& /*state*/) {
-  auto* sub = calibrate.add_subcommand("window", "window (and water) homography from a target of known points");
+  auto* sub = calibrate.add_subcommand(
+      "window", "window (and water) homography from a target of known points");
   auto args = std::make_shared<WindowArgs>();
   auto common = std::make_shared<CommonOptions>();
   add_common_options(*sub, *common);
   auto& a = *args;
-  sub->add_option("--camera", a.camera, "camera file (intrinsics); updated in place unless --out")->required();
+  sub->add_option("--camera", a.camera, "camera file (intrinsics); updated in place unless --out")
+      ->required();
   sub->add_option("--out", a.out, "camera file to write");
   sub->add_option("--image", a.image, "image of a checkerboard target on the window");
   sub->add_option("--board", a.board, "inner corners COLSxROWS")->capture_default_str();
   sub->add_option("--square-m", a.square_m, "square size (m)")->capture_default_str();
   sub->add_option("--origin-x-m", a.origin_x_m, "x of the target's top-left inner corner");
   sub->add_option("--origin-z-m", a.origin_z_m, "z of the target's top-left inner corner");
-  sub->add_option("--points", a.points_csv, "CSV u_px,v_px,x_m,z_m[,medium=air|water] of known points");
+  sub->add_option("--points", a.points_csv,
+                  "CSV u_px,v_px,x_m,z_m[,medium=air|water] of known points");
   sub->callback([args, common] {
     apply_threads(*common);
     emit_result(*common, run(*args));
