@@ -23,6 +23,9 @@ constexpr const char* kFile = "fuzz.yaml";
 constexpr int kMaxDepth = 4;
 // Keys per map walked; aliases can make a small input name many keys, bound the work.
 constexpr int kMaxKeys = 32;
+// Keys walked per input in all: aliases nest a small input's maps exponentially, and past a
+// few hundred keys every accessor path has been taken many times over.
+constexpr int kMaxVisits = 256;
 
 void check(bool ok) {
   if (!ok) std::abort();
@@ -37,7 +40,7 @@ void expect_value_or_input_error(F&& f) {
   }
 }
 
-void walk(const YamlMap& map, int depth) {
+void walk(const YamlMap& map, int depth, int& visits) {
   std::vector<std::string> keys;
   for (auto it = map.node().begin(); it != map.node().end() && keys.size() < kMaxKeys; ++it) {
     if (it->first.IsScalar()) keys.push_back(it->first.Scalar());
@@ -45,6 +48,7 @@ void walk(const YamlMap& map, int depth) {
   const Range ranges[] = {Range{}, Range::positive(), Range::non_negative(), Range::unit(),
                           Range{-1.0, 1.0, true, true}};
   for (const auto& key : keys) {
+    if (++visits > kMaxVisits) break;
     (void)map.has(key);
     (void)map.located(key);
     for (const Range& r : ranges) {
@@ -63,9 +67,9 @@ void walk(const YamlMap& map, int depth) {
     expect_value_or_input_error([&] { (void)map.text_or(key, "x"); });
     expect_value_or_input_error([&] { (void)map.choice_or(key, {"square", "disc"}, "square"); });
     if (depth < kMaxDepth) {
-      expect_value_or_input_error([&] { walk(map.map(key), depth + 1); });
+      expect_value_or_input_error([&] { walk(map.map(key), depth + 1, visits); });
       expect_value_or_input_error([&] {
-        for (const auto& m : map.maps(key)) walk(m, depth + 1);
+        for (const auto& m : map.maps(key)) walk(m, depth + 1, visits);
       });
     }
   }
@@ -86,7 +90,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect_value_or_input_error([&] {
     // A fresh map for the strict walk, and one where nothing is read: finish() must refuse
     // it naming the file and a field (or succeed on an empty map).
-    walk(YamlMap::parse(text, kFile), 0);
+    int visits = 0;
+    walk(YamlMap::parse(text, kFile), 0, visits);
     YamlMap untouched = YamlMap::parse(text, kFile);
     try {
       untouched.finish();
