@@ -1,15 +1,57 @@
-// wavetank sweep: placeholder until issue 7 lands. It says so and exits 1; it is not done.
+// wavetank sweep CASES.yaml --out DIR: many twin cases, resumable, spread over launcher ranks.
 
-#include <stdexcept>
+#include <cmath>
 
 #include "commands.hpp"
+#include "core/error.hpp"
+#include "report/sweep.hpp"
+#include "twin/scene.hpp"
+#include "twin/twin.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::app {
+namespace {
 
-void register_sweep(CLI::App& app, AppState& /*state*/) {
-  auto* sub = app.add_subcommand("sweep", "(not implemented yet: issue 7)");
-  sub->allow_extras();
-  sub->callback([] { throw std::runtime_error("'wavetank sweep' is not implemented yet (issue 7)"); });
+// The fit-table row of a case, from its scene (wave, floes) and its result (h_eq).
+nlohmann::json fit_row(const report::SweepCase& c, const nlohmann::json& result) {
+  const twin::Scene scene = twin::read_scene(c.scene_path);
+  const double omega = 2.0 * waves::kPi * scene.wave.frequency_hz;
+  const double k = waves::wave_number(omega, scene.domain.water_depth_m);
+  nlohmann::json row = {{"wave_height_m", 2.0 * scene.wave.amplitude_m},
+                        {"wavelength_m", 2.0 * waves::kPi / k},
+                        {"floe_diameter_m", scene.floes.size_m},
+                        {"friction", scene.floes.friction}};
+  for (const char* key : {"equilibrium_thickness_m", "steps", "floes", "wall_s"}) {
+    if (result.contains(key)) row[key == std::string("equilibrium_thickness_m") ? "thickness_m" : key] = result[key];
+  }
+  return row;
+}
+
+}  // namespace
+
+void register_sweep(CLI::App& app, AppState& state) {
+  auto* sub = app.add_subcommand("sweep", "many twin cases (resumable; spread over mpirun/Slurm ranks)");
+  auto cases_path = std::make_shared<std::string>();
+  auto out_dir = std::make_shared<std::string>("sweep");
+  auto common = std::make_shared<CommonOptions>();
+  sub->add_option("CASES", *cases_path, "CASES.yaml: cases: [{scene: FILE, name: N, group: G}]")->required();
+  sub->add_option("--out", *out_dir, "output directory (cases/*.json, results.csv, results.json)")->capture_default_str();
+  add_common_options(*sub, *common);
+  sub->callback([cases_path, out_dir, common, &state] {
+    apply_threads(*common);
+    const auto cases = report::read_cases(*cases_path);
+    const auto rank = report::detect_rank();
+    auto runner = [&](const report::SweepCase& c) {
+      twin::SimulationOptions sim;
+      sim.threads = common->threads;
+      sim.verbosity = common->verbosity();
+      return twin::simulate(twin::read_scene(c.scene_path), sim);
+    };
+    auto outcome = report::run_sweep(cases, *out_dir, rank, runner, fit_row);
+    emit_result(*common, outcome.summary);
+    // Failed cases were recorded and will be retried; the command says so by its exit code.
+    if (outcome.failed > 0) state.exit_code = kExitNumerical;
+  });
 }
 
 }  // namespace wavetank::app

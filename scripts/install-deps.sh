@@ -15,6 +15,7 @@ packages=(
   libcli11-dev             # command line
   gnuplot-nox              # campaign figures (PNG via the pngcairo/png terminal)
   clang                    # fuzz preset (libFuzzer)
+  openmpi-bin              # `mpirun -np N wavetank sweep` (ranks from the environment, no MPI link)
 )
 missing=()
 for p in "${packages[@]}"; do
