@@ -431,8 +431,11 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   for (std::size_t c : setup_channel) {
     if (response[c] > response[stat_c]) stat_c = c;
   }
+  // The window's first fft_friendly_length samples: a fast FFT size, at most a few
+  // samples shorter (statistics need no whole number of periods).
+  const std::size_t stat_len = fft_friendly_length(window.end - window.begin);
   std::vector<double> segment(rec.head_m[stat_c].begin() + long(window.begin),
-                              rec.head_m[stat_c].begin() + long(window.end));
+                              rec.head_m[stat_c].begin() + long(window.begin + stat_len));
   CutoffPolicy policy;
   policy.response_floor = options.response_floor;
   policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);

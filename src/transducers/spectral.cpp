@@ -105,6 +105,17 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   return out;
 }
 
+std::size_t fft_friendly_length(std::size_t n) {
+  for (std::size_t m = n; m > 1; --m) {
+    std::size_t r = m;
+    for (std::size_t p : {2, 3, 5, 7}) {
+      while (r % p == 0) r /= p;
+    }
+    if (r == 1) return m;
+  }
+  return n;
+}
+
 double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s) {
   return double(m) / (double(n) * dt_s);
 }

@@ -39,6 +39,10 @@ class RealFft {
   fftw_plan inverse_plan_;
 };
 
+/// The largest n' <= n whose prime factors are all 2, 3, 5 or 7 (FFTW is fastest there;
+/// a large prime n would need Rader's algorithm, several times slower).
+std::size_t fft_friendly_length(std::size_t n);
+
 /// Frequency (Hz) of bin m for n samples at spacing dt: m / (n dt).
 double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s);
 

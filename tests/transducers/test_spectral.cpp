@@ -128,3 +128,9 @@ TEST(Spectral, SteadyWindowExcludesRamps) {
   const double periods = double(trimmed.end - trimmed.begin) * dt * f;
   EXPECT_NEAR(periods, std::round(periods), 0.5 * dt * f);  // whole periods to one sample
 }
+
+TEST(Spectral, FftFriendlyLength) {
+  EXPECT_EQ(fft_friendly_length(1024), 1024u);
+  EXPECT_EQ(fft_friendly_length(360001), 360000u);  // 2^6 3^2 5^4
+  EXPECT_EQ(fft_friendly_length(997), 980u);        // 997 is prime; 980 = 2^2 5 7^2
+}
