@@ -3,8 +3,10 @@
 // take a path, and the one rule every target enforces: bad input may only end in
 // InputError or NumericalError; any other exception escapes and libFuzzer reports it.
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -28,12 +30,15 @@ inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
 }
 
-/// A directory under the system temp dir, unique to this process, removed at exit.
+/// A directory under the system temp dir, unique to this process, removed at exit. libFuzzer
+/// ends a crashing (and some finishing) run without destructors, so the directories of
+/// processes that no longer exist are removed on creation.
 class ScratchDir {
  public:
   ScratchDir()
       : path_(std::filesystem::temp_directory_path() /
-              ("wavetank-fuzz-" + std::to_string(::getpid()))) {
+              (std::string(kPrefix) + std::to_string(::getpid()))) {
+    remove_stale();
     std::filesystem::create_directories(path_);
   }
   ~ScratchDir() {
@@ -55,6 +60,23 @@ class ScratchDir {
   }
 
  private:
+  static constexpr const char* kPrefix = "wavetank-fuzz-";
+
+  static void remove_stale() {
+    std::error_code ec;
+    const std::string prefix = kPrefix;
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::temp_directory_path(), ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind(prefix, 0) != 0) continue;
+      const std::string pid = name.substr(prefix.size());
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) {
+        std::filesystem::remove_all(entry.path(), ec);
+      }
+    }
+  }
+
   std::filesystem::path path_;
 };
 
