@@ -1,15 +1,36 @@
-// wavetank study twin: placeholder until issue 5 lands. It says so and exits 1; it is not done.
+// wavetank study twin --out DIR: error against run time for the time-step choices (a lone
+// floe in waves and a binary collision against fine-step references) and the tank result at
+// each fidelity preset (CSV + PNG).
 
-#include <stdexcept>
+#include <memory>
 
 #include "commands.hpp"
+#include "twin/study.hpp"
 
 namespace wavetank::app {
 
 void register_study_twin(CLI::App& study, AppState& /*state*/) {
-  auto* sub = study.add_subcommand("twin", "(not implemented yet: issue 5)");
-  sub->allow_extras();
-  sub->callback([] { throw std::runtime_error("'wavetank study twin' is not implemented yet (issue 5)"); });
+  auto* sub =
+      study.add_subcommand("twin", "twin: error against run time for dt choices, fidelity presets");
+  auto o = std::make_shared<twin::StudyOptions>();
+  auto common = std::make_shared<CommonOptions>();
+  add_common_options(*sub, *common);
+  sub->add_option("--out", o->out_dir, "directory for study_twin.csv and study_twin.png")
+      ->required();
+  sub->add_option("--dt-safety", o->dt_safety, "dt as fractions of the stability limit")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--repeats", o->repeats, "timing repeats (median)")->capture_default_str();
+  sub->add_option("--amplitude-m", o->tank_amplitude_m, "tank wave amplitude")
+      ->capture_default_str();
+  sub->add_flag("--full", o->full_fidelity, "also run the (slow) full-fidelity tank scene");
+  auto no_tank = std::make_shared<bool>(false);
+  sub->add_flag("--no-tank", *no_tank, "skip the tank fidelity runs");
+  sub->callback([o, common, no_tank] {
+    apply_threads(*common);
+    o->tank = !*no_tank;
+    emit_result(*common, twin::run_twin_study(*o));
+  });
 }
 
 }  // namespace wavetank::app

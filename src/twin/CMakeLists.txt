@@ -11,6 +11,7 @@ add_library(wavetank_twin
   probes.cpp
   scene.cpp
   twin.cpp
+  study.cpp
 )
 target_link_libraries(wavetank_twin
   PUBLIC wavetank_core wavetank_waves Eigen3::Eigen OpenMP::OpenMP_CXX

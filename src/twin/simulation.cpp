@@ -24,7 +24,7 @@ constexpr double kRunawayFactor = 50.0;
 constexpr double kWallSlipSpeedM = 1e-4;
 // Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
 // saves, and on a shared 2-core machine idle spinning threads slow everyone down.
-constexpr long kMinParallelItems = 256;
+constexpr long kMinParallelItems = 1000;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 
