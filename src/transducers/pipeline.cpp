@@ -98,10 +98,10 @@ void draw_plot(const std::string& path, const Records& rec, std::size_t begin, s
      << "plot ";
   for (std::size_t c = 0; c < rec.channels(); ++c) {
     gp << (c ? ", " : "") << "'records.dat' using 1:" << c + 2 << " with lines title '"
-       << gnuplot_quote(names[c]) << "'";
+       << gnuplot_quote(names[c]) << "' noenhanced";
   }
   gp << "\nunset object 1\nset title 'Welch spectrum of " << gnuplot_quote(names[0])
-     << " in the window, f0 = " << fmt(f0, 6) << " Hz'\n"
+     << " in the window, f0 = " << fmt(f0, 6) << " Hz' noenhanced\n"
      << "set xlabel 'frequency (Hz)'\nset ylabel 'PSD (m^2/Hz)'\nset logscale y\n"
      << "plot 'spectrum.dat' using 1:2 with lines title 'PSD'\nunset multiplot\n";
   render_png(gp.str(), {{"records.dat", records.str()}, {"spectrum.dat", spectrum.str()}}, path);

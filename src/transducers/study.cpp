@@ -127,7 +127,7 @@ std::vector<StudyRow> run_wave_study(const StudyOptions& o) {
         const std::string name = methods[m] + "_" + what + ".dat";
         files.push_back({name, data.str()});
         gp << (m ? ", " : "") << "'" << name << "' using 1:2 with linespoints title '" << methods[m]
-           << "', '' using 1:2:(sprintf('%g', $3)) with labels offset 0,0.8 notitle";
+           << "' noenhanced, '' using 1:2:(sprintf('%g', $3)) with labels offset 0,0.8 notitle";
       }
       gp << "\n";
     }
