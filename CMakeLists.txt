@@ -43,8 +43,8 @@ endif()
 add_subdirectory(src)
 add_subdirectory(apps)
 
+enable_testing()  # also for the fuzz preset's smoke tests
 if(WAVETANK_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()

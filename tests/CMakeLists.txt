@@ -11,7 +11,9 @@ function(wavetank_add_test name)
     WAVETANK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WAVETANK_EXE="$<TARGET_FILE:wavetank>")
   add_dependencies(${name} wavetank)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  # Escape the list separators, or gtest_discover_tests keeps only the first label.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 
 add_subdirectory(core)
