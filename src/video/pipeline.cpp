@@ -38,6 +38,14 @@ constexpr double kMaxGapFloeFraction = 1.0;
 // Width of the running median across columns: wider than two bubbles (3 mm each) side by
 // side, narrower than a floe (5 cm), so spikes go and the pile's shape stays.
 constexpr double kSpikeMedianWidthM = 0.012;
+// Rows kept after the probe: the pile's z extent seen in the probe plus 6 cm each side (tank
+// waves heave a few cm; the margin keeps air above and water below for the background seeds).
+constexpr double kBandMarginM = 0.06;
+constexpr double kBandProbeS = 2.0;
+// The band spans the 0.5 %..99.5 % extent of the probe's tops and bottoms.
+constexpr double kBandQuantile = 0.005;
+// Share of a frame's ice columns at the band's ends that means the pile left the band.
+constexpr double kBandEdgeShare = 0.05;
 // The largest useful stride: beyond it a wave period holds too few frames to average.
 constexpr int kMaxStride = 1000;
 
@@ -262,6 +270,11 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
   cv::Mat frame, rect, rect_water, scratch;
   BackgroundModel model, water_model;
   double model_time = -std::numeric_limits<double>::max();
+  // Probe for one wave period (or kBandProbeS when the frequency is unknown) on the full grid.
+  const std::optional<double> f_known = o.frequency_hz ? o.frequency_hz : in.frequency_hz;
+  const double probe_s = f_known ? 1.0 / *f_known : kBandProbeS;
+  bool banded = false;
+  long band_edge_frames = 0;
   if (src.seek(first)) {
     for (long idx = first; idx <= last; ++idx) {
       if ((idx - first) % o.stride != 0) {
@@ -286,8 +299,50 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
       FrameColumns fc;
       fc.t_s = t;
       to_z(g, edges, fc);
+      if (banded) {
+        // A frame counts when a real share of its ice columns touches the band's ends (a
+        // lone bubble at the band's foot does not).
+        int ice = 0, touching = 0;
+        for (int j = 0; j < g.columns; ++j) {
+          if (std::isnan(edges.top_row[j])) continue;
+          ++ice;
+          if (edges.top_row[j] < 1.0f || edges.bottom_row[j] > g.rows - 2.0f) ++touching;
+        }
+        if (touching > kBandEdgeShare * ice) ++band_edge_frames;
+      }
       m.frames.push_back(std::move(fc));
       m.frame_index.push_back(idx);
+      // After a probe period on the full grid, keep only the rows the pile can reach.
+      if (!banded && t - m.frames.front().t_s >= probe_s) {
+        banded = true;
+        // Robust extent: a stray bubble far below must not widen the band.
+        std::vector<float> tops, bottoms;
+        for (const auto& f : m.frames) {
+          for (int j = 0; j < g.columns; ++j) {
+            if (std::isfinite(f.top_z_m[j])) tops.push_back(f.top_z_m[j]);
+            if (std::isfinite(f.bottom_z_m[j])) bottoms.push_back(f.bottom_z_m[j]);
+          }
+        }
+        float zt = 0.0f, zb = 0.0f;
+        if (!tops.empty()) {
+          const auto kt = static_cast<std::ptrdiff_t>((1.0 - kBandQuantile) * (tops.size() - 1));
+          const auto kb = static_cast<std::ptrdiff_t>(kBandQuantile * (bottoms.size() - 1));
+          std::nth_element(tops.begin(), tops.begin() + kt, tops.end());
+          std::nth_element(bottoms.begin(), bottoms.begin() + kb, bottoms.end());
+          zt = tops[kt];
+          zb = bottoms[kb];
+        }
+        if (zt > zb) {
+          GridOptions band = go;
+          band.z_max_m = zt + kBandMarginM;
+          band.z_min_m = zb - kBandMarginM;
+          WorldGrid narrow = make_grid(m.camera, band);
+          if (narrow.rows < g.rows && narrow.columns == g.columns) {
+            m.grid = std::move(narrow);
+            model_time = -std::numeric_limits<double>::max();  // refit on the new grid
+          }
+        }
+      }
       progress.update(static_cast<double>(idx - first + 1));
     }
   }
@@ -303,7 +358,11 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
   ai.floe_thickness_m = in.floe_thickness_m;
   ai.concentration = in.concentration;
   ai.frequency_hz = o.frequency_hz ? o.frequency_hz : in.frequency_hz;
-  const Analysis a = analyse(m.frames, ai);
+  Analysis a = analyse(m.frames, ai);
+  if (band_edge_frames > 0) {
+    a.warnings.push_back("the pile reached the edge of the measured z band in " +
+                         std::to_string(band_edge_frames) + " frames: heave grew after the probe");
+  }
   if (!o.overlay_path.empty()) write_overlay(in, o, m, a, seg);
 
   nlohmann::json j;
@@ -359,7 +418,8 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
                {"columns", g.columns},
                {"rows", g.rows},
                {"lens_distortion", m.camera.has_distortion()},
-               {"water_homography", g.has_water_map()}};
+               {"water_homography", g.has_water_map()},
+               {"banded", banded && g.rows > 0}};
   j["segmentation"] = {{"threshold", model.threshold}, {"noise_l2", model.noise_l2}};
   j["video"] = in.video_path;
   j["camera"] = in.camera_path;
