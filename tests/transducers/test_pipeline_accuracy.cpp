@@ -138,3 +138,49 @@ TEST(PipelineAccuracy, AcrossKhChannelsSpacingDepthsAndUnits) {
   }
   for (const auto& c : cases) check(c);
 }
+
+TEST(PipelineAccuracy, GapsInterpolatedAndADisagreeingChannelFlagged) {
+  wavetank::testing::ScratchDir dir;
+  SynthOptions o = base();
+  o.units = "metre";
+  o.out_dir = dir.file("run");
+  const json truth = write_synthetic_run(o);
+  // Rewrite the CSV: ch3 gains 20 % (a wrong calibration), ch5 loses 3 samples (a logger
+  // hiccup) in the steady part.
+  const std::string csv = wavetank::testing::read_text(o.out_dir + "/transducers.csv");
+  std::string out;
+  std::size_t pos = 0, line = 0;
+  while (pos < csv.size()) {
+    const std::size_t eol = csv.find('\n', pos);
+    std::string row = csv.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line;
+    if (line > 2) {
+      std::vector<std::string> cells;
+      std::size_t a = 0;
+      for (std::size_t b; (b = row.find(',', a)) != std::string::npos; a = b + 1)
+        cells.push_back(row.substr(a, b - a));
+      cells.push_back(row.substr(a));
+      cells[3] = std::to_string(0.175 + 1.2 * (std::stod(cells[3]) - 0.175));
+      if (line >= 2003 && line < 2006) cells[5] = "";  // t = 40.00-40.04 s
+      row.clear();
+      for (std::size_t c = 0; c < cells.size(); ++c) row += (c ? "," : "") + cells[c];
+    }
+    out += row + "\n";
+  }
+  wavetank::testing::write_text(o.out_dir + "/transducers.csv", out);
+  const json r = analyze_run(wavetank::read_run(o.out_dir), {});
+  bool gap = false, disagree = false;
+  for (const auto& w : r["warnings"]) {
+    const std::string s = w;
+    gap =
+        gap || (s.find("ch5") != std::string::npos && s.find("interpolated") != std::string::npos);
+    disagree = disagree ||
+               (s.find("ch3") != std::string::npos && s.find("disagrees") != std::string::npos);
+  }
+  EXPECT_TRUE(gap) << r["warnings"].dump();
+  EXPECT_TRUE(disagree) << r["warnings"].dump();
+  // One channel of eight 20 % high moves the weighted fit by less than about 20 % / 8 = 2.5 %.
+  EXPECT_NEAR(r["amplitude_m"].get<double>(), truth["amplitude_m"].get<double>(),
+              0.04 * truth["amplitude_m"].get<double>());
+}
