@@ -29,6 +29,10 @@ nlohmann::json run(const StudyArgs& a) {
   if (a.repeats < 1) throw InputError("", "--repeats", "expected >= 1");
   ensure_directory(a.out);
   video::SynthVideoSpec spec;
+  spec.width_px = 960;
+  spec.height_px = 420;
+  spec.fps = 12.0;
+  spec.jpeg_quality = 90;
   spec.duration_s = a.duration_s;
   spec.view_centre_x_m = spec.barrier_x_m - 0.4 * spec.view_width_m;
   const std::string video_path = (fs::path(a.out) / "side_window.avi").string();

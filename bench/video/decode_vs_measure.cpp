@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   }
   std::string video, camera;
   SynthVideoSpec spec;
+  spec.width_px = 960;
+  spec.height_px = 420;
+  spec.fps = 12.0;
+  spec.jpeg_quality = 90;
   spec.duration_s = 30.0;
   spec.view_centre_x_m = spec.barrier_x_m - 0.4 * spec.view_width_m;
   const auto dir = std::filesystem::temp_directory_path() / "wavetank-bench-video";

@@ -17,11 +17,11 @@
 namespace wavetank::video {
 
 struct SynthVideoSpec {
-  // Image and timing.
-  int width_px = 960;
-  int height_px = 420;
-  double fps = 12.0;
-  double duration_s = 40.0;
+  // Image and timing: the defaults keep a sample video near 2.5 MB (issue 4: <= 3 MB).
+  int width_px = 640;
+  int height_px = 280;
+  double fps = 10.0;
+  double duration_s = 30.0;
   double t0_s = 0.0;  // run time of the first frame
   // View: the window region seen, and how the camera looks at it.
   double view_width_m = 1.0;       // world width across the image centre row
