@@ -24,10 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Default K_c/K_r' = 10^-2.12: the intercept of the paper's tank regression (PHYSICS.md s. 3).
-constexpr double kDefaultKcOverKr = 0.0075857757502918;
-// When the theory's thickness is not a visible rafted zone (below this many layers; at tank
-// scale the exact root with the tank intercept is far below one floe), render this many layers:
+// K_c/K_r' for the plateau thickness: the toolkit default 10^2.64 (docs/theory.md).
+using theory::kDefaultKcOverKr;
+// When the theory's thickness is not a visible rafted zone (below this many layers), render:
 // five is where the experimenters switched from reading by eye to video (PHYSICS.md s. 4).
 constexpr double kMinVisibleLayers = 2.0;
 constexpr double kFallbackLayers = 5.0;
@@ -123,11 +122,11 @@ nlohmann::json run_synth(SynthArgs& a) {
       if (h >= kMinVisibleLayers * s.floe_thickness_m) {
         s.equilibrium_thickness_m = h;
         notes.push_back(
-            "h_eq from the exact root with K_c/K_r' = 10^-2.12 and truth waves.amplitude_m");
+            "h_eq from the exact root with K_c/K_r' = 10^2.64 and truth waves.amplitude_m");
       } else {
         s.equilibrium_thickness_m = kFallbackLayers * s.floe_thickness_m;
         notes.push_back(
-            "h_eq = 5 floe thicknesses: the exact root with K_c/K_r' = 10^-2.12 gives " +
+            "h_eq = 5 floe thicknesses: the exact root with K_c/K_r' = 10^2.64 gives " +
             std::to_string(h) + " m, no visible rafted zone");
       }
     }
