@@ -1,5 +1,6 @@
 #include "core/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -86,8 +87,17 @@ const std::vector<std::string>& CsvTable::text_column(std::string_view name) con
 std::string read_file_text(const std::string& path) {
   std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) throw InputError(path, "", "cannot open file for reading");
+  // One allocation of the file's size and one read: long records are tens of MB, and growing
+  // the buffer step by step costs more than parsing on machines where fresh pages are dear.
   std::string content;
-  char buffer[1 << 16];
+  if (std::fseek(file.get(), 0, SEEK_END) == 0) {
+    const long size = std::ftell(file.get());
+    if (size > 0) content.resize(static_cast<std::size_t>(size));
+    std::rewind(file.get());
+  }
+  std::size_t filled = content.empty() ? 0 : std::fread(content.data(), 1, content.size(), file.get());
+  content.resize(filled);
+  char buffer[1 << 16];  // anything beyond the size seen (a growing file, a pipe)
   std::size_t n = 0;
   while ((n = std::fread(buffer, 1, sizeof buffer, file.get())) > 0) content.append(buffer, n);
   if (std::ferror(file.get())) throw InputError(path, "", "read error");
@@ -156,6 +166,17 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
         increasing = *c;
       }
       have_header = true;
+      // Reserve every column from the length of the first data line: one allocation each
+      // instead of ~20 doublings for a long record.
+      const std::size_t next_end = content.find('\n', pos);
+      const std::size_t line_length =
+          std::max<std::size_t>(1, (next_end == std::string_view::npos ? content.size() : next_end) - pos + 1);
+      const std::size_t expected_rows = (content.size() - std::min(pos, content.size())) / line_length + 16;
+      for (std::size_t c = 0; c < table.header.size(); ++c) {
+        if (is_text[c]) table.text[c].reserve(expected_rows);
+        else table.numeric[c].reserve(expected_rows);
+      }
+      table.line_of_row.reserve(expected_rows);
       continue;
     }
     if (cells.size() != table.header.size()) {
