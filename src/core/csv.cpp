@@ -1,5 +1,7 @@
 #include "core/csv.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -89,12 +91,12 @@ std::string read_file_text(const std::string& path) {
   if (!file) throw InputError(path, "", "cannot open file for reading");
   // One allocation of the file's size and one read: long records are tens of MB, and growing
   // the buffer step by step costs more than parsing on machines where fresh pages are dear.
-  std::string content;
-  if (std::fseek(file.get(), 0, SEEK_END) == 0) {
-    const long size = std::ftell(file.get());
-    if (size > 0) content.resize(static_cast<std::size_t>(size));
-    std::rewind(file.get());
+  struct stat info {};
+  if (::fstat(::fileno(file.get()), &info) != 0 || S_ISDIR(info.st_mode)) {
+    throw InputError(path, "", "is a directory, expected a file");
   }
+  std::string content;
+  if (S_ISREG(info.st_mode) && info.st_size > 0) content.resize(static_cast<std::size_t>(info.st_size));
   std::size_t filled = content.empty() ? 0 : std::fread(content.data(), 1, content.size(), file.get());
   content.resize(filled);
   char buffer[1 << 16];  // anything beyond the size seen (a growing file, a pipe)

@@ -84,4 +84,6 @@ TEST(Csv, AllowsNanWhenAsked) {
 
 TEST(Csv, MissingFileIsInputError) {
   EXPECT_THROW(wavetank::read_csv("/nonexistent/dir/x.csv"), InputError);
+  // A directory opens like a file on Linux; its "size" must not be trusted (was bad_alloc).
+  EXPECT_THROW(wavetank::read_csv("/tmp"), InputError);
 }
