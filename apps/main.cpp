@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "commands.hpp"
 #include "core/error.hpp"
@@ -44,6 +45,10 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "wavetank: numerical failure: %s\n", e.what());
     return kExitNumerical;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system cannot look at (too long, no permission, a loop): bad input, named.
+    std::fprintf(stderr, "wavetank: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
+    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "wavetank: internal error: out of memory\n");
     return kExitInternal;

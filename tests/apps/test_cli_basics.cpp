@@ -23,3 +23,13 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run_cli("predict --no-such-option 1").exit_code, 2);
   EXPECT_EQ(run_cli("predict --threads -1").exit_code, 2);
 }
+
+TEST(Cli, UnreadablePathsAreBadInputNotInternalErrors) {
+  // A 300-character name: every filesystem query fails with ENAMETOOLONG.
+  const std::string long_name = "/tmp/" + std::string(300, 'a');
+  for (const char* cmd : {"thickness", "twin", "waves", "fit", "campaign"}) {
+    auto r = run_cli(std::string(cmd) + " " + long_name);
+    EXPECT_EQ(r.exit_code, 2) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("aaaa"), std::string::npos) << cmd << "\n" << r.err;
+  }
+}
