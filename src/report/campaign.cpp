@@ -243,7 +243,8 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     }
     std::sort(pngs.begin(), pngs.end());
     for (const auto& p : pngs) {
-      const std::string file = "figures/study_" + p.filename().string();
+      const std::string name = p.filename().string();
+      const std::string file = "figures/" + (name.rfind("study_", 0) == 0 ? name : "study_" + name);
       write_text_atomic(o.out_dir + "/" + file, read_file_text(p.string()));
       figures.push_back({file, "Error against run time: " + p.stem().string() + " (from wavetank study)"});
     }
