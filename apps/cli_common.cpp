@@ -29,7 +29,8 @@ void add_common_options(CLI::App& sub, CommonOptions& o) {
   sub.add_option("--json", o.json_path, "write the result as JSON to FILE (atomically)");
   sub.add_flag("-q,--quiet", o.quiet, "print nothing but errors");
   sub.add_flag("-v,--verbose", o.verbose, "print more detail");
-  sub.add_option("--threads", o.threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--threads", o.threads, "worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
 }
 
 void apply_threads(const CommonOptions& o) {

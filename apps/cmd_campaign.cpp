@@ -10,12 +10,14 @@
 namespace wavetank::app {
 
 void register_campaign(CLI::App& app, AppState& state) {
-  auto* sub = app.add_subcommand("campaign", "the main job: every run in DIR through waves, video and twin, "
-                                             "compared with the theory, in one report");
+  auto* sub = app.add_subcommand("campaign",
+                                 "the main job: every run in DIR through waves, video and twin, "
+                                 "compared with the theory, in one report");
   auto options = std::make_shared<report::CampaignOptions>();
   auto common = std::make_shared<CommonOptions>();
   auto& o = *options;
-  sub->add_option("DIR", o.input_dir, "directory of runs (each with a run.yaml)")->capture_default_str();
+  sub->add_option("DIR", o.input_dir, "directory of runs (each with a run.yaml)")
+      ->capture_default_str();
   sub->add_option("--out", o.out_dir, "output directory")->capture_default_str();
   sub->add_option("--fidelity", o.fidelity, "twin fidelity: low | default | full")
       ->check(CLI::IsMember({"low", "default", "full"}))
@@ -24,8 +26,10 @@ void register_campaign(CLI::App& app, AppState& state) {
   sub->add_flag("!--no-video", o.run_video, "skip the video stage");
   sub->add_flag("!--no-twin", o.run_twin, "skip the twin");
   sub->add_flag("!--no-cache", o.use_cache, "recompute every stage (ignore OUT/cache)");
-  sub->add_option("--field", o.field_table, "field-scale results table (e.g. from `wavetank sweep`) to fit by group");
-  sub->add_option("--studies", o.studies_dir, "directory of `wavetank study` PNGs to include (default DIR/studies)");
+  sub->add_option("--field", o.field_table,
+                  "field-scale results table (e.g. from `wavetank sweep`) to fit by group");
+  sub->add_option("--studies", o.studies_dir,
+                  "directory of `wavetank study` PNGs to include (default DIR/studies)");
   sub->add_option("--runs", o.only_runs, "only these run ids")->delimiter(',');
   add_common_options(*sub, *common);
   sub->callback([options, common, &state] {
@@ -34,12 +38,9 @@ void register_campaign(CLI::App& app, AppState& state) {
     options->verbosity = common->verbosity();
     auto outcome = report::run_campaign(*options);
     nlohmann::json summary = {
-        {"out_dir", options->out_dir},
-        {"runs", outcome.results["runs"].size()},
-        {"broken_runs", outcome.broken_runs},
-        {"report", options->out_dir + "/report.html"},
-        {"wall_s", outcome.results["wall_s"]},
-        {"warnings", outcome.results["warnings"]},
+        {"out_dir", options->out_dir},         {"runs", outcome.results["runs"].size()},
+        {"broken_runs", outcome.broken_runs},  {"report", options->out_dir + "/report.html"},
+        {"wall_s", outcome.results["wall_s"]}, {"warnings", outcome.results["warnings"]},
     };
     const auto& lab = outcome.results["analysis"]["regressions"]["lab"];
     if (lab.contains("slope")) {
@@ -48,7 +49,8 @@ void register_campaign(CLI::App& app, AppState& state) {
       summary["lab_kc_over_kr"] = lab["kc_over_kr"];
     }
     for (const auto& b : outcome.results["broken_runs"]) {
-      summary["warnings"].push_back("broken run " + b["id"].get<std::string>() + ": " + b["error"].get<std::string>());
+      summary["warnings"].push_back("broken run " + b["id"].get<std::string>() + ": " +
+                                    b["error"].get<std::string>());
     }
     // --json gets the whole results.json; the terminal gets the short summary.
     if (!common->json_path.empty()) write_json_atomic(common->json_path, outcome.results);

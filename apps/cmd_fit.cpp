@@ -9,8 +9,9 @@ void register_fit(CLI::App& app, AppState& /*state*/) {
   auto* sub = app.add_subcommand("fit", "regression of log10(h') on log10(S D') as in the paper");
   auto path = std::make_shared<std::string>();
   auto common = std::make_shared<CommonOptions>();
-  sub->add_option("TABLE", *path, "CSV: amplitude_m|wave_height_m, wavelength_m|wave_number_rad_per_m, "
-                                  "floe_diameter_m, thickness_m[, group]")
+  sub->add_option("TABLE", *path,
+                  "CSV: amplitude_m|wave_height_m, wavelength_m|wave_number_rad_per_m, "
+                  "floe_diameter_m, thickness_m[, group]")
       ->required();
   add_common_options(*sub, *common);
   sub->callback([path, common] {

@@ -74,12 +74,13 @@ nlohmann::json predict(const PredictOptions& o) {
   if (o.amplitude_m.has_value() == o.wave_height_m.has_value()) {
     fail("--amplitude-m/--wave-height-m", "give exactly one of them");
   }
-  const int wave_inputs = o.frequency_hz.has_value() + o.wavelength_m.has_value() +
-                          o.wave_number_rad_per_m.has_value();
+  const int wave_inputs =
+      o.frequency_hz.has_value() + o.wavelength_m.has_value() + o.wave_number_rad_per_m.has_value();
   if (wave_inputs != 1) {
     fail("--frequency-hz/--wavelength-m/--wave-number-rad-per-m", "give exactly one of them");
   }
-  if (o.deep == o.water_depth_m.has_value()) fail("--water-depth-m/--deep", "give exactly one of them");
+  if (o.deep == o.water_depth_m.has_value())
+    fail("--water-depth-m/--deep", "give exactly one of them");
   if (o.kc_over_kr && o.kc) fail("--kc-over-kr/--kc", "give at most one of them");
 
   const double depth = o.deep ? kDeepWater : *o.water_depth_m;
@@ -169,7 +170,8 @@ nlohmann::json predict(const PredictOptions& o) {
 
 void register_predict(CLI::App& app, AppState& /*state*/) {
   auto* sub = app.add_subcommand(
-      "predict", "equilibrium thickness (exact root, truncation, eq 16, as published) and boundary speed");
+      "predict",
+      "equilibrium thickness (exact root, truncation, eq 16, as published) and boundary speed");
   auto options = std::make_shared<PredictOptions>();
   auto common = std::make_shared<CommonOptions>();
   add_common_options(*sub, *common);
@@ -181,17 +183,23 @@ void register_predict(CLI::App& app, AppState& /*state*/) {
   sub->add_option("--wave-number-rad-per-m", o.wave_number_rad_per_m, "wave number k (rad/m)");
   sub->add_option("--water-depth-m", o.water_depth_m, "water depth (m): finite-depth dispersion");
   sub->add_flag("--deep", o.deep, "deep water (omega^2 = g k)");
-  sub->add_option("--floe-diameter-m", o.floe_diameter_m, "floe diameter or side D (m)")->capture_default_str();
+  sub->add_option("--floe-diameter-m", o.floe_diameter_m, "floe diameter or side D (m)")
+      ->capture_default_str();
   sub->add_option("--floe-thickness-m", o.floe_thickness_m, "single floe thickness d (m)");
   sub->add_option("--ice-density-kg-m3", o.ice_density, "ice density")->capture_default_str();
   sub->add_option("--water-density-kg-m3", o.water_density, "water density")->capture_default_str();
   sub->add_option("--porosity", o.porosity, "pile porosity n")->capture_default_str();
-  sub->add_option("--friction-angle-deg", o.friction_angle_deg, "pile friction angle phi")->capture_default_str();
-  sub->add_option("--kc-over-kr", o.kc_over_kr, "K_c/K_r' (default 10^2.64, the paper's frictionless DEM intercept)");
+  sub->add_option("--friction-angle-deg", o.friction_angle_deg, "pile friction angle phi")
+      ->capture_default_str();
+  sub->add_option("--kc-over-kr", o.kc_over_kr,
+                  "K_c/K_r' (default 10^2.64, the paper's frictionless DEM intercept)");
   sub->add_option("--kc", o.kc, "K_c (then K_c/K_r' = K_c / K_r' from n and phi)");
-  sub->add_option("--concentration", o.concentration, "areal concentration C in the rafted zone")->capture_default_str();
-  sub->add_option("--drift-speed-m-per-s", o.drift_speed_m_per_s, "free drift speed V of incoming floes");
-  sub->add_option("--incoming-concentration", o.incoming_concentration, "C0 of incoming floes")->capture_default_str();
+  sub->add_option("--concentration", o.concentration, "areal concentration C in the rafted zone")
+      ->capture_default_str();
+  sub->add_option("--drift-speed-m-per-s", o.drift_speed_m_per_s,
+                  "free drift speed V of incoming floes");
+  sub->add_option("--incoming-concentration", o.incoming_concentration, "C0 of incoming floes")
+      ->capture_default_str();
   sub->callback([options, common] {
     apply_threads(*common);
     emit_result(*common, predict(*options));

@@ -22,7 +22,8 @@ nlohmann::json fit_row(const report::SweepCase& c, const nlohmann::json& result)
                         {"floe_diameter_m", scene.floes.size_m},
                         {"friction", scene.floes.friction}};
   for (const char* key : {"equilibrium_thickness_m", "steps", "floes", "wall_s"}) {
-    if (result.contains(key)) row[key == std::string("equilibrium_thickness_m") ? "thickness_m" : key] = result[key];
+    if (result.contains(key))
+      row[key == std::string("equilibrium_thickness_m") ? "thickness_m" : key] = result[key];
   }
   return row;
 }
@@ -30,12 +31,15 @@ nlohmann::json fit_row(const report::SweepCase& c, const nlohmann::json& result)
 }  // namespace
 
 void register_sweep(CLI::App& app, AppState& state) {
-  auto* sub = app.add_subcommand("sweep", "many twin cases (resumable; spread over mpirun/Slurm ranks)");
+  auto* sub =
+      app.add_subcommand("sweep", "many twin cases (resumable; spread over mpirun/Slurm ranks)");
   auto cases_path = std::make_shared<std::string>();
   auto out_dir = std::make_shared<std::string>("sweep");
   auto common = std::make_shared<CommonOptions>();
-  sub->add_option("CASES", *cases_path, "CASES.yaml: cases: [{scene: FILE, name: N, group: G}]")->required();
-  sub->add_option("--out", *out_dir, "output directory (cases/*.json, results.csv, results.json)")->capture_default_str();
+  sub->add_option("CASES", *cases_path, "CASES.yaml: cases: [{scene: FILE, name: N, group: G}]")
+      ->required();
+  sub->add_option("--out", *out_dir, "output directory (cases/*.json, results.csv, results.json)")
+      ->capture_default_str();
   add_common_options(*sub, *common);
   sub->callback([cases_path, out_dir, common, &state] {
     apply_threads(*common);

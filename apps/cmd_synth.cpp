@@ -1,4 +1,5 @@
-// wavetank synth: synthetic data with known truth (truth.json). Each subcommand lives in its own file.
+// wavetank synth: synthetic data with known truth (truth.json). Each subcommand lives in its own
+// file.
 
 #include "commands.hpp"
 

@@ -1,8 +1,8 @@
 // wavetank: one executable, git-style subcommands. Errors are caught here, once, and mapped
 // to the exit codes of DESIGN.md: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 
-#include <CLI/CLI.hpp>
 #include <gsl/gsl_errno.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
@@ -19,8 +19,9 @@ int main(int argc, char** argv) {
   using namespace wavetank;
   // GSL's default handler calls abort(); every GSL call in src/ checks its status instead.
   gsl_set_error_handler_off();
-  CLI::App app{"wavetank: waves, pile thickness and a digital twin of pancake-ice rafting "
-               "experiments, compared with Dai et al. (2004)"};
+  CLI::App app{
+      "wavetank: waves, pile thickness and a digital twin of pancake-ice rafting "
+      "experiments, compared with Dai et al. (2004)"};
   app.set_version_flag("--version", std::string("wavetank ") + WAVETANK_VERSION);
   app.require_subcommand(1);
   app::AppState state;
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
     return kExitNumerical;
   } catch (const std::filesystem::filesystem_error& e) {
     // A path the system cannot look at (too long, no permission, a loop): bad input, named.
-    std::fprintf(stderr, "wavetank: error: %s: %s\n", e.path1().c_str(), e.code().message().c_str());
+    std::fprintf(stderr, "wavetank: error: %s: %s\n", e.path1().c_str(),
+                 e.code().message().c_str());
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "wavetank: internal error: out of memory\n");

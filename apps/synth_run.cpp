@@ -9,7 +9,8 @@ namespace wavetank::app {
 void register_synth_run(CLI::App& synth, AppState& /*state*/) {
   auto* sub = synth.add_subcommand("run", "(not implemented yet: issue 6)");
   sub->allow_extras();
-  sub->callback([] { throw std::runtime_error("'wavetank synth run' is not implemented yet (issue 6)"); });
+  sub->callback(
+      [] { throw std::runtime_error("'wavetank synth run' is not implemented yet (issue 6)"); });
 }
 
 }  // namespace wavetank::app

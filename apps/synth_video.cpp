@@ -125,9 +125,8 @@ nlohmann::json run_synth(SynthArgs& a) {
             "h_eq from the exact root with K_c/K_r' = 10^2.64 and truth waves.amplitude_m");
       } else {
         s.equilibrium_thickness_m = kFallbackLayers * s.floe_thickness_m;
-        notes.push_back(
-            "h_eq = 5 floe thicknesses: the exact root with K_c/K_r' = 10^2.64 gives " +
-            std::to_string(h) + " m, no visible rafted zone");
+        notes.push_back("h_eq = 5 floe thicknesses: the exact root with K_c/K_r' = 10^2.64 gives " +
+                        std::to_string(h) + " m, no visible rafted zone");
       }
     }
     // Drift V = Stokes drift omega k A^2 (surface), boundary speed from eq 19 (upwave: < 0).

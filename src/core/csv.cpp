@@ -15,7 +15,8 @@ namespace {
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -50,7 +51,8 @@ double parse_number(std::string_view cell, const CsvTable& table, const CsvOptio
   const char* first = cell.data();
   const char* last = cell.data() + cell.size();
   auto [ptr, ec] = std::from_chars(first, last, value);
-  if (ec == std::errc::result_out_of_range) fail("number '" + std::string(cell) + "' is out of range");
+  if (ec == std::errc::result_out_of_range)
+    fail("number '" + std::string(cell) + "' is out of range");
   if (ec != std::errc() || ptr != last) {
     fail("'" + std::string(cell) + "' is not a number");
   }
@@ -96,8 +98,10 @@ std::string read_file_text(const std::string& path) {
     throw InputError(path, "", "is a directory, expected a file");
   }
   std::string content;
-  if (S_ISREG(info.st_mode) && info.st_size > 0) content.resize(static_cast<std::size_t>(info.st_size));
-  std::size_t filled = content.empty() ? 0 : std::fread(content.data(), 1, content.size(), file.get());
+  if (S_ISREG(info.st_mode) && info.st_size > 0)
+    content.resize(static_cast<std::size_t>(info.st_size));
+  std::size_t filled =
+      content.empty() ? 0 : std::fread(content.data(), 1, content.size(), file.get());
   content.resize(filled);
   char buffer[1 << 16];  // anything beyond the size seen (a growing file, a pipe)
   std::size_t n = 0;
@@ -144,7 +148,8 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
       for (auto cell : cells) {
         std::string name = strip_quotes(cell);
         if (name.empty()) {
-          throw InputError(path, "line " + std::to_string(line_number), "empty column name in header");
+          throw InputError(path, "line " + std::to_string(line_number),
+                           "empty column name in header");
         }
         if (table.find(name)) {
           throw InputError(path, "line " + std::to_string(line_number),
@@ -163,7 +168,8 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
       if (!options.increasing_column.empty()) {
         auto c = table.find(options.increasing_column);
         if (!c) {
-          throw InputError(path, "column '" + options.increasing_column + "'", "missing column in header");
+          throw InputError(path, "column '" + options.increasing_column + "'",
+                           "missing column in header");
         }
         increasing = *c;
       }
@@ -171,12 +177,15 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
       // Reserve every column from the length of the first data line: one allocation each
       // instead of ~20 doublings for a long record.
       const std::size_t next_end = content.find('\n', pos);
-      const std::size_t line_length =
-          std::max<std::size_t>(1, (next_end == std::string_view::npos ? content.size() : next_end) - pos + 1);
-      const std::size_t expected_rows = (content.size() - std::min(pos, content.size())) / line_length + 16;
+      const std::size_t line_length = std::max<std::size_t>(
+          1, (next_end == std::string_view::npos ? content.size() : next_end) - pos + 1);
+      const std::size_t expected_rows =
+          (content.size() - std::min(pos, content.size())) / line_length + 16;
       for (std::size_t c = 0; c < table.header.size(); ++c) {
-        if (is_text[c]) table.text[c].reserve(expected_rows);
-        else table.numeric[c].reserve(expected_rows);
+        if (is_text[c])
+          table.text[c].reserve(expected_rows);
+        else
+          table.numeric[c].reserve(expected_rows);
       }
       table.line_of_row.reserve(expected_rows);
       continue;
@@ -194,8 +203,9 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
         if (c == increasing && !table.numeric[c].empty()) {
           double previous = table.numeric[c].back();
           if (!(value > previous)) {
-            throw InputError(path, line_field(line_number, table.header[c]),
-                             "not increasing (" + std::string(trim(cells[c])) + " after previous row)");
+            throw InputError(
+                path, line_field(line_number, table.header[c]),
+                "not increasing (" + std::string(trim(cells[c])) + " after previous row)");
           }
         }
         table.numeric[c].push_back(value);

@@ -18,8 +18,10 @@ bool gnuplot_available() { return std::system("command -v gnuplot >/dev/null 2>&
 std::string gnuplot_quote(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '\'') out += "''";
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else
+      out += c;
   }
   return out;
 }

@@ -69,7 +69,8 @@ nlohmann::json sanitized(const nlohmann::json& value) {
 void write_json_atomic(const std::string& path, const nlohmann::json& value) {
   // Text from lab files may not be UTF-8 (a Latin-1 group name): replace such bytes with
   // U+FFFD rather than fail, so the file is always valid JSON.
-  write_text_atomic(path, sanitized(value).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  write_text_atomic(
+      path, sanitized(value).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 void ensure_directory(const std::string& path) {

@@ -26,12 +26,14 @@ bool is_file_quiet(const std::string& path) {
 }
 
 std::string run_yaml_path(const std::string& path_or_dir) {
-  if (is_directory_quiet(path_or_dir)) return (std::filesystem::path(path_or_dir) / "run.yaml").string();
+  if (is_directory_quiet(path_or_dir))
+    return (std::filesystem::path(path_or_dir) / "run.yaml").string();
   return path_or_dir;
 }
 
 void require_file(const YamlMap& map, const std::string& key, const std::string& resolved) {
-  if (!is_file_quiet(resolved)) map.fail(key, "file '" + resolved + "' does not exist or is not a file");
+  if (!is_file_quiet(resolved))
+    map.fail(key, "file '" + resolved + "' does not exist or is not a file");
 }
 
 }  // namespace
@@ -70,8 +72,9 @@ RunSpec read_run(const std::string& path_or_dir) {
         }
       }
     } else {
-      spec.depth_m = t.has("depth_m") ? t.numbers_or_scalar("depth_m", spec.x_m.size(), Range::non_negative())
-                                      : std::vector<double>(spec.x_m.size(), 0.0);
+      spec.depth_m = t.has("depth_m")
+                         ? t.numbers_or_scalar("depth_m", spec.x_m.size(), Range::non_negative())
+                         : std::vector<double>(spec.x_m.size(), 0.0);
     }
     if (spec.units == "volt") {
       spec.calibration = resolve_beside(run.path, t.text("calibration"));
@@ -103,9 +106,11 @@ RunSpec read_run(const std::string& path_or_dir) {
     run.floes.shape = f.choice_or("shape", {"square", "disc", "sphere"}, "square");
     run.floes.size_m = f.number_or("size_m", run.floes.size_m, Range::positive());
     run.floes.thickness_m = f.number_or("thickness_m", run.floes.thickness_m, Range::positive());
-    run.floes.density_kg_m3 = f.number_or("density_kg_m3", run.floes.density_kg_m3, Range::positive());
+    run.floes.density_kg_m3 =
+        f.number_or("density_kg_m3", run.floes.density_kg_m3, Range::positive());
     run.floes.friction = f.number_or("friction", run.floes.friction, Range::non_negative());
-    run.floes.concentration = f.number_or("concentration", run.floes.concentration, {0.0, 1.0, true, false});
+    run.floes.concentration =
+        f.number_or("concentration", run.floes.concentration, {0.0, 1.0, true, false});
     if (!(run.floes.thickness_m < run.floes.size_m) && run.floes.shape != "sphere") {
       f.fail("thickness_m", "expected a floe thinner than its size");
     }

@@ -9,12 +9,12 @@
 namespace wavetank {
 
 struct TransducerSpec {
-  std::string file;                 // resolved path of the CSV (time_s + one column a channel)
-  std::string kind = "pressure";    // pressure | elevation
-  std::string units = "volt";       // volt | pascal | metre (pressure head or elevation)
-  std::string calibration;          // resolved path; required when units == volt
-  std::vector<double> depth_m;      // below calm water, one per channel (scalar broadcast)
-  std::vector<double> x_m;          // along the tank, one per channel
+  std::string file;               // resolved path of the CSV (time_s + one column a channel)
+  std::string kind = "pressure";  // pressure | elevation
+  std::string units = "volt";     // volt | pascal | metre (pressure head or elevation)
+  std::string calibration;        // resolved path; required when units == volt
+  std::vector<double> depth_m;    // below calm water, one per channel (scalar broadcast)
+  std::vector<double> x_m;        // along the tank, one per channel
   std::optional<std::pair<double, double>> window_s;  // user-chosen steady window
 };
 
@@ -30,7 +30,7 @@ struct FloeSpec {
   double thickness_m = 0.006;
   double density_kg_m3 = 900.0;  // PHYSICS.md: not given for the tank plastic, 900 assumed
   double friction = 0.0;
-  double concentration = 1.0;    // C0 of the incoming floes (eq 17-19)
+  double concentration = 1.0;  // C0 of the incoming floes (eq 17-19)
 };
 
 struct RunSpec {

@@ -20,7 +20,8 @@ std::string Range::describe() const {
   const bool has_min = min > -std::numeric_limits<double>::max();
   const bool has_max = max < std::numeric_limits<double>::max();
   if (has_min && has_max) {
-    out << "in " << (min_exclusive ? "(" : "[") << min << ", " << max << (max_exclusive ? ")" : "]");
+    out << "in " << (min_exclusive ? "(" : "[") << min << ", " << max
+        << (max_exclusive ? ")" : "]");
   } else if (has_min) {
     out << (min_exclusive ? "> " : ">= ") << min;
   } else if (has_max) {
@@ -31,16 +32,15 @@ std::string Range::describe() const {
   return out.str();
 }
 
-YamlMap YamlMap::load_file(const std::string& path) {
-  return parse(read_file_text(path), path);
-}
+YamlMap YamlMap::load_file(const std::string& path) { return parse(read_file_text(path), path); }
 
 YamlMap YamlMap::parse(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+    throw InputError(path, "line " + std::to_string(e.mark.line + 1),
+                     "YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, "", "expected a YAML map of keys at the top level");
   return YamlMap(root, path, "");
@@ -55,7 +55,8 @@ std::string YamlMap::field(const std::string& key) const {
 
 std::string YamlMap::located(const std::string& key) const {
   YAML::Node n = node_[key];
-  if (n && n.Mark().line >= 0) return field(key) + " (line " + std::to_string(n.Mark().line + 1) + ")";
+  if (n && n.Mark().line >= 0)
+    return field(key) + " (line " + std::to_string(n.Mark().line + 1) + ")";
   if (node_.Mark().line >= 0 && !prefix_.empty()) {
     return field(key) + " (in the map at line " + std::to_string(node_.Mark().line + 1) + ")";
   }
@@ -195,15 +196,17 @@ void YamlMap::finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     if (!it->first.IsScalar()) {
       const int line = it->first.Mark().line;
-      throw InputError(file_, (prefix_.empty() ? std::string("top level") : prefix_) +
-                                  (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
+      throw InputError(file_,
+                       (prefix_.empty() ? std::string("top level") : prefix_) +
+                           (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
                        "a key must be a plain name, not a list or map");
     }
     const std::string key = it->first.Scalar();
     // yaml-cpp keeps duplicates and node[key] returns the first: YAML requires unique keys.
     if (!seen.insert(key).second) {
       const int line = it->first.Mark().line;
-      throw InputError(file_, field(key) + (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
+      throw InputError(file_,
+                       field(key) + (line >= 0 ? " (line " + std::to_string(line + 1) + ")" : ""),
                        "key given twice");
     }
     if (!used_.count(key)) fail(key, "unknown key");

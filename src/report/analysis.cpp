@@ -85,9 +85,17 @@ FormFit fit_form(const std::string& form, const std::vector<double>& sd,
   double f1 = form_cost(form, x1, sd, hp, c), f2 = form_cost(form, x2, sd, hp, c);
   for (int i = 0; i < kGoldenIterations; ++i) {
     if (f1 < f2) {
-      b = x2; x2 = x1; f2 = f1; x1 = b - phi * (b - a); f1 = form_cost(form, x1, sd, hp, c);
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - phi * (b - a);
+      f1 = form_cost(form, x1, sd, hp, c);
     } else {
-      a = x1; x1 = x2; f1 = f2; x2 = a + phi * (b - a); f2 = form_cost(form, x2, sd, hp, c);
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + phi * (b - a);
+      f2 = form_cost(form, x2, sd, hp, c);
     }
   }
   FormFit fit;
@@ -96,8 +104,9 @@ FormFit fit_form(const std::string& form, const std::vector<double>& sd,
   fit.kc_over_kr = std::pow(10.0, best);
   std::size_t used = 0;
   const double cost = form_cost(form, best, sd, hp, c, &used);
-  fit.rms_log10_residual = used == sd.size() && !sd.empty() ? std::sqrt(cost / sd.size())
-                                                             : std::numeric_limits<double>::infinity();
+  fit.rms_log10_residual = used == sd.size() && !sd.empty()
+                               ? std::sqrt(cost / sd.size())
+                               : std::numeric_limits<double>::infinity();
   return fit;
 }
 
@@ -133,8 +142,12 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
     if (usable(h_lab)) {
       auto p = regression_point(a, sa, k, sk, r.floe_size_m, h_lab,
                                 number_or_nan(r.thickness, "equilibrium_thickness_sd_m"));
-      row["lab"] = {{"x", p.x}, {"y", p.y}, {"sigma_x", p.sigma_x}, {"sigma_y", p.sigma_y},
-                    {"thickness_m", h_lab}, {"h_prime", k * h_lab}};
+      row["lab"] = {{"x", p.x},
+                    {"y", p.y},
+                    {"sigma_x", p.sigma_x},
+                    {"sigma_y", p.sigma_y},
+                    {"thickness_m", h_lab},
+                    {"h_prime", k * h_lab}};
       lab_x.push_back(p.x);
       lab_y.push_back(p.y);
       lab_sd.push_back(sd_prime);
@@ -144,8 +157,12 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
     if (usable(h_twin)) {
       auto p = regression_point(a, sa, k, sk, r.floe_size_m, h_twin,
                                 number_or_nan(r.twin, "equilibrium_thickness_sd_m"));
-      row["twin"] = {{"x", p.x}, {"y", p.y}, {"sigma_x", p.sigma_x}, {"sigma_y", p.sigma_y},
-                     {"thickness_m", h_twin}, {"h_prime", k * h_twin}};
+      row["twin"] = {{"x", p.x},
+                     {"y", p.y},
+                     {"sigma_x", p.sigma_x},
+                     {"sigma_y", p.sigma_y},
+                     {"thickness_m", h_twin},
+                     {"h_prime", k * h_twin}};
       twin_x.push_back(p.x);
       twin_y.push_back(p.y);
       twin_sd.push_back(sd_prime);
@@ -167,21 +184,26 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
   };
   const double kc_lab = kc_from(regressions["lab"]);
   const double kc_twin = kc_from(regressions["twin"]);
-  out["kc_over_kr"] = {{"lab", kc_lab},
-                       {"lab_source", regressions["lab"].contains("kc_over_kr") ? "lab slope-2 fit" : "fallback 10^2.64"},
-                       {"twin", kc_twin},
-                       {"twin_source", regressions["twin"].contains("kc_over_kr") ? "twin slope-2 fit" : "fallback 10^2.64"}};
+  out["kc_over_kr"] = {
+      {"lab", kc_lab},
+      {"lab_source",
+       regressions["lab"].contains("kc_over_kr") ? "lab slope-2 fit" : "fallback 10^2.64"},
+      {"twin", kc_twin},
+      {"twin_source",
+       regressions["twin"].contains("kc_over_kr") ? "twin slope-2 fit" : "fallback 10^2.64"}};
 
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!std::isfinite(pending[i].sd)) continue;
     auto& row = per_run[i];
     const double k = pending[i].k;
-    for (auto [label, kc] : {std::pair{"predicted_with_lab_kc", kc_lab}, std::pair{"predicted_with_twin_kc", kc_twin}}) {
+    for (auto [label, kc] : {std::pair{"predicted_with_lab_kc", kc_lab},
+                             std::pair{"predicted_with_twin_kc", kc_twin}}) {
       const double b = kc * s.rafted_concentration * pending[i].sd * pending[i].sd;
       nlohmann::json pred = {{"beta", b}};
       for (const char* form : kForms) {
         auto u = predicted_h_prime(form, b);
-        pred[std::string(form) + "_thickness_m"] = u ? nlohmann::json(*u / k) : nlohmann::json(nullptr);
+        pred[std::string(form) + "_thickness_m"] =
+            u ? nlohmann::json(*u / k) : nlohmann::json(nullptr);
       }
       row[label] = pred;
     }
@@ -191,8 +213,10 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
     if (std::isfinite(v)) {
       auto speed = theory::boundary_speed_m_per_s(v, runs[i].floe_thickness_m,
                                                   runs[i].incoming_concentration, h);
-      row["boundary_speed_eq19_m_per_s"] = speed ? nlohmann::json(-*speed) : nlohmann::json(nullptr);
-      row["boundary_speed_eq19_note"] = "eq 19 with the twin's drift speed, the exact h_eq and C0 of run.yaml; negative = upwave";
+      row["boundary_speed_eq19_m_per_s"] =
+          speed ? nlohmann::json(-*speed) : nlohmann::json(nullptr);
+      row["boundary_speed_eq19_note"] =
+          "eq 19 with the twin's drift speed, the exact h_eq and C0 of run.yaml; negative = upwave";
     }
   }
   out["runs"] = per_run;

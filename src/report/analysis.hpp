@@ -19,7 +19,7 @@ namespace wavetank::report {
 struct RunRecord {
   std::string id;
   std::string dir;
-  std::string transducer_file;     // for the record panel; empty without transducers
+  std::string transducer_file;      // for the record panel; empty without transducers
   std::vector<std::string> errors;  // empty when every stage that ran succeeded
   double floe_size_m = 0.0;
   double floe_thickness_m = 0.0;
@@ -47,7 +47,7 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
 /// Regression variables of one observation with 1-sigma uncertainties propagated from
 /// sigma_A, sigma_k and sigma_h (independent errors, first order).
 struct RegressionPoint {
-  double x = 0.0, y = 0.0;          // log10(S D'), log10(h')
+  double x = 0.0, y = 0.0;  // log10(S D'), log10(h')
   double sigma_x = 0.0, sigma_y = 0.0;
 };
 RegressionPoint regression_point(double amplitude_m, double sigma_amplitude_m, double k,

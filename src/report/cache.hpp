@@ -35,7 +35,8 @@ class StageCache {
   bool enabled() const { return !dir_.empty(); }
 
  private:
-  std::string path(const std::string& stage, const std::string& run_id, const std::string& key) const;
+  std::string path(const std::string& stage, const std::string& run_id,
+                   const std::string& key) const;
   std::string dir_;
 };
 

@@ -33,7 +33,8 @@ constexpr const char* kTwin = "twin";
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
   while (i < a.size() && j < b.size()) {
-    if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+    if (std::isdigit(static_cast<unsigned char>(a[i])) &&
+        std::isdigit(static_cast<unsigned char>(b[j]))) {
       std::size_t ei = i, ej = j;
       while (ei < a.size() && std::isdigit(static_cast<unsigned char>(a[ei]))) ++ei;
       while (ej < b.size() && std::isdigit(static_cast<unsigned char>(b[ej]))) ++ej;
@@ -94,8 +95,10 @@ std::vector<std::string> find_run_dirs(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "", "campaign directory does not exist");
   std::vector<std::string> dirs;
-  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
-    if (it->is_regular_file() && it->path().filename() == "run.yaml") dirs.push_back(it->path().parent_path().string());
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
+    if (it->is_regular_file() && it->path().filename() == "run.yaml")
+      dirs.push_back(it->path().parent_path().string());
   }
   std::sort(dirs.begin(), dirs.end(), [](const std::string& a, const std::string& b) {
     return natural_less(fs::path(a).filename().string(), fs::path(b).filename().string());
@@ -109,7 +112,8 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
   std::vector<std::string> dirs = find_run_dirs(o.input_dir);
   if (!o.only_runs.empty()) {
     std::erase_if(dirs, [&](const std::string& d) {
-      return std::find(o.only_runs.begin(), o.only_runs.end(), fs::path(d).filename().string()) == o.only_runs.end();
+      return std::find(o.only_runs.begin(), o.only_runs.end(), fs::path(d).filename().string()) ==
+             o.only_runs.end();
     });
   }
   if (dirs.empty()) throw InputError(o.input_dir, "", "no run directory (with a run.yaml) found");
@@ -159,9 +163,9 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
       record.transducer_file = run.transducers->file;
       ContentHash key = base;
       key.add(kWaves).add_file(run.transducers->file).add_file(run.transducers->calibration);
-      record.waves = run_stage(cache, kWaves, record, key.hex(), [&] {
-        return transducers::analyze_run(run, transducers::WavesOptions{});
-      }, reused);
+      record.waves = run_stage(
+          cache, kWaves, record, key.hex(),
+          [&] { return transducers::analyze_run(run, transducers::WavesOptions{}); }, reused);
     }
     done += 1;
     progress.update(done, record.id + ": waves");
@@ -169,9 +173,9 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     if (o.run_video && run.video) {
       ContentHash key = base;
       key.add(kThickness).add_file(run.video->file).add_file(run.video->camera);
-      record.thickness = run_stage(cache, kThickness, record, key.hex(), [&] {
-        return video::measure_run(run, video::ThicknessOptions{});
-      }, reused);
+      record.thickness = run_stage(
+          cache, kThickness, record, key.hex(),
+          [&] { return video::measure_run(run, video::ThicknessOptions{}); }, reused);
     }
     done += 1;
     progress.update(done, record.id + ": thickness");
@@ -182,12 +186,15 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
         const double f = record.waves["frequency_hz"].get<double>();
         ContentHash key = base;
         key.add(kTwin).add(o.fidelity).add(std::to_string(a)).add(std::to_string(f));
-        record.twin = run_stage(cache, kTwin, record, key.hex(), [&] {
-          twin::SimulationOptions sim;
-          sim.threads = o.threads;
-          sim.verbosity = Verbosity::kQuiet;
-          return twin::simulate(twin::scene_from_run(run, a, f, fidelity), sim);
-        }, reused);
+        record.twin = run_stage(
+            cache, kTwin, record, key.hex(),
+            [&] {
+              twin::SimulationOptions sim;
+              sim.threads = o.threads;
+              sim.verbosity = Verbosity::kQuiet;
+              return twin::simulate(twin::scene_from_run(run, a, f, fidelity), sim);
+            },
+            reused);
       } else {
         warnings.push_back(record.id + ": no measured wave, twin not run");
       }
@@ -199,7 +206,8 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
   progress.finish();
 
   nlohmann::json field_fit = nullptr;
-  if (!o.field_table.empty()) field_fit = theory::fit_table_json(theory::read_fit_table(o.field_table));
+  if (!o.field_table.empty())
+    field_fit = theory::fit_table_json(theory::read_fit_table(o.field_table));
   const nlohmann::json analysis = compare_with_theory(records, AnalysisSettings{}, field_fit);
 
   nlohmann::json runs = nlohmann::json::array();
@@ -209,10 +217,17 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     const bool any = !r.waves.is_null() || !r.thickness.is_null() || !r.twin.is_null();
     const std::string status = r.errors.empty() ? "ok" : (any ? "partial" : "broken");
     if (status != "ok") ++broken_count;
-    if (status == "partial") broken.push_back({{"id", r.id}, {"dir", r.dir}, {"error", r.errors.front()}});
-    runs.push_back({{"id", r.id}, {"dir", r.dir}, {"status", status}, {"errors", r.errors},
-                    {"waves", r.waves}, {"thickness", r.thickness}, {"twin", r.twin},
-                    {"truth", r.truth}, {"theory", analysis["runs"][i]}});
+    if (status == "partial")
+      broken.push_back({{"id", r.id}, {"dir", r.dir}, {"error", r.errors.front()}});
+    runs.push_back({{"id", r.id},
+                    {"dir", r.dir},
+                    {"status", status},
+                    {"errors", r.errors},
+                    {"waves", r.waves},
+                    {"thickness", r.thickness},
+                    {"twin", r.twin},
+                    {"truth", r.truth},
+                    {"theory", analysis["runs"][i]}});
   }
 
   std::vector<Figure> figures;
@@ -224,14 +239,18 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
       warnings.push_back("figure " + file + " not drawn: " + e.what());
     }
   };
-  figure("figures/regression.png", "log10 h' against log10 S D': lab and twin with the lab fit, its 95 % band and the slope-2 line",
+  figure("figures/regression.png",
+         "log10 h' against log10 S D': lab and twin with the lab fit, its 95 % band and the "
+         "slope-2 line",
          [&](const std::string& p) { draw_regression(analysis, p); });
   figure("figures/twin_vs_lab.png", "Twin equilibrium thickness against the lab (video) value",
          [&](const std::string& p) { draw_twin_vs_lab(analysis, p); });
   for (const auto& r : records) {
     if (r.waves.is_null() && r.thickness.is_null() && r.twin.is_null()) continue;
     figure("figures/run_" + figure_name(r.id) + ".png",
-           "Run " + r.id + ": transducer records with the steady window; plateau thickness and boundary x0 from video and twin",
+           "Run " + r.id +
+               ": transducer records with the steady window; plateau thickness and boundary x0 "
+               "from video and twin",
            [&](const std::string& p) { draw_run(r, p); });
   }
   const std::string studies = o.studies_dir.empty() ? o.input_dir + "/studies" : o.studies_dir;
@@ -246,24 +265,28 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
       const std::string name = p.filename().string();
       const std::string file = "figures/" + (name.rfind("study_", 0) == 0 ? name : "study_" + name);
       write_text_atomic(o.out_dir + "/" + file, read_file_text(p.string()));
-      figures.push_back({file, "Error against run time: " + p.stem().string() + " (from wavetank study)"});
+      figures.push_back(
+          {file, "Error against run time: " + p.stem().string() + " (from wavetank study)"});
     }
   } else {
-    warnings.push_back("no study figures in " + studies + ": run `wavetank study waves|thickness|twin` to add them");
+    warnings.push_back("no study figures in " + studies +
+                       ": run `wavetank study waves|thickness|twin` to add them");
   }
 
   CampaignOutcome outcome;
   outcome.broken_runs = broken_count;
   nlohmann::json& results = outcome.results;
-  results["settings"] = {{"input_dir", o.input_dir}, {"out_dir", o.out_dir}, {"fidelity", o.fidelity},
-                         {"waves", o.run_waves}, {"video", o.run_video}, {"twin", o.run_twin},
-                         {"cache", o.use_cache}, {"field_table", o.field_table}, {"version", WAVETANK_VERSION}};
+  results["settings"] = {
+      {"input_dir", o.input_dir}, {"out_dir", o.out_dir},         {"fidelity", o.fidelity},
+      {"waves", o.run_waves},     {"video", o.run_video},         {"twin", o.run_twin},
+      {"cache", o.use_cache},     {"field_table", o.field_table}, {"version", WAVETANK_VERSION}};
   results["runs"] = runs;
   results["analysis"] = analysis;
   results["broken_runs"] = broken;
   results["warnings"] = warnings;
   results["cached_stages_reused"] = reused;
-  results["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  results["wall_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_json_atomic(o.out_dir + "/results.json", results);
   write_text_atomic(o.out_dir + "/results.csv", results_csv(results));
   write_text_atomic(o.out_dir + "/report.md", markdown_report(results, figures));

@@ -19,15 +19,15 @@ struct CampaignOptions {
   bool run_video = true;
   bool run_twin = true;
   bool use_cache = true;
-  std::string field_table;           // a fit table (e.g. from `wavetank sweep`) for the field regression
-  std::string studies_dir;           // PNG/CSV outputs of `wavetank study` to include; default DIR/studies
+  std::string field_table;  // a fit table (e.g. from `wavetank sweep`) for the field regression
+  std::string studies_dir;  // PNG/CSV outputs of `wavetank study` to include; default DIR/studies
   std::vector<std::string> only_runs;  // run ids to process; empty: all
   int threads = 0;
   Verbosity verbosity = Verbosity::kNormal;
 };
 
 struct CampaignOutcome {
-  nlohmann::json results;   // what results.json holds
+  nlohmann::json results;  // what results.json holds
   std::size_t broken_runs = 0;
 };
 

@@ -29,7 +29,10 @@ const std::vector<Column>& summary_columns() {
       {"h twin (mm)", {"twin", "equilibrium_thickness_m"}, 1000.0, 3},
       {"dx0/dt twin (mm/s)", {"twin", "boundary_speed_m_per_s"}, 1000.0, 3},
       {"drift twin (mm/s)", {"twin", "drift_speed_m_per_s"}, 1000.0, 3},
-      {"h eq16 (mm)", {"theory", "predicted_with_lab_kc", "small_amplitude_thickness_m"}, 1000.0, 3},
+      {"h eq16 (mm)",
+       {"theory", "predicted_with_lab_kc", "small_amplitude_thickness_m"},
+       1000.0,
+       3},
       {"h exact (mm)", {"theory", "predicted_with_lab_kc", "exact_thickness_m"}, 1000.0, 3},
       {"dx0/dt eq19 (mm/s)", {"theory", "boundary_speed_eq19_m_per_s"}, 1000.0, 3},
   };
@@ -87,11 +90,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -124,7 +136,8 @@ std::string base64(const std::string& bytes) {
   std::size_t i = 0;
   for (; i + 2 < bytes.size(); i += 3) {
     const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) |
-                       (static_cast<unsigned char>(bytes[i + 1]) << 8) | static_cast<unsigned char>(bytes[i + 2]);
+                       (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
     out += kAlphabet[(v >> 18) & 63];
     out += kAlphabet[(v >> 12) & 63];
     out += kAlphabet[(v >> 6) & 63];
@@ -146,27 +159,33 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
   md << "# wavetank campaign report\n\n";
   const auto& settings = results["settings"];
   md << "Input `" << settings.value("input_dir", std::string("?")) << "`, fidelity `"
-     << settings.value("fidelity", std::string("?")) << "`, wavetank " << settings.value("version", std::string("?"))
-     << ", " << results["runs"].size() << " runs (" << results.value("broken_runs", nlohmann::json::array()).size()
-     << " broken), wall time " << num(results, "wall_s", 3) << " s.\n\n";
+     << settings.value("fidelity", std::string("?")) << "`, wavetank "
+     << settings.value("version", std::string("?")) << ", " << results["runs"].size() << " runs ("
+     << results.value("broken_runs", nlohmann::json::array()).size() << " broken), wall time "
+     << num(results, "wall_s", 3) << " s.\n\n";
   md << "## Summary\n\n| run | status |";
   for (const auto& c : summary_columns()) md << " " << c.header << " |";
   md << "\n|---|---|";
   for (std::size_t i = 0; i < summary_columns().size(); ++i) md << "---|";
   md << "\n";
   for (const auto& row : results["runs"]) {
-    md << "| " << row["id"].get<std::string>() << " | " << row.value("status", std::string("?")) << " |";
+    md << "| " << row["id"].get<std::string>() << " | " << row.value("status", std::string("?"))
+       << " |";
     for (const auto& c : summary_columns()) md << " " << cell(row, c) << " |";
     md << "\n";
   }
-  md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit (" << num(results["analysis"]["kc_over_kr"], "lab", 4)
-     << ", " << results["analysis"]["kc_over_kr"].value("lab_source", std::string()) << "). "
+  md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit ("
+     << num(results["analysis"]["kc_over_kr"], "lab", 4) << ", "
+     << results["analysis"]["kc_over_kr"].value("lab_source", std::string()) << "). "
      << "Negative boundary speeds move upwave.\n\n";
   md << "## Regression of log10(h') on log10(S D')\n\n"
-     << "x = log10(A k^2 D) with the measured incident amplitude A and wave number k and the floe size D; "
-     << "y = log10(k h). CIs are 95 % (Student t, n - 2); F against F(1, n - 2) at 99 %; K_c/K_r' from the fit with "
+     << "x = log10(A k^2 D) with the measured incident amplitude A and wave number k and the floe "
+        "size D; "
+     << "y = log10(k h). CIs are 95 % (Student t, n - 2); F against F(1, n - 2) at 99 %; K_c/K_r' "
+        "from the fit with "
      << "the slope fixed at 2.\n\n"
-     << "| data | n | slope (95 % CI) | intercept (95 % CI) | r2 | F vs F crit 99 % | K_c/K_r' (95 % CI) |\n"
+     << "| data | n | slope (95 % CI) | intercept (95 % CI) | r2 | F vs F crit 99 % | K_c/K_r' (95 "
+        "% CI) |\n"
      << "|---|---|---|---|---|---|---|\n";
   const auto& regressions = results["analysis"]["regressions"];
   for (auto it = regressions.begin(); it != regressions.end(); ++it) {
@@ -181,13 +200,17 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     }
     regression_rows(md, it.key(), it.value());
   }
-  md << "\nThe paper states for its 8 tank runs slope 2.07 (1.2, 2.94), intercept -2.12 (-2.55, -1.69), "
-     << "F = 33.76; for its DEM slopes (1.46, 2.04) frictionless and (1.6, 2.07) frictional. Its quoted "
+  md << "\nThe paper states for its 8 tank runs slope 2.07 (1.2, 2.94), intercept -2.12 (-2.55, "
+        "-1.69), "
+     << "F = 33.76; for its DEM slopes (1.46, 2.04) frictionless and (1.6, 2.07) frictional. Its "
+        "quoted "
      << "critical value 16.26 is F(0.99; 1, 5); with n - 2 = 6 degrees of freedom it is 13.75.\n\n";
   const auto& forms = results["analysis"]["form_fits_lab"];
   if (!forms.empty()) {
-    md << "## Which form of the theory fits the lab runs\n\nEach form fitted with one constant K_c/K_r' "
-       << "(least squares in log10 h'):\n\n| form | K_c/K_r' | rms log10 residual |\n|---|---|---|\n";
+    md << "## Which form of the theory fits the lab runs\n\nEach form fitted with one constant "
+          "K_c/K_r' "
+       << "(least squares in log10 h'):\n\n| form | K_c/K_r' | rms log10 residual "
+          "|\n|---|---|---|\n";
     for (auto it = forms.begin(); it != forms.end(); ++it) {
       md << "| " << it.key() << " | " << num(it.value(), "kc_over_kr", 4) << " | "
          << num(it.value(), "rms_log10_residual", 4) << " |\n";
@@ -195,8 +218,9 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     md << "\nBest: `" << results["analysis"].value("best_form_lab", std::string("-")) << "`.\n\n";
   }
   const auto& tvl = results["analysis"]["twin_vs_lab"];
-  md << "## Twin against lab\n\nRuns with both: " << tvl.value("n", 0) << "; mean relative error of h_eq "
-     << num(tvl, "mean_relative_error", 3) << ", rms " << num(tvl, "rms_relative_error", 3) << ".\n\n";
+  md << "## Twin against lab\n\nRuns with both: " << tvl.value("n", 0)
+     << "; mean relative error of h_eq " << num(tvl, "mean_relative_error", 3) << ", rms "
+     << num(tvl, "rms_relative_error", 3) << ".\n\n";
   if (results.contains("broken_runs") && !results["broken_runs"].empty()) {
     md << "## Broken runs\n\n";
     for (const auto& b : results["broken_runs"]) {
@@ -210,7 +234,8 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     md << "\n";
   }
   md << "## Figures\n\n";
-  for (const auto& f : figures) md << "![" << f.caption << "](" << f.file << ")\n\n*" << f.caption << "*\n\n";
+  for (const auto& f : figures)
+    md << "![" << f.caption << "](" << f.file << ")\n\n*" << f.caption << "*\n\n";
   return md.str();
 }
 
@@ -218,11 +243,16 @@ std::string html_report(const nlohmann::json& results, const std::vector<Figure>
                         const std::string& out_dir) {
   const std::string md = markdown_report(results, figures);
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wavetank campaign report</title>\n"
-       << "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}"
-       << "table{border-collapse:collapse;font-size:0.85em;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}"
-       << "td:first-child,th:first-child{text-align:left}th{background:#eef}img{max-width:100%;border:1px solid #ddd}"
-       << "code{background:#f4f4f4;padding:0 3px}figcaption{font-style:italic;margin-bottom:2em}</style></head><body>\n";
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wavetank "
+          "campaign report</title>\n"
+       << "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 "
+          "1em;color:#222}"
+       << "table{border-collapse:collapse;font-size:0.85em;margin:1em 0}td,th{border:1px solid "
+          "#bbb;padding:3px 6px;text-align:right}"
+       << "td:first-child,th:first-child{text-align:left}th{background:#eef}img{max-width:100%;"
+          "border:1px solid #ddd}"
+       << "code{background:#f4f4f4;padding:0 "
+          "3px}figcaption{font-style:italic;margin-bottom:2em}</style></head><body>\n";
   std::istringstream in(md);
   std::string line;
   bool in_table = false, in_list = false, header_row = false;
@@ -247,7 +277,8 @@ std::string html_report(const nlohmann::json& results, const std::vector<Figure>
       std::string cell_text;
       std::istringstream cells(line.substr(1));
       while (std::getline(cells, cell_text, '|')) {
-        html << (header_row ? "<th>" : "<td>") << inline_html(cell_text) << (header_row ? "</th>" : "</td>");
+        html << (header_row ? "<th>" : "<td>") << inline_html(cell_text)
+             << (header_row ? "</th>" : "</td>");
       }
       html << "</tr>\n";
       header_row = false;
@@ -268,8 +299,9 @@ std::string html_report(const nlohmann::json& results, const std::vector<Figure>
         data = read_file_text(out_dir + "/" + file);
       } catch (const std::exception&) {
       }
-      html << "<figure><img alt=\"" << html_escape(caption) << "\" src=\"data:image/png;base64," << base64(data)
-           << "\"><figcaption>" << inline_html(caption) << "</figcaption></figure>\n";
+      html << "<figure><img alt=\"" << html_escape(caption) << "\" src=\"data:image/png;base64,"
+           << base64(data) << "\"><figcaption>" << inline_html(caption)
+           << "</figcaption></figure>\n";
     } else if (line.size() > 2 && line.front() == '*' && line.back() == '*') {
       continue;  // the caption line of a figure: already in <figcaption>
     } else if (!line.empty()) {
@@ -320,7 +352,8 @@ std::string results_csv(const nlohmann::json& results) {
     }
     std::string error;
     if (row.contains("errors")) {
-      for (const auto& e : row["errors"]) error += (error.empty() ? "" : "; ") + e.get<std::string>();
+      for (const auto& e : row["errors"])
+        error += (error.empty() ? "" : "; ") + e.get<std::string>();
     }
     for (char& c : error) {
       if (c == '"') c = '\'';

@@ -10,7 +10,7 @@
 namespace wavetank::report {
 
 struct Figure {
-  std::string file;     // relative to the output directory, e.g. "figures/regression.png"
+  std::string file;  // relative to the output directory, e.g. "figures/regression.png"
   std::string caption;
 };
 

@@ -32,13 +32,15 @@ bool has_series(const nlohmann::json& j, const char* object, const char* t, cons
          j[object].contains(v) && j[object][t].is_array() && !j[object][t].empty();
 }
 
-std::string series_block(const nlohmann::json& j, const char* object, const char* t, const char* v) {
+std::string series_block(const nlohmann::json& j, const char* object, const char* t,
+                         const char* v) {
   std::ostringstream out;
   out.precision(10);
   const auto& ts = j[object][t];
   const auto& vs = j[object][v];
   for (std::size_t i = 0; i < ts.size() && i < vs.size(); ++i) {
-    if (ts[i].is_number() && vs[i].is_number()) out << ts[i].get<double>() << " " << vs[i].get<double>() << "\n";
+    if (ts[i].is_number() && vs[i].is_number())
+      out << ts[i].get<double>() << " " << vs[i].get<double>() << "\n";
   }
   return out.str();
 }
@@ -50,8 +52,10 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
   std::vector<PlotFile> files = {{"lab.dat", points_block(runs, "lab")},
                                  {"twin.dat", points_block(runs, "twin")}};
   std::ostringstream gp;
-  gp << "set xlabel \"log_{10}(S D') = log_{10}(A k^2 D)\"\nset ylabel \"log_{10}(h') = log_{10}(k h)\"\n"
-     << "set key top left box opaque\nset grid\nset title 'Equilibrium thickness against S D^{\\047} (Dai et al. 2004, eq 16)'\n";
+  gp << "set xlabel \"log_{10}(S D') = log_{10}(A k^2 D)\"\nset ylabel \"log_{10}(h') = log_{10}(k "
+        "h)\"\n"
+     << "set key top left box opaque\nset grid\nset title 'Equilibrium thickness against S "
+        "D^{\\047} (Dai et al. 2004, eq 16)'\n";
   std::vector<std::string> plots;
   const auto& lab = analysis["regressions"]["lab"];
   double xmin = 1e9, xmax = -1e9;
@@ -94,11 +98,14 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
       band << xv << " " << yv - w << " " << yv + w << " " << yv << "\n";
     }
     files.push_back({"band.dat", band.str()});
-    plots.push_back("'band.dat' using 1:2:3 with filledcurves lc rgb '#cfe2f3' title 'lab fit, 95% CI'");
+    plots.push_back(
+        "'band.dat' using 1:2:3 with filledcurves lc rgb '#cfe2f3' title 'lab fit, 95% CI'");
     std::ostringstream fit_title;
     fit_title.precision(3);
-    fit_title << "lab fit: slope " << lab["slope"].get<double>() << ", intercept " << lab["intercept"].get<double>();
-    plots.push_back("'band.dat' using 1:4 with lines lw 2 lc rgb '#1f77b4' title '" + fit_title.str() + "'");
+    fit_title << "lab fit: slope " << lab["slope"].get<double>() << ", intercept "
+              << lab["intercept"].get<double>();
+    plots.push_back("'band.dat' using 1:4 with lines lw 2 lc rgb '#1f77b4' title '" +
+                    fit_title.str() + "'");
     std::ostringstream two;
     two.precision(3);
     two << "slope 2: K_c/K_r' = " << lab["kc_over_kr"].get<double>();
@@ -106,11 +113,15 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
     plots.push_back("fixed(x) with lines dt 2 lw 2 lc rgb '#555555' title \"" + two.str() + "\"");
   }
   if (!files[0].content.empty()) {
-    plots.push_back("'lab.dat' using 1:2:3:4 with xyerrorbars pt 7 ps 1.3 lc rgb '#d62728' title 'lab (video)'");
+    plots.push_back(
+        "'lab.dat' using 1:2:3:4 with xyerrorbars pt 7 ps 1.3 lc rgb '#d62728' title 'lab "
+        "(video)'");
     plots.push_back("'lab.dat' using 1:2:5 with labels offset 1.2,0.8 font ',8' notitle");
   }
   if (!files[1].content.empty()) {
-    plots.push_back("'twin.dat' using 1:2:3:4 with xyerrorbars pt 5 ps 1.2 lc rgb '#2ca02c' title 'twin (DEM)'");
+    plots.push_back(
+        "'twin.dat' using 1:2:3:4 with xyerrorbars pt 5 ps 1.2 lc rgb '#2ca02c' title 'twin "
+        "(DEM)'");
   }
   if (plots.empty()) plots.push_back("NaN notitle");
   gp << "plot ";
@@ -136,7 +147,8 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
         for (std::size_t c = 1; c < t.header.size() && c <= kPlotChannels; ++c) {
           double mean = 0.0;
           for (double v : t.numeric[c]) mean += v / t.rows();
-          for (std::size_t i = 0; i < t.rows(); i += stride) out << time[i] << " " << t.numeric[c][i] - mean << "\n";
+          for (std::size_t i = 0; i < t.rows(); i += stride)
+            out << time[i] << " " << t.numeric[c][i] - mean << "\n";
           out << "\n\n";
           names.push_back(t.header[c]);
         }
@@ -157,7 +169,8 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
     files.push_back({"records.dat", records});
     gp << "plot ";
     for (std::size_t i = 0; i < names.size(); ++i) {
-      gp << (i ? ", " : "") << "'records.dat' index " << i << " using 1:2 with lines title '" << gnuplot_quote(names[i]) << "'";
+      gp << (i ? ", " : "") << "'records.dat' index " << i << " using 1:2 with lines title '"
+         << gnuplot_quote(names[i]) << "'";
     }
     gp << "\n";
   } else {
@@ -165,13 +178,17 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
   }
   gp << "unset arrow 1\nunset arrow 2\n";
   // (b) thickness history, (c) boundary position.
-  auto panel = [&](const char* object, const char* t, const char* v, const char* ylabel, double scale) {
+  auto panel = [&](const char* object, const char* t, const char* v, const char* ylabel,
+                   double scale) {
     std::vector<std::string> plots;
-    for (auto [label, j, colour] : {std::tuple{"video", &run.thickness, "#d62728"}, std::tuple{"twin", &run.twin, "#2ca02c"}}) {
+    for (auto [label, j, colour] : {std::tuple{"video", &run.thickness, "#d62728"},
+                                    std::tuple{"twin", &run.twin, "#2ca02c"}}) {
       if (!has_series(*j, object, t, v)) continue;
       const std::string name = std::string(label) + "_" + object + ".dat";
       files.push_back({name, series_block(*j, object, t, v)});
-      plots.push_back("'" + name + "' using 1:($2*" + std::to_string(scale) + ") with linespoints pt 7 ps 0.5 lc rgb '" + colour + "' title '" + label + "'");
+      plots.push_back("'" + name + "' using 1:($2*" + std::to_string(scale) +
+                      ") with linespoints pt 7 ps 0.5 lc rgb '" + colour + "' title '" + label +
+                      "'");
     }
     gp << "set ylabel '" << ylabel << "'\n";
     if (plots.empty()) {
@@ -199,10 +216,12 @@ void draw_twin_vs_lab(const nlohmann::json& analysis, const std::string& png_pat
     data << lab << " " << twin << " \"" << r["id"].get<std::string>() << "\"\n";
   }
   std::ostringstream gp;
-  gp << "set xlabel 'lab (video) h_{eq} (mm)'\nset ylabel 'twin h_{eq} (mm)'\nset grid\nset key top left\n"
+  gp << "set xlabel 'lab (video) h_{eq} (mm)'\nset ylabel 'twin h_{eq} (mm)'\nset grid\nset key "
+        "top left\n"
      << "set title 'Digital twin against the tank'\n";
   if (data.str().empty()) {
-    gp << "set label 1 'no run has both a lab and a twin thickness' at graph 0.2, 0.5\nplot [0:1][0:1] NaN notitle\n";
+    gp << "set label 1 'no run has both a lab and a twin thickness' at graph 0.2, 0.5\nplot "
+          "[0:1][0:1] NaN notitle\n";
     render_png(gp.str(), {}, png_path, {700, 600});
     return;
   }

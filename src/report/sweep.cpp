@@ -20,7 +20,9 @@ std::string case_file(const std::string& out_dir, const SweepCase& c) {
   return out_dir + "/cases/" + c.name + ".json";
 }
 
-std::string scene_hash(const SweepCase& c) { return ContentHash().add_file(c.scene_path).add(c.group).hex(); }
+std::string scene_hash(const SweepCase& c) {
+  return ContentHash().add_file(c.scene_path).add(c.group).hex();
+}
 
 // A finished case file with the current scene hash, or null.
 nlohmann::json finished(const std::string& out_dir, const SweepCase& c) {
@@ -52,9 +54,11 @@ std::vector<SweepCase> read_cases(const std::string& path) {
   for (const auto& entry : root.maps("cases")) {
     SweepCase c;
     c.scene_path = resolve_beside(path, entry.text("scene"));
-    if (!fs::exists(c.scene_path)) entry.fail("scene", "file '" + c.scene_path + "' does not exist");
+    if (!fs::exists(c.scene_path))
+      entry.fail("scene", "file '" + c.scene_path + "' does not exist");
     c.name = entry.text_or("name", fs::path(c.scene_path).stem().string());
-    if (c.name.size() > 6 && c.name.substr(c.name.size() - 6) == ".scene") c.name.resize(c.name.size() - 6);
+    if (c.name.size() > 6 && c.name.substr(c.name.size() - 6) == ".scene")
+      c.name.resize(c.name.size() - 6);
     for (char ch : c.name) {
       if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_' && ch != '.') {
         entry.fail("name", "'" + c.name + "' may hold only letters, digits, '-', '_' and '.'");
@@ -72,7 +76,9 @@ std::vector<SweepCase> read_cases(const std::string& path) {
 
 RankInfo detect_rank() {
   const std::pair<const char*, const char*> sources[] = {
-      {"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, {"PMI_RANK", "PMI_SIZE"}, {"SLURM_PROCID", "SLURM_NTASKS"}};
+      {"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"},
+      {"PMI_RANK", "PMI_SIZE"},
+      {"SLURM_PROCID", "SLURM_NTASKS"}};
   for (auto [r, s] : sources) {
     auto rank = env_int(r);
     auto size = env_int(s);
@@ -82,7 +88,8 @@ RankInfo detect_rank() {
 }
 
 SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& out_dir,
-                       const RankInfo& rank, const CaseRunner& run_case, const RowExtractor& row_of) {
+                       const RankInfo& rank, const CaseRunner& run_case,
+                       const RowExtractor& row_of) {
   ensure_directory(out_dir + "/cases");
   SweepOutcome outcome;
   nlohmann::json failures = nlohmann::json::array();
@@ -99,10 +106,15 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     const auto start = std::chrono::steady_clock::now();
     try {
       nlohmann::json result = run_case(c);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      write_json_atomic(case_file(out_dir, c), {{"name", c.name}, {"scene", c.scene_path}, {"group", c.group},
-                                                {"scene_hash", scene_hash(c)}, {"rank", rank.rank},
-                                                {"case_wall_s", wall}, {"result", result}});
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      write_json_atomic(case_file(out_dir, c), {{"name", c.name},
+                                                {"scene", c.scene_path},
+                                                {"group", c.group},
+                                                {"scene_hash", scene_hash(c)},
+                                                {"rank", rank.rank},
+                                                {"case_wall_s", wall},
+                                                {"result", result}});
       ++outcome.ran;
     } catch (const std::exception& e) {
       // A failed case is recorded and the sweep goes on; it is retried on the next start.
@@ -114,7 +126,8 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
   nlohmann::json rows = nlohmann::json::array();
   std::ostringstream csv;
   csv.precision(10);
-  csv << "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,floes\n";
+  csv << "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,"
+         "floes\n";
   bool complete = true;
   double total_wall = 0.0;
   for (const auto& c : cases) {
@@ -136,17 +149,24 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
       s << row[key].get<double>();
       return s.str();
     };
-    csv << c.name << "," << c.group << "," << cell("wave_height_m") << "," << cell("wavelength_m") << ","
-        << cell("floe_diameter_m") << "," << cell("thickness_m") << "," << cell("case_wall_s") << ","
-        << cell("steps") << "," << cell("floes") << "\n";
+    csv << c.name << "," << c.group << "," << cell("wave_height_m") << "," << cell("wavelength_m")
+        << "," << cell("floe_diameter_m") << "," << cell("thickness_m") << ","
+        << cell("case_wall_s") << "," << cell("steps") << "," << cell("floes") << "\n";
   }
-  outcome.summary = {{"cases", cases.size()}, {"ran", outcome.ran}, {"skipped_finished", outcome.skipped},
-                     {"failed", outcome.failed}, {"on_other_ranks", outcome.other_ranks},
-                     {"rank", rank.rank}, {"ranks", rank.size}, {"rank_source", rank.source},
-                     {"complete", complete}, {"failures", failures}};
+  outcome.summary = {{"cases", cases.size()},
+                     {"ran", outcome.ran},
+                     {"skipped_finished", outcome.skipped},
+                     {"failed", outcome.failed},
+                     {"on_other_ranks", outcome.other_ranks},
+                     {"rank", rank.rank},
+                     {"ranks", rank.size},
+                     {"rank_source", rank.source},
+                     {"complete", complete},
+                     {"failures", failures}};
   if (complete) {
     write_text_atomic(out_dir + "/results.csv", csv.str());
-    write_json_atomic(out_dir + "/results.json", {{"cases", rows}, {"total_case_wall_s", total_wall}});
+    write_json_atomic(out_dir + "/results.json",
+                      {{"cases", rows}, {"total_case_wall_s", total_wall}});
     outcome.table_written = true;
     outcome.summary["results_csv"] = out_dir + "/results.csv";
     outcome.summary["total_case_wall_s"] = total_wall;

@@ -66,7 +66,10 @@ double exact_thickness(double b) {
   for (int i = 0; i < kMaxIterations; ++i) {
     const double gu = u - b * q(u);
     if (gu == 0.0) return u;
-    if (gu > 0.0) hi = u; else lo = u;
+    if (gu > 0.0)
+      hi = u;
+    else
+      lo = u;
     const double dg = 1.0 - b * dq(u);
     double next = u - gu / dg;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);

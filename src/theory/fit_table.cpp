@@ -17,10 +17,12 @@ const std::vector<double>& either(const CsvTable& t, const char* a, const char* 
   throw InputError(t.path, std::string("column '") + a + "' or '" + b + "'", "missing column");
 }
 
-void require_positive(const CsvTable& t, const std::vector<double>& values, const std::string& name) {
+void require_positive(const CsvTable& t, const std::vector<double>& values,
+                      const std::string& name) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(values[i] > 0.0)) {
-      throw InputError(t.path, "line " + std::to_string(t.line_of_row[i]) + ", column '" + name + "'",
+      throw InputError(t.path,
+                       "line " + std::to_string(t.line_of_row[i]) + ", column '" + name + "'",
                        "expected a positive value");
     }
   }
@@ -68,8 +70,9 @@ FitTable read_fit_table(const std::string& path) {
     table.groups.push_back(table.has_groups ? t.text_column("group")[i] : "");
   }
   if (table.rows.size() < 3) {
-    throw InputError(path, "rows", "the regression needs at least 3 rows, got " +
-                                       std::to_string(table.rows.size()));
+    throw InputError(
+        path, "rows",
+        "the regression needs at least 3 rows, got " + std::to_string(table.rows.size()));
   }
   return table;
 }
@@ -110,7 +113,8 @@ nlohmann::json fit_table_json(const FitTable& table) {
   out["warnings"] = nlohmann::json::array();
   if (!table.has_groups) return out;
   std::map<std::string, std::vector<RaftingObservation>> by_group;
-  for (std::size_t i = 0; i < table.rows.size(); ++i) by_group[table.groups[i]].push_back(table.rows[i]);
+  for (std::size_t i = 0; i < table.rows.size(); ++i)
+    by_group[table.groups[i]].push_back(table.rows[i]);
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [name, rows] : by_group) {
     if (rows.size() < 3) {

@@ -36,7 +36,10 @@ double solve_x_tanh_x(double y) {
     const double c = std::cosh(x);
     const double f = x * t - y;
     if (f == 0.0) return x;
-    if (f > 0.0) hi = x; else lo = x;
+    if (f > 0.0)
+      hi = x;
+    else
+      lo = x;
     const double df = t + x / (c * c);
     double next = x - f / df;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -67,7 +70,9 @@ double angular_frequency(double k, double depth_m, double g) {
   return std::sqrt(g * k * std::tanh(k * depth_m));
 }
 
-double phase_speed(double k, double depth_m, double g) { return angular_frequency(k, depth_m, g) / k; }
+double phase_speed(double k, double depth_m, double g) {
+  return angular_frequency(k, depth_m, g) / k;
+}
 
 double group_speed(double k, double depth_m, double g) {
   const double c = phase_speed(k, depth_m, g);

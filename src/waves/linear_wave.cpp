@@ -24,7 +24,8 @@ Profiles profiles(double k, double h, double z) {
 
 }  // namespace
 
-WaveParameters wave_from_frequency(double amplitude_m, double frequency_hz, double depth_m, double g) {
+WaveParameters wave_from_frequency(double amplitude_m, double frequency_hz, double depth_m,
+                                   double g) {
   WaveParameters p;
   p.amplitude_m = amplitude_m;
   p.omega_rad_per_s = 2.0 * kPi * frequency_hz;
@@ -36,7 +37,8 @@ WaveParameters wave_from_frequency(double amplitude_m, double frequency_hz, doub
 LinearWave::LinearWave(const WaveParameters& p) : p_(p), kh_(p.wave_number_rad_per_m * p.depth_m) {}
 
 double LinearWave::elevation(double x, double t) const {
-  const double theta = p_.direction * p_.wave_number_rad_per_m * x - p_.omega_rad_per_s * t + p_.phase_rad;
+  const double theta =
+      p_.direction * p_.wave_number_rad_per_m * x - p_.omega_rad_per_s * t + p_.phase_rad;
   return p_.amplitude_m * std::cos(theta);
 }
 
@@ -67,7 +69,8 @@ double LinearWave::dynamic_pressure_pa(double x, double depth_below, double t, d
 
 double LinearWave::stokes_drift_surface_m_per_s() const {
   // U_s(0) = omega k A^2 cosh(2kh) / (2 sinh^2 kh); -> omega k A^2 in deep water.
-  const double base = p_.omega_rad_per_s * p_.wave_number_rad_per_m * p_.amplitude_m * p_.amplitude_m;
+  const double base =
+      p_.omega_rad_per_s * p_.wave_number_rad_per_m * p_.amplitude_m * p_.amplitude_m;
   if (std::isinf(p_.depth_m) || kh_ > 20.0) return base;
   const double e = std::exp(-2.0 * kh_);
   // cosh(2kh) / (2 sinh^2 kh) = (1 + e^2) / (1 - e)^2 with e = e^{-2kh}.

@@ -8,12 +8,12 @@
 namespace wavetank::waves {
 
 struct WaveParameters {
-  double amplitude_m = 0.0;      // A = H / 2
+  double amplitude_m = 0.0;  // A = H / 2
   double wave_number_rad_per_m = 0.0;
   double omega_rad_per_s = 0.0;
-  double depth_m = kDeepWater;   // kDeepWater for deep water
-  double phase_rad = 0.0;        // eta = A cos(k x - omega t + phase)
-  double direction = +1.0;       // +1 travels towards +x, -1 towards -x (a reflected wave)
+  double depth_m = kDeepWater;  // kDeepWater for deep water
+  double phase_rad = 0.0;       // eta = A cos(k x - omega t + phase)
+  double direction = +1.0;      // +1 travels towards +x, -1 towards -x (a reflected wave)
 };
 
 /// Builds parameters from amplitude, frequency and depth (k from the dispersion relation).
@@ -21,9 +21,9 @@ WaveParameters wave_from_frequency(double amplitude_m, double frequency_hz, doub
                                    double g = kGravity_m_per_s2);
 
 struct Kinematics {
-  double eta_m = 0.0;     // surface elevation
-  double u_m_per_s = 0.0; // horizontal velocity
-  double w_m_per_s = 0.0; // vertical velocity
+  double eta_m = 0.0;      // surface elevation
+  double u_m_per_s = 0.0;  // horizontal velocity
+  double w_m_per_s = 0.0;  // vertical velocity
   double ax_m_per_s2 = 0.0;
   double az_m_per_s2 = 0.0;
 };

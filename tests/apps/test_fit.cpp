@@ -14,7 +14,8 @@ namespace {
 
 // Rows with h' = 0.01 (S D')^2 exactly, in two groups, with wave heights and wavelengths.
 std::string power_law_table() {
-  std::string csv = "# synthetic: kc/kr = 0.01\nwave_height_m,wavelength_m,floe_diameter_m,thickness_m,group\n";
+  std::string csv =
+      "# synthetic: kc/kr = 0.01\nwave_height_m,wavelength_m,floe_diameter_m,thickness_m,group\n";
   const double two_pi = 6.283185307179586;
   for (int g = 0; g < 2; ++g) {
     for (double height : {1.0, 2.0, 3.0, 4.0}) {
@@ -53,9 +54,13 @@ TEST(Fit, BadTablesExitTwoNamingTheProblem) {
   ScratchDir dir;
   const std::string out = dir.file("f.json");
   write_text(out, "previous");
-  struct Case { const char* csv; const char* fragment; };
+  struct Case {
+    const char* csv;
+    const char* fragment;
+  };
   const Case cases[] = {
-      {"amplitude_m,wavelength_m,floe_diameter_m,thickness_m\n1,80,1,0.5\n2,80,1,0.9\n", "at least 3"},
+      {"amplitude_m,wavelength_m,floe_diameter_m,thickness_m\n1,80,1,0.5\n2,80,1,0.9\n",
+       "at least 3"},
       {"amplitude_m,wavelength_m,thickness_m\n1,80,0.5\n2,80,0.9\n3,80,1\n", "floe_diameter_m"},
       {"amplitude_m,floe_diameter_m,thickness_m\n1,1,0.5\n2,1,0.9\n3,1,1\n", "wavelength_m"},
       {"amplitude_m,wavelength_m,floe_diameter_m,thickness_m\n1,80,1,0.5\n2,80,1,-0.9\n3,80,1,1\n",

@@ -13,9 +13,11 @@ using wavetank::testing::write_text;
 TEST(Predict, TankRunFiveEndToEnd) {
   ScratchDir dir;
   const std::string out = dir.file("p.json");
-  auto r = run_cli("predict --amplitude-m 0.02 --frequency-hz 0.86 --water-depth-m 0.515 "
-                   "--floe-diameter-m 0.05 --floe-thickness-m 0.006 --drift-speed-m-per-s 0.01 "
-                   "--incoming-concentration 0.8 --json " + out);
+  auto r = run_cli(
+      "predict --amplitude-m 0.02 --frequency-hz 0.86 --water-depth-m 0.515 "
+      "--floe-diameter-m 0.05 --floe-thickness-m 0.006 --drift-speed-m-per-s 0.01 "
+      "--incoming-concentration 0.8 --json " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(read_text(out));
   EXPECT_NEAR(j["wave_number_rad_per_m"].get<double>(), 3.204, 6e-4);  // PHYSICS.md s. 4
@@ -36,8 +38,10 @@ TEST(Predict, TankRunFiveEndToEnd) {
 TEST(Predict, DeepWaterAndWavelengthInput) {
   ScratchDir dir;
   const std::string out = dir.file("p.json");
-  auto r = run_cli("predict --wave-height-m 3 --wavelength-m 100 --deep --floe-diameter-m 1 "
-                   "--json " + out + " -q");
+  auto r = run_cli(
+      "predict --wave-height-m 3 --wavelength-m 100 --deep --floe-diameter-m 1 "
+      "--json " +
+      out + " -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   auto j = nlohmann::json::parse(read_text(out));
@@ -50,7 +54,10 @@ TEST(Predict, BadInputExitsTwoAndLeavesOutputUntouched) {
   ScratchDir dir;
   const std::string out = dir.file("p.json");
   write_text(out, "previous");
-  struct Case { const char* args; const char* fragment; };
+  struct Case {
+    const char* args;
+    const char* fragment;
+  };
   const Case cases[] = {
       {"--amplitude-m 0.02 --frequency-hz 0.86", "--water-depth-m"},
       {"--amplitude-m -1 --frequency-hz 0.86 --deep", "--amplitude-m"},
@@ -72,8 +79,10 @@ TEST(Predict, AsPublishedPoleIsWarnedNotCrashed) {
   ScratchDir dir;
   const std::string out = dir.file("p.json");
   // Steep wave, large floe: beta > 1.
-  auto r = run_cli("predict --amplitude-m 0.1 --frequency-hz 1.13 --water-depth-m 0.515 "
-                   "--floe-diameter-m 0.5 --kc-over-kr 1 --json " + out);
+  auto r = run_cli(
+      "predict --amplitude-m 0.1 --frequency-hz 1.13 --water-depth-m 0.515 "
+      "--floe-diameter-m 0.5 --kc-over-kr 1 --json " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(read_text(out));
   EXPECT_GT(j["beta"].get<double>(), 1.0);

@@ -11,8 +11,8 @@ TEST(Gnuplot, RendersAPngWithDataFiles) {
   if (!wavetank::gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
   ScratchDir dir;
   const std::string png = dir.file("f.png");
-  wavetank::render_png("plot 'd.dat' using 1:2 with lines title 'line'", {{"d.dat", "0 0\n1 1\n2 4\n"}}, png,
-                       {320, 240});
+  wavetank::render_png("plot 'd.dat' using 1:2 with lines title 'line'",
+                       {{"d.dat", "0 0\n1 1\n2 4\n"}}, png, {320, 240});
   const std::string bytes = read_text(png);
   ASSERT_GT(bytes.size(), 8u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");  // PNG signature \x89PNG

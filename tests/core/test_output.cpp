@@ -25,11 +25,12 @@ TEST(Output, WritesAtomicallyAndReplaces) {
 
 TEST(Output, FailureLeavesExistingFileUntouched) {
   ScratchDir dir;
-  EXPECT_THROW(wavetank::write_text_atomic(dir.file("missing/sub/out.txt"), "x"), wavetank::InputError);
+  EXPECT_THROW(wavetank::write_text_atomic(dir.file("missing/sub/out.txt"), "x"),
+               wavetank::InputError);
   const std::string path = dir.file("keep.txt");
   wavetank::write_text_atomic(path, "original");
-  std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_read |
-                                               std::filesystem::perms::owner_exec);
+  std::filesystem::permissions(
+      dir.path(), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   // Root ignores directory permissions; only assert the failure path when it applies.
   if (::geteuid() != 0) {
     EXPECT_THROW(wavetank::write_text_atomic(path, "new"), wavetank::InputError);

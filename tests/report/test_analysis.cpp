@@ -25,8 +25,11 @@ std::vector<r::RunRecord> exact_root_runs(double kc, double twin_factor) {
     const double a = amplitudes[i], k = ks[i];
     const double beta = kc * std::pow(a * k * k * 0.05, 2);
     const double h = wavetank::theory::exact_thickness(beta) / k;
-    run.waves = {{"amplitude_m", a}, {"wave_number_rad_per_m", k}, {"frequency_hz", 0.9},
-                 {"amplitude_uncertainty_m", 0.01 * a}, {"wave_number_uncertainty_rad_per_m", 0.005 * k}};
+    run.waves = {{"amplitude_m", a},
+                 {"wave_number_rad_per_m", k},
+                 {"frequency_hz", 0.9},
+                 {"amplitude_uncertainty_m", 0.01 * a},
+                 {"wave_number_uncertainty_rad_per_m", 0.005 * k}};
     run.thickness = {{"equilibrium_thickness_m", h}, {"equilibrium_thickness_sd_m", 0.05 * h}};
     run.twin = {{"equilibrium_thickness_m", twin_factor * h}, {"drift_speed_m_per_s", 0.01}};
     runs.push_back(run);

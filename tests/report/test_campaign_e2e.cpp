@@ -47,8 +47,9 @@ TEST(CampaignE2E, TwoRunsLowFidelityRecoverTheTruth) {
   const std::string out = dir.file("out");
   auto r = run_cli("campaign " + dir.path().string() + " --out " + out + " --fidelity low -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"report.md", "report.html", "results.json", "results.csv", "figures/regression.png",
-                        "figures/twin_vs_lab.png", "figures/run_run1.png", "figures/run_run5.png"}) {
+  for (const char* f :
+       {"report.md", "report.html", "results.json", "results.csv", "figures/regression.png",
+        "figures/twin_vs_lab.png", "figures/run_run1.png", "figures/run_run5.png"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   }
   auto results = nlohmann::json::parse(read_text(out + "/results.json"));
@@ -65,11 +66,14 @@ TEST(CampaignE2E, TwoRunsLowFidelityRecoverTheTruth) {
     EXPECT_NEAR(run["waves"]["wave_number_rad_per_m"].get<double>(), k, 5e-3 * k) << id;
     // Video: h_eq within max(1 mm, 5 %) as the video issue promises.
     const double h = truth["thickness"]["equilibrium_thickness_m"];
-    EXPECT_NEAR(run["thickness"]["equilibrium_thickness_m"].get<double>(), h, std::max(1e-3, 0.05 * h)) << id;
+    EXPECT_NEAR(run["thickness"]["equilibrium_thickness_m"].get<double>(), h,
+                std::max(1e-3, 0.05 * h))
+        << id;
     // The twin ran on the measured wave and produced a thickness.
     EXPECT_GT(run["twin"]["equilibrium_thickness_m"].get<double>(), 0.0) << id;
     // Theory row: S D' from the measured wave.
-    EXPECT_NEAR(run["theory"]["sd_prime"].get<double>(), a * k * k * 0.05, 0.03 * a * k * k * 0.05) << id;
+    EXPECT_NEAR(run["theory"]["sd_prime"].get<double>(), a * k * k * 0.05, 0.03 * a * k * k * 0.05)
+        << id;
   }
   const std::string html = read_text(out + "/report.html");
   EXPECT_NE(html.find("data:image/png;base64,iVBOR"), std::string::npos);  // an embedded PNG
@@ -83,14 +87,17 @@ TEST(CampaignE2E, BrokenRunIsReportedAndTheOthersStillProcessed) {
   ScratchDir dir;
   copy_run("run5", dir);
   fs::create_directories(dir.path() / "runs" / "run9");
-  write_text((dir.path() / "runs" / "run9" / "run.yaml").string(), "water_depth_m: 0.5\ncolour: red\n");
+  write_text((dir.path() / "runs" / "run9" / "run.yaml").string(),
+             "water_depth_m: 0.5\ncolour: red\n");
   const std::string out = dir.file("out");
-  auto r = run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video -q");
+  auto r =
+      run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video -q");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   auto results = nlohmann::json::parse(read_text(out + "/results.json"));
   EXPECT_EQ(run_entry(results, "run5")["status"], "ok");
   ASSERT_EQ(results["broken_runs"].size(), 1u);
-  EXPECT_NE(results["broken_runs"][0]["error"].get<std::string>().find("colour"), std::string::npos);
+  EXPECT_NE(results["broken_runs"][0]["error"].get<std::string>().find("colour"),
+            std::string::npos);
   EXPECT_NE(read_text(out + "/report.md").find("## Broken runs"), std::string::npos);
   // Left out: no video, no twin stage.
   EXPECT_TRUE(run_entry(results, "run5")["thickness"].is_null());

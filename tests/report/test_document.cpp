@@ -7,21 +7,26 @@ namespace r = wavetank::report;
 namespace {
 
 nlohmann::json sample_results() {
-  nlohmann::json run = {{"id", "run5"}, {"status", "ok"}, {"errors", nlohmann::json::array()},
-                        {"waves", {{"frequency_hz", 0.86}, {"wave_height_m", 0.04}}},
-                        {"thickness", {{"equilibrium_thickness_m", 0.0123}}},
-                        {"twin", nullptr},
-                        {"theory", {{"sd_prime", 0.01}, {"predicted_with_lab_kc", {{"exact_thickness_m", 0.011}}}}}};
-  nlohmann::json broken = {{"id", "bad"}, {"status", "broken"}, {"errors", {"run.yaml: x: unknown key"}}};
+  nlohmann::json run = {
+      {"id", "run5"},
+      {"status", "ok"},
+      {"errors", nlohmann::json::array()},
+      {"waves", {{"frequency_hz", 0.86}, {"wave_height_m", 0.04}}},
+      {"thickness", {{"equilibrium_thickness_m", 0.0123}}},
+      {"twin", nullptr},
+      {"theory", {{"sd_prime", 0.01}, {"predicted_with_lab_kc", {{"exact_thickness_m", 0.011}}}}}};
+  nlohmann::json broken = {
+      {"id", "bad"}, {"status", "broken"}, {"errors", {"run.yaml: x: unknown key"}}};
   return {{"settings", {{"input_dir", "sample_data"}, {"fidelity", "low"}, {"version", "0.1.0"}}},
           {"runs", {run, broken}},
           {"broken_runs", {{{"id", "bad"}, {"error", "run.yaml: x: unknown key"}}}},
           {"warnings", {"a warning"}},
           {"wall_s", 1.5},
-          {"analysis", {{"regressions", {{"lab", {{"n", 2}, {"error", "needs at least 3 rows"}}}}},
-                        {"kc_over_kr", {{"lab", 0.0076}, {"lab_source", "fallback"}}},
-                        {"form_fits_lab", nlohmann::json::object()},
-                        {"twin_vs_lab", {{"n", 0}}}}}};
+          {"analysis",
+           {{"regressions", {{"lab", {{"n", 2}, {"error", "needs at least 3 rows"}}}}},
+            {"kc_over_kr", {{"lab", 0.0076}, {"lab_source", "fallback"}}},
+            {"form_fits_lab", nlohmann::json::object()},
+            {"twin_vs_lab", {{"n", 0}}}}}};
 }
 
 }  // namespace

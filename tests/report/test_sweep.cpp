@@ -15,7 +15,8 @@ namespace {
 
 // Three scene files and a CASES.yaml; the fake runner returns h = 0.1 * (index + 1).
 std::vector<r::SweepCase> make_cases(const ScratchDir& dir) {
-  for (int i = 0; i < 3; ++i) write_text(dir.file("c" + std::to_string(i) + ".scene.yaml"), "x: " + std::to_string(i) + "\n");
+  for (int i = 0; i < 3; ++i)
+    write_text(dir.file("c" + std::to_string(i) + ".scene.yaml"), "x: " + std::to_string(i) + "\n");
   write_text(dir.file("cases.yaml"),
              "cases:\n  - {scene: c0.scene.yaml, group: frictionless}\n  - {scene: c1.scene.yaml}\n"
              "  - {scene: c2.scene.yaml, name: third, group: friction}\n");
@@ -23,7 +24,10 @@ std::vector<r::SweepCase> make_cases(const ScratchDir& dir) {
 }
 
 nlohmann::json row(const r::SweepCase&, const nlohmann::json& result) {
-  return {{"thickness_m", result["h"]}, {"wave_height_m", 3.0}, {"wavelength_m", 80.0}, {"floe_diameter_m", 1.0}};
+  return {{"thickness_m", result["h"]},
+          {"wave_height_m", 3.0},
+          {"wavelength_m", 80.0},
+          {"floe_diameter_m", 1.0}};
 }
 
 }  // namespace
@@ -37,7 +41,8 @@ TEST(Sweep, ReadsCasesWithNamesAndGroups) {
   EXPECT_EQ(cases[2].name, "third");
   write_text(dir.file("bad.yaml"), "cases:\n  - {scene: nope.yaml}\n");
   EXPECT_THROW(r::read_cases(dir.file("bad.yaml")), wavetank::InputError);
-  write_text(dir.file("dup.yaml"), "cases:\n  - {scene: c0.scene.yaml}\n  - {scene: c0.scene.yaml}\n");
+  write_text(dir.file("dup.yaml"),
+             "cases:\n  - {scene: c0.scene.yaml}\n  - {scene: c0.scene.yaml}\n");
   EXPECT_THROW(r::read_cases(dir.file("dup.yaml")), wavetank::InputError);
   write_text(dir.file("typo.yaml"), "cases:\n  - {scene: c0.scene.yaml, grop: x}\n");
   EXPECT_THROW(r::read_cases(dir.file("typo.yaml")), wavetank::InputError);

@@ -61,8 +61,8 @@ TEST(Equilibrium, AsPublishedFormHasAPoleAtBetaOne) {
     EXPECT_GT(*u, previous);
     previous = *u;
   }
-  EXPECT_GT(previous, 1e5);                             // diverges as beta -> 1
-  EXPECT_LT(t::exact_thickness(0.999999), 1.0);         // while the exact root stays finite
+  EXPECT_GT(previous, 1e5);                      // diverges as beta -> 1
+  EXPECT_LT(t::exact_thickness(0.999999), 1.0);  // while the exact root stays finite
   EXPECT_FALSE(t::as_published_thickness(1.0));
   EXPECT_FALSE(t::as_published_thickness(2.0));
 }

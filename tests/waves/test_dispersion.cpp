@@ -51,7 +51,9 @@ TEST(Dispersion, ShallowSeriesAndDeepLimit) {
 
 TEST(Dispersion, TankTableValuesFromPhysicsDoc) {
   // PHYSICS.md section 4: finite-depth k for the Table-1 runs (quoted to 4 figures).
-  struct Case { double f_hz, depth_m, k; };
+  struct Case {
+    double f_hz, depth_m, k;
+  };
   const Case cases[] = {{0.78, 0.515, 2.753}, {0.82, 0.515, 2.972}, {0.86, 0.560, 3.155},
                         {0.86, 0.515, 3.204}, {0.90, 0.515, 3.451}, {1.02, 0.515, 4.289},
                         {1.13, 0.515, 5.188}};

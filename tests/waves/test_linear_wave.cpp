@@ -14,9 +14,12 @@ TEST(LinearWave, KinematicsMatchDirectFormulas) {
   const double th = k * x - om * t;
   auto kin = wave.at(x, z, t);
   EXPECT_NEAR(kin.eta_m, 0.02 * std::cos(th), 1e-15);
-  EXPECT_NEAR(kin.u_m_per_s, 0.02 * om * std::cosh(k * (z + h)) / std::sinh(k * h) * std::cos(th), 1e-14);
-  EXPECT_NEAR(kin.w_m_per_s, 0.02 * om * std::sinh(k * (z + h)) / std::sinh(k * h) * std::sin(th), 1e-14);
-  EXPECT_NEAR(kin.az_m_per_s2, -0.02 * om * om * std::sinh(k * (z + h)) / std::sinh(k * h) * std::cos(th), 1e-13);
+  EXPECT_NEAR(kin.u_m_per_s, 0.02 * om * std::cosh(k * (z + h)) / std::sinh(k * h) * std::cos(th),
+              1e-14);
+  EXPECT_NEAR(kin.w_m_per_s, 0.02 * om * std::sinh(k * (z + h)) / std::sinh(k * h) * std::sin(th),
+              1e-14);
+  EXPECT_NEAR(kin.az_m_per_s2,
+              -0.02 * om * om * std::sinh(k * (z + h)) / std::sinh(k * h) * std::cos(th), 1e-13);
 }
 
 TEST(LinearWave, SurfaceVerticalVelocityIsDetaDt) {
