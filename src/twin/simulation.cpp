@@ -547,6 +547,7 @@ void Simulation::deserialize(const std::string& bytes) {
   std::size_t pos = 0;
   auto get = [&](void* p, std::size_t count) {
     if (pos + count > bytes.size()) throw InputError("", "checkpoint", "truncated checkpoint data");
+    if (count == 0) return;  // empty vectors: data() may be null, memcpy(null, ..., 0) is UB
     std::memcpy(p, bytes.data() + pos, count);
     pos += count;
   };

@@ -58,6 +58,7 @@ std::string serialize(const Accumulators& a) {
 Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   auto get = [&](void* p, std::size_t n) {
     if (pos + n > s.size()) throw InputError("", "checkpoint", "truncated checkpoint");
+    if (n == 0) return;  // an empty vector's data() may be null: memcpy(null, ..., 0) is UB
     std::memcpy(p, s.data() + pos, n);
     pos += n;
   };

@@ -21,7 +21,9 @@ FrameSource::FrameSource(const std::string& path, double fps_override) : path_(p
     throw InputError(path, "", "video file does not exist");
   }
   try {
-    capture_.open(path, cv::CAP_ANY);
+    // Files through FFmpeg (MJPG AVI, MP4/H.264, ...), "%d" patterns as image sequences. Not
+    // CAP_ANY: it tries GStreamer first, which leaks and prints errors on every corrupt file.
+    capture_.open(path, is_sequence_pattern(path) ? cv::CAP_IMAGES : cv::CAP_FFMPEG);
   } catch (const cv::Exception& e) {
     throw InputError(path, "", "cannot open video: " + std::string(e.what()));
   }
