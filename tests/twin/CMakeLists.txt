@@ -6,3 +6,7 @@ wavetank_add_test(test_twin_cli
   SOURCES test_twin_cli.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json
   LABELS e2e)
+wavetank_add_test(test_twin_rafting
+  SOURCES test_twin_rafting.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS slow)

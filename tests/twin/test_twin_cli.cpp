@@ -1,5 +1,5 @@
 // End to end: `wavetank twin` on scenes and a run directory; bad scene files exit 2 naming the
-// key; a short tank run rafts against the barrier.
+// key. (The rafting run is in test_twin_rafting.cpp.)
 
 #include <gtest/gtest.h>
 
@@ -80,39 +80,4 @@ TEST(TwinCli, RunDirectoryNeedsAnAmplitude) {
   auto r = run_cli("twin " + dir.path().string() + " -q");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--amplitude-m"), std::string::npos) << r.err;
-}
-
-TEST(TwinCli, SteepTankRunRaftsAgainstTheBarrier) {
-  // Run 5's geometry with a steep wave (A = 5 cm, ak = 0.16) at low fidelity for 30 s: the
-  // cover (C0 d = 4.8 mm) must pile up at the barrier to more than two block thicknesses,
-  // thicker there than upwave. (At A = 2.5 cm the strip does not raft within a default run:
-  // docs/twin.md.)
-  ScratchDir dir;
-  write_text(dir.file("run.yaml"),
-             "id: steep\nwater_depth_m: 0.515\nwave: {frequency_hz: 0.86}\n"
-             "barrier_x_m: 15.0\n");
-  auto r = run_cli("twin " + dir.path().string() +
-                   " --amplitude-m 0.05 --fidelity low --duration-s 30 --threads 1 -q --json " +
-                   dir.file("out.json"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
-  const auto& x = j["profile"]["x_m"];
-  const auto& h = j["profile"]["thickness_m"];
-  double near = 0, far = 0;
-  int n_near = 0, n_far = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double xi = x[i].get<double>();
-    if (xi > 15.0 - 0.15) {
-      near += h[i].get<double>();
-      ++n_near;
-    } else if (xi < 15.0 - 0.4) {
-      far += h[i].get<double>();
-      ++n_far;
-    }
-  }
-  near /= n_near;
-  far /= n_far;
-  EXPECT_GT(near, 2 * 0.006) << "no rafting at the barrier";
-  EXPECT_GT(near, 1.5 * far);
-  EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 0.006);
 }
