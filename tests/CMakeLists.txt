@@ -11,7 +11,8 @@ function(wavetank_add_test name)
     WAVETANK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WAVETANK_EXE="$<TARGET_FILE:wavetank>")
   add_dependencies(${name} wavetank)
-  # Escape the list separators, or gtest_discover_tests keeps only the first label.
+  # Known limit: gtest_discover_tests still keeps only the first label despite this escape
+  # (see the stop note); executables that must be selectable by a label give it first.
   string(REPLACE ";" "\\;" labels "${T_LABELS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
