@@ -1,6 +1,7 @@
 include(GoogleTest)
 
-# wavetank_add_test(NAME SOURCES src... LIBS lib... [LABELS label...])
+# wavetank_add_test(NAME SOURCES src... LIBS lib... [LABELS label...]); the part's folder name
+# is always a label too, so `ctest -L twin` or `ctest -LE slow` select as expected.
 # One GoogleTest executable per test file group; cases are discovered for ctest.
 function(wavetank_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -11,10 +12,19 @@ function(wavetank_add_test name)
     WAVETANK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WAVETANK_EXE="$<TARGET_FILE:wavetank>")
   add_dependencies(${name} wavetank)
-  # Known limit: gtest_discover_tests still keeps only the first label despite this escape
-  # (see the stop note); executables that must be selectable by a label give it first.
-  string(REPLACE ";" "\\;" labels "${T_LABELS}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+  # Labels are set after discovery from the discovered test list: gtest_discover_tests'
+  # PROPERTIES splits a list value on the way into its script, so a second label was lost.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS)
+  # Every test carries its part's label (the folder name: core, twin, ...) and any given ones.
+  get_filename_component(part "${CMAKE_CURRENT_SOURCE_DIR}" NAME)
+  list(PREPEND T_LABELS ${part})
+  list(REMOVE_DUPLICATES T_LABELS)
+  if(T_LABELS)
+    set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${label_file}"
+      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
+  endif()
 endfunction()
 
 add_subdirectory(core)

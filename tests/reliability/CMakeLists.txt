@@ -5,6 +5,4 @@ wavetank_add_test(test_reliability
           test_fuzz_regressions.cpp
   LIBS wavetank_core wavetank_theory nlohmann_json::nlohmann_json
   LABELS e2e)
-# Select these with: ctest -R '^(BadInputBattery|RunFileBattery|OutputFaults|FuzzRegression)\.'
-# (a second label would be lost: wavetank_add_test passes LABELS unescaped to
-# gtest_discover_tests, which keeps only the first list element).
+# Select these with: ctest -L reliability

@@ -4,8 +4,8 @@ wavetank_add_test(test_transducers_steps
   SOURCES test_records.cpp test_spectral.cpp test_array_fit.cpp test_statistics.cpp test_synth.cpp
     test_pipeline_accuracy.cpp
   LIBS wavetank_transducers
-  LABELS transducers)
+)
 wavetank_add_test(test_transducers_cli
   SOURCES test_waves_cli.cpp test_calibrate_cli.cpp
   LIBS wavetank_transducers
-  LABELS transducers e2e)
+  LABELS e2e)

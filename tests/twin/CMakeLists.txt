@@ -9,4 +9,4 @@ wavetank_add_test(test_twin_cli
 wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
   LIBS nlohmann_json::nlohmann_json
-  LABELS slow)
+  LABELS slow e2e)

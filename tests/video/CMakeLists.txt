@@ -3,8 +3,8 @@
 wavetank_add_test(test_video_units
   SOURCES test_camera.cpp test_calibration.cpp test_segmentation.cpp test_analysis.cpp
   LIBS wavetank_video
-  LABELS video)
+)
 wavetank_add_test(test_video_cli
   SOURCES test_thickness_cli.cpp
   LIBS wavetank_video nlohmann_json::nlohmann_json
-  LABELS video e2e)
+  LABELS e2e)
