@@ -56,7 +56,7 @@ nlohmann::json run(const WindowArgs& a) {
         air_m.push_back(w);
       } else {
         throw InputError(a.points_csv,
-                         "line " + std::to_string(t.line_of_row[r]) + ", column 'medium'",
+                         "line " + std::to_string(t.line_of_row(r)) + ", column 'medium'",
                          "expected air or water, got '" + medium + "'");
       }
     }

@@ -1,13 +1,15 @@
 #pragma once
 // Strict CSV reader: a header line, '#' comment lines, blank lines skipped, numeric cells
-// parsed with std::from_chars (fast: this is the bottleneck for long transducer records).
-// Errors name the file, the line and the column.
+// parsed with std::from_chars. Errors name the file, the line and the column. Fast enough for
+// long transducer records (tens of MB): the file is mapped, not copied, columns are reserved
+// from the first data line, and row -> line numbers are kept as a short list of breaks.
 
 #include <cstddef>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace wavetank {
@@ -30,10 +32,14 @@ struct CsvTable {
   std::vector<std::vector<double>> numeric;
   /// text[c] holds column c when it is a text column, else is empty.
   std::vector<std::vector<std::string>> text;
-  /// The file line (1-based) of each data row, for error messages.
-  std::vector<std::size_t> line_of_row;
+  /// Number of data rows.
+  std::size_t row_count = 0;
+  /// (first row, its file line) wherever skipped lines break the row -> line progression.
+  std::vector<std::pair<std::size_t, std::size_t>> line_breaks;
 
-  std::size_t rows() const { return line_of_row.size(); }
+  std::size_t rows() const { return row_count; }
+  /// The file line (1-based) of data row `row`, for error messages.
+  std::size_t line_of_row(std::size_t row) const;
   std::optional<std::size_t> find(std::string_view name) const;
   bool has(std::string_view name) const { return find(name).has_value(); }
   /// The numeric column `name`; throws InputError naming the file and column if absent.

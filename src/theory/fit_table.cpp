@@ -22,7 +22,7 @@ void require_positive(const CsvTable& t, const std::vector<double>& values,
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(values[i] > 0.0)) {
       throw InputError(t.path,
-                       "line " + std::to_string(t.line_of_row[i]) + ", column '" + name + "'",
+                       "line " + std::to_string(t.line_of_row(i)) + ", column '" + name + "'",
                        "expected a positive value");
     }
   }
@@ -61,12 +61,12 @@ FitTable read_fit_table(const std::string& path) {
                                 r.floe_diameter_m);
     const double y = std::log10(r.wave_number_rad_per_m * r.thickness_m);
     if (!std::isfinite(x) || !std::isfinite(y)) {
-      throw InputError(path, "line " + std::to_string(t.line_of_row[i]),
+      throw InputError(path, "line " + std::to_string(t.line_of_row(i)),
                        "log10(S D') or log10(k h) is not finite: the values overflow or underflow "
                        "double precision (check the units)");
     }
     table.rows.push_back(r);
-    table.lines.push_back(t.line_of_row[i]);
+    table.lines.push_back(t.line_of_row(i));
     table.groups.push_back(table.has_groups ? t.text_column("group")[i] : "");
   }
   if (table.rows.size() < 3) {

@@ -1,7 +1,6 @@
 # Transducer array processing (issue 3): calibration, spectra (FFTW), harmonic fit, k from the
 # array, incident/reflected separation, pressure -> elevation, statistics, synthetic runs.
 add_library(wavetank_transducers
-  record_csv.cpp
   records.cpp
   spectral.cpp
   array_fit.cpp

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/yaml_fields.hpp"
-#include "transducers/record_csv.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -110,10 +110,26 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
     throw InputError(run.path, "transducers.units",
                      "wave staffs (kind: elevation) must be in metre, not " + spec.units);
   }
-  RecordTable table = read_record_csv(spec.file);
+  // Empty or "nan" channel cells are gaps (interpolated or refused below); time must be
+  // present, finite and strictly increasing.
+  CsvOptions csv;
+  csv.allow_nan = true;
+  csv.increasing_column = "time_s";
+  CsvTable table = read_csv(spec.file, csv);
+  const std::size_t time_col = 0;
+  if (table.header[time_col] != "time_s") {
+    throw InputError(spec.file, "header",
+                     "first column must be 'time_s', found '" + table.header[time_col] + "'");
+  }
+  for (std::size_t i = 0; i < table.rows(); ++i) {
+    if (std::isnan(table.numeric[time_col][i])) {
+      throw InputError(spec.file,
+                       "line " + std::to_string(table.line_of_row(i)) + ", column 'time_s'",
+                       "missing time");
+    }
+  }
   Records r;
   r.file = spec.file;
-  const std::size_t time_col = 0;
   for (std::size_t c = 1; c < table.header.size(); ++c) r.names.push_back(table.header[c]);
   if (r.names.size() != spec.x_m.size()) {
     throw InputError(spec.file, "header",
@@ -121,7 +137,7 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
                          run.path + " lists " + std::to_string(spec.x_m.size()) + " positions");
   }
   if (table.rows() < 16) throw InputError(spec.file, "rows", "expected at least 16 samples");
-  r.time_s = std::move(table.columns[time_col]);
+  r.time_s = std::move(table.numeric[time_col]);
   const std::size_t n = r.time_s.size();
   r.dt_s = (r.time_s.back() - r.time_s.front()) / double(n - 1);
   for (std::size_t i = 1; i < n; ++i) {
@@ -141,7 +157,7 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
   for (std::size_t c = 0; c < table.header.size(); ++c) {
     if (c == time_col) continue;
     const std::string& name = table.header[c];
-    std::vector<double> x = std::move(table.columns[c]);
+    std::vector<double> x = std::move(table.numeric[c]);
     // Clipping: count samples at the raw extremes before any scaling.
     double lo = INFINITY, hi = -INFINITY;
     for (double v : x) {

@@ -32,8 +32,8 @@ TEST(Csv, ParsesHeaderCommentsBlankLinesAndCrlf) {
   EXPECT_EQ(t.header[1], "ch1");
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_DOUBLE_EQ(t.column("ch1")[1], -2e-3);
-  EXPECT_EQ(t.line_of_row[0], 4u);
-  EXPECT_EQ(t.line_of_row[1], 6u);
+  EXPECT_EQ(t.line_of_row(0), 4u);
+  EXPECT_EQ(t.line_of_row(1), 6u);
 }
 
 TEST(Csv, NumbersRoundTripExactly) {

@@ -33,7 +33,7 @@ void check_table(const CsvTable& t, const CsvOptions& o) {
     }
   }
   for (const auto& name : o.required_columns) check(t.has(name));
-  for (std::size_t r = 1; r < t.rows(); ++r) check(t.line_of_row[r] > t.line_of_row[r - 1]);
+  for (std::size_t r = 1; r < t.rows(); ++r) check(t.line_of_row(r) > t.line_of_row(r - 1));
 }
 
 // The option sets of the callers: plain numeric (fit table without groups), the fit table
