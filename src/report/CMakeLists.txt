@@ -1,5 +1,6 @@
 add_library(wavetank_report
   analysis.cpp
+  paper.cpp
   figures.cpp
   document.cpp
   cache.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "report/paper.hpp"
 #include "theory/equilibrium.hpp"
 #include "theory/fit_table.hpp"
 #include "theory/regression.hpp"
@@ -177,6 +178,7 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
   regressions["twin"] = fit_or_error(twin_x, twin_y);
   if (!field_fit.is_null()) regressions["field"] = field_fit;
   out["regressions"] = regressions;
+  out["paper_comparison"] = paper_comparison(regressions);
 
   // K_c/K_r' for the predictions: the slope-2 fit of the lab runs, else the fallback.
   auto kc_from = [&](const nlohmann::json& fit) {

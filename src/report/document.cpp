@@ -86,6 +86,35 @@ void regression_rows(std::ostringstream& md, const std::string& name, const nloh
      << num(fit, "kc_over_kr", 3) << " " << interval(fit, "kc_over_kr_ci95") << " |\n";
 }
 
+// Our regressions next to the paper's stated ones (src/report/paper.cpp).
+void paper_rows(std::ostringstream& md, const nlohmann::json& analysis) {
+  if (!analysis.contains("paper_comparison")) return;
+  md << "\n### Side by side with the paper\n\n"
+     << "| data | source | n | slope (95 % CI) | intercept (95 % CI) | F | slope CIs overlap |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : analysis["paper_comparison"]) {
+    const auto& p = r["paper"];
+    md << "| " << r["data"].get<std::string>() << " | paper: " << p["source"].get<std::string>()
+       << " | | " << (p["slope"].is_number() ? num(p, "slope", 3) + " " : std::string())
+       << interval(p, "slope_ci95") << " | " << num(p, "intercept", 3) << " "
+       << interval(p, "intercept_ci95") << " | " << num(p, "f_statistic", 4) << " | |\n";
+    if (r.contains("ours")) {
+      const auto& o = r["ours"];
+      md << "| | ours | " << o.value("n", 0) << " | " << num(o, "slope", 3) << " "
+         << interval(o, "slope_ci95") << " | " << num(o, "intercept", 3) << " "
+         << interval(o, "intercept_ci95") << " | " << num(o, "f_statistic", 4) << " (crit "
+         << num(o, "f_critical_99", 4) << ") | "
+         << (r.value("slope_ci_overlap", false) ? "yes" : "no") << " |\n";
+    } else {
+      md << "| | ours | | " << r.value("ours_missing", std::string()) << " | | | |\n";
+    }
+  }
+  md << "\nThe paper's quoted critical value 16.26 for its tank fit is F(0.99; 1, 5); with n - 2 "
+        "= 6 degrees of freedom it is 13.75. Its tank intercept is not on the same footing as "
+        "its DEM intercepts; ours are all the intercepts of y = log10(k h) on x = log10(S D') "
+        "(log10 K_c/K_r' when the slope is 2).\n\n";
+}
+
 std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -200,11 +229,7 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     }
     regression_rows(md, it.key(), it.value());
   }
-  md << "\nThe paper states for its 8 tank runs slope 2.07 (1.2, 2.94), intercept -2.12 (-2.55, "
-        "-1.69), "
-     << "F = 33.76; for its DEM slopes (1.46, 2.04) frictionless and (1.6, 2.07) frictional. Its "
-        "quoted "
-     << "critical value 16.26 is F(0.99; 1, 5); with n - 2 = 6 degrees of freedom it is 13.75.\n\n";
+  paper_rows(md, results["analysis"]);
   const auto& forms = results["analysis"]["form_fits_lab"];
   if (!forms.empty()) {
     md << "## Which form of the theory fits the lab runs\n\nEach form fitted with one constant "

@@ -4,6 +4,7 @@
 
 #include "report/analysis.hpp"
 #include "report/cache.hpp"
+#include "report/paper.hpp"
 #include "theory/equilibrium.hpp"
 
 namespace r = wavetank::report;
@@ -105,4 +106,31 @@ TEST(Cache, HashDependsOnEveryByteAndOnBoundaries) {
   EXPECT_NE(r::ContentHash().add("x").hex(), r::ContentHash().add("y").hex());
   // FNV-1a of the empty string is the offset basis; with our length suffix "|0|" it is not.
   EXPECT_EQ(r::ContentHash().hex(), "cbf29ce484222325");
+}
+
+TEST(PaperComparison, PairsOurFitsWithThePapersStatedOnes) {
+  // Hand-made fits: the lab slope CI (2.2, 2.5) overlaps the paper's (1.2, 2.94) but does not
+  // hold its 2.07; the frictionless CI (2.1, 2.3) misses the paper's (1.46, 2.04).
+  const nlohmann::json fit_lab = {{"n", 8},
+                                  {"slope", 2.35},
+                                  {"slope_ci95", {2.2, 2.5}},
+                                  {"intercept", -2.0},
+                                  {"intercept_ci95", {-2.3, -1.7}},
+                                  {"f_statistic", 40.0},
+                                  {"f_critical_99", 13.75}};
+  nlohmann::json fit_free = fit_lab;
+  fit_free["slope_ci95"] = {2.1, 2.3};
+  const nlohmann::json regressions = {{"lab", fit_lab},
+                                      {"twin", {{"n", 2}, {"error", "fewer than 3 points"}}},
+                                      {"field", {{"groups", {{"frictionless", fit_free}}}}}};
+  const auto rows = wavetank::report::paper_comparison(regressions);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0]["paper"]["slope"].get<double>(), 2.07);
+  EXPECT_TRUE(rows[0]["slope_ci_overlap"].get<bool>());
+  EXPECT_FALSE(rows[0]["paper_slope_in_our_ci"].get<bool>());
+  EXPECT_EQ(rows[1]["ours_missing"].get<std::string>(), "fewer than 3 points");
+  EXPECT_FALSE(rows[2]["slope_ci_overlap"].get<bool>());
+  EXPECT_TRUE(rows[2]["paper"]["slope"].is_null());  // the paper states only the interval
+  EXPECT_EQ(rows[2]["paper"]["f_statistic"].get<double>(), 171.0);
+  EXPECT_NE(rows[3]["ours_missing"].get<std::string>().find("wavetank sweep"), std::string::npos);
 }
