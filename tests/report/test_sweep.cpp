@@ -101,3 +101,26 @@ TEST(Sweep, DetectsRankFromLauncherEnvironment) {
   ::unsetenv("OMPI_COMM_WORLD_RANK");
   ::unsetenv("OMPI_COMM_WORLD_SIZE");
 }
+
+TEST(Sweep, ShippedFieldCasesAreThePapers27InTheirFrictionGroups) {
+  const auto cases =
+      r::read_cases(wavetank::testing::source_path("sample_data/scenes/field_cases.yaml"));
+  ASSERT_EQ(cases.size(), 27u);  // PHYSICS.md section 5: 16 frictionless, 11 frictional
+  int frictionless = 0, frictional = 0;
+  for (const auto& c : cases) {
+    const std::string scene = read_text(c.scene_path);
+    const bool mu0 = scene.find("friction: 0.0\n") != std::string::npos;
+    const bool mu035 = scene.find("friction: 0.35\n") != std::string::npos;
+    EXPECT_NE(mu0, mu035) << c.scene_path;
+    if (c.group == "frictionless") {
+      ++frictionless;
+      EXPECT_TRUE(mu0) << c.name;
+    } else {
+      ++frictional;
+      EXPECT_EQ(c.group, "frictional");
+      EXPECT_TRUE(mu035) << c.name;
+    }
+  }
+  EXPECT_EQ(frictionless, 16);
+  EXPECT_EQ(frictional, 11);
+}
