@@ -4,9 +4,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include "core/csv.hpp"
@@ -18,7 +20,9 @@
 namespace wavetank::twin {
 namespace {
 
-constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-1";
+// Version 2 added the checksum; a file of another version is refused, never guessed at.
+constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
+constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-2";
 // Feeder checks per wave period: frequent enough that rows enter at their spacing.
 constexpr int kFeedChecksPerPeriod = 20;
 // Thickness lines across the width (strip average, probes.hpp).
@@ -65,6 +69,9 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   auto vec = [&](std::vector<double>& v) {
     std::uint64_t n = 0;
     get(&n, sizeof n);
+    // A count larger than the bytes left is damage: refuse it before allocating.
+    if (n > (s.size() - pos) / sizeof(double))
+      throw InputError("", "checkpoint", "truncated checkpoint");
     v.resize(n);
     get(v.data(), n * sizeof(double));
   };
@@ -84,14 +91,29 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   return a;
 }
 
+// 64-bit FNV-1a of the payload: a flipped or lost byte anywhere in it is detected.
+std::uint64_t checkpoint_checksum(const std::string& a, const std::string& b) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const std::string* part : {&a, &b}) {
+    for (unsigned char c : *part) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
+}
+
+// Layout: magic line, scene name line, then uint64 sizes of the simulation and probe blocks,
+// uint64 checksum of both, the two blocks (native byte order; a checkpoint is for resuming on
+// the same machine, not for archiving). Written atomically: a kill leaves the old one whole.
 void write_checkpoint(const std::string& path, const Scene& scene, const Simulation& sim,
                       const Accumulators& acc) {
   const std::string body = sim.serialize();
   const std::string probes = serialize(acc);
   std::ostringstream out(std::ios::binary);
   out << kCheckpointMagic << '\n' << scene.name << '\n';
-  const std::uint64_t sizes[2] = {body.size(), probes.size()};
-  out.write(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  const std::uint64_t header[3] = {body.size(), probes.size(), checkpoint_checksum(body, probes)};
+  out.write(reinterpret_cast<const char*>(header), sizeof header);
   out << body << probes;
   write_text_atomic(path, out.str());
 }
@@ -103,19 +125,42 @@ void read_checkpoint(const std::string& path, const Scene& scene, Simulation& si
   std::string magic, name;
   std::getline(in, magic);
   std::getline(in, name);
-  if (magic != kCheckpointMagic) throw InputError(path, "", "not a twin checkpoint");
+  if (magic != kCheckpointMagic) {
+    if (magic.rfind(kCheckpointFamily, 0) == 0) {
+      throw InputError(path, "",
+                       "twin checkpoint format '" + magic + "', this wavetank reads '" +
+                           kCheckpointMagic + "' only; start again without --resume");
+    }
+    throw InputError(path, "", "not a twin checkpoint");
+  }
+  if (!in) throw InputError(path, "", "truncated checkpoint");
   if (name != scene.name) {
     throw InputError(path, "", "checkpoint of scene '" + name + "', not '" + scene.name + "'");
   }
   std::size_t pos = magic.size() + name.size() + 2;
-  std::uint64_t sizes[2];
-  if (pos + sizeof sizes > data.size()) throw InputError(path, "", "truncated checkpoint");
-  std::memcpy(sizes, data.data() + pos, sizeof sizes);
-  pos += sizeof sizes;
-  if (pos + sizes[0] + sizes[1] > data.size()) throw InputError(path, "", "truncated checkpoint");
-  sim.deserialize(data.substr(pos, sizes[0]));
-  std::size_t p2 = 0;
-  acc = deserialize_accumulators(data.substr(pos + sizes[0], sizes[1]), p2);
+  std::uint64_t header[3];
+  if (pos + sizeof header > data.size()) throw InputError(path, "", "truncated checkpoint");
+  std::memcpy(header, data.data() + pos, sizeof header);
+  pos += sizeof header;
+  const std::size_t left = data.size() - pos;
+  if (header[0] > left || header[1] > left - header[0])
+    throw InputError(path, "", "truncated checkpoint");
+  if (header[0] + header[1] != left) {
+    throw InputError(path, "",
+                     "corrupt checkpoint: " + std::to_string(left - header[0] - header[1]) +
+                         " bytes after the data");
+  }
+  const std::string body = data.substr(pos, header[0]);
+  const std::string probes = data.substr(pos + header[0], header[1]);
+  if (checkpoint_checksum(body, probes) != header[2])
+    throw InputError(path, "", "corrupt checkpoint: checksum mismatch");
+  try {
+    sim.deserialize(body);
+    std::size_t p2 = 0;
+    acc = deserialize_accumulators(probes, p2);
+  } catch (const InputError& e) {
+    throw InputError(path, e.field(), e.problem());  // the blocks' readers do not know the file
+  }
 }
 
 void write_vtp(const std::string& path, const Simulation& sim) {
