@@ -2,7 +2,7 @@
 # full, replaced-by-directory targets) and the reproducers of bugs the fuzzers found.
 wavetank_add_test(test_reliability
   SOURCES test_bad_input_battery.cpp test_run_file_battery.cpp test_output_faults.cpp
-          test_fuzz_regressions.cpp
+          test_fuzz_regressions.cpp test_kill_resume.cpp
   LIBS wavetank_core wavetank_theory nlohmann_json::nlohmann_json
   LABELS e2e)
 # Select these with: ctest -R '^(BadInputBattery|RunFileBattery|OutputFaults|FuzzRegression)\.'
