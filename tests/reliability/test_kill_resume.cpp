@@ -14,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
@@ -265,6 +266,89 @@ TEST_F(KillResume, DamagedCheckpointsAreRefusedNamingTheFile) {
     EXPECT_EQ(results[i].exit_code, 2) << results[i].err;
   }
   EXPECT_NE(results[cases.size()].err.find("missing.ckpt"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+// A sweep of three cases killed during its second case, then started again: the first case's
+// file is not rewritten, the second and third run, and the table appears only at the end.
+TEST(SweepRestart, KilledDuringTheSecondCaseRedoesOnlyUnfinishedCases) {
+  ScratchDir dir;
+  const std::string base =
+      "domain: {x_min_m: 0.0, barrier_x_m: 1.0, width_m: 0.3, sides: periodic, water_depth_m: "
+      "0.5}\n"
+      "floes: {shape: square, size_m: 0.05, thickness_m: 0.006, density_kg_m3: 900}\n"
+      "supply: {initial: {concentration: 0.5, x_from_m: 0.5, x_to_m: 1.0}}\n"
+      "run: {duration_s: 5.0}\n";
+  for (const char* n : {"a", "b", "c"}) {
+    write_text(
+        dir.file(std::string(n) + ".scene.yaml"),
+        std::string("name: ") + n + "\nwave: {amplitude_m: 0.012, frequency_hz: 1.0}\n" + base);
+  }
+  write_text(dir.file("cases.yaml"),
+             "cases:\n  - {scene: a.scene.yaml}\n  - {scene: b.scene.yaml}\n"
+             "  - {scene: c.scene.yaml}\n");
+  const std::string out = dir.file("out");
+  const pid_t pid = spawn_wavetank(
+      {"sweep", dir.file("cases.yaml"), "--out", out, "--threads", "1", "-q"}, dir.file("s.log"));
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  bool exited = false;
+  while (!fs::exists(out + "/cases/a.json")) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited) << read_text(dir.file("s.log"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into case b (~1 s long)
+  ::kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before the kill";
+  ASSERT_FALSE(fs::exists(out + "/cases/b.json")) << "killed too late: b had finished";
+  EXPECT_FALSE(fs::exists(out + "/results.csv"));
+  for (const auto& e : fs::directory_iterator(out + "/cases")) {
+    EXPECT_EQ(e.path().filename().string(), "a.json") << "partial file left by the kill";
+  }
+  const std::string a_before = read_text(out + "/cases/a.json");
+  const auto a_time = fs::last_write_time(out + "/cases/a.json");
+
+  auto r = run_cli("sweep " + dir.file("cases.yaml") + " --out " + out + " --threads 1 -q --json " +
+                   dir.file("restart.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(read_text(dir.file("restart.json")));
+  EXPECT_EQ(summary["ran"], 2);
+  EXPECT_EQ(summary["skipped_finished"], 1);
+  EXPECT_TRUE(summary["complete"]);
+  EXPECT_EQ(read_text(out + "/cases/a.json"), a_before);
+  EXPECT_EQ(fs::last_write_time(out + "/cases/a.json"), a_time);
+  EXPECT_TRUE(fs::exists(out + "/cases/b.json"));
+  EXPECT_TRUE(fs::exists(out + "/cases/c.json"));
+  const std::string csv = read_text(out + "/results.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4) << csv;
+
+  // b after the restart equals b run alone (the kill did not leak state into the redo).
+  auto alone = run_cli("twin " + dir.file("b.scene.yaml") + " --threads 1 -q --json " +
+                       dir.file("b_alone.json"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  auto b_alone = nlohmann::json::parse(read_text(dir.file("b_alone.json")));
+  auto b_sweep = nlohmann::json::parse(read_text(out + "/cases/b.json"))["result"];
+  b_alone.erase("wall_s");
+  b_sweep.erase("wall_s");
+  EXPECT_EQ(b_sweep, b_alone);
+
+  // A damaged case file (e.g. a disk error after the fact) is redone, not trusted.
+  write_text(out + "/cases/c.json", "{\"name\": \"c\", \"res");
+  auto again = run_cli("sweep " + dir.file("cases.yaml") + " --out " + out +
+                       " --threads 1 -q --json " + dir.file("again.json"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto s3 = nlohmann::json::parse(read_text(dir.file("again.json")));
+  EXPECT_EQ(s3["ran"], 1);
+  EXPECT_EQ(s3["skipped_finished"], 2);
+  EXPECT_EQ(read_text(out + "/cases/a.json"), a_before);
 }
 
 }  // namespace
