@@ -12,9 +12,34 @@
 
 namespace wavetank {
 
+namespace {
+
+// Writes straight into an existing device, FIFO or socket (`--json /dev/stdout`, a named
+// pipe, /dev/full): renaming a temporary over it would replace the node itself.
+void write_into_special(const std::string& path, const std::string& content) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw InputError(path, "", std::string("cannot write output: ") + std::strerror(errno));
+  bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  ok = (std::fflush(f) == 0) && ok;
+  const int saved_errno = errno;
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok) {
+    throw InputError(path, "", std::string("cannot write output: ") + std::strerror(saved_errno));
+  }
+}
+
+}  // namespace
+
 void write_text_atomic(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   fs::path target(path);
+  std::error_code status_ec;
+  const fs::file_status status = fs::status(target, status_ec);
+  if (!status_ec && fs::exists(status) && !fs::is_regular_file(status) &&
+      !fs::is_directory(status)) {
+    write_into_special(path, content);
+    return;
+  }
   fs::path dir = target.parent_path();
   std::error_code dir_ec;
   if (!dir.empty() && !fs::is_directory(dir, dir_ec)) {
