@@ -88,6 +88,12 @@ CameraModel read_camera(const std::string& path) {
     throw InputError(path, "", "not an OpenCV FileStorage YAML file: " + std::string(e.what()));
   }
   if (!fs.isOpened()) throw InputError(path, "", "cannot read as OpenCV FileStorage YAML");
+  // Found by fuzz_camera: a top level that is not a map (a scalar, a list, a second
+  // "%YAML:1.0" header) made fs[key] throw cv::Exception (isMap() assertion): exit 1.
+  if (!fs.getFirstTopLevelNode().isMap()) {
+    throw InputError(path, "",
+                     "expected a map of keys (image_width, camera_matrix, ...) at the top level");
+  }
   CameraModel c;
   c.image_width = read_size(fs, path, "image_width", "Image_Width");
   c.image_height = read_size(fs, path, "image_height", "Image_Height");
