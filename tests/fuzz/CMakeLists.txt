@@ -44,8 +44,11 @@ function(wavetank_add_fuzzer name)
   set(dict ${CMAKE_CURRENT_SOURCE_DIR}/${F_CORPUS}.dict)
   # New inputs go to the build tree (first corpus dir); the seeds in the source tree are
   # read only. Crash reproducers land in work/<target>/artifacts/.
-  set(common -dict=${dict} -artifact_prefix=${work}/artifacts/ -timeout=10 -rss_limit_mb=2048
+  set(common -artifact_prefix=${work}/artifacts/ -timeout=10 -rss_limit_mb=2048
       -print_final_stats=1)
+  if(EXISTS ${dict})
+    list(PREPEND common -dict=${dict})
+  endif()
   # Replays every seed and every past crash reproducer once: fast, deterministic.
   add_test(NAME fuzz_replay_${name}
            COMMAND ${name} ${common} -runs=0 ${inputs}
@@ -79,4 +82,20 @@ wavetank_add_fuzzer(fuzz_fit_table CORPUS fit_table
   SOURCES theory/fit_table.cpp theory/regression.cpp core/output.cpp core/csv.cpp core/error.cpp
   LIBS GSL::gsl nlohmann_json::nlohmann_json)
 
-add_custom_target(fuzz_all DEPENDS fuzz_csv fuzz_yaml_map fuzz_run_file fuzz_fit_table)
+wavetank_add_fuzzer(fuzz_scene CORPUS scene
+  SOURCES twin/scene.cpp waves/dispersion.cpp core/run_file.cpp core/yaml_fields.cpp
+          core/output.cpp core/csv.cpp core/error.cpp
+  LIBS yaml-cpp nlohmann_json::nlohmann_json GSL::gsl Eigen3::Eigen)
+# OpenCV (and FFmpeg under it) is the system's, uninstrumented: coverage guides on our code.
+wavetank_add_fuzzer(fuzz_camera CORPUS camera
+  SOURCES video/camera.cpp core/output.cpp core/error.cpp
+  LIBS ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+wavetank_add_fuzzer(fuzz_frames CORPUS frames
+  SOURCES video/frames.cpp core/error.cpp
+  LIBS ${OpenCV_LIBS})
+foreach(t fuzz_camera fuzz_frames)
+  target_include_directories(${t} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+endforeach()
+
+add_custom_target(fuzz_all DEPENDS fuzz_csv fuzz_yaml_map fuzz_run_file fuzz_fit_table fuzz_scene
+                                   fuzz_camera fuzz_frames)

@@ -3,7 +3,7 @@
 wavetank_add_test(test_reliability
   SOURCES test_bad_input_battery.cpp test_run_file_battery.cpp test_output_faults.cpp
           test_fuzz_regressions.cpp test_kill_resume.cpp
-  LIBS wavetank_core wavetank_theory nlohmann_json::nlohmann_json
+  LIBS wavetank_core wavetank_theory wavetank_video nlohmann_json::nlohmann_json
   LABELS e2e)
 # Select these with: ctest -R '^(BadInputBattery|RunFileBattery|OutputFaults|FuzzRegression)\.'
 # (a second label would be lost: wavetank_add_test passes LABELS unescaped to

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "battery.hpp"
 #include "core/error.hpp"
@@ -18,6 +19,7 @@
 #include "core/yaml_fields.hpp"
 #include "support/cli.hpp"
 #include "theory/fit_table.hpp"
+#include "video/camera.hpp"
 
 using wavetank::InputError;
 using wavetank::testing::read_text;
@@ -202,4 +204,28 @@ TEST(FuzzRegression, DuplicateKeyIsInputError) {
     EXPECT_NE(std::string(e.what()).find("water_depth_m"), std::string::npos) << e.what();
   }
   WAVETANK_PENDING_FIX(accepted, "src/core/yaml_fields.cpp:193 (finish: refuse duplicate keys)");
+}
+
+// fuzz_camera crash-efb849e12d8a... (tests/fuzz/regressions/camera/top_level_not_a_map.yaml):
+// a camera file whose top level is not a map (only comments, a list, a scalar) made
+// FileStorage::operator[] throw cv::Exception (isMap() assertion) out of read_camera
+// (src/video/camera.cpp): exit 1 instead of 2.
+TEST(FuzzRegression, CameraFileWhoseTopLevelIsNotAMapIsInputError) {
+  ScratchDir dir;
+  const std::vector<std::string> texts = {
+      read_text(source_path("tests/fuzz/regressions/camera/top_level_not_a_map.yaml")),
+      "%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n--- 42\n", "%YAML:1.0\n"};
+  ASSERT_GT(texts[0].size(), 100u);
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const std::string path = dir.file("camera" + std::to_string(i) + ".yaml");
+    write_text(path, texts[i]);
+    try {
+      (void)wavetank::video::read_camera(path);
+      ADD_FAILURE() << "case " << i << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << i << ": " << e.what();
+    }
+  }
 }

@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -168,4 +171,73 @@ TEST(OutputFaults, SuccessfulRunReplacesThePreviousOutputWhole) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(read_text(out), kPreviousOutput);
   EXPECT_EQ(stray_files(dir.path(), "fit.json"), "t.csv ");
+}
+
+// A full device as the target (the node of /dev/full, made in the scratch dir so that a
+// writer renaming over it could only ever replace this copy). Before the fix the atomic
+// writer wrote a temporary beside it and renamed it over the node: exit 0, the device gone,
+// and `--json /dev/stdout` as root replaced the system's /dev/stdout.
+TEST(OutputFaults, FullDeviceAsTarget) {
+  ScratchDir dir;
+  const std::string out = dir.file("full");
+  if (::mknod(out.c_str(), S_IFCHR | 0666, ::makedev(1, 7)) != 0) {
+    GTEST_SKIP() << "cannot make a device node here: " << std::strerror(errno);
+  }
+  const auto r = fit_into(dir, out);
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.err;
+  EXPECT_NE(r.err.find(out), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::is_character_file(out)) << "the device node was replaced";
+  EXPECT_EQ(stray_files(dir.path(), "full"), "t.csv ");
+}
+
+// A named pipe as the target: the JSON goes into the pipe (read by `cat` here), the pipe
+// stays a pipe, nothing is left beside it.
+TEST(OutputFaults, NamedPipeAsTarget) {
+  ScratchDir dir;
+  const std::string out = dir.file("pipe");
+  ASSERT_EQ(::mkfifo(out.c_str(), 0644), 0) << std::strerror(errno);
+  write_text(dir.file("t.csv"), good_fit_table());
+  const std::string reader = "cat '" + out + "' > '" + dir.file("got.json") + "' &";
+  ASSERT_EQ(std::system(reader.c_str()), 0);
+  const auto r = run_cli("fit '" + dir.file("t.csv") + "' -q --json '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int i = 0; i < 500 && read_text(dir.file("got.json")).find("slope") == std::string::npos;
+       ++i) {
+    ::usleep(10000);  // the background cat writes got.json as the pipe closes
+  }
+  EXPECT_NE(read_text(dir.file("got.json")).find("\"slope\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_fifo(out));
+  EXPECT_TRUE(stray_files(dir.path(), "pipe") == "got.json t.csv " ||
+              stray_files(dir.path(), "pipe") == "t.csv got.json ")
+      << stray_files(dir.path(), "pipe");
+}
+
+// Unwritable --out of the commands that write a directory of results (sweep, synth video):
+// a read-only file system -> exit 2 naming the directory, nothing written.
+TEST(OutputFaults, ReadOnlyOutDirectoryOfSweepAndSynth) {
+  ScratchDir dir;
+  SmallTmpfs fs(dir.path() / "mnt");
+  if (!fs.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+  ASSERT_TRUE(fs.remount_read_only()) << std::strerror(errno);
+  write_text(dir.file("a.scene.yaml"),
+             "name: a\nwave: {amplitude_m: 0.01, frequency_hz: 1.0}\n"
+             "domain: {x_min_m: 0.0, barrier_x_m: 1.0, width_m: 0.3, sides: periodic, "
+             "water_depth_m: 0.5}\nfloes: {shape: square, size_m: 0.05, thickness_m: 0.006}\n"
+             "run: {duration_s: 0.1}\n");
+  write_text(dir.file("cases.yaml"), "cases:\n  - {scene: a.scene.yaml}\n");
+  const auto results = wavetank::testing::run_cli_all(
+      {"sweep '" + dir.file("cases.yaml") + "' -q --out '" + dir.file("mnt/sweep") + "'",
+       "synth video -q --width-px 64 --height-px 64 --duration-s 0.3 --out '" +
+           dir.file("mnt/video") + "'",
+       "twin '" + dir.file("a.scene.yaml") + "' -q --json '" + dir.file("mnt/twin.json") + "'",
+       "twin '" + dir.file("a.scene.yaml") + "' -q --checkpoint '" + dir.file("mnt/c.ckpt") +
+           "' --every 0.05"});
+  const char* names[] = {"mnt/sweep", "mnt/video", "mnt/twin.json", "mnt/c.ckpt"};
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_EQ(results[i].exit_code, kExitBadInput) << names[i] << ": " << results[i].err;
+    EXPECT_NE(results[i].err.find(dir.file(names[i])), std::string::npos)
+        << names[i] << ": " << results[i].err;
+  }
+  EXPECT_EQ(stray_files(dir.file("mnt"), ""), "");
 }
