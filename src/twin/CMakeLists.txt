@@ -2,6 +2,8 @@ add_library(wavetank_twin
   shapes.cpp
   contact_normal.cpp
   contact_friction.cpp
+  hooke_history.cpp
+  granular.cpp
   wave_field.cpp
   buoyancy.cpp
   drag.cpp

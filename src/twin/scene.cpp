@@ -1,6 +1,7 @@
 #include "twin/scene.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "core/csv.hpp"
@@ -40,6 +41,58 @@ ShapeKind parse_shape(const YamlMap& m, const std::string& key, const std::strin
 
 void fail(const Scene& s, const std::string& key, const std::string& problem) {
   throw InputError(s.source, key, problem);
+}
+
+// The `contact:` section (granular scenes; docs/scenes.md).
+void parse_contact(const YamlMap& root, Scene& s) {
+  if (!root.has("contact")) return;
+  YamlMap c = root.map("contact");
+  const std::string law = c.choice_or("law", {"spring_dashpot", "hooke_history"}, "spring_dashpot");
+  if (law == "hooke_history") {
+    s.contact.law = ContactLawKind::kHookeHistory;
+    s.contact.kn_n_per_m = c.number("kn_n_per_m", Range::positive());
+    s.contact.kt_n_per_m =
+        c.number_or("kt_n_per_m", 2.0 / 7.0 * s.contact.kn_n_per_m, Range::positive());
+    s.contact.gamma_n_per_s = c.number("gamma_n_per_s", Range::non_negative());
+    s.contact.gamma_t_per_s =
+        c.number_or("gamma_t_per_s", 0.5 * s.contact.gamma_n_per_s, Range::non_negative());
+    s.contact.skin_m = c.number_or("skin_m", 0.1 * s.floes.size_m, Range::positive());
+  }
+  c.finish();
+}
+
+// Granular scenes: plain spheres out of the water in a box periodic in x and y.
+void validate_granular(const Scene& s) {
+  if (s.contact.law != ContactLawKind::kHookeHistory) {
+    if (s.domain.periodic_x) fail(s, "domain.periodic_x", "only with contact.law hooke_history");
+    if (s.domain.floor) fail(s, "domain.floor", "only with contact.law hooke_history");
+    if (!s.supply.state_csv.empty()) {
+      fail(s, "supply.state_csv", "only with contact.law hooke_history");
+    }
+    return;
+  }
+  if (s.floes.shape != ShapeKind::kSphere)
+    fail(s, "floes.shape", "contact.law hooke_history needs spheres");
+  if (s.hydro.buoyancy || s.hydro.froude_krylov || s.hydro.form_drag > 0 || s.hydro.skin_drag > 0 ||
+      s.hydro.vertical_drag > 0 || s.hydro.linear_damping > 0) {
+    fail(
+        s, "hydrodynamics",
+        "contact.law hooke_history simulates dry spheres: set buoyancy and froude_krylov false and "
+        "every drag and linear_damping 0");
+  }
+  if (s.wave.amplitude_m > 0) fail(s, "wave.amplitude_m", "a granular scene has no waves (0)");
+  if (!s.domain.periodic_x || s.domain.sides != SideBoundary::kPeriodic) {
+    fail(s, "domain.periodic_x",
+         "contact.law hooke_history supports boxes periodic in x and y only (periodic_x: true, "
+         "sides: periodic)");
+  }
+  const double reach = s.floes.size_m + s.contact.skin_m;
+  if (s.domain.barrier_x_m - s.domain.x_min_m < 2.0 * reach || s.domain.width_m < 2.0 * reach) {
+    fail(s, "domain.width_m", "a periodic length must be at least twice diameter plus skin");
+  }
+  if (s.supply.initial_concentration > 0 || s.supply.feeder) {
+    fail(s, "supply", "granular scenes start from supply.state_csv or supply.placed");
+  }
 }
 
 }  // namespace
@@ -101,6 +154,7 @@ void validate_scene(const Scene& s) {
     fail(s, "wave.frequency_hz", "expected a positive frequency");
   }
   if (s.probes.x_to_m < s.probes.x_from_m) fail(s, "probes.x_to_m", "expected x_to_m >= x_from_m");
+  validate_granular(s);
 }
 
 Scene parse_scene(const std::string& text, const std::string& path) {
@@ -118,6 +172,14 @@ Scene parse_scene(const std::string& text, const std::string& path) {
                        ? SideBoundary::kWalls
                        : SideBoundary::kPeriodic;
   s.domain.wall_friction = dom.number_or("wall_friction", 0.0, {0.0, 10.0});
+  s.domain.periodic_x = dom.boolean_or("periodic_x", false);
+  if (dom.has("floor")) {
+    YamlMap fl = dom.map("floor");
+    s.domain.floor = true;
+    s.domain.floor_z_m = fl.number_or("z_m", 0.0, {-kMaxLengthM, kMaxLengthM});
+    s.domain.floor_friction = fl.number_or("friction", 0.0, {0.0, 10.0});
+    fl.finish();
+  }
   if (dom.has("water_depth_m") && dom.node()["water_depth_m"].IsScalar() &&
       dom.node()["water_depth_m"].Scalar() == "deep") {
     dom.text("water_depth_m");
@@ -168,10 +230,16 @@ Scene parse_scene(const std::string& text, const std::string& path) {
       f.number_or("tangential_stiffness_ratio", 2.0 / 7.0, {0.0, 10.0, true, false});
   f.finish();
 
+  parse_contact(root, s);
   if (root.has("supply")) {
     YamlMap sup = root.map("supply");
     s.supply.seed = static_cast<unsigned>(sup.integer_or("seed", 1, {0, 4.0e9}));
     s.supply.position_jitter = sup.number_or("position_jitter", 0.1, {0.0, 0.5});
+    if (sup.has("state_csv")) {  // relative to the scene file
+      const std::filesystem::path p(sup.text("state_csv"));
+      s.supply.state_csv =
+          p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
+    }
     if (sup.has("initial")) {
       YamlMap in = sup.map("initial");
       s.supply.initial_concentration = in.number("concentration", {0.0, 1.0, true, false});

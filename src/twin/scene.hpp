@@ -22,6 +22,12 @@ struct DomainSpec {
   SideBoundary sides = SideBoundary::kPeriodic;
   double wall_friction = 0.0;  // Coulomb coefficient of side walls and barrier
   double water_depth_m = 1.0;  // +inf for deep water
+  // Granular scenes (contact.law hooke_history): x periodic over [x_min_m, barrier_x_m) too,
+  // and an optional frictional floor plane (fix wall/gran hooke/history zplane).
+  bool periodic_x = false;
+  bool floor = false;
+  double floor_z_m = 0.0;
+  double floor_friction = 0.0;
 };
 
 struct WaveSpec {
@@ -52,6 +58,17 @@ struct FloeSpec {
   double tangential_stiffness_ratio = 2.0 / 7.0;  // k_t / k_n: the usual DEM choice
 };
 
+// The contact model. spring_dashpot: the floe model (contact_normal/contact_friction, from
+// floes.*). hooke_history: LAMMPS's pair gran/hooke/history for spheres out of the water, run
+// by the granular engine (granular.hpp), with its own constants.
+enum class ContactLawKind { kSpringDashpot, kHookeHistory };
+struct ContactSpec {
+  ContactLawKind law = ContactLawKind::kSpringDashpot;
+  double kn_n_per_m = 0.0, kt_n_per_m = 0.0;
+  double gamma_n_per_s = 0.0, gamma_t_per_s = 0.0;
+  double skin_m = 0.0;  // neighbour-list skin (0: a tenth of the diameter)
+};
+
 struct SupplySpec {
   double initial_concentration = 0.0;  // areal cover C0 of the initial floes in [x_from, x_to]
   double initial_x_from_m = 0.0, initial_x_to_m = 0.0;
@@ -62,6 +79,7 @@ struct SupplySpec {
   double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
   unsigned seed = 1;
   std::vector<PlacedFloe> placed;
+  std::string state_csv;  // granular scenes: initial particles (x_m, y_m, z_m, v..., w...)
 };
 
 struct HydroSpec {
@@ -99,6 +117,7 @@ struct Scene {
   DomainSpec domain;
   WaveSpec wave;
   FloeSpec floes;
+  ContactSpec contact;
   SupplySpec supply;
   HydroSpec hydro;
   ProbeSpec probes;

@@ -12,6 +12,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
+#include "twin/granular.hpp"
 #include "twin/probes.hpp"
 #include "twin/simulation.hpp"
 
@@ -167,6 +168,8 @@ long steps_for(double interval_s, double dt) {
 }  // namespace
 
 nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
+  // Dry spheres with LAMMPS's Hooke/history law run on the granular engine (granular.hpp).
+  if (scene.contact.law == ContactLawKind::kHookeHistory) return simulate_granular(scene, options);
   const auto start = std::chrono::steady_clock::now();
   const int previous_threads = omp_get_max_threads();
   if (options.threads > 0) omp_set_num_threads(options.threads);
