@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <sstream>
 
 #include "core/csv.hpp"
@@ -27,6 +28,13 @@ inline double nearest_image(double d, double l, double half) {
   d -= d > half ? l : 0.0;
   d += d < -half ? l : 0.0;
   return d;
+}
+
+// CPU time of this process: on a shared machine the wall time includes waiting for a core.
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace
@@ -66,16 +74,8 @@ GranularSystem::GranularSystem(const Scene& scene) : scene_(scene) {
 
 void GranularSystem::add_particle(double x, double y, double z, double vx, double vy, double vz,
                                   double wx, double wy, double wz) {
-  p_.x.push_back(x);
-  p_.y.push_back(y);
-  p_.z.push_back(z);
-  p_.vx.push_back(vx);
-  p_.vy.push_back(vy);
-  p_.vz.push_back(vz);
-  p_.wx.push_back(wx);
-  p_.wy.push_back(wy);
-  p_.wz.push_back(wz);
-  for (auto* v : {&p_.fx, &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) v->push_back(0.0);
+  p_.s.push_back({x, y, z, vx, vy, vz, wx, wy, wz});
+  p_.f.push_back({});
   for (int k = 0; k < 3; ++k) p_.floor_shear.push_back(0.0);
   p_.id.push_back(static_cast<std::uint32_t>(p_.id.size()));
   nbr_start_.clear();  // force a rebuild
@@ -114,8 +114,8 @@ void GranularSystem::load_initial_state() {
 void GranularSystem::wrap_positions() {
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    p_.x[i] -= lx_ * std::floor((p_.x[i] - x_lo_) / lx_);
-    p_.y[i] -= ly_ * std::floor(p_.y[i] / ly_);
+    p_.s[i].x -= lx_ * std::floor((p_.s[i].x - x_lo_) / lx_);
+    p_.s[i].y -= ly_ * std::floor(p_.s[i].y / ly_);
   }
 }
 
@@ -125,7 +125,7 @@ bool GranularSystem::needs_rebuild() const {
   const std::size_t n = p_.size();
   double worst = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i], dz = p_.z[i] - z_ref_[i];
+    const double dx = p_.s[i].x - x_ref_[i], dy = p_.s[i].y - y_ref_[i], dz = p_.s[i].z - z_ref_[i];
     worst = std::max(worst, dx * dx + dy * dy + dz * dz);
   }
   return worst > limit2;
@@ -145,11 +145,15 @@ void GranularSystem::sort_by_cell(const std::vector<std::uint32_t>& cell) {
   slot_of_old_.resize(n);
   for (std::size_t k = 0; k < n; ++k) slot_of_old_[order_[k]] = static_cast<std::uint32_t>(k);
   tmp_.resize(3 * n);
-  for (auto* a : {&p_.x, &p_.y, &p_.z, &p_.vx, &p_.vy, &p_.vz, &p_.wx, &p_.wy, &p_.wz, &p_.fx,
-                  &p_.fy, &p_.fz, &p_.tx, &p_.ty, &p_.tz}) {
-    for (std::size_t k = 0; k < n; ++k) tmp_[k] = (*a)[order_[k]];
-    std::copy(tmp_.begin(), tmp_.begin() + static_cast<long>(n), a->begin());
+  tmp_s_.resize(n);
+  tmp_f_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    tmp_s_[k] = p_.s[order_[k]];
+    tmp_f_[k] = p_.f[order_[k]];
   }
+  p_.s.swap(tmp_s_);
+  p_.f.swap(tmp_f_);
+  tmp_.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {
     for (int c = 0; c < 3; ++c) tmp_[3 * k + c] = p_.floor_shear[3 * order_[k] + c];
   }
@@ -167,17 +171,17 @@ void GranularSystem::rebuild() {
   const double cutoff2 = cutoff * cutoff;
   const int ncx = std::max(1, static_cast<int>(lx_ / cutoff));
   const int ncy = std::max(1, static_cast<int>(ly_ / cutoff));
-  double z_lo = p_.z[0], z_hi = p_.z[0];
-  for (double z : p_.z) {
-    z_lo = std::min(z_lo, z);
-    z_hi = std::max(z_hi, z);
+  double z_lo = p_.s[0].z, z_hi = p_.s[0].z;
+  for (const GranularParticle& q : p_.s) {
+    z_lo = std::min(z_lo, q.z);
+    z_hi = std::max(z_hi, q.z);
   }
   const int ncz = std::max(1, static_cast<int>((z_hi - z_lo) / cutoff) + 1);
   const double sx = ncx / lx_, sy = ncy / ly_;
   auto cell_of = [&](std::size_t i, int& cx, int& cy, int& cz) {
-    cx = std::clamp(static_cast<int>((p_.x[i] - x_lo_) * sx), 0, ncx - 1);
-    cy = std::clamp(static_cast<int>(p_.y[i] * sy), 0, ncy - 1);
-    cz = std::clamp(static_cast<int>((p_.z[i] - z_lo) / cutoff), 0, ncz - 1);
+    cx = std::clamp(static_cast<int>((p_.s[i].x - x_lo_) * sx), 0, ncx - 1);
+    cy = std::clamp(static_cast<int>(p_.s[i].y * sy), 0, ncy - 1);
+    cz = std::clamp(static_cast<int>((p_.s[i].z - z_lo) / cutoff), 0, ncz - 1);
   };
   cell_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -215,9 +219,9 @@ void GranularSystem::rebuild() {
           const std::uint32_t c = static_cast<std::uint32_t>((xs[a] * ncy + ys[b]) * ncz + kz);
           for (std::uint32_t j = std::max<std::uint32_t>(cell_start_[c], i + 1);
                j < cell_start_[c + 1]; ++j) {
-            const double dx = nearest_image(p_.x[i] - p_.x[j], lx_, hx);
-            const double dy = nearest_image(p_.y[i] - p_.y[j], ly_, hy);
-            const double dz = p_.z[i] - p_.z[j];
+            const double dx = nearest_image(p_.s[i].x - p_.s[j].x, lx_, hx);
+            const double dy = nearest_image(p_.s[i].y - p_.s[j].y, ly_, hy);
+            const double dz = p_.s[i].z - p_.s[j].z;
             if (dx * dx + dy * dy + dz * dz < cutoff2) nbr_.push_back(j);
           }
         }
@@ -228,6 +232,12 @@ void GranularSystem::rebuild() {
   }
   nbr_start_[n] = static_cast<std::uint32_t>(nbr_.size());
   shear_.assign(3 * nbr_.size(), 0.0);
+  nbr_i_.resize(nbr_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    std::fill(nbr_i_.begin() + nbr_start_[i], nbr_i_.begin() + nbr_start_[i + 1],
+              static_cast<std::uint32_t>(i));
+  }
+  touching_.resize(nbr_.size());
   if (have_old) {
     // Carry the history of pairs still listed: old slots of (i, j), either orientation.
     auto find_old = [&](std::uint32_t a, std::uint32_t b) -> long {
@@ -247,84 +257,79 @@ void GranularSystem::rebuild() {
       }
     }
   }
-  x_ref_ = p_.x;
-  y_ref_ = p_.y;
-  z_ref_ = p_.z;
+  x_ref_.resize(n);
+  y_ref_.resize(n);
+  z_ref_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x_ref_[i] = p_.s[i].x;
+    y_ref_[i] = p_.s[i].y;
+    z_ref_[i] = p_.s[i].z;
+  }
 }
 
 template <bool kUpdate>
 void GranularSystem::compute_forces() {
   const std::size_t n = p_.size();
   const double weight = mass_ * gravity_;
-  double* __restrict fx = p_.fx.data();
-  double* __restrict fy = p_.fy.data();
-  double* __restrict fz = p_.fz.data();
-  double* __restrict tx = p_.tx.data();
-  double* __restrict ty = p_.ty.data();
-  double* __restrict tz = p_.tz.data();
-  std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-  std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-  std::fill(p_.fz.begin(), p_.fz.end(), -weight);
-  std::fill(p_.tx.begin(), p_.tx.end(), 0.0);
-  std::fill(p_.ty.begin(), p_.ty.end(), 0.0);
-  std::fill(p_.tz.begin(), p_.tz.end(), 0.0);
-  const double* __restrict x = p_.x.data();
-  const double* __restrict y = p_.y.data();
-  const double* __restrict z = p_.z.data();
-  const double* __restrict vx = p_.vx.data();
-  const double* __restrict vy = p_.vy.data();
-  const double* __restrict vz = p_.vz.data();
-  const double* __restrict wx = p_.wx.data();
-  const double* __restrict wy = p_.wy.data();
-  const double* __restrict wz = p_.wz.data();
-  const std::uint32_t* __restrict start = nbr_start_.data();
+  GranularLoad* __restrict f = p_.f.data();
+  const GranularParticle* __restrict q = p_.s.data();
+  for (std::size_t i = 0; i < n; ++i) f[i] = {0.0, 0.0, -weight, 0.0, 0.0, 0.0};
   const std::uint32_t* __restrict nbr = nbr_.data();
   double* __restrict shear = shear_.data();
   const double radsum = 2.0 * radius_, radsum2 = radsum * radsum, r = radius_;
   const double meff = 0.5 * mass_, dt = dt_;
   const double lx = lx_, ly = ly_, hx = 0.5 * lx_, hy = 0.5 * ly_;
   const HookeHistoryLaw law = law_;
-  long contacts = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], zi = z[i];
-    const double vxi = vx[i], vyi = vy[i], vzi = vz[i];
-    const double wxi = wx[i], wyi = wy[i], wzi = wz[i];
-    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = nbr[k];
-      const double dx = nearest_image(xi - x[j], lx, hx);
-      const double dy = nearest_image(yi - y[j], ly, hy);
-      const double dz = zi - z[j];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      double* s = shear + 3 * k;
-      if (rsq >= radsum2) {
-        s[0] = s[1] = s[2] = 0.0;
-        continue;
-      }
-      ++contacts;
-      const ContactResult c = hooke_history_contact<kUpdate>(
-          law, dx, dy, dz, rsq, radsum, vxi - vx[j], vyi - vy[j], vzi - vz[j], r * (wxi + wx[j]),
-          r * (wyi + wy[j]), r * (wzi + wz[j]), meff, dt, s);
-      fxi += c.fx;
-      fyi += c.fy;
-      fzi += c.fz;
-      fx[j] -= c.fx;
-      fy[j] -= c.fy;
-      fz[j] -= c.fz;
-      txi -= r * c.torx;
-      tyi -= r * c.tory;
-      tzi -= r * c.torz;
-      tx[j] -= r * c.torx;
-      ty[j] -= r * c.tory;
-      tz[j] -= r * c.torz;
-    }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    fz[i] += fzi;
-    tx[i] += txi;
-    ty[i] += tyi;
-    tz[i] += tzi;
+  // Pass 1 (branch-free): which listed pairs touch. Non-touching pairs lose their history;
+  // touching ones are compacted into touching_ (about two thirds of the list in a pile, so a
+  // branch here would be mispredicted a third of the time).
+  const std::uint32_t* __restrict pair_i = nbr_i_.data();
+  std::uint32_t* __restrict touching = touching_.data();
+  const std::size_t np = nbr_.size();
+  std::size_t nt = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    const GranularParticle& a = q[pair_i[k]];
+    const GranularParticle& b = q[nbr[k]];
+    const double dx = nearest_image(a.x - b.x, lx, hx);
+    const double dy = nearest_image(a.y - b.y, ly, hy);
+    const double dz = a.z - b.z;
+    const bool touch = dx * dx + dy * dy + dz * dz < radsum2;
+    const double keep = touch ? 1.0 : 0.0;
+    shear[3 * k] *= keep;
+    shear[3 * k + 1] *= keep;
+    shear[3 * k + 2] *= keep;
+    touching[nt] = static_cast<std::uint32_t>(k);
+    nt += touch ? 1 : 0;
   }
+  // Pass 2: the contact law on touching pairs only.
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::uint32_t k = touching[t];
+    const std::uint32_t i = pair_i[k], j = nbr[k];
+    const GranularParticle& a = q[i];
+    const GranularParticle& b = q[j];
+    const double dx = nearest_image(a.x - b.x, lx, hx);
+    const double dy = nearest_image(a.y - b.y, ly, hy);
+    const double dz = a.z - b.z;
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    const ContactResult c = hooke_history_contact<kUpdate>(
+        law, dx, dy, dz, rsq, radsum, a.vx - b.vx, a.vy - b.vy, a.vz - b.vz, r * (a.wx + b.wx),
+        r * (a.wy + b.wy), r * (a.wz + b.wz), meff, dt, shear + 3 * k);
+    GranularLoad& fi = f[i];
+    fi.fx += c.fx;
+    fi.fy += c.fy;
+    fi.fz += c.fz;
+    fi.tx -= r * c.torx;
+    fi.ty -= r * c.tory;
+    fi.tz -= r * c.torz;
+    GranularLoad& fj = f[j];
+    fj.fx -= c.fx;
+    fj.fy -= c.fy;
+    fj.fz -= c.fz;
+    fj.tx -= r * c.torx;
+    fj.ty -= r * c.tory;
+    fj.tz -= r * c.torz;
+  }
+  const long contacts = static_cast<long>(nt);
   contacts_ = contacts;
   long floor_contacts = 0;
   if (scene_.domain.floor) {
@@ -333,7 +338,8 @@ void GranularSystem::compute_forces() {
     const double z0 = scene_.domain.floor_z_m;
     double* fs = p_.floor_shear.data();
     for (std::size_t i = 0; i < n; ++i) {
-      const double dz = z[i] - z0;
+      const GranularParticle& a = q[i];
+      const double dz = a.z - z0;
       double* s = fs + 3 * i;
       if (dz * dz > r * r) {
         s[0] = s[1] = s[2] = 0.0;
@@ -342,14 +348,14 @@ void GranularSystem::compute_forces() {
       ++floor_contacts;
       // A wall has infinite mass: m_eff is the particle's.
       const ContactResult c =
-          hooke_history_contact<kUpdate>(wall, 0.0, 0.0, dz, dz * dz, r, vx[i], vy[i], vz[i],
-                                         r * wx[i], r * wy[i], r * wz[i], mass_, dt, s);
-      fx[i] += c.fx;
-      fy[i] += c.fy;
-      fz[i] += c.fz;
-      tx[i] -= r * c.torx;
-      ty[i] -= r * c.tory;
-      tz[i] -= r * c.torz;
+          hooke_history_contact<kUpdate>(wall, 0.0, 0.0, dz, dz * dz, r, a.vx, a.vy, a.vz, r * a.wx,
+                                         r * a.wy, r * a.wz, mass_, dt, s);
+      f[i].fx += c.fx;
+      f[i].fy += c.fy;
+      f[i].fz += c.fz;
+      f[i].tx -= r * c.torx;
+      f[i].ty -= r * c.tory;
+      f[i].tz -= r * c.torz;
     }
   }
   floor_contacts_ = floor_contacts;
@@ -365,27 +371,27 @@ void GranularSystem::step() {
   const double dtf = 0.5 * dt_, dtfm = dtf / mass_;
   const double dtirot = dtf / (kInertiaFactor * radius_ * radius_ * mass_);
   for (std::size_t i = 0; i < n; ++i) {
-    p_.vx[i] += dtfm * p_.fx[i];
-    p_.vy[i] += dtfm * p_.fy[i];
-    p_.vz[i] += dtfm * p_.fz[i];
-    p_.x[i] += dt_ * p_.vx[i];
-    p_.y[i] += dt_ * p_.vy[i];
-    p_.z[i] += dt_ * p_.vz[i];
-    p_.wx[i] += dtirot * p_.tx[i];
-    p_.wy[i] += dtirot * p_.ty[i];
-    p_.wz[i] += dtirot * p_.tz[i];
+    p_.s[i].vx += dtfm * p_.f[i].fx;
+    p_.s[i].vy += dtfm * p_.f[i].fy;
+    p_.s[i].vz += dtfm * p_.f[i].fz;
+    p_.s[i].x += dt_ * p_.s[i].vx;
+    p_.s[i].y += dt_ * p_.s[i].vy;
+    p_.s[i].z += dt_ * p_.s[i].vz;
+    p_.s[i].wx += dtirot * p_.f[i].tx;
+    p_.s[i].wy += dtirot * p_.f[i].ty;
+    p_.s[i].wz += dtirot * p_.f[i].tz;
   }
   if (needs_rebuild()) rebuild();
   compute_forces<true>();
   double check = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    p_.vx[i] += dtfm * p_.fx[i];
-    p_.vy[i] += dtfm * p_.fy[i];
-    p_.vz[i] += dtfm * p_.fz[i];
-    p_.wx[i] += dtirot * p_.tx[i];
-    p_.wy[i] += dtirot * p_.ty[i];
-    p_.wz[i] += dtirot * p_.tz[i];
-    check += p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    p_.s[i].vx += dtfm * p_.f[i].fx;
+    p_.s[i].vy += dtfm * p_.f[i].fy;
+    p_.s[i].vz += dtfm * p_.f[i].fz;
+    p_.s[i].wx += dtirot * p_.f[i].tx;
+    p_.s[i].wy += dtirot * p_.f[i].ty;
+    p_.s[i].wz += dtirot * p_.f[i].tz;
+    check += p_.s[i].vx * p_.s[i].vx + p_.s[i].vy * p_.s[i].vy + p_.s[i].vz * p_.s[i].vz;
   }
   t_ += dt_;
   ++steps_;
@@ -394,11 +400,11 @@ void GranularSystem::step() {
 
 void GranularSystem::check_state() const {
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    const double s2 = p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
-    if (std::isfinite(s2) && std::isfinite(p_.z[i])) continue;
+    const double s2 = p_.s[i].vx * p_.s[i].vx + p_.s[i].vy * p_.s[i].vy + p_.s[i].vz * p_.s[i].vz;
+    if (std::isfinite(s2) && std::isfinite(p_.s[i].z)) continue;
     std::ostringstream state;
     state << "particle " << p_.id[i] << " at t = " << t_ << " s (step " << steps_
-          << "), z = " << p_.z[i] << " m, dt " << dt_ << " s";
+          << "), z = " << p_.s[i].z << " m, dt " << dt_ << " s";
     throw NumericalError("non-finite particle state: the time step is too large for kn",
                          state.str());
   }
@@ -407,7 +413,7 @@ void GranularSystem::check_state() const {
 double GranularSystem::kinetic_energy_j() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    e += p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i] + p_.vz[i] * p_.vz[i];
+    e += p_.s[i].vx * p_.s[i].vx + p_.s[i].vy * p_.s[i].vy + p_.s[i].vz * p_.s[i].vz;
   }
   return 0.5 * mass_ * e;
 }
@@ -415,7 +421,7 @@ double GranularSystem::kinetic_energy_j() const {
 double GranularSystem::rotational_energy_j() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    e += p_.wx[i] * p_.wx[i] + p_.wy[i] * p_.wy[i] + p_.wz[i] * p_.wz[i];
+    e += p_.s[i].wx * p_.s[i].wx + p_.s[i].wy * p_.s[i].wy + p_.s[i].wz * p_.s[i].wz;
   }
   return 0.5 * kInertiaFactor * mass_ * radius_ * radius_ * e;
 }
@@ -436,7 +442,9 @@ nlohmann::json simulate_granular(const Scene& scene, const SimulationOptions& op
           ? std::min(total, static_cast<long>(std::llround(options.stop_after_s / sys.dt_s())))
           : total;
   const auto loop_start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_s();
   while (sys.steps() < stop) sys.step();
+  const double loop_cpu_s = process_cpu_s() - cpu_start;
   const auto end = std::chrono::steady_clock::now();
   const double loop_s = std::chrono::duration<double>(end - loop_start).count();
   const double wall_s = std::chrono::duration<double>(end - start).count();
@@ -466,6 +474,7 @@ nlohmann::json simulate_granular(const Scene& scene, const SimulationOptions& op
   out["energy"] = {{"kinetic_j", sys.kinetic_energy_j()},
                    {"rotational_j", sys.rotational_energy_j()}};
   out["granular"] = {{"loop_s", loop_s},
+                     {"loop_cpu_s", loop_cpu_s},
                      {"particle_steps_per_s", loop_s > 0 ? n * sys.steps() / loop_s : 0.0},
                      {"kinetic_energy_j", sys.kinetic_energy_j()},
                      {"rotational_energy_j", sys.rotational_energy_j()},

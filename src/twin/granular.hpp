@@ -19,13 +19,23 @@ namespace wavetank::twin {
 
 struct SimulationOptions;
 
-/// Particle state, structure of arrays (index = current storage slot; `id` = input order).
+/// Kinematic state of one particle: what the pair kernel gathers for a partner j, in one
+/// 72-byte record (one or two cache lines instead of nine arrays; docs/performance.md).
+struct GranularParticle {
+  double x, y, z, vx, vy, vz, wx, wy, wz;  // position, velocity, angular velocity
+};
+/// Force and torque of one particle (what the kernel scatters to j).
+struct GranularLoad {
+  double fx, fy, fz, tx, ty, tz;
+};
+
+/// Particle state (index = current storage slot, re-sorted by cell; `id` = input order).
 struct GranularParticles {
-  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz;  // position, velocity, angular velocity
-  std::vector<double> fx, fy, fz, tx, ty, tz;           // force, torque
-  std::vector<double> floor_shear;                      // 3 per particle: floor contact history
+  std::vector<GranularParticle> s;
+  std::vector<GranularLoad> f;
+  std::vector<double> floor_shear;  // 3 per particle: floor contact history
   std::vector<std::uint32_t> id;
-  std::size_t size() const { return x.size(); }
+  std::size_t size() const { return s.size(); }
 };
 
 class GranularSystem {
@@ -80,6 +90,8 @@ class GranularSystem {
   long steps_ = 0, rebuilds_ = 0, contacts_ = 0, floor_contacts_ = 0;
   // Half neighbour list (CSR by particle): partners j and the 3 shear components per entry.
   std::vector<std::uint32_t> nbr_start_, nbr_;
+  std::vector<std::uint32_t> nbr_i_;     // the i of each listed pair
+  std::vector<std::uint32_t> touching_;  // listed pairs in contact (per force pass)
   std::vector<double> shear_;
   // Rebuild scratch (kept to avoid allocation).
   std::vector<double> x_ref_, y_ref_, z_ref_;
@@ -87,6 +99,8 @@ class GranularSystem {
   std::vector<std::uint32_t> old_start_, old_nbr_;
   std::vector<double> old_shear_, tmp_;
   std::vector<std::uint32_t> tmp_id_;
+  std::vector<GranularParticle> tmp_s_;
+  std::vector<GranularLoad> tmp_f_;
 };
 
 /// Runs a granular scene (simulate() dispatches here) and returns the twin JSON: floes, steps,
