@@ -113,6 +113,7 @@ echo "== LAMMPS timed run: $steps steps" >&2
 lmp -in run.in -log run.log -screen none
 lmp_loop=$(awk '/^Loop time of/{print $4}' run.log)
 lmp_atoms=$(awk '/^Loop time of/{print $12}' run.log)
+lmp_cpu_pct=$(awk '/% CPU use/{sub("%", "", $1); print $1}' run.log)
 read -r lmp_ke lmp_rke lmp_cn < <(awk -v s="$steps" '$1 == s && NF == 4 {print $2, $3, $4}' run.log | tail -1)
 
 # LAMMPS data -> our state CSV (x, y, z, v, omega; the Atoms and Velocities sections by id).
@@ -141,19 +142,24 @@ run: {duration_s: $duration, dt_s: $dt, gravity_m_per_s2: 1}
 IN
 echo "== wavetank twin: $steps steps" >&2
 "$wavetank" twin peer.scene.yaml --threads 1 --quiet --json ours.json
-read -r our_wall our_steps our_n our_ke our_rke our_cn < <(python3 - <<'PY'
+read -r our_wall our_cpu our_steps our_n our_ke our_rke our_cn < <(python3 - <<'PY'
 import json
 r = json.load(open("ours.json"))
 g = r["granular"]
-print(g["loop_s"], r["steps"], r["floes"], g["kinetic_energy_j"], g["rotational_energy_j"], g["mean_coordination"])
+print(g["loop_s"], g["loop_cpu_s"], r["steps"], r["floes"], g["kinetic_energy_j"], g["rotational_energy_j"], g["mean_coordination"])
 PY
 )
-awk -v lt="$lmp_loop" -v la="$lmp_atoms" -v s="$steps" -v ow="$our_wall" -v os="$our_steps" -v on="$our_n" \
-    -v lk="$lmp_ke" -v lr="$lmp_rke" -v lc="$lmp_cn" -v ok="$our_ke" -v orr="$our_rke" -v oc="$our_cn" 'BEGIN{
+# Wall-clock rates, and CPU-time rates (LAMMPS: loop time x its "% CPU use"; ours: process CPU
+# time of the loop): on a shared machine the wall clock includes time spent waiting for a core.
+awk -v lt="$lmp_loop" -v lpct="$lmp_cpu_pct" -v la="$lmp_atoms" -v s="$steps" -v ow="$our_wall" \
+    -v oc_s="$our_cpu" -v os="$our_steps" -v on="$our_n" -v lk="$lmp_ke" -v lr="$lmp_rke" \
+    -v lc="$lmp_cn" -v ok="$our_ke" -v orr="$our_rke" -v oc="$our_cn" -v load="$(cut -d' ' -f1 /proc/loadavg)" 'BEGIN{
   lp = la * s / lt; op = on * os / ow
-  printf "%-10s %10s %14s %16s %14s %12s\n", "code", "loop_s", "particle-steps/s", "kinetic_energy", "rotational_ke", "coordination"
-  printf "%-10s %10.3f %14.4g %16.6g %14.6g %12.5f\n", "LAMMPS", lt, lp, lk, lr, lc
-  printf "%-10s %10.3f %14.4g %16.6g %14.6g %12.5f\n", "wavetank", ow, op, ok, orr, oc
-  printf "ratio wavetank/LAMMPS: %.3f   KE rel. diff %.2f %%   coordination rel. diff %.2f %%\n",
-         op / lp, 100 * (ok - lk) / lk, 100 * (oc - lc) / lc
+  lcpu = lt * lpct / 100; lpc = la * s / lcpu; opc = on * os / oc_s
+  printf "%-9s %9s %9s %16s %16s %16s %14s %12s\n", "code", "loop_s", "cpu_s", "pstep/s(wall)",
+         "pstep/s(cpu)", "kinetic_energy", "rotational_ke", "coordination"
+  printf "%-9s %9.3f %9.3f %16.4g %16.4g %16.8g %14.8g %12.5f\n", "LAMMPS", lt, lcpu, lp, lpc, lk, lr, lc
+  printf "%-9s %9.3f %9.3f %16.4g %16.4g %16.8g %14.8g %12.5f\n", "wavetank", ow, oc_s, op, opc, ok, orr, oc
+  printf "ratio wavetank/LAMMPS: %.3f (wall), %.3f (cpu)   KE rel. diff %.2f %%   rotational %.2f %%   coordination %.2f %%   (load average %s)\n",
+         op / lp, opc / lpc, 100 * (ok - lk) / lk, 100 * (orr - lr) / lr, 100 * (oc - lc) / lc, load
 }'

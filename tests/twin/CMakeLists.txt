@@ -10,3 +10,6 @@ wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
   LIBS nlohmann_json::nlohmann_json
   LABELS slow)
+wavetank_add_test(test_twin_granular
+  SOURCES test_granular.cpp
+  LIBS wavetank_twin)
