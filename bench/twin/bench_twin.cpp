@@ -3,9 +3,17 @@
 
 #include <benchmark/benchmark.h>
 
+#include <limits>
+#include <random>
 #include "core/run_file.hpp"
+
+#include "twin/broad_phase.hpp"
 #include "twin/buoyancy.hpp"
 #include "twin/contact_normal.hpp"
+#include "twin/drag.hpp"
+#include "twin/granular.hpp"
+#include "twin/hooke_history.hpp"
+#include "twin/integrator.hpp"
 #include "twin/simulation.hpp"
 #include "twin/twin.hpp"
 
@@ -64,3 +72,152 @@ static void BM_TankStep(benchmark::State& state) {
       static_cast<double>(sim.floes().size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_TankStep)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+// ---- Kernels listed in issue 7: narrow phase per shape pair, contact forces, hydrodynamics,
+// integrator, broad phase, and the granular engine of the LAMMPS peer benchmark.
+
+static void BM_ContactSpheres(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kSphere, 1.0, 1.0);
+  const auto samples = core_boundary_samples(s, 16);
+  Pose a, b;
+  b.x = Eigen::Vector3d(0.95, 0.1, 0.05);
+  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+}
+BENCHMARK(BM_ContactSpheres);
+
+static void BM_ContactDiscsStacked(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const auto samples = core_boundary_samples(s, 16);
+  Pose a, b;
+  b.x = Eigen::Vector3d(0.3, 0.1, 0.16);
+  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+}
+BENCHMARK(BM_ContactDiscsStacked);
+
+static void BM_ContactSquaresEdge(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kSquare, 0.05, 0.006);
+  const auto samples = core_boundary_samples(s, 16);
+  Pose a, b;
+  b.x = Eigen::Vector3d(0.0495, 0.01, 0.001);
+  b.r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+}
+BENCHMARK(BM_ContactSquaresEdge);
+
+static void BM_NormalPlusTangentialForce(benchmark::State& state) {
+  NormalLaw n;
+  n.stiffness_n_per_m = 1.67e5;
+  n.damping_ratio = 0.4;
+  n.overlap_cap_m = 0.03;
+  TangentialLaw t;
+  t.stiffness_n_per_m = 2.0 / 7.0 * 1.67e5;
+  t.damping_ratio = 0.4;
+  t.friction = 0.35;
+  Eigen::Vector3d spring(1e-4, 0, 0);
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
+  const Eigen::Vector3d v_rel(0.05, -0.02, 0.01);
+  for (auto _ : state) {
+    const double f = n.force(1e-3, 0.01, 60.0);
+    benchmark::DoNotOptimize(t.force(spring, normal, v_rel, f, 60.0, 3e-3));
+  }
+}
+BENCHMARK(BM_NormalPlusTangentialForce);
+
+static void BM_BuoyancyAndDrag(benchmark::State& state) {
+  Scene scene;
+  scene.floes.shape = ShapeKind::kDisc;
+  scene.floes.size_m = 1.0;
+  scene.floes.thickness_m = 0.167;
+  scene.wave.amplitude_m = 1.25;
+  scene.wave.frequency_hz = 0.125;
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const auto columns = footprint_columns(s, 2);
+  const MassProperties mass = mass_properties(s, 900.0);
+  const DragModel drag = make_drag_model(scene, s, mass, columns);
+  const WaveField field(scene.wave, std::numeric_limits<double>::infinity(), 9.81);
+  Pose p;
+  p.x = Eigen::Vector3d(10.0, 1.0, 0.0);
+  double t = 100.0;
+  for (auto _ : state) {
+    const WetState wet = wet_state(s, columns, p, field, t);
+    benchmark::DoNotOptimize(buoyancy_load(wet, p, 1000.0, 9.81, true));
+    benchmark::DoNotOptimize(
+        drag_load(drag, wet, p, Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d::Zero(), 0.05));
+    t += 3e-3;
+  }
+}
+BENCHMARK(BM_BuoyancyAndDrag);
+
+static void BM_IntegratorRotate(benchmark::State& state) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  const Eigen::Vector3d l(0.3, -0.1, 0.2);
+  for (auto _ : state) {
+    const Eigen::Vector3d w = angular_velocity(r, l, 1.0 / 12.0, 1.0 / 20.0);
+    q = rotate(q, w, 3e-3);
+    benchmark::DoNotOptimize(q);
+  }
+}
+BENCHMARK(BM_IntegratorRotate);
+
+// Floes in a 600 m x 3.75 m strip at concentration 0.8: one rebuild of the Verlet list.
+static void BM_BroadPhaseRebuild(benchmark::State& state) {
+  const long n = state.range(0);
+  const double width = 3.75, length = static_cast<double>(n) / (0.8 * width);
+  std::vector<Eigen::Vector3d> x(static_cast<std::size_t>(n));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(0.0, length), uy(0.0, width), uz(-0.1, 0.1);
+  for (auto& p : x) p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+  BroadPhase broad(1.0, 0.15, width, true);
+  for (auto _ : state) broad.rebuild(x);
+  state.counters["pairs"] = static_cast<double>(broad.pairs().size());
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_BroadPhaseRebuild)->Arg(6000)->Arg(60000)->Unit(benchmark::kMicrosecond);
+
+// One Hooke/history pair in contact (the peer benchmark's law, hooke_history.hpp).
+static void BM_HookeHistoryPair(benchmark::State& state) {
+  HookeHistoryLaw law{2.0e4, 2.0 / 7.0 * 2.0e4, 161.4, 80.7, 0.5};
+  double shear[3] = {1e-4, 0, 0};
+  double dz = 0.99;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hooke_history_contact<true>(law, 0.05, 0.02, dz, 0.0029 + dz * dz, 1.0,
+                                                         0.01, 0.0, -0.02, 0.003, 0.0, 0.001, 0.5,
+                                                         5e-4, shear));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_HookeHistoryPair);
+
+// A granular step on a compressed pile: spheres on a cubic lattice of spacing 0.99 d
+// (every lattice neighbour in contact) resting on the floor, with friction.
+static void BM_GranularStep(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  Scene s;
+  s.domain.x_min_m = 0.0;
+  s.domain.barrier_x_m = side * 0.99;
+  s.domain.width_m = side * 0.99;
+  s.domain.periodic_x = true;
+  s.domain.floor = true;
+  s.domain.floor_friction = 0.5;
+  s.floes.shape = ShapeKind::kSphere;
+  s.floes.size_m = 1.0;
+  s.floes.density_kg_m3 = 6.0 / 3.14159265358979323846;
+  s.floes.friction = 0.5;
+  s.contact.law = ContactLawKind::kHookeHistory;
+  s.contact = {ContactLawKind::kHookeHistory, 2.0e4, 2.0 / 7.0 * 2.0e4, 161.4, 80.7, 0.1};
+  s.run.dt_s = 5e-4;
+  s.run.gravity_m_per_s2 = 1.0;
+  GranularSystem sys(s);
+  for (int k = 0; k < 10; ++k) {
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) sys.add_particle(0.99 * i, 0.99 * j, 0.495 + 0.99 * k);
+    }
+  }
+  sys.setup();
+  for (auto _ : state) sys.step();
+  state.counters["particles"] = static_cast<double>(sys.particles().size());
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sys.particles().size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_GranularStep)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);

@@ -143,7 +143,9 @@ Eigen::Vector3d closest_on_core(const Shape& shape, const Eigen::Vector3d& p) {
     case ShapeKind::kSphere:
       return Eigen::Vector3d::Zero();
     case ShapeKind::kDisc: {
-      const double rho = std::hypot(p.x(), p.y());
+      // sqrt, not std::hypot: coordinates are O(size), no overflow to guard against, and
+      // hypot was 18 % of a field step (docs/performance.md).
+      const double rho = std::sqrt(p.x() * p.x() + p.y() * p.y());
       if (rho <= shape.core_half_m) return {p.x(), p.y(), 0.0};
       const double f = shape.core_half_m / rho;
       return {p.x() * f, p.y() * f, 0.0};
