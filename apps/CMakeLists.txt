@@ -26,3 +26,10 @@ target_link_libraries(wavetank PRIVATE
   wavetank_core wavetank_waves wavetank_theory wavetank_transducers wavetank_video
   wavetank_twin wavetank_report
   CLI11::CLI11 GSL::gsl OpenMP::OpenMP_CXX wavetank_warnings)
+
+# Under the sanitizers the thin front end is built at -O0 (still instrumented): optimising
+# CLI11's and nlohmann's templates made these files 40 % of the asan build (measured: one
+# file 75 s at -O2 -g, 46 s at -O1 -g1, 26 s at -O0 -g1), and they do no heavy work.
+if(WAVETANK_SANITIZE)
+  target_compile_options(wavetank PRIVATE -O0)
+endif()
