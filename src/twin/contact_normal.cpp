@@ -25,12 +25,25 @@ PointCore distance_to_core(const Shape& shape, const Pose& body, const Eigen::Ve
   return {(p - q).norm(), q};
 }
 
+// A's pose in B's body frame: a point s of A's body maps to m s + t in B's. Rotations keep
+// distances, so A's boundary can be measured against B's core without going through world
+// coordinates (the contact kernel's inner loop: 3 x fewer matrix products).
+struct Relative {
+  Eigen::Matrix3d m;
+  Eigen::Vector3d t;
+  Relative(const Pose& a, const Pose& b)
+      : m(b.r.transpose() * a.r), t(b.r.transpose() * (a.x - b.x)) {}
+  Eigen::Vector3d operator()(const Eigen::Vector3d& s) const { return m * s + t; }
+};
+
+double distance_in_frame(const Shape& shape, const Eigen::Vector3d& local) {
+  return (local - closest_on_core(shape, local)).norm();
+}
+
 // Closest approach of A's boundary curve to B's core near parameter s0 (within +-half_width).
-double refine(const Shape& shape, const Pose& a, const Pose& b, double s0, double half_width,
+double refine(const Shape& shape, const Relative& rel, double s0, double half_width,
               double& best_s) {
-  auto f = [&](double s) {
-    return distance_to_core(shape, b, a.x + a.r * core_boundary_point(shape, s)).distance;
-  };
+  auto f = [&](double s) { return distance_in_frame(shape, rel(core_boundary_point(shape, s))); };
   constexpr double kInvPhi = 0.6180339887498949;
   double lo = s0 - half_width, hi = s0 + half_width;
   double c = hi - kInvPhi * (hi - lo), d = lo + kInvPhi * (hi - lo);
@@ -113,22 +126,29 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
   double weight = 0.0;
   const int n = static_cast<int>(samples.size());
+  const Relative rel[2] = {Relative(a, b), Relative(b, a)};
   for (int side = 0; side < 2; ++side) {
-    const Pose& p = side == 0 ? a : b;
     const Pose& q = side == 0 ? b : a;
+    Eigen::Vector3d weighted_q = Eigen::Vector3d::Zero();  // in q's body frame
+    double weight_q = 0.0;
     for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d w = p.x + p.r * samples[i];
-      const PointCore pc = distance_to_core(shape, q, w);
-      if (pc.distance < best) {
-        best = pc.distance;
+      const Eigen::Vector3d w = rel[side](samples[i]);
+      const Eigen::Vector3d on_core = closest_on_core(shape, w);
+      const double distance = (w - on_core).norm();
+      if (distance < best) {
+        best = distance;
         best_side = side;
         best_index = i;
       }
-      if (pc.distance < reach) {
-        const double overlap = reach - pc.distance;
-        weighted += overlap * 0.5 * (w + pc.on_core);
-        weight += overlap;
+      if (distance < reach) {
+        const double overlap = reach - distance;
+        weighted_q += overlap * 0.5 * (w + on_core);
+        weight_q += overlap;
       }
+    }
+    if (weight_q > 0.0) {
+      weighted += weight_q * q.x + q.r * weighted_q;
+      weight += weight_q;
     }
   }
   const double period = core_boundary_period(shape);
@@ -140,7 +160,7 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   const Pose& q = best_side == 0 ? b : a;
   const double s0 = period * best_index / n;
   double s = s0;
-  const double refined = refine(shape, p, q, s0, period / n, s);
+  const double refined = refine(shape, rel[best_side], s0, period / n, s);
   Eigen::Vector3d on_p, on_q;
   if (refined < best) {
     on_p = p.x + p.r * core_boundary_point(shape, s);

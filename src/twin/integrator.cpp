@@ -8,7 +8,58 @@ namespace {
 // A floe in a pile is squeezed by contacts above and below: its translational contact mode
 // sees about twice the pair stiffness over its own mass (k / m_eff with m_eff = m / 2).
 constexpr double kContactModeFactor = 2.0;
+// Bisection steps for the calibrated damping ratio: 2^-40 of [0, 1] is far below round-off
+// that matters for e.
+constexpr int kCalibrationBisections = 40;
+// A collision that has not ended after this many contact durations is a resting contact
+// (e -> 0): the experiment stops there.
+constexpr double kMaxCollisionDurations = 20.0;
 }  // namespace
+
+double discrete_restitution(double k, double m_eff, double zeta, double dt, int phases) {
+  const double c = 2.0 * zeta * std::sqrt(k * m_eff);
+  const double omega0 = std::sqrt(k / m_eff);
+  const long max_steps =
+      static_cast<long>(kMaxCollisionDurations * 3.14159265358979323846 / (omega0 * dt)) + 10;
+  const double u0 = 1.0;  // the law is linear: the ratio does not depend on the speed
+  auto accel = [&](double overlap, double approach) {
+    return overlap > 0.0 ? -(k * overlap + c * approach) / m_eff : 0.0;
+  };
+  double sum = 0.0;
+  for (int p = 0; p < phases; ++p) {
+    double x = -u0 * dt * (1.0 + (p + 0.5) / phases);  // overlap (negative: the gap)
+    double u = u0;                                     // approach speed
+    double a = accel(x, u);
+    bool touched = false;
+    for (long i = 0; i < max_steps; ++i) {
+      const double uh = u + 0.5 * dt * a;
+      x += dt * uh;
+      a = accel(x, uh + 0.5 * dt * a);  // velocity-dependent force on the predicted velocity
+      u = uh + 0.5 * dt * a;
+      touched = touched || x > 0.0;
+      if (touched && x <= 0.0) break;
+    }
+    sum += -u / u0;
+  }
+  return sum / phases;
+}
+
+double calibrated_damping_ratio(double e, double k, double m_eff, double dt) {
+  const double l = std::log(std::clamp(e, 1e-300, 1.0));
+  const double analytic =
+      e <= 0.0 ? 1.0 : -l / std::sqrt(3.14159265358979323846 * 3.14159265358979323846 + l * l);
+  if (!(e > 0.0 && e < 1.0) || !(k > 0 && m_eff > 0 && dt > 0)) return analytic;
+  // discrete_restitution falls as zeta grows: bisection on [0, 1].
+  double lo = 0.0, hi = 1.0;
+  if (discrete_restitution(k, m_eff, lo, dt) < e || discrete_restitution(k, m_eff, hi, dt) > e) {
+    return analytic;
+  }
+  for (int it = 0; it < kCalibrationBisections; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (discrete_restitution(k, m_eff, mid, dt) > e ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
 StabilityLimit stability_limit(const StabilityInputs& in) {
   StabilityLimit s;

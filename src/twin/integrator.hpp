@@ -29,6 +29,19 @@ struct StabilityLimit {
 /// Stability limit of velocity Verlet for the scene's stiffest mode.
 StabilityLimit stability_limit(const StabilityInputs& in);
 
+/// Mean rebound ratio of a head-on binary collision as this integrator computes it: the 1-D
+/// relative motion (effective mass m_eff, spring k, dashpot 2 zeta sqrt(k m_eff) acting on the
+/// predicted velocity, force only while the overlap is positive) stepped with velocity Verlet
+/// at dt, averaged over `phases` first-touch times spread uniformly over one step.
+double discrete_restitution(double stiffness_n_per_m, double effective_mass_kg, double zeta,
+                            double dt_s, int phases = 64);
+
+/// The damping ratio for which discrete_restitution equals `restitution` at this dt (the
+/// integrator's rebound is biased low by O((dt / t_c)^2): 6 % at 15 steps per collision for
+/// e = 0.25). Returns the analytic zeta when e is 0 or 1, or when no ratio in [0, 1] matches.
+double calibrated_damping_ratio(double restitution, double stiffness_n_per_m,
+                                double effective_mass_kg, double dt_s);
+
 /// Advances orientation q by the rotation with angular velocity omega (world) over dt.
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt_s);
 

@@ -96,6 +96,12 @@ Simulation::Simulation(const Scene& scene)
   } else {
     derived_.dt_s = scene.run.dt_safety * derived_.limit.dt_limit_s;
   }
+  // The dashpot's damping ratio is calibrated so that the integrator's binary collision at this
+  // dt rebounds at e on average over the touch phase (integrator.hpp); the stability limit
+  // above uses the analytic ratio (the calibrated one is smaller: a slightly safer limit).
+  derived_.integrator_damping_ratio =
+      calibrated_damping_ratio(scene.floes.restitution, k, m_eff, derived_.dt_s);
+  normal_.damping_ratio = derived_.integrator_damping_ratio;
   const double reach = 2.0 * shape_.bounding_radius_m();
   const double skin = kSkinFraction * reach;
   const bool periodic = scene.domain.sides == SideBoundary::kPeriodic;

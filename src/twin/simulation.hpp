@@ -26,7 +26,8 @@ namespace wavetank::twin {
 struct Derived {
   MassProperties mass;
   double stiffness_n_per_m = 0.0;
-  double damping_ratio = 0.0;
+  double damping_ratio = 0.0;             // analytic: e of the continuous spring-dashpot
+  double integrator_damping_ratio = 0.0;  // used: e of the discrete collision at dt
   double collision_time_s = 0.0;
   double dt_s = 0.0;
   StabilityLimit limit;

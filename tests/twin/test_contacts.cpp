@@ -7,6 +7,7 @@
 
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
+#include "twin/integrator.hpp"
 #include "twin/simulation.hpp"
 
 using namespace wavetank::twin;
@@ -15,7 +16,9 @@ using namespace wavetank::twin::testing;
 namespace {
 
 // Two equal floes approach head-on along x at +-v; returns (separation speed / approach speed).
-double rebound(ShapeKind kind, double restitution, double stiffness, double dt_fraction) {
+// `gap_m` moves the first floe back, which shifts the first touch within a step.
+double rebound(ShapeKind kind, double restitution, double stiffness, double dt_fraction,
+               double gap_m = 0.0) {
   Scene s = basin(kind, 0.05, kind == ShapeKind::kSphere ? 0.05 : 0.006);
   dry(s);
   s.floes.restitution = restitution;
@@ -24,7 +27,7 @@ double rebound(ShapeKind kind, double restitution, double stiffness, double dt_f
   s.run.dt_safety = dt_fraction;
   Simulation sim(s);
   const double v = 0.2;
-  sim.add_floe({-0.03, 0, 0}, {v, 0, 0}, Eigen::Quaterniond::Identity());
+  sim.add_floe({-0.03 - gap_m, 0, 0}, {v, 0, 0}, Eigen::Quaterniond::Identity());
   sim.add_floe({0.03, 0, 0}, {-v, 0, 0}, Eigen::Quaterniond::Identity());
   sim.compute_forces();
   bool touched = false;
@@ -67,6 +70,52 @@ TEST(Contacts, ReboundRatioIsRestitutionOverStiffnessAndDt) {
       }
     }
   }
+}
+
+TEST(Contacts, ReboundAveragedOverTheTouchPhaseIsRestitution) {
+  // The damping ratio is calibrated on the 1-D discrete collision (integrator.hpp); here the
+  // full 3-D simulation (contact geometry, Verlet step) of rim-to-rim plates and spheres must
+  // rebound at e on average over 16 first-touch times spread over one step. Uncalibrated, the
+  // mean is 6 % low at safety 0.4 (15 steps per collision) and 3 % low at 0.2. The discrete
+  // rebound jumps by up to 1 % as a step more or less falls in the contact, and a 16-phase mean
+  // of the +-5 % phase scatter leaves ~1 %: tolerance 2 %.
+  for (ShapeKind kind : {ShapeKind::kSphere, ShapeKind::kSquare}) {
+    for (double e : {0.25, 0.7}) {
+      for (double fraction : {0.2, 0.4}) {
+        Scene s = basin(kind, 0.05, kind == ShapeKind::kSphere ? 0.05 : 0.006);
+        dry(s);
+        s.floes.restitution = e;
+        s.floes.collision_time_s.reset();
+        s.floes.stiffness_n_per_m = 1.0e3;
+        s.run.dt_safety = fraction;
+        const double dt = Simulation(s).derived().dt_s;
+        constexpr int kPhases = 16;
+        double mean = 0.0;
+        for (int p = 0; p < kPhases; ++p) {
+          mean += rebound(kind, e, 1.0e3, fraction, 0.4 * dt * (p + 0.5) / kPhases) / kPhases;
+        }
+        EXPECT_NEAR(mean / e, 1.0, 0.02)
+            << "shape " << static_cast<int>(kind) << " e " << e << " safety " << fraction;
+      }
+    }
+  }
+}
+
+TEST(Contacts, DiscreteRestitutionConvergesToTheAnalyticValue) {
+  // With the analytic damping ratio the discrete collision tends to e as dt -> 0 (second
+  // order in the mean), and the calibrated ratio reproduces e at a coarse step.
+  const double m = 0.01, k = 1.0e3, e = 0.25;
+  const double zeta = damping_ratio_from_restitution(e);
+  const double tc = 3.14159265358979323846 / std::sqrt(k / m * (1 - zeta * zeta));
+  const double err_coarse = std::fabs(discrete_restitution(k, m, zeta, tc / 15) / e - 1);
+  const double err_fine = std::fabs(discrete_restitution(k, m, zeta, tc / 60) / e - 1);
+  EXPECT_GT(err_coarse, 0.02);
+  EXPECT_LT(err_fine, err_coarse / 8);  // second order: 16 x less, 8 x allows the phase noise
+  const double z = calibrated_damping_ratio(e, k, m, tc / 15);
+  EXPECT_LT(z, zeta);
+  // The discrete rebound is piecewise continuous in zeta (a step more or less in the contact
+  // jumps it by up to 1 % at 64 phases): the bisection lands within a jump.
+  EXPECT_NEAR(discrete_restitution(k, m, z, tc / 15) / e, 1.0, 0.01);
 }
 
 TEST(Contacts, SlidingFloeStopsAtTheCoulombDistance) {
