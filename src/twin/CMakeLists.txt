@@ -14,5 +14,5 @@ add_library(wavetank_twin
   study.cpp
 )
 target_link_libraries(wavetank_twin
-  PUBLIC wavetank_core wavetank_waves Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC wavetank_core wavetank_waves wavetank_theory Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE wavetank_warnings)

@@ -66,16 +66,20 @@ Profile thickness_profile(const Simulation& sim, int points, double x_from, doub
   return p;
 }
 
-RaftedZone rafted_zone(const Profile& p, double cover, double floe_size) {
+RaftedZone rafted_zone(const Profile& p, double cover, double floe_size, double barrier_gap) {
   RaftedZone z;
-  const std::size_t n = p.x_m.size();
-  if (n < 2) return z;
+  const std::size_t n_all = p.x_m.size();
+  if (n_all < 2) return z;
   const double barrier = p.x_m.back();
   z.x0_m = barrier;
+  // Points beyond barrier - gap are left out (the orbital gap), but never all of them.
+  std::size_t n = n_all;
+  while (n > 2 && p.x_m[n - 1] > barrier - barrier_gap) --n;
+  const double seed_end = p.x_m[n - 1];
   double ref = 0.0;
   int count = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    if (p.x_m[k] >= barrier - kZoneSeedSizes * floe_size) {
+    if (p.x_m[k] >= seed_end - kZoneSeedSizes * floe_size) {
       ref += p.thickness_m[k];
       ++count;
     }

@@ -34,7 +34,11 @@ Profile thickness_profile(const Simulation& sim, int points, double x_from_m, do
                           double smoothing_m, int lines);
 
 /// Rafted zone against the barrier for a profile; `cover_m` = C0 d of the incoming floes.
-RaftedZone rafted_zone(const Profile& profile, double cover_m, double floe_size_m);
+/// `barrier_gap_m`: the strip next to the barrier that the wave's orbital excursion keeps
+/// emptying (floes follow the water away from the wall every period); it is left out of the
+/// seed and of the zone mean, so the zone is the pile's thickness, not the pile's phase.
+RaftedZone rafted_zone(const Profile& profile, double cover_m, double floe_size_m,
+                       double barrier_gap_m = 0.0);
 
 /// Plateau test on a history: over the last `window_s`, the least-squares trend times the
 /// window must stay below `tolerance` of the mean.

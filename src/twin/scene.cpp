@@ -1,12 +1,15 @@
 #include "twin/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/yaml_fields.hpp"
+#include "theory/equilibrium.hpp"
 #include "waves/dispersion.hpp"
+#include "waves/linear_wave.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -17,19 +20,40 @@ constexpr double kMaxLengthM = 1.0e5;
 // Densities outside this range are a units mistake (kg/m^3, not g/cm^3).
 constexpr Range kDensityRange{1.0, 2.0e4};
 
-// Tank scenes (scene_from_run) by fidelity: strip width in floe sizes, strip length before
-// the barrier in wavelengths, simulated wave periods, probe points, quadrature order.
-struct TankPreset {
-  double width_floes, length_wavelengths, periods;
-  int probe_points, quadrature;
-  double collision_time_s;
+// Tank scenes (scene_from_run) by fidelity (docs/twin.md "Tank scenes and fidelity").
+enum class TankSupply {
+  // Cover at C0 (run.yaml, else 0.8) plus a feeder at C0: the lab's drift-in, compaction and
+  // rafting, all simulated. Paper-grade, but the cover drifts in at mm/s: hundreds of periods.
+  kDriftIn,
+  // Closed cover: the compaction the paper reports first (C -> 1) is skipped. The strip starts
+  // as a single closed layer (C = 1) and a feeder at C = 1 keeps closed cover coming in at the
+  // rate the cover moves; only the rafting itself is simulated.
+  kClosedCover,
 };
-// Collision time: the plastic's real stiffness would need microsecond steps; these keep the
-// largest static overlap in a tank pile at a few per cent of d (docs/twin.md).
-constexpr TankPreset kTankLow{4.0, 0.5, 10.0, 200, 1, 0.02};
-constexpr TankPreset kTankDefault{4.0, 0.6, 30.0, 300, 1, 0.015};
+struct TankPreset {
+  double width_floes;         // periodic strip width in floe sizes
+  double length_wavelengths;  // shortest strip before the barrier
+  double min_periods;         // shortest duration
+  double max_periods;         // longest duration (the CPU budget)
+  int probe_points, quadrature;
+  double collision_time_s;  // the plastic's real stiffness would need microsecond steps
+  double dt_safety;         // auto dt = safety x stability limit
+  TankSupply supply;
+};
+// Default: 10 collision steps in the stiffest (rocking) mode's terms, ~15 per binary collision
+// (restitution within 6 +- 5 %: docs/twin.md); the full preset resolves a collision in ~30.
+constexpr TankPreset kTankLow{4.0, 0.5, 15.0, 30.0, 200, 1, 0.02, 0.4, TankSupply::kClosedCover};
+constexpr TankPreset kTankDefault{
+    4.0, 0.6, 30.0, 60.0, 300, 1, 0.015, 0.4, TankSupply::kClosedCover};
+constexpr TankPreset kTankFull{12.0, 1.5, 400.0, 400.0, 1000, 3, 0.004, 0.2, TankSupply::kDriftIn};
 constexpr double kDefaultTankBarrierXm = 15.0;
-constexpr TankPreset kTankFull{12.0, 1.5, 400.0, 1000, 3, 0.004};
+// Closed-cover sizing: the rafted zone must grow to this many floe sizes (the zone probe's
+// seed length) beyond the orbital gap at the barrier before the plateau window starts ...
+constexpr double kZoneTargetSizes = 3.0;
+// ... and the plateau window (a quarter of the run) must span at least this many periods.
+constexpr double kPlateauPeriods = 10.0;
+// Cover beyond what the target zone consumes, in floe sizes (the zone must not starve).
+constexpr double kSpareCoverSizes = 4.0;
 
 ShapeKind parse_shape(const YamlMap& m, const std::string& key, const std::string& fallback) {
   const std::string s = m.choice_or(key, {"square", "disc", "sphere"}, fallback);
@@ -293,7 +317,7 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   s.domain.barrier_x_m = run.barrier_x_m > 0 ? run.barrier_x_m : kDefaultTankBarrierXm;
   const double k = waves::wave_number(2.0 * waves::kPi * frequency_hz, run.water_depth_m);
   const double wavelength = 2.0 * waves::kPi / k;
-  const double length = std::max(8.0 * run.floes.size_m, preset.length_wavelengths * wavelength);
+  double length = std::max(8.0 * run.floes.size_m, preset.length_wavelengths * wavelength);
   s.domain.x_min_m = s.domain.barrier_x_m - length;
   s.domain.width_m = preset.width_floes * run.floes.size_m;
   s.domain.sides = SideBoundary::kPeriodic;
@@ -301,13 +325,42 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   s.wave.frequency_hz = frequency_hz;
   s.wave.ramp_periods = 2.0;
   const double c0 = run.floes.concentration < 1.0 ? run.floes.concentration : 0.8;
-  s.supply.initial_concentration = c0;
+  const double period = 1.0 / frequency_hz;
+  double duration = preset.min_periods * period;
+  if (preset.supply == TankSupply::kClosedCover) {
+    // Size the strip and the run from the theory's prediction (exact root, default K_c/K_r',
+    // C = 1): the target zone of kZoneTargetSizes floes at h_pred beyond the orbital gap
+    // consumes closed cover of length L_zone h_pred / d, which must fit upwave of it; the zone
+    // grows at eq 19's speed V d / (h_pred - d) with V the surface Stokes drift.
+    const double d = run.floes.thickness_m;
+    const double kd = k * run.floes.size_m;
+    const double beta = theory::beta(theory::kDefaultKcOverKr, 1.0, amplitude_m * k, kd);
+    const double h_pred = std::max(theory::exact_thickness(beta) / k, 1.5 * d);
+    const double coth = 1.0 / std::tanh(k * run.water_depth_m);
+    const double gap = 2.0 * amplitude_m * coth;
+    const double zone = kZoneTargetSizes * run.floes.size_m + gap;
+    length = std::max(length, zone * (1.0 + h_pred / d) + kSpareCoverSizes * run.floes.size_m);
+    const waves::WaveParameters wp{amplitude_m, k, 2.0 * waves::kPi * frequency_hz,
+                                   run.water_depth_m};
+    const double v_drift = waves::LinearWave(wp).stokes_drift_surface_m_per_s();
+    const double t_zone = v_drift > 0 ? zone * (h_pred - d) / (v_drift * d) : kInf;
+    // The zone forms in the first 3/4 of the run, the plateau window is the last quarter.
+    duration = std::clamp(std::max(4.0 / 3.0 * (s.wave.ramp_periods * period + t_zone),
+                                   4.0 * kPlateauPeriods * period),
+                          preset.min_periods * period, preset.max_periods * period);
+    s.domain.x_min_m = s.domain.barrier_x_m - length;
+    s.supply.initial_concentration = 1.0;
+    s.supply.feeder_concentration = 1.0;
+  } else {
+    s.supply.initial_concentration = c0;
+    s.supply.feeder_concentration = c0;
+  }
   s.supply.initial_x_from_m = s.domain.x_min_m + run.floes.size_m;
   s.supply.initial_x_to_m = s.domain.barrier_x_m;
   s.supply.feeder = true;
-  s.supply.feeder_concentration = c0;
   s.supply.feeder_x_m = s.domain.x_min_m + run.floes.size_m;
-  s.run.duration_s = preset.periods / frequency_hz;
+  s.run.duration_s = duration;
+  s.run.dt_safety = preset.dt_safety;
   s.probes.points = preset.probe_points;
   s.probes.interval_s = 0.25 / frequency_hz;
   validate_scene(s);

@@ -210,6 +210,13 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                                             : std::max(scene.supply.initial_concentration, 1e-9)) *
                        sim.shape().thickness_m();
 
+  // The orbital gap at the barrier: floes follow the water away from the wall by up to the
+  // peak-to-peak surface excursion 2 A coth(kh) every period (probes.hpp).
+  const double kh_barrier = d.wave_number_rad_per_m * scene.domain.water_depth_m;
+  const double barrier_gap =
+      2.0 * scene.wave.amplitude_m *
+      (std::isinf(kh_barrier) || kh_barrier > 20.0 ? 1.0 : 1.0 / std::tanh(kh_barrier));
+
   Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
   while (sim.steps() < stop) {
     if (scene.supply.feeder && sim.steps() % feed_every == 0) {
@@ -230,7 +237,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     if (s % probe_every == 0) {
       const Profile p =
           thickness_profile(sim, scene.probes.points, x_from, x_to, smoothing, kProfileLines);
-      const RaftedZone z = rafted_zone(p, cover, scene.floes.size_m);
+      const RaftedZone z = rafted_zone(p, cover, scene.floes.size_m, barrier_gap);
       acc.t.push_back(sim.time_s());
       acc.h.push_back(z.thickness_m);
       if (z.present) {
@@ -325,6 +332,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                      {"floe_volume_m3", d.mass.volume_m3},
                      {"contact_stiffness_n_per_m", d.stiffness_n_per_m},
                      {"contact_damping_ratio", d.damping_ratio},
+                     {"contact_damping_ratio_integrator", d.integrator_damping_ratio},
                      {"collision_time_s", d.collision_time_s},
                      {"dt_limit_s", d.limit.dt_limit_s},
                      {"dt_limited_by", d.limit.limited_by},
@@ -332,6 +340,8 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                      {"still_water_draft_m", d.equilibrium_draft_m},
                      {"stokes_drift_surface_m_per_s", sim.wave().stokes_drift_m_per_s()},
                      {"domain_length_m", scene.domain.barrier_x_m - scene.domain.x_min_m},
+                     {"barrier_gap_m", barrier_gap},
+                     {"initial_concentration", scene.supply.initial_concentration},
                      {"domain_width_m", scene.domain.width_m},
                      {"duration_s", scene.run.duration_s},
                      {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()}};
