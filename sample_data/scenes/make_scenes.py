@@ -26,6 +26,28 @@ FIELD_FRICTIONAL = [
 import math
 
 
+# Default-fidelity closed-cover sizing (src/twin/scene.cpp, docs/twin.md "Tank scenes and
+# fidelity"): the theory's h (exact root, K_c/K_r' = 10^2.64, C = 1) and eq 19's growth at the
+# surface Stokes drift size the strip and the run so a zone of 3 floe sizes beyond the orbital
+# gap forms in 3/4 of it; 30 to 60 periods.
+KC_OVER_KR = 436.5158322401661
+FLOE_SIZE, FLOE_THICKNESS = 0.05, 0.006
+ZONE_TARGET_SIZES, PLATEAU_PERIODS, SPARE_COVER_SIZES = 3.0, 10.0, 4.0
+MIN_PERIODS, MAX_PERIODS, RAMP_PERIODS = 30.0, 60.0, 2.0
+
+
+def exact_root(beta):
+    """u > 0 with u^2 = (beta / 2) (1 - exp(-2u)) (PHYSICS.md section 2), by bisection."""
+    lo, hi = 1e-12, max(1.0, beta)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid * mid - 0.5 * beta * (1 - math.exp(-2 * mid)) > 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
 def tank(run, depth, freq, stroke):
     g = 9.81
     omega = 2 * math.pi * freq
@@ -36,12 +58,29 @@ def tank(run, depth, freq, stroke):
         k -= f / df
     wavelength = 2 * math.pi / k
     barrier = 15.0
-    length = max(0.4, round(0.6 * wavelength, 3))
+    amp = STROKE_AMPLITUDE_M[stroke]
+    d = FLOE_THICKNESS
+    beta = KC_OVER_KR * (amp * k) ** 2 * (k * FLOE_SIZE) ** 2
+    h_pred = max(exact_root(beta) / k, 1.5 * d)
+    coth = 1.0 / math.tanh(k * depth)
+    gap = 2.0 * amp * coth
+    zone = ZONE_TARGET_SIZES * FLOE_SIZE + gap
+    length = max(8 * FLOE_SIZE, 0.6 * wavelength,
+                 zone * (1 + h_pred / d) + SPARE_COVER_SIZES * FLOE_SIZE)
+    e = math.exp(-2 * k * depth)
+    stokes = omega * k * amp * amp * (1 + e * e) / (1 - e) ** 2
+    period = 1.0 / freq
+    t_zone = zone * (h_pred - d) / (stokes * d)
+    duration = min(max(4.0 / 3.0 * (RAMP_PERIODS * period + t_zone), 4 * PLATEAU_PERIODS * period,
+                       MIN_PERIODS * period), MAX_PERIODS * period)
+    length = round(length, 3)
     x_min = round(barrier - length, 3)
     return f"""# Tank run {run} (PHYSICS.md Table 1): water depth {depth} m, {freq} Hz, paddle stroke {stroke}.
 # Default-fidelity tank strip (docs/twin.md): the last {length} m before the barrier, periodic
-# width of four blocks, {30} wave periods. The amplitude is a nominal value for the stroke;
-# the campaign replaces it with the measured incident amplitude.
+# width of four blocks, {duration * freq:.1f} wave periods, closed cover (C = 1) plus a closed-cover
+# feeder (the compaction phase skipped); strip and duration sized from the theory's
+# h = {h_pred * 1000:.1f} mm. The amplitude is a nominal value for the stroke; the campaign
+# replaces it with the measured incident amplitude (and re-sizes the strip).
 name: run{run}
 fidelity: default
 domain:
@@ -51,9 +90,9 @@ domain:
   sides: periodic
   water_depth_m: {depth}
 wave:
-  amplitude_m: {STROKE_AMPLITUDE_M[stroke]}
+  amplitude_m: {amp}
   frequency_hz: {freq}
-  ramp_periods: 2
+  ramp_periods: {RAMP_PERIODS:g}
 floes:
   shape: square
   size_m: 0.05
@@ -63,13 +102,14 @@ floes:
   restitution: 0.25
   collision_time_s: 0.015
 supply:
-  initial: {{concentration: 0.8, x_from_m: {round(x_min + 0.05, 3)}, x_to_m: {barrier}}}
-  feeder: {{concentration: 0.8, x_m: {round(x_min + 0.05, 3)}}}
+  initial: {{concentration: 1.0, x_from_m: {round(x_min + 0.05, 3)}, x_to_m: {barrier}}}
+  feeder: {{concentration: 1.0, x_m: {round(x_min + 0.05, 3)}}}
 hydrodynamics:
   quadrature: 1
 run:
-  duration_s: {round(30 / freq, 3)}
+  duration_s: {round(duration, 3)}
   dt_s: auto
+  dt_safety: 0.4
 probes:
   points: 300
   interval_s: {round(0.25 / freq, 4)}

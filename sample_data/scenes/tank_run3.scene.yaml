@@ -1,7 +1,9 @@
 # Tank run 3 (PHYSICS.md Table 1): water depth 0.515 m, 0.78 Hz, paddle stroke maximum.
 # Default-fidelity tank strip (docs/twin.md): the last 1.369 m before the barrier, periodic
-# width of four blocks, 30 wave periods. The amplitude is a nominal value for the stroke;
-# the campaign replaces it with the measured incident amplitude.
+# width of four blocks, 40.0 wave periods, closed cover (C = 1) plus a closed-cover
+# feeder (the compaction phase skipped); strip and duration sized from the theory's
+# h = 13.7 mm. The amplitude is a nominal value for the stroke; the campaign
+# replaces it with the measured incident amplitude (and re-sizes the strip).
 name: run3
 fidelity: default
 domain:
@@ -23,13 +25,14 @@ floes:
   restitution: 0.25
   collision_time_s: 0.015
 supply:
-  initial: {concentration: 0.8, x_from_m: 13.681, x_to_m: 15.0}
-  feeder: {concentration: 0.8, x_m: 13.681}
+  initial: {concentration: 1.0, x_from_m: 13.681, x_to_m: 15.0}
+  feeder: {concentration: 1.0, x_m: 13.681}
 hydrodynamics:
   quadrature: 1
 run:
-  duration_s: 38.462
+  duration_s: 51.282
   dt_s: auto
+  dt_safety: 0.4
 probes:
   points: 300
   interval_s: 0.3205

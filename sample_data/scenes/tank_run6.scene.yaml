@@ -1,11 +1,13 @@
 # Tank run 6 (PHYSICS.md Table 1): water depth 0.515 m, 1.02 Hz, paddle stroke middle.
-# Default-fidelity tank strip (docs/twin.md): the last 0.879 m before the barrier, periodic
-# width of four blocks, 30 wave periods. The amplitude is a nominal value for the stroke;
-# the campaign replaces it with the measured incident amplitude.
+# Default-fidelity tank strip (docs/twin.md): the last 1.169 m before the barrier, periodic
+# width of four blocks, 60.0 wave periods, closed cover (C = 1) plus a closed-cover
+# feeder (the compaction phase skipped); strip and duration sized from the theory's
+# h = 25.1 mm. The amplitude is a nominal value for the stroke; the campaign
+# replaces it with the measured incident amplitude (and re-sizes the strip).
 name: run6
 fidelity: default
 domain:
-  x_min_m: 14.121
+  x_min_m: 13.831
   barrier_x_m: 15.0
   width_m: 0.2
   sides: periodic
@@ -23,13 +25,14 @@ floes:
   restitution: 0.25
   collision_time_s: 0.015
 supply:
-  initial: {concentration: 0.8, x_from_m: 14.171, x_to_m: 15.0}
-  feeder: {concentration: 0.8, x_m: 14.171}
+  initial: {concentration: 1.0, x_from_m: 13.881, x_to_m: 15.0}
+  feeder: {concentration: 1.0, x_m: 13.881}
 hydrodynamics:
   quadrature: 1
 run:
-  duration_s: 29.412
+  duration_s: 58.824
   dt_s: auto
+  dt_safety: 0.4
 probes:
   points: 300
   interval_s: 0.2451

@@ -1,11 +1,13 @@
 # Tank run 7 (PHYSICS.md Table 1): water depth 0.515 m, 1.13 Hz, paddle stroke low.
-# Default-fidelity tank strip (docs/twin.md): the last 0.727 m before the barrier, periodic
-# width of four blocks, 30 wave periods. The amplitude is a nominal value for the stroke;
-# the campaign replaces it with the measured incident amplitude.
+# Default-fidelity tank strip (docs/twin.md): the last 0.95 m before the barrier, periodic
+# width of four blocks, 60.0 wave periods, closed cover (C = 1) plus a closed-cover
+# feeder (the compaction phase skipped); strip and duration sized from the theory's
+# h = 19.8 mm. The amplitude is a nominal value for the stroke; the campaign
+# replaces it with the measured incident amplitude (and re-sizes the strip).
 name: run7
 fidelity: default
 domain:
-  x_min_m: 14.273
+  x_min_m: 14.05
   barrier_x_m: 15.0
   width_m: 0.2
   sides: periodic
@@ -23,13 +25,14 @@ floes:
   restitution: 0.25
   collision_time_s: 0.015
 supply:
-  initial: {concentration: 0.8, x_from_m: 14.323, x_to_m: 15.0}
-  feeder: {concentration: 0.8, x_m: 14.323}
+  initial: {concentration: 1.0, x_from_m: 14.1, x_to_m: 15.0}
+  feeder: {concentration: 1.0, x_m: 14.1}
 hydrodynamics:
   quadrature: 1
 run:
-  duration_s: 26.549
+  duration_s: 53.097
   dt_s: auto
+  dt_safety: 0.4
 probes:
   points: 300
   interval_s: 0.2212

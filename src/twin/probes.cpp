@@ -91,7 +91,13 @@ RaftedZone rafted_zone(const Profile& p, double cover, double floe_size, double 
   }
   for (int it = 0; it < kZoneIterations; ++it) {
     const double threshold = 0.5 * (ref + cover);
+    // Walk upwave from the last point above the threshold within the seed (a dip right at the
+    // gap's edge must not end the zone at its first point).
     std::size_t k = n - 1;
+    while (k > 0 && p.thickness_m[k] < threshold &&
+           p.x_m[k - 1] >= seed_end - kZoneSeedSizes * floe_size) {
+      --k;
+    }
     while (k > 0 && p.thickness_m[k - 1] >= threshold) --k;
     double x0 = p.x_m[k];
     if (k > 0) {  // interpolate the crossing between k-1 (below) and k (above)

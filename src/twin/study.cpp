@@ -135,6 +135,10 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     Scene undamped = cases.back().second;
     undamped.hydro.linear_damping = 0.0;
     cases.emplace_back("default_linear_damping_0", undamped);
+    // k_n x 4 (collision time halved): h_eq must not depend on the contact softness.
+    Scene stiff = cases[1].second;
+    stiff.floes.collision_time_s = 0.5 * stiff.floes.collision_time_s.value();
+    cases.emplace_back("default_stiffness_x4", stiff);
     if (o.full_fidelity) {
       cases.emplace_back("full",
                          scene_from_run(tank_run(), o.tank_amplitude_m, 0.86, Fidelity::kFull));
@@ -150,6 +154,8 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
                       {"drift_speed_m_per_s", j["drift_speed_m_per_s"]},
                       {"equilibrium_reached", j["equilibrium_reached"]},
                       {"floes", j["floes"]},
+                      {"max_overlap_fraction_of_thickness",
+                       j["contacts"]["max_overlap_fraction_of_thickness"]},
                       {"wall_s", j["wall_s"]}});
     }
   }

@@ -46,3 +46,43 @@ TEST(TwinRafting, SteepTankRunRaftsAgainstTheBarrier) {
   EXPECT_GT(near, 1.5 * far);
   EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 0.006);
 }
+
+TEST(TwinRafting, DefaultFidelitySampleRunPilesUpToAPlateau) {
+  // Sample run 5 (A from truth.json, 0.86 Hz) at the default fidelity: closed cover against
+  // the barrier (docs/twin.md). The pile near the barrier must be 30 % thicker than the single
+  // closed layer upwave as the same probe reads it (~5 mm: rims and gaps; the twin's piles at
+  // these amplitudes are 1.1-1.4 block thicknesses, docs/twin.md lists them against the
+  // theory's 2-6) and the zone
+  // thickness must reach its plateau: the equilibrium the twin predicts, not a transient.
+  ScratchDir dir;
+  auto r = run_cli("twin " + wavetank::testing::source_path("sample_data/runs/run5") +
+                   " --threads 1 -q --json " + dir.file("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
+  EXPECT_EQ(j["settings"]["fidelity"], "default");
+  EXPECT_EQ(j["settings"]["initial_concentration"].get<double>(), 1.0);
+  EXPECT_TRUE(j["equilibrium_reached"].get<bool>()) << j["plateau"].dump();
+  const double d = 0.006;
+  const double gap = j["settings"]["barrier_gap_m"].get<double>();
+  const auto& x = j["profile"]["x_m"];
+  const auto& h = j["profile"]["thickness_m"];
+  // Pile: the 3 floe sizes upwave of the orbital gap; single layer: 0.3-0.6 m further upwave.
+  double near = 0, far = 0;
+  int n_near = 0, n_far = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double from_barrier = 15.0 - x[i].get<double>();
+    if (from_barrier > gap && from_barrier < gap + 0.15) {
+      near += h[i].get<double>();
+      ++n_near;
+    } else if (from_barrier > gap + 0.6 && from_barrier < gap + 0.9) {
+      far += h[i].get<double>();
+      ++n_far;
+    }
+  }
+  ASSERT_GT(n_near, 0);
+  ASSERT_GT(n_far, 0);
+  near /= n_near;
+  far /= n_far;
+  EXPECT_GT(near, 1.3 * far) << "no pile at the barrier";
+  EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 1.2 * d);
+}
