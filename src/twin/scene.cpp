@@ -40,8 +40,9 @@ struct TankPreset {
   double dt_safety;         // auto dt = safety x stability limit
   TankSupply supply;
 };
-// Default: 10 collision steps in the stiffest (rocking) mode's terms, ~15 per binary collision
-// (restitution within 6 +- 5 %: docs/twin.md); the full preset resolves a collision in ~30.
+// Low/default: dt = 0.4 of the stability limit (set by the contact rocking mode), ~15 steps
+// per binary collision: the restitution's mean is calibrated (integrator.hpp), its touch-phase
+// scatter is +-5 % (docs/twin.md); the full preset's 0.2 resolves a collision in ~30 steps.
 constexpr TankPreset kTankLow{4.0, 0.5, 15.0, 30.0, 200, 1, 0.02, 0.4, TankSupply::kClosedCover};
 constexpr TankPreset kTankDefault{
     4.0, 0.6, 30.0, 60.0, 300, 1, 0.015, 0.4, TankSupply::kClosedCover};
