@@ -59,9 +59,10 @@ TEST(Contacts, ReboundRatioIsRestitutionOverStiffnessAndDt) {
       for (double k : {1.0e3, 1.0e5}) {
         for (double fraction : {0.05, 0.2}) {
           const double measured = rebound(kind, e, k, fraction);
-          // The dashpot switches on abruptly at first touch, inside a step: the impulse error is
-          // first order in dt / t_c (measured: 13 % of e at safety 0.2, i.e. ~12 steps per
-          // contact, and 2 % at 0.05, for e = 0.25; less for larger e). Tolerance 0.7 x the
+          // One touch phase: the dashpot switches on abruptly at first touch, inside a step, so
+          // the impulse scatters with the touch time, first order in dt / t_c (the mean over
+          // the phase is calibrated: next test). Before the calibration: 13 % of e at safety
+          // 0.2 (~12 steps per contact) and 2 % at 0.05 for e = 0.25. Tolerance 0.7 x the
           // safety factor covers that line; docs/twin.md lists it as a known weakness.
           const double tol = 0.7 * fraction;
           EXPECT_NEAR(measured / e, 1.0, tol) << "shape " << static_cast<int>(kind) << " e " << e
