@@ -43,7 +43,7 @@ constexpr int kCsvDigits = 9;
 double ramp(double t, const SynthOptions& o) {
   if (o.ramp_s <= 0.0) return 1.0;
   const double up = std::clamp(t / o.ramp_s, 0.0, 1.0);
-  const double down = std::clamp((o.duration_s - t) / o.ramp_s, 0.0, 1.0);
+  const double down = o.ramp_down ? std::clamp((o.duration_s - t) / o.ramp_s, 0.0, 1.0) : 1.0;
   return 0.25 * (1.0 - std::cos(kPi * up)) * (1.0 - std::cos(kPi * down));
 }
 
@@ -216,7 +216,7 @@ nlohmann::json synth_truth(const SynthOptions& o) {
             : paddle_stroke_m(o.paddle_stroke);
     t["flap_height_per_stroke"] = flap_height_per_stroke(k * o.water_depth_m);
   }
-  t["steady_window_s"] = {o.ramp_s, o.duration_s - o.ramp_s};
+  t["steady_window_s"] = {o.ramp_s, o.ramp_down ? o.duration_s - o.ramp_s : o.duration_s};
   t["noise_m"] = o.noise_m;
   t["drift_m_per_s"] = o.drift_m_per_s;
   t["quantum"] = o.quantum;

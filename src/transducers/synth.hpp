@@ -37,6 +37,7 @@ struct SynthOptions {
   double incident_phase_rad = 0.3;
   double second_harmonic = 0.0;  // free 2nd-harmonic amplitude / incident amplitude
   double ramp_s = 10.0;          // half-cosine ramp up at the start, down at the end
+  bool ramp_down = true;         // false: the wave runs on to the end (a twin's imposed wave)
   double noise_m = 3e-4;         // white noise, metres of water (1-sigma)
   double drift_m_per_s = 0.0;    // linear sensor drift, metres of water per second
   double quantum = 0.0;          // ADC step in output units (0: none)

@@ -210,12 +210,41 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                                             : std::max(scene.supply.initial_concentration, 1e-9)) *
                        sim.shape().thickness_m();
 
+  if (options.on_frame && !(options.frame_every_s > 0)) {
+    throw InputError("", "frame_every_s", "a positive frame interval is needed with on_frame");
+  }
+  long frame_index = 0;
+  if (options.on_frame && sim.time_s() > options.frame_from_s) {  // resumed past the first frames
+    frame_index = static_cast<long>(
+        std::ceil((sim.time_s() - options.frame_from_s) / options.frame_every_s - 1e-9));
+  }
+  auto emit_frames = [&] {
+    if (!options.on_frame) return;
+    const auto& f = sim.floes();
+    while (true) {
+      const double frame_t = options.frame_from_s + frame_index * options.frame_every_s;
+      if (sim.time_s() < frame_t - 0.5 * dt) return;
+      FrameState state;
+      state.time_s = sim.time_s();
+      state.wave_ramp = sim.wave().ramp(sim.time_s());
+      state.x = f.x;
+      state.q = f.q;
+      state.shape = sim.shape().kind;
+      state.size_m = scene.floes.size_m;
+      state.thickness_m = sim.shape().thickness_m();
+      options.on_frame(frame_t, state);
+      ++frame_index;
+    }
+  };
+  emit_frames();
+
   Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
   while (sim.steps() < stop) {
     if (scene.supply.feeder && sim.steps() % feed_every == 0) {
       sim.feed();  // new floes start with zero force: their first half kick is a free drift
     }
     sim.step();
+    emit_frames();
     const long s = sim.steps();
     // Free-floe drift: time-weighted mean x velocity of wet floes touching nothing.
     if (sim.time_s() > ramp_end) {

@@ -9,6 +9,8 @@ add_library(wavetank_video
   analysis.cpp
   pipeline.cpp
   synth.cpp
+  synth_appearance.cpp
+  synth_floes.cpp
 )
 # SYSTEM: OpenCV 4.6 headers trip C++20 enum-arithmetic deprecation warnings that are not ours.
 target_include_directories(wavetank_video SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

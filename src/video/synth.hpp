@@ -13,23 +13,16 @@
 #include <string>
 
 #include "video/camera.hpp"
+#include "video/synth_appearance.hpp"
 
 namespace wavetank::video {
 
-struct SynthVideoSpec {
-  // Image and timing: the defaults keep a sample video near 2.5 MB (issue 4: <= 3 MB).
-  int width_px = 640;
-  int height_px = 280;
+struct SynthVideoSpec : SynthView, SynthLook {
+  // Image and timing (SynthView: size and view): the defaults keep a sample video near
+  // 2.5 MB (issue 4: <= 3 MB).
   double fps = 10.0;
   double duration_s = 30.0;
   double t0_s = 0.0;  // run time of the first frame
-  // View: the window region seen, and how the camera looks at it.
-  double view_width_m = 1.0;       // world width across the image centre row
-  double view_centre_x_m = 14.6;   // world x at the image centre
-  double view_centre_z_m = -0.06;  // world z at the image centre
-  double roll_deg = 0.0;           // camera roll (image tilt)
-  double keystone_per_px = 0.0;    // perspective term of the homography (1/px), e.g. 5e-5
-  double radial_k1 = 0.0;          // lens distortion (OpenCV k1), 0: ideal lens
   // Pile and floes.
   double barrier_x_m = 15.0;
   double floe_size_m = 0.05;
@@ -45,19 +38,6 @@ struct SynthVideoSpec {
   double frequency_hz = 0.86;
   double wave_number_rad_per_m = 0.0;  // 0: deep water, omega^2 / g
   double heave_amplitude_m = 0.01;
-  // Appearance (BGR, 0-255).
-  cv::Scalar floe_bgr{245, 245, 245};
-  cv::Scalar wall_bgr{150, 160, 170};
-  cv::Scalar water_transmission{0.85, 0.75, 0.45};  // per channel, multiplies what is behind
-  cv::Scalar water_haze_bgr{120, 110, 40};          // scattered light added by the water
-  double water_haze_fraction = 0.25;
-  double lighting_gradient = 0.15;  // relative brightness change across the image
-  double noise_sd = 3.0;            // Gaussian noise per channel (8-bit units)
-  double blur_px = 0.7;             // Gaussian blur sigma (optics)
-  int bubbles_per_frame = 12;
-  bool meniscus = true;
-  int jpeg_quality = 90;  // MJPG quality (VideoWriter property)
-  unsigned seed = 1;
 };
 
 /// Validates the spec (InputError naming the field on a bad value).
@@ -75,7 +55,7 @@ double synth_boundary_m(const SynthVideoSpec& spec, double t_s);
 nlohmann::json render_synthetic_video(const SynthVideoSpec& spec, const std::string& video_path,
                                       const std::string& camera_path);
 
-/// The camera model the renderer uses for `spec`.
-CameraModel synth_camera(const SynthVideoSpec& spec);
+/// The camera model the renderer uses for `spec`: synth_camera(const SynthView&) of
+/// synth_appearance.hpp.
 
 }  // namespace wavetank::video

@@ -1,0 +1,145 @@
+// End to end, closing the loop (issue 6): `wavetank synth run` renders a tank run from a twin
+// simulation, then `wavetank waves` and `wavetank thickness` measure the rendered directory
+// and must recover the imposed wave and the twin's own thickness. Bad input exits 2.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "support/cli.hpp"
+
+using wavetank::testing::read_text;
+using wavetank::testing::run_cli;
+using wavetank::testing::ScratchDir;
+using wavetank::testing::source_path;
+
+namespace {
+
+// Issue 3's wave targets (tests/transducers/test_waves_cli.cpp): f within 0.1 %, A within 1 %.
+constexpr double kTolF = 0.001;
+constexpr double kTolA = 0.01;
+// Issue 4's thickness target: max(1 mm, 5 %).
+constexpr double kTolHAbsM = 1e-3;
+constexpr double kTolHRel = 0.05;
+
+nlohmann::json load(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
+
+// Linear interpolation of a profile with nulls (NaN where a neighbour is null or outside).
+double at(const nlohmann::json& xs, const nlohmann::json& hs, double x) {
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    if (xs[i].get<double>() >= x) {
+      if (hs[i - 1].is_null() || hs[i].is_null() || xs[i - 1].get<double>() > x) return NAN;
+      const double x0 = xs[i - 1], x1 = xs[i], h0 = hs[i - 1], h1 = hs[i];
+      return h0 + (h1 - h0) * (x - x0) / (x1 - x0);
+    }
+  }
+  return NAN;
+}
+
+struct Means {
+  double video = 0, glass = 0, probe = 0;
+  int n = 0;
+};
+
+// Mean thickness over the standing pile: the truth points where the window's cut and the
+// twin's probes found ice in every frame (there the video's "mean where ice is present" and
+// the truth's are means over the same frames; where the pile comes and goes with the wave
+// each method's presence test would decide what is averaged), at least 1.5 floes thick, more
+// than 2 cm from the barrier (the video's grid stops 1 cm before it).
+Means pile_means(const nlohmann::json& video, const nlohmann::json& truth) {
+  const auto& g = truth["glass_profile"];
+  const auto& p = truth["probe_profile"];
+  const double d = truth["floe_thickness_m"], barrier = truth["barrier_x_m"];
+  Means m;
+  for (std::size_t i = 0; i < g["x_m"].size(); ++i) {
+    const double x = g["x_m"][i];
+    if (g["thickness_m"][i].is_null() || p["thickness_m"][i].is_null()) continue;
+    const double hg = g["thickness_m"][i], hp = p["thickness_m"][i];
+    if (hg < 1.5 * d || x > barrier - 0.02) continue;
+    if (g["present_fraction"][i].get<double>() < 1.0 ||
+        p["present_fraction"][i].get<double>() < 1.0)
+      continue;
+    const double hv = at(video["profile"]["x_m"], video["profile"]["thickness_m"], x);
+    if (!std::isfinite(hv)) continue;
+    m.video += hv;
+    m.glass += hg;
+    m.probe += hp;
+    ++m.n;
+  }
+  if (m.n > 0) {
+    m.video /= m.n;
+    m.glass /= m.n;
+    m.probe /= m.n;
+  }
+  return m;
+}
+
+}  // namespace
+
+// Run 5's tank at low fidelity with a steep wave (A = 5 cm, ak = 0.16), 30 s: the strip rafts
+// to ~3 floes at the barrier within the run (docs/twin.md); the video is the last 10 s.
+TEST(SynthRunEndToEnd, WavesAndThicknessRecoverTheTwinsTruth) {
+  ScratchDir dir;
+  const std::string run = dir.file("run");
+  auto r = run_cli("synth run " + source_path("sample_data/runs/run5") + " --out " + run +
+                   " --fidelity low --amplitude-m 0.05 --duration-s 30 --video-s 10 --json " +
+                   dir.file("s.json") + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f :
+       {"run.yaml", "transducers.csv", "side_window.avi", "side_camera.yaml", "truth.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
+  }
+  const auto truth = load(run + "/truth.json");
+  ASSERT_TRUE(truth.contains("waves") && truth.contains("thickness") && truth.contains("twin"));
+  EXPECT_EQ(truth["thickness"]["source"], "twin");
+  EXPECT_DOUBLE_EQ(truth["thickness"]["equilibrium_thickness_m"].get<double>(),
+                   truth["twin"]["equilibrium_thickness_m"].get<double>());
+  EXPECT_EQ(truth["thickness"]["frames"].get<int>(), 100);
+
+  // Waves: the imposed wave (no reflection, linear) from the transducer records.
+  r = run_cli("waves " + run + " --json " + dir.file("w.json") + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto w = load(dir.file("w.json"));
+  const auto& wt = truth["waves"];
+  EXPECT_NEAR(w["frequency_hz"].get<double>(), 0.86, kTolF * 0.86);
+  EXPECT_DOUBLE_EQ(wt["amplitude_m"].get<double>(), 0.05);
+  EXPECT_NEAR(w["wave_height_m"].get<double>(), 0.1, kTolA * 0.1);
+  EXPECT_NEAR(w["wave_number_rad_per_m"].get<double>(), wt["wave_number_rad_per_m"].get<double>(),
+              0.005 * wt["wave_number_rad_per_m"].get<double>());  // issue 3: k within 0.5 %
+
+  // Thickness: the video's mean profile over the continuous pile (last 3 periods).
+  r = run_cli("thickness " + run + " --json " + dir.file("t.json") + " -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = load(dir.file("t.json"));
+  EXPECT_EQ(t["frames"].get<int>(), 100);
+  const Means m = pile_means(t, truth["thickness"]);
+  ASSERT_GT(m.n, 50) << "no standing pile in the truth profile";  // > 9 cm of pile
+  // The window's own truth (the pile's cut by the window plane): renderer + pipeline.
+  EXPECT_NEAR(m.video, m.glass, std::max(kTolHAbsM, kTolHRel * m.glass));
+  // The twin's probes (4 lines across the strip) over the same frames.
+  EXPECT_NEAR(m.video, m.probe, std::max(kTolHAbsM, kTolHRel * m.probe));
+  RecordProperty("video_mean_m", std::to_string(m.video));
+  RecordProperty("glass_mean_m", std::to_string(m.glass));
+  RecordProperty("probe_mean_m", std::to_string(m.probe));
+}
+
+TEST(SynthRunBadInput, ExitsTwoNamingTheProblem) {
+  ScratchDir dir;
+  auto r = run_cli("synth run " + dir.file("missing") + " --out " + dir.file("o") + " -q");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  r = run_cli("synth run " + source_path("sample_data/runs/run5") + " --out " + dir.file("o") +
+              " --fidelity medium -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--fidelity"), std::string::npos) << r.err;
+  r = run_cli("synth run " + source_path("sample_data/runs/run5") + " --out " + dir.file("o") +
+              " --fidelity low --video-s 100 -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--video-s"), std::string::npos) << r.err;
+  r = run_cli("synth run " + source_path("sample_data/runs/run5") + " --out " + dir.file("o") +
+              " --amplitude-m -1 -q");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("o/side_window.avi")));  // nothing written
+}
