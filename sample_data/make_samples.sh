@@ -3,10 +3,40 @@
 # would record them (synthetic, with truth.json). Transducers from `wavetank synth waves
 # --table1-run N`; the side-window video from `wavetank synth video --run`, with the plateau
 # thickness of the exact equilibrium root (`wavetank predict`, default K_c/K_r' = 10^2.64)
-# for the run's true incident wave. Usage: sample_data/make_samples.sh [path/to/wavetank]
+# for the run's true incident wave. Usage: sample_data/make_samples.sh [--from-twin] [path/to/wavetank]
+#
+# --from-twin: render each run from a twin simulation instead (`wavetank synth run`, issue 6):
+# the Table-1 run.yaml and wave of `synth waves --table1-run N` (in a temporary directory) go
+# through the twin's tank scene at default fidelity; the transducer records are the twin's
+# imposed wave, the video is rendered from the twin's floe states (the last 24 s) and
+# truth.json "thickness" is the twin's own (docs/formats.md). About 25 MB for the eight runs.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+from_twin=0
+if [[ "${1:-}" == "--from-twin" ]]; then
+  from_twin=1
+  shift
+fi
 exe=${1:-$root/build/release/wavetank}
+if [[ $from_twin == 1 ]]; then
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  for n in 1 2 3 4 5 6 7 8; do
+    out="$root/sample_data/runs/run$n"
+    (cd "$root" && "$exe" synth waves --table1-run "$n" --out "$tmp/run$n" \
+        --calibration calib/transducers.yaml --seed "$n" -q)
+    rm -rf "$out"
+    "$exe" synth run "$tmp/run$n" --out "$out" --fidelity default --seed "$n" \
+        --video-s 24 --width-px 720 --height-px 320 --fps 10 --quality 60 -q
+    python3 -c "
+import json
+t = json.load(open('$out/truth.json'))
+print('run$n: A = %.4f m, f = %.2f Hz, twin h_eq = %.4f m' % (t['waves']['amplitude_m'],
+      t['waves']['frequency_hz'], t['thickness']['equilibrium_thickness_m']))"
+  done
+  du -sh "$root/sample_data/runs"
+  exit 0
+fi
 # Video size: 720 x 320 px, 10 fps, 24 s (20 wave periods), MJPG quality 60: about 2 MB each.
 video_options=(--width-px 720 --height-px 320 --fps 10 --duration-s 24 --quality 60)
 for n in 1 2 3 4 5 6 7 8; do
