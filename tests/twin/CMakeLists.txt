@@ -10,3 +10,8 @@ wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
   LIBS nlohmann_json::nlohmann_json
   LABELS slow e2e)
+# The frame observer of simulate() (`wavetank synth run`): its own executable, so the twin
+# test list other branches edit stays untouched.
+wavetank_add_test(test_twin_frames
+  SOURCES test_frame_observer.cpp
+  LIBS wavetank_twin)
