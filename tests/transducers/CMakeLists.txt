@@ -9,3 +9,8 @@ wavetank_add_test(test_transducers_cli
   SOURCES test_waves_cli.cpp test_calibrate_cli.cpp
   LIBS wavetank_transducers
   LABELS e2e)
+# Quality flags (clipping, aliasing) and the steady window on edited synthetic records.
+wavetank_add_test(test_waves_flags
+  SOURCES test_waves_flags.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS e2e)
