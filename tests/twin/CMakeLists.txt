@@ -13,3 +13,7 @@ wavetank_add_test(test_twin_rafting
 wavetank_add_test(test_twin_granular
   SOURCES test_granular.cpp
   LIBS wavetank_twin)
+# The frame observer of simulate() (`wavetank synth run`).
+wavetank_add_test(test_twin_frames
+  SOURCES test_frame_observer.cpp
+  LIBS wavetank_twin)
