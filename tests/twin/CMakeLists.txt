@@ -12,4 +12,4 @@ wavetank_add_test(test_twin_rafting
   LABELS slow)
 wavetank_add_test(test_twin_granular
   SOURCES test_granular.cpp
-  LIBS wavetank_twin)
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)

@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 
 #include "core/error.hpp"
 #include "twin/granular.hpp"
 #include "twin/scene.hpp"
+#include "twin/twin.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -225,6 +228,44 @@ TEST(Granular, SceneValidationNamesTheKey) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "run.dt_s");
   }
+}
+
+TEST(Granular, StateCsvRunsThroughSimulate) {
+  // Two spheres resting on the floor (static overlap m g / kn), overlapping each other by
+  // 0.01, loaded from a state CSV next to the scene: after the run both floor contacts and the
+  // pair are counted (coordination 2 x 1 / 2) and the pair's push shows as kinetic energy.
+  const auto dir = std::filesystem::temp_directory_path() / "wavetank_test_granular_csv";
+  std::filesystem::create_directories(dir);
+  const double z = 0.5 - 1.0 / 2.0e4;
+  {
+    std::ofstream csv(dir / "state.csv");
+    csv << "x_m,y_m,z_m,vx_m_per_s\n1.0,5.0," << z << ",0\n1.99,5.0," << z << ",0\n";
+  }
+  const std::string text =
+      replace(replace(kGranularScene, "supply: {placed: [{position_m: [1, 1, 0.5]}]}",
+                      "supply: {state_csv: state.csv}"),
+              "density_kg_m3: 1.9", "density_kg_m3: 1.909859317102744");
+  const Scene s = parse_scene(text, (dir / "g.scene.yaml").string());
+  const nlohmann::json out = simulate(s, SimulationOptions{});
+  EXPECT_EQ(out["floes"].get<int>(), 2);
+  EXPECT_EQ(out["steps"].get<int>(), 20);
+  EXPECT_EQ(out["contacts"]["floor"].get<int>(), 2);
+  EXPECT_EQ(out["contacts"]["pairs"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(out["contacts"]["mean_coordination"].get<double>(), 1.0);
+  EXPECT_NEAR(out["settings"]["restitution"].get<double>(), 0.25, 0.002);
+  EXPECT_GT(out["energy"]["kinetic_j"].get<double>(), 0.0);
+
+  {
+    std::ofstream csv(dir / "state.csv");
+    csv << "x_m,y_m\n1.0,5.0\n";
+  }
+  try {
+    simulate(parse_scene(text, (dir / "g.scene.yaml").string()), SimulationOptions{});
+    ADD_FAILURE() << "a state without z_m was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("z_m"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
