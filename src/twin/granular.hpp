@@ -2,9 +2,11 @@
 // The granular engine: equal dry spheres with the LAMMPS-compatible Hooke/history contact
 // (hooke_history.hpp), gravity, and an optional frictional floor, in a box periodic in x and y
 // (scene contact.law hooke_history; docs/twin.md "Granular scenes"). Built for speed on one
-// core: structure-of-arrays state, a half neighbour list with a skin rebuilt when a particle
-// has moved half the skin, particles re-sorted by cell at every rebuild (locality), per-contact
-// shear history carried through rebuilds and re-sorts, no allocation per step.
+// core: per-particle records sized for the pair kernel's gather/scatter (measured faster than
+// separate arrays, docs/performance.md), a half neighbour list with a skin rebuilt when a
+// particle has moved half the skin, particles re-sorted by cell at every rebuild (locality),
+// per-contact shear history carried through rebuilds and re-sorts, a branch-free compaction of
+// touching pairs before the contact law, no allocation per step.
 // Time stepping is LAMMPS's fix nve/sphere (velocity Verlet, solid-sphere inertia 2/5 m r^2).
 
 #include <nlohmann/json.hpp>
