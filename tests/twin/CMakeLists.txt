@@ -12,7 +12,7 @@ wavetank_add_test(test_twin_rafting
   LABELS slow e2e)
 wavetank_add_test(test_twin_granular
   SOURCES test_granular.cpp
-  LIBS wavetank_twin)
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
 # The frame observer of simulate() (`wavetank synth run`).
 wavetank_add_test(test_twin_frames
   SOURCES test_frame_observer.cpp
