@@ -89,8 +89,9 @@ CameraModel read_camera(const std::string& path) {
   }
   if (!fs.isOpened()) throw InputError(path, "", "cannot read as OpenCV FileStorage YAML");
   // Found by fuzz_camera: a top level that is not a map (a scalar, a list, a second
-  // "%YAML:1.0" header) made fs[key] throw cv::Exception (isMap() assertion): exit 1.
-  if (!fs.getFirstTopLevelNode().isMap()) {
+  // "%YAML:1.0" header, a list of maps) made fs[key] throw cv::Exception (isMap() assertion):
+  // exit 1. fs[key] looks in root(), not in getFirstTopLevelNode() (root's first element).
+  if (!fs.root().isMap()) {
     throw InputError(path, "",
                      "expected a map of keys (image_width, camera_matrix, ...) at the top level");
   }
