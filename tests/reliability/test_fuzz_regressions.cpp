@@ -206,7 +206,9 @@ TEST(FuzzRegression, DuplicateKeyIsInputError) {
   WAVETANK_PENDING_FIX(accepted, "src/core/yaml_fields.cpp:193 (finish: refuse duplicate keys)");
 }
 
-// fuzz_camera crash-efb849e12d8a... (tests/fuzz/regressions/camera/top_level_not_a_map.yaml):
+// fuzz_camera crash-efb849e12d8a... (tests/fuzz/regressions/camera/top_level_not_a_map.yaml)
+// and crash-8956b4ebe3f8... (top_level_list_of_maps.yaml, after a first fix that checked
+// getFirstTopLevelNode(), which is the first element of a list top level):
 // a camera file whose top level is not a map (only comments, a list, a scalar) made
 // FileStorage::operator[] throw cv::Exception (isMap() assertion) out of read_camera
 // (src/video/camera.cpp): exit 1 instead of 2.
@@ -214,7 +216,9 @@ TEST(FuzzRegression, CameraFileWhoseTopLevelIsNotAMapIsInputError) {
   ScratchDir dir;
   const std::vector<std::string> texts = {
       read_text(source_path("tests/fuzz/regressions/camera/top_level_not_a_map.yaml")),
-      "%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n--- 42\n", "%YAML:1.0\n"};
+      read_text(source_path("tests/fuzz/regressions/camera/top_level_list_of_maps.yaml")),
+      "%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n--- 42\n", "%YAML:1.0\n",
+      "%YAML:1.0\n- {image_width: 960}\n"};
   ASSERT_GT(texts[0].size(), 100u);
   for (std::size_t i = 0; i < texts.size(); ++i) {
     const std::string path = dir.file("camera" + std::to_string(i) + ".yaml");
