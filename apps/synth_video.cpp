@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -229,7 +230,19 @@ void register_synth_video(CLI::App& synth, AppState& /*state*/) {
   sub->add_option("--bubbles", s.bubbles_per_frame, "bubbles per frame")->capture_default_str();
   sub->add_option("--quality", s.jpeg_quality, "MJPG quality 10..100")->capture_default_str();
   sub->add_option("--seed", s.seed, "noise seed")->capture_default_str();
-  sub->callback([args, common] {
+  sub->callback([sub, args, common] {
+    // Every number given must be finite. Found by the bad-input battery: --h-eq-m inf (and
+    // --heave-m inf, --barrier-x-m nan, ...) rendered a video and a truth.json with null
+    // thickness and layers, exit 0. validate() compares, and NaN fails no comparison.
+    for (const CLI::Option* opt : sub->get_options()) {
+      for (const std::string& r : opt->results()) {
+        char* end = nullptr;
+        const double v = std::strtod(r.c_str(), &end);
+        if (!r.empty() && end && *end == '\0' && !std::isfinite(v)) {
+          throw InputError("", opt->get_name(), "expected a finite number, got '" + r + "'");
+        }
+      }
+    }
     apply_threads(*common);
     emit_result(*common, run_synth(*args));
   });
