@@ -18,6 +18,8 @@ namespace {
 constexpr double kSingularRatio = 1e-12;
 // Largest plausible image side: guards against garbage widths in hand-edited files.
 constexpr int kMaxImageSidePx = 1 << 15;
+// Largest matrix of a camera file: 3x3 homographies, up to 14 distortion coefficients.
+constexpr double kMaxMatrixEntries = 64;
 
 cv::FileNode find_node(const cv::FileStorage& fs, const std::vector<std::string>& names) {
   for (const auto& name : names) {
@@ -40,6 +42,22 @@ int read_size(const cv::FileStorage& fs, const std::string& path, const std::str
 }
 
 cv::Mat read_matrix(const cv::FileNode& n, const std::string& path, const std::string& key) {
+  // The declared size is checked before OpenCV allocates it (fuzz_camera: a garbled `rows:`
+  // asked for 48 GB; a failed allocation is caught below, an overcommitted one is not).
+  if (n.isMap()) {
+    const cv::FileNode r = n["rows"], c = n["cols"];
+    if (!r.isInt() || !c.isInt()) {
+      throw InputError(path, key, "expected an opencv-matrix with integer rows and cols");
+    }
+    {
+      const double entries = static_cast<double>(static_cast<int>(r)) * static_cast<int>(c);
+      if (static_cast<int>(r) < 0 || static_cast<int>(c) < 0 || entries > kMaxMatrixEntries) {
+        throw InputError(path, key,
+                         "matrix of " + std::to_string(static_cast<int>(r)) + "x" +
+                             std::to_string(static_cast<int>(c)) + " is not a camera matrix");
+      }
+    }
+  }
   cv::Mat m;
   try {
     n >> m;
