@@ -217,7 +217,10 @@ TEST(FuzzRegression, CameraFileWhoseTopLevelIsNotAMapIsInputError) {
   const std::vector<std::string> texts = {
       read_text(source_path("tests/fuzz/regressions/camera/top_level_not_a_map.yaml")),
       read_text(source_path("tests/fuzz/regressions/camera/top_level_list_of_maps.yaml")),
-      "%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n--- 42\n", "%YAML:1.0\n",
+      read_text(source_path("tests/fuzz/regressions/camera/huge_matrix_rows.yaml")),
+      "%YAML:1.0\n---\n- 1\n- 2\n",
+      "%YAML:1.0\n--- 42\n",
+      "%YAML:1.0\n",
       "%YAML:1.0\n- {image_width: 960}\n"};
   ASSERT_GT(texts[0].size(), 100u);
   for (std::size_t i = 0; i < texts.size(); ++i) {
