@@ -4,6 +4,7 @@
 // "Full" and "read-only" use a 64 KiB tmpfs mounted on a directory this test creates, only
 // when `mount` works (root in a container that allows it); otherwise they are skipped.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
@@ -198,9 +199,16 @@ TEST(OutputFaults, NamedPipeAsTarget) {
   const std::string out = dir.file("pipe");
   ASSERT_EQ(::mkfifo(out.c_str(), 0644), 0) << std::strerror(errno);
   write_text(dir.file("t.csv"), good_fit_table());
-  const std::string reader = "cat '" + out + "' > '" + dir.file("got.json") + "' &";
+  const std::string reader =
+      "cat '" + out + "' > '" + dir.file("got.json") + "' 2>/dev/null </dev/null &";
   ASSERT_EQ(std::system(reader.c_str()), 0);
   const auto r = run_cli("fit '" + dir.file("t.csv") + "' -q --json '" + out + "'");
+  // If nothing opened the pipe for writing (the old writer renamed over it), the background
+  // cat would wait forever: open and close the write end once to let it finish.
+  if (std::filesystem::is_fifo(out)) {
+    const int fd = ::open(out.c_str(), O_WRONLY | O_NONBLOCK);
+    if (fd >= 0) ::close(fd);
+  }
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int i = 0; i < 500 && read_text(dir.file("got.json")).find("slope") == std::string::npos;
        ++i) {
