@@ -352,3 +352,79 @@ TEST(SweepRestart, KilledDuringTheSecondCaseRedoesOnlyUnfinishedCases) {
 }
 
 }  // namespace
+
+namespace {
+
+// The result without wall times and the output directory (which differ between runs).
+void strip_run_specific(nlohmann::json& j) {
+  if (j.is_object()) {
+    j.erase("wall_s");
+    j.erase("out_dir");
+    j.erase("cached_stages_reused");
+    for (auto& [key, value] : j.items()) strip_run_specific(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) strip_run_specific(value);
+  }
+}
+
+// A campaign over two runs SIGKILLed once its first stage is cached, then started again:
+// every stage cached before the kill is reused, none is half written, and the final results
+// equal an uninterrupted campaign's (wall times aside).
+TEST(CampaignRestart, KilledAfterItsFirstStagesReusesThemAndEndsTheSame) {
+  ScratchDir dir;
+  const std::string base = "campaign '" + wavetank::testing::source_path("sample_data") +
+                           "' --runs run1 run2 --fidelity low --threads 1 -q";
+  auto whole = run_cli(base + " --out '" + dir.file("whole") + "'");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const std::string out = dir.file("killed");
+  const std::string cache = out + "/cache";
+  const pid_t pid =
+      spawn_wavetank({"campaign", wavetank::testing::source_path("sample_data"), "--runs", "run1",
+                      "run2", "--fidelity", "low", "--threads", "1", "-q", "--out", out},
+                     dir.file("c.log"));
+  ASSERT_GT(pid, 0);
+  auto cached = [&] {
+    std::size_t n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(cache, ec)) {
+      n += e.path().extension() == ".json" ? 1 : 0;
+    }
+    return n;
+  };
+  int status = 0;
+  bool exited = false;
+  while (cached() < 2) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (!exited) {
+    ::kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the campaign ended before the kill";
+  const std::size_t before = cached();
+  ASSERT_GE(before, 2u);
+  ASSERT_LT(before, 6u) << "killed too late: every stage was cached";
+  for (const auto& e : fs::directory_iterator(cache)) {
+    EXPECT_EQ(e.path().extension(), ".json") << "partial file left: " << e.path();
+    EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(e.path().string()))) << e.path();
+  }
+  EXPECT_FALSE(fs::exists(out + "/results.json"));
+
+  auto again = run_cli(base + " --out '" + out + "' --json '" + dir.file("again.json") + "'");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto summary = nlohmann::json::parse(read_text(out + "/results.json"));
+  EXPECT_EQ(summary["cached_stages_reused"], before);
+  EXPECT_EQ(cached(), 6u);
+  EXPECT_EQ(read_text(out + "/results.csv"), read_text(dir.file("whole") + "/results.csv"));
+  auto a = nlohmann::json::parse(read_text(dir.file("whole") + "/results.json"));
+  auto b = summary;
+  strip_run_specific(a);
+  strip_run_specific(b);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
