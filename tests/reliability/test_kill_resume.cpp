@@ -281,7 +281,7 @@ TEST(SweepRestart, KilledDuringTheSecondCaseRedoesOnlyUnfinishedCases) {
       "0.5}\n"
       "floes: {shape: square, size_m: 0.05, thickness_m: 0.006, density_kg_m3: 900}\n"
       "supply: {initial: {concentration: 0.5, x_from_m: 0.5, x_to_m: 1.0}}\n"
-      "run: {duration_s: 5.0}\n";
+      "run: {duration_s: 3.0}\n";
   for (const char* n : {"a", "b", "c"}) {
     write_text(
         dir.file(std::string(n) + ".scene.yaml"),
@@ -304,7 +304,7 @@ TEST(SweepRestart, KilledDuringTheSecondCaseRedoesOnlyUnfinishedCases) {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   ASSERT_FALSE(exited) << read_text(dir.file("s.log"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into case b (~1 s long)
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // into case b (~0.6 s long)
   ::kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before the kill";
