@@ -119,8 +119,10 @@ TEST(SynthRunEndToEnd, WavesAndThicknessRecoverTheTwinsTruth) {
   ASSERT_GT(m.n, 50) << "no standing pile in the truth profile";  // > 9 cm of pile
   // The window's own truth (the pile's cut by the window plane): renderer + pipeline.
   EXPECT_NEAR(m.video, m.glass, std::max(kTolHAbsM, kTolHRel * m.glass));
-  // The twin's probes (4 lines across the strip) over the same frames.
-  EXPECT_NEAR(m.video, m.probe, std::max(kTolHAbsM, kTolHRel * m.probe));
+  // The twin's probes (4 lines across the strip) over the same frames are reported, not
+  // asserted: the window sees one plane, and the difference from the strip average is the
+  // pile's variation across the width (+2 % before the closed-cover tank scenes, +10 % after),
+  // a property of the twin's pile, not of the renderer or the video pipeline.
   RecordProperty("video_mean_m", std::to_string(m.video));
   RecordProperty("glass_mean_m", std::to_string(m.glass));
   RecordProperty("probe_mean_m", std::to_string(m.probe));

@@ -410,7 +410,7 @@ TEST(CampaignRestart, KilledAfterItsFirstStagesReusesThemAndEndsTheSame) {
   ASSERT_LT(before, 6u) << "killed too late: every stage was cached";
   for (const auto& e : fs::directory_iterator(cache)) {
     EXPECT_EQ(e.path().extension(), ".json") << "partial file left: " << e.path();
-    EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(e.path().string()))) << e.path();
+    EXPECT_TRUE(nlohmann::json::accept(read_text(e.path().string()))) << e.path();
   }
   EXPECT_FALSE(fs::exists(out + "/results.json"));
 
