@@ -164,10 +164,18 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
                      {"sigma_y", p.sigma_y},
                      {"thickness_m", h_twin},
                      {"h_prime", k * h_twin}};
-      twin_x.push_back(p.x);
-      twin_y.push_back(p.y);
-      twin_sd.push_back(sd_prime);
-      twin_hp.push_back(k * h_twin);
+      // A twin run without a plateau has not reached its equilibrium (at default fidelity
+      // some tank strips do not raft within the budget): reported, not fitted.
+      const bool plateau = r.twin.value("equilibrium_reached", false);
+      row["twin"]["in_regression"] = plateau;
+      if (plateau) {
+        twin_x.push_back(p.x);
+        twin_y.push_back(p.y);
+        twin_sd.push_back(sd_prime);
+        twin_hp.push_back(k * h_twin);
+      } else {
+        row["twin"]["excluded_because"] = "no plateau: equilibrium not reached";
+      }
       if (usable(h_lab)) row["twin_vs_lab_relative_error"] = (h_twin - h_lab) / h_lab;
     }
     per_run.push_back(row);

@@ -206,7 +206,18 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
   md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit ("
      << num(results["analysis"]["kc_over_kr"], "lab", 4) << ", "
      << results["analysis"]["kc_over_kr"].value("lab_source", std::string()) << "). "
-     << "Negative boundary speeds move upwave.\n\n";
+     << "Negative boundary speeds move upwave.";
+  std::string unfitted;
+  for (const auto& row : results["analysis"]["runs"]) {
+    if (row.contains("twin") && !row["twin"].value("in_regression", true))
+      unfitted += (unfitted.empty() ? "" : ", ") + row["id"].get<std::string>();
+  }
+  if (!unfitted.empty()) {
+    md << " Twin runs without a plateau (equilibrium not reached within the fidelity's duration) "
+          "are shown but not fitted: "
+       << unfitted << ".";
+  }
+  md << "\n\n";
   md << "## Regression of log10(h') on log10(S D')\n\n"
      << "x = log10(A k^2 D) with the measured incident amplitude A and wave number k and the floe "
         "size D; "

@@ -15,12 +15,15 @@ namespace {
 constexpr std::size_t kPlotChannels = 3;
 constexpr std::size_t kPlotPointsPerChannel = 4000;
 
-std::string points_block(const nlohmann::json& runs, const char* source) {
+// The points of `source` (lab, twin) that are in its regression (`fitted`) or left out of it
+// (`!fitted`, e.g. a twin run without a plateau).
+std::string points_block(const nlohmann::json& runs, const char* source, bool fitted = true) {
   std::ostringstream out;
   out.precision(10);
   for (const auto& r : runs) {
     if (!r.contains(source)) continue;
     const auto& p = r[source];
+    if (p.value("in_regression", true) != fitted) continue;
     out << p["x"].get<double>() << " " << p["y"].get<double>() << " " << p["sigma_x"].get<double>()
         << " " << p["sigma_y"].get<double>() << " \"" << r["id"].get<std::string>() << "\"\n";
   }
@@ -50,7 +53,8 @@ std::string series_block(const nlohmann::json& j, const char* object, const char
 void draw_regression(const nlohmann::json& analysis, const std::string& png_path) {
   const auto& runs = analysis["runs"];
   std::vector<PlotFile> files = {{"lab.dat", points_block(runs, "lab")},
-                                 {"twin.dat", points_block(runs, "twin")}};
+                                 {"twin.dat", points_block(runs, "twin")},
+                                 {"twin_out.dat", points_block(runs, "twin", false)}};
   std::ostringstream gp;
   gp << "set xlabel \"log_{10}(S D') = log_{10}(A k^2 D)\"\nset ylabel \"log_{10}(h') = log_{10}(k "
         "h)\"\n"
@@ -122,6 +126,11 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
     plots.push_back(
         "'twin.dat' using 1:2:3:4 with xyerrorbars pt 5 ps 1.2 lc rgb '#2ca02c' title 'twin "
         "(DEM)'");
+  }
+  if (!files[2].content.empty()) {
+    plots.push_back(
+        "'twin_out.dat' using 1:2 with points pt 4 ps 1.2 lc rgb '#2ca02c' title 'twin, no "
+        "plateau (not fitted)'");
   }
   if (plots.empty()) plots.push_back("NaN notitle");
   gp << "plot ";

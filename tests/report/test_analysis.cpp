@@ -32,7 +32,9 @@ std::vector<r::RunRecord> exact_root_runs(double kc, double twin_factor) {
                  {"amplitude_uncertainty_m", 0.01 * a},
                  {"wave_number_uncertainty_rad_per_m", 0.005 * k}};
     run.thickness = {{"equilibrium_thickness_m", h}, {"equilibrium_thickness_sd_m", 0.05 * h}};
-    run.twin = {{"equilibrium_thickness_m", twin_factor * h}, {"drift_speed_m_per_s", 0.01}};
+    run.twin = {{"equilibrium_thickness_m", twin_factor * h},
+                {"drift_speed_m_per_s", 0.01},
+                {"equilibrium_reached", true}};
     runs.push_back(run);
   }
   return runs;
@@ -133,4 +135,14 @@ TEST(PaperComparison, PairsOurFitsWithThePapersStatedOnes) {
   EXPECT_TRUE(rows[2]["paper"]["slope"].is_null());  // the paper states only the interval
   EXPECT_EQ(rows[2]["paper"]["f_statistic"].get<double>(), 171.0);
   EXPECT_NE(rows[3]["ours_missing"].get<std::string>().find("wavetank sweep"), std::string::npos);
+}
+
+TEST(Analysis, TwinRunsWithoutAPlateauAreShownButNotFitted) {
+  auto runs = exact_root_runs(40.0, 1.1);
+  runs[1].twin["equilibrium_reached"] = false;
+  const auto out = r::compare_with_theory(runs, {});
+  EXPECT_EQ(out["regressions"]["twin"]["n"], 5);
+  EXPECT_FALSE(out["runs"][1]["twin"]["in_regression"].get<bool>());
+  EXPECT_TRUE(out["runs"][0]["twin"]["in_regression"].get<bool>());
+  EXPECT_EQ(out["twin_vs_lab"]["n"], 6);  // the comparison with the lab still covers it
 }
