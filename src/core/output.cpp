@@ -1,8 +1,10 @@
 #include "core/output.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -25,6 +27,31 @@ void write_into_special(const std::string& path, const std::string& content) {
   ok = (std::fclose(f) == 0) && ok;
   if (!ok) {
     throw InputError(path, "", std::string("cannot write output: ") + std::strerror(saved_errno));
+  }
+}
+
+// A writer killed between creating its temporary and the rename (SIGKILL, power loss) leaves
+// `<name>.tmp<pid>-<n>` beside the target. The next successful write of the same target
+// removes those whose writer process no longer exists; a live concurrent writer's is kept.
+void remove_dead_writers_temporaries(const std::filesystem::path& target) {
+  namespace fs = std::filesystem;
+  const std::string prefix = target.filename().string() + ".tmp";
+  std::error_code ec;
+  fs::directory_iterator it(target.parent_path().empty() ? fs::path(".") : target.parent_path(),
+                            ec);
+  if (ec) return;
+  for (const auto& entry : it) {
+    const std::string name = entry.path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::size_t dash = name.find('-', prefix.size());
+    if (dash == std::string::npos) continue;
+    long pid = 0;
+    const char* first = name.data() + prefix.size();
+    auto [ptr, perr] = std::from_chars(first, name.data() + dash, pid);
+    if (perr != std::errc() || ptr != name.data() + dash || pid <= 0) continue;
+    if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_ec;
+    fs::remove(entry.path(), remove_ec);  // best effort: the target itself is already whole
   }
 }
 
@@ -65,6 +92,7 @@ void write_text_atomic(const std::string& path, const std::string& content) {
     std::remove(temp.c_str());
     throw InputError(path, "", "cannot replace output: " + ec.message());
   }
+  remove_dead_writers_temporaries(target);
 }
 
 namespace {

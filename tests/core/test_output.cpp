@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -45,4 +48,23 @@ TEST(Output, ResolveBeside) {
   EXPECT_EQ(wavetank::resolve_beside("a/b/run.yaml", "x.csv"), "a/b/x.csv");
   EXPECT_EQ(wavetank::resolve_beside("a/b/run.yaml", "../../calib/t.yaml"), "calib/t.yaml");
   EXPECT_EQ(wavetank::resolve_beside("a/run.yaml", "/abs/x"), "/abs/x");
+}
+
+TEST(Output, ADeadWritersTemporaryIsRemovedByTheNextWrite) {
+  wavetank::testing::ScratchDir dir;
+  const std::string target = dir.file("out.json");
+  // A temporary of a writer that no longer exists (pid of a reaped child) and one of a live
+  // process (this one's parent: a concurrent writer) beside the target.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  const std::string dead = target + ".tmp" + std::to_string(child) + "-1";
+  const std::string live = target + ".tmp" + std::to_string(::getppid()) + "-2";
+  wavetank::testing::write_text(dead, "{\"partial\":");
+  wavetank::testing::write_text(live, "{\"in progress\":");
+  wavetank::write_text_atomic(target, "{}\n");
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_EQ(wavetank::testing::read_text(target), "{}\n");
 }

@@ -179,12 +179,14 @@ TEST_F(KillResume, ThreeKillsAtSeededTimesResumeToTheUninterruptedResult) {
     ASSERT_GT(k.checkpoint_t_s, 0.0);
     ASSERT_LT(k.checkpoint_t_s, kDurationS);
     resumed_from.push_back(k.checkpoint_t_s);
-    // The kill left no temporary file beside the checkpoint (atomic writer).
+    // A kill between the writer's temporary and its rename may leave the temporary (the
+    // checkpoint itself is whole: the resume below reads it); the resumed run's first
+    // checkpoint removes a dead writer's temporaries.
+    resume_and_compare(ckpt, tag);
     for (const auto& e : fs::directory_iterator(dir_.path())) {
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos)
-          << "partial checkpoint left: " << e.path();
+          << "temporary left after the resumed run: " << e.path();
     }
-    resume_and_compare(ckpt, tag);
   }
   std::cout << "[ kills   ] resumed from t = " << resumed_from[0] << ", " << resumed_from[1] << ", "
             << resumed_from[2] << " s of " << kDurationS << " s (uninterrupted run " << wall_s_
