@@ -226,7 +226,7 @@ void draw_twin_vs_lab(const nlohmann::json& analysis, const std::string& png_pat
   }
   std::ostringstream gp;
   gp << "set xlabel 'lab (video) h_{eq} (mm)'\nset ylabel 'twin h_{eq} (mm)'\nset grid\nset key "
-        "top left\n"
+        "top left box opaque\n"
      << "set title 'Digital twin against the tank'\n";
   if (data.str().empty()) {
     gp << "set label 1 'no run has both a lab and a twin thickness' at graph 0.2, 0.5\nplot "
