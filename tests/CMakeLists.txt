@@ -1,10 +1,11 @@
 include(GoogleTest)
 
-# wavetank_add_test(NAME SOURCES src... LIBS lib... [LABELS label...]); the part's folder name
-# is always a label too, so `ctest -L twin` or `ctest -LE slow` select as expected.
+# wavetank_add_test(NAME SOURCES src... LIBS lib... [LABELS label...] [SLOW_CASES case...]);
+# the part's folder name is always a label too, so `ctest -L twin` or `ctest -LE slow` select
+# as expected; SLOW_CASES (Suite.Name) also get `slow` (> 20 s in Release; asan skips them).
 # One GoogleTest executable per test file group; cases are discovered for ctest.
 function(wavetank_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;SLOW_CASES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main wavetank_warnings)
@@ -23,6 +24,11 @@ function(wavetank_add_test name)
     set(label_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
     file(WRITE "${label_file}"
       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+    set(slow_labels ${T_LABELS} slow)
+    foreach(slow_case ${T_SLOW_CASES})
+      file(APPEND "${label_file}"
+        "list(FIND ${name}_TESTS \"${slow_case}\" at)\nif(at GREATER -1)\n  set_tests_properties(${slow_case} PROPERTIES LABELS \"${slow_labels}\")\nendif()\n")
+    endforeach()
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_file}")
   endif()
 endfunction()

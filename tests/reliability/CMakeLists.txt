@@ -5,7 +5,9 @@ wavetank_add_test(test_reliability
           test_fuzz_regressions.cpp test_kill_resume.cpp
           test_command_battery.cpp
   LIBS wavetank_core wavetank_theory wavetank_video nlohmann_json::nlohmann_json
-  LABELS e2e)
+  LABELS e2e
+  # Two campaigns (one killed): 33 s in Release, 410 s under ASan.
+  SLOW_CASES CampaignRestart.KilledAfterItsFirstStagesReusesThemAndEndsTheSame)
 # Select these with: ctest -L reliability
 
 # Soak: 1e6 twin steps on a dense pile (about a minute of CPU in Release, far more under
