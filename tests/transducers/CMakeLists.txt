@@ -1,7 +1,7 @@
 # Transducer part (issue 3): unit tests of each processing step against analytic truth, and
 # end-to-end tests of `wavetank waves` on runs written by `wavetank synth waves`.
 wavetank_add_test(test_transducers_steps
-  SOURCES test_records.cpp test_spectral.cpp test_array_fit.cpp test_statistics.cpp test_synth.cpp test_quality_flags.cpp
+  SOURCES test_records.cpp test_spectral.cpp test_array_fit.cpp test_statistics.cpp test_synth.cpp
     test_pipeline_accuracy.cpp
   LIBS wavetank_transducers
 )

@@ -95,9 +95,10 @@ TEST(WavesFlags, ClippingFlagsTheSaturatedChannelOnly) {
   EXPECT_FALSE(warned(clean, "clipped")) << clean["warnings"];
   const auto clipped = synth_and_analyse(dir, "clipped", "--duration-s 120", "", clip_channel_2);
   EXPECT_TRUE(warned(clipped, "channel ch2 looks clipped")) << clipped["warnings"];
-  for (const char* other : {"ch1 ", "ch3 ", "ch8 "}) {
-    EXPECT_FALSE(warned(clipped, std::string("channel ") + other + "looks clipped"));
-  }
+  int flagged = 0;  // and no other channel
+  for (const auto& w : clipped["warnings"])
+    flagged += w.get<std::string>().find("looks clipped") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(flagged, 1) << clipped["warnings"];
 }
 
 TEST(WavesFlags, AliasingFlagsAtLowSampleRates) {
@@ -115,6 +116,8 @@ TEST(WavesFlags, AliasingFlagsAtLowSampleRates) {
   // near-Nyquist power hint fires.
   const auto edge = synth_and_analyse(dir, "r185", "--sample-rate-hz 1.85 --duration-s 300");
   EXPECT_TRUE(warned(edge, "spectral power near Nyquist")) << edge["warnings"];
+  EXPECT_TRUE(warned(edge, "not fitted: aliasing possible")) << edge["warnings"];
+  EXPECT_NEAR(edge["frequency_hz"].get<double>(), 0.86, 0.001 * 0.86);  // still below Nyquist
 }
 
 namespace {
