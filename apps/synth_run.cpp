@@ -40,12 +40,6 @@ constexpr double kMaxVideoFraction = 0.5;
 // Transducer records: at least 120 s, as the sample runs (the imposed wave is analytic, so
 // the record may outlast the simulation; `wavetank waves` wants >= 8 steady periods).
 constexpr double kMinRecordS = 120.0;
-// Realistic sensors, as the Table-1 preset (src/transducers/synth.cpp): PX439 noise, drift,
-// 16-bit ADC over +-10 V.
-constexpr double kNoiseM = 3e-4;
-constexpr double kDriftMPerS = 2e-6;
-constexpr double kQuantumV = 20.0 / 65536.0;
-constexpr double kSampleRateHz = 50.0;
 // The window: 1 m of glass with the barrier near the right edge (as `synth video`).
 constexpr double kBarrierFromRight = 0.4;  // view centre = barrier - this x view width
 // Glass-plane profile truth: points along x, averaged over the last periods of the video.
@@ -197,10 +191,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   w.second_harmonic = 0.0;                      // ... and linear
   w.ramp_s = scene.wave.ramp_periods / scene.wave.frequency_hz;  // the twin's (1 - cos) ramp
   w.ramp_down = false;
-  w.noise_m = kNoiseM;
-  w.drift_m_per_s = kDriftMPerS;
   w.duration_s = a.record_s.value_or(std::max(duration, kMinRecordS));
-  w.sample_rate_hz = kSampleRateHz;
   w.seed = a.seed;
   w.water_density_kg_m3 = run.water_density_kg_m3;
   w.barrier_x_m = scene.domain.barrier_x_m;
@@ -213,7 +204,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   } else {
     w.units = "pascal";  // no calibration to turn pressure into volts
   }
-  if (w.units == "volt") w.quantum = kQuantumV;
+  transducers::apply_tank_sensors(w);  // realistic sensors, as the Table-1 preset
   if (w.kind == "elevation") w.depth_m = {0.0};
   const nlohmann::json waves_truth = transducers::synth_truth(w);
 

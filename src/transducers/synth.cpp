@@ -34,6 +34,7 @@ constexpr double kTable1ReflectionPhase = 1.1;
 constexpr double kTable1NoiseM = 3e-4;
 constexpr double kTable1DriftMPerS = 2e-6;
 constexpr double kTable1QuantumV = 20.0 / 65536.0;
+constexpr double kTable1SampleRateHz = 50.0;
 constexpr double kTable1SecondHarmonic = 0.02;
 // Beyond this kh the flap transfer function uses its exponential asymptote.
 constexpr double kFlapAsymptoticKh = 20.0;
@@ -149,6 +150,13 @@ double paddle_stroke_m(const std::string& setting) {
                    "'" + setting + "' is not maximum, middle, low or a stroke in metres");
 }
 
+void apply_tank_sensors(SynthOptions& o) {
+  o.noise_m = kTable1NoiseM;
+  o.drift_m_per_s = kTable1DriftMPerS;
+  o.sample_rate_hz = kTable1SampleRateHz;
+  o.quantum = o.units == "volt" ? kTable1QuantumV : 0.0;
+}
+
 void apply_table1_run(int run, SynthOptions& o) {
   struct Row {
     double depth, sensor, f;
@@ -177,11 +185,8 @@ void apply_table1_run(int run, SynthOptions& o) {
   o.reflection_coefficient = kTable1Reflection;
   o.reflection_phase_rad = kTable1ReflectionPhase;
   o.second_harmonic = kTable1SecondHarmonic;
-  o.noise_m = kTable1NoiseM;
-  o.drift_m_per_s = kTable1DriftMPerS;
-  o.quantum = kTable1QuantumV;
+  apply_tank_sensors(o);
   o.duration_s = 120.0;
-  o.sample_rate_hz = 50.0;
   o.ramp_s = 10.0;
   o.seed = std::uint64_t(run);
 }

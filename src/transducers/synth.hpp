@@ -49,6 +49,10 @@ struct SynthOptions {
   double barrier_x_m = 15.0;
 };
 
+/// The tank's sensors as the Table-1 preset models them: PX439 noise (0.3 mm of water), a
+/// slow drift, 50 Hz sampling and, when o.units is volt, a 16-bit ADC over +-10 V.
+void apply_tank_sensors(SynthOptions& o);
+
 /// Sets Table 1 (PHYSICS.md) values of run 1..8 on `o`: depth, transducer depth, frequency,
 /// paddle stroke, an 8-sensor array from x = 12 m, 50 Hz for 120 s, volts, reflection 0.08,
 /// noise 0.3 mm, drift, 16-bit quantisation. Throws InputError for another run number.
