@@ -351,13 +351,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   th["fps"] = s.fps;
   th["frames"] = frames;
   th["t0_s"] = t0;
-  th["image"] = {{"width_px", s.width_px}, {"height_px", s.height_px}};
-  th["roll_deg"] = s.roll_deg;
-  th["keystone_per_px"] = s.keystone_per_px;
-  th["radial_k1"] = s.radial_k1;
-  th["noise_sd"] = s.noise_sd;
-  th["blur_px"] = s.blur_px;
-  th["floe_bgr"] = {s.floe_bgr[0], s.floe_bgr[1], s.floe_bgr[2]};
+  th.update(video::view_and_look_truth(s, s));
   th["glass_y_m"] = s.glass_y_m;
   th["seed"] = a.seed;
   th["notes"] = nlohmann::json::array(

@@ -132,13 +132,7 @@ nlohmann::json render_synthetic_video(const SynthVideoSpec& s, const std::string
   truth["fps"] = s.fps;
   truth["frames"] = frames;
   truth["t0_s"] = s.t0_s;
-  truth["image"] = {{"width_px", w}, {"height_px", hgt}};
-  truth["roll_deg"] = s.roll_deg;
-  truth["keystone_per_px"] = s.keystone_per_px;
-  truth["radial_k1"] = s.radial_k1;
-  truth["noise_sd"] = s.noise_sd;
-  truth["blur_px"] = s.blur_px;
-  truth["floe_bgr"] = {s.floe_bgr[0], s.floe_bgr[1], s.floe_bgr[2]};
+  truth.update(view_and_look_truth(s, s));
   truth["seed"] = s.seed;
   return truth;
 }

@@ -66,6 +66,16 @@ void validate_look(const SynthLook& s) {
   require(s.jpeg_quality >= 10 && s.jpeg_quality <= 100, "--quality", "expected 10..100");
 }
 
+nlohmann::json view_and_look_truth(const SynthView& view, const SynthLook& look) {
+  return {{"image", {{"width_px", view.width_px}, {"height_px", view.height_px}}},
+          {"roll_deg", view.roll_deg},
+          {"keystone_per_px", view.keystone_per_px},
+          {"radial_k1", view.radial_k1},
+          {"noise_sd", look.noise_sd},
+          {"blur_px", look.blur_px},
+          {"floe_bgr", {look.floe_bgr[0], look.floe_bgr[1], look.floe_bgr[2]}}};
+}
+
 CameraModel synth_camera(const SynthView& s) {
   CameraModel c;
   c.image_width = s.width_px;

@@ -4,6 +4,7 @@
 // water (tint, haze, meniscus), the back wall, the barrier comb, the lighting gradient, ice
 // seen in air or through water, bubbles, blur, noise and the MJPG writer (atomic).
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -45,6 +46,10 @@ struct SynthLook {
 /// Validates view and look (InputError naming the option).
 void validate_view(const SynthView& view);
 void validate_look(const SynthLook& look);
+
+/// The view and look a video was rendered with, as recorded in truth.json: image size, roll,
+/// keystone, k1, noise, blur and floe colour.
+nlohmann::json view_and_look_truth(const SynthView& view, const SynthLook& look);
 
 /// The camera model (ideal pinhole + k1, window homography) of a view.
 CameraModel synth_camera(const SynthView& view);
