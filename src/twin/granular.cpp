@@ -370,27 +370,26 @@ void GranularSystem::step() {
   const std::size_t n = p_.size();
   const double dtf = 0.5 * dt_, dtfm = dtf / mass_;
   const double dtirot = dtf / (kInertiaFactor * radius_ * radius_ * mass_);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Half a step of velocity and spin from the current forces (velocity Verlet's kick).
+  const auto half_kick = [&](std::size_t i) {
     p_.s[i].vx += dtfm * p_.f[i].fx;
     p_.s[i].vy += dtfm * p_.f[i].fy;
     p_.s[i].vz += dtfm * p_.f[i].fz;
-    p_.s[i].x += dt_ * p_.s[i].vx;
-    p_.s[i].y += dt_ * p_.s[i].vy;
-    p_.s[i].z += dt_ * p_.s[i].vz;
     p_.s[i].wx += dtirot * p_.f[i].tx;
     p_.s[i].wy += dtirot * p_.f[i].ty;
     p_.s[i].wz += dtirot * p_.f[i].tz;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    half_kick(i);
+    p_.s[i].x += dt_ * p_.s[i].vx;
+    p_.s[i].y += dt_ * p_.s[i].vy;
+    p_.s[i].z += dt_ * p_.s[i].vz;
   }
   if (needs_rebuild()) rebuild();
   compute_forces<true>();
   double check = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    p_.s[i].vx += dtfm * p_.f[i].fx;
-    p_.s[i].vy += dtfm * p_.f[i].fy;
-    p_.s[i].vz += dtfm * p_.f[i].fz;
-    p_.s[i].wx += dtirot * p_.f[i].tx;
-    p_.s[i].wy += dtirot * p_.f[i].ty;
-    p_.s[i].wz += dtirot * p_.f[i].tz;
+    half_kick(i);
     check += p_.s[i].vx * p_.s[i].vx + p_.s[i].vy * p_.s[i].vy + p_.s[i].vz * p_.s[i].vz;
   }
   t_ += dt_;
