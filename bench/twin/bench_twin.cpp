@@ -19,22 +19,25 @@
 
 using namespace wavetank::twin;
 
-static void BM_ContactStacked(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kSquare, 0.05, 0.006);
+// Narrow phase of one pair: floe a at the origin, b at `position` turned by `turn`.
+static void contact_loop(benchmark::State& state, const Shape& s, const Eigen::Vector3d& position,
+                         const Eigen::AngleAxisd& turn = Eigen::AngleAxisd::Identity()) {
   const auto samples = core_boundary_samples(s, 16);
   Pose a, b;
-  b.x = Eigen::Vector3d(0.01, 0.005, 0.0059);
+  b.x = position;
+  b.r = turn.toRotationMatrix();
   for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+}
+
+static void BM_ContactStacked(benchmark::State& state) {
+  contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),
+               Eigen::Vector3d(0.01, 0.005, 0.0059));
 }
 BENCHMARK(BM_ContactStacked);
 
 static void BM_ContactRimToRim(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const auto samples = core_boundary_samples(s, 16);
-  Pose a, b;
-  b.x = Eigen::Vector3d(0.99, 0.1, 0.02);
-  b.r = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+  contact_loop(state, Shape::make(ShapeKind::kDisc, 1.0, 0.167), Eigen::Vector3d(0.99, 0.1, 0.02),
+               Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()));
 }
 BENCHMARK(BM_ContactRimToRim);
 
@@ -77,30 +80,19 @@ BENCHMARK(BM_TankStep)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
 // integrator, broad phase, and the granular engine of the LAMMPS peer benchmark.
 
 static void BM_ContactSpheres(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kSphere, 1.0, 1.0);
-  const auto samples = core_boundary_samples(s, 16);
-  Pose a, b;
-  b.x = Eigen::Vector3d(0.95, 0.1, 0.05);
-  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+  contact_loop(state, Shape::make(ShapeKind::kSphere, 1.0, 1.0), Eigen::Vector3d(0.95, 0.1, 0.05));
 }
 BENCHMARK(BM_ContactSpheres);
 
 static void BM_ContactDiscsStacked(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const auto samples = core_boundary_samples(s, 16);
-  Pose a, b;
-  b.x = Eigen::Vector3d(0.3, 0.1, 0.16);
-  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+  contact_loop(state, Shape::make(ShapeKind::kDisc, 1.0, 0.167), Eigen::Vector3d(0.3, 0.1, 0.16));
 }
 BENCHMARK(BM_ContactDiscsStacked);
 
 static void BM_ContactSquaresEdge(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kSquare, 0.05, 0.006);
-  const auto samples = core_boundary_samples(s, 16);
-  Pose a, b;
-  b.x = Eigen::Vector3d(0.0495, 0.01, 0.001);
-  b.r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  for (auto _ : state) benchmark::DoNotOptimize(contact_between(s, samples, a, b));
+  contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),
+               Eigen::Vector3d(0.0495, 0.01, 0.001),
+               Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
 }
 BENCHMARK(BM_ContactSquaresEdge);
 
