@@ -153,6 +153,7 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   const double f_coarse = coarse_peak_frequency_hz(rec.head_m[loudest], rec.dt_s);
   SteadyWindow window;
   std::string window_source = "steady_envelope";
+  json window_end = nullptr;  // why the automatic window ends (null for a given window)
   auto user_window = options.window_s ? options.window_s : spec.window_s;
   if (user_window) {
     window_source = options.window_s ? "option" : "run_file";
@@ -169,11 +170,20 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
         std::min(n, std::size_t(std::floor((t1 - rec.time_s.front()) / rec.dt_s + 1e-9)) + 1);
   } else {
     ChannelViews live_channels;
+    std::vector<std::size_t> live_index;
     for (std::size_t c = 0; c < nch; ++c) {
-      if (live[c]) live_channels.emplace_back(rec.head_m[c]);
+      if (live[c]) live_channels.emplace_back(rec.head_m[c]), live_index.push_back(c);
     }
     window = find_steady_window(live_channels, rec.dt_s, f_coarse, options.steady_tolerance,
                                 std::size_t(options.min_steady_periods));
+    window_end = window_end_name(window.end_reason);
+    if (window.end_reason == WindowEnd::pattern_change) {
+      warnings.push_back("steady window ends before " + fmt(rec.time_s[window.change]) +
+                         " s: the wave pattern across the channels changed there (channel " +
+                         rec.names[live_index[window.end_channel]] + " by " +
+                         fmt(100 * window.end_change, 3) +
+                         " %; a reflection arriving?), the rest of the record is not analysed");
+    }
     if (!window.found) {
       window_source = "whole_record";
       warnings.push_back("no steady wave envelope for " +
@@ -519,6 +529,7 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   out["window_s"] = {rec.time_s[window.begin], rec.time_s[window.end - 1] + rec.dt_s};
   out["window_periods"] = double(nwin) * rec.dt_s * f0;
   out["window_source"] = window_source;
+  out["window_end_reason"] = window_end;
   out["sample_interval_s"] = rec.dt_s;
   out["channels"] = channels;
   out["harmonics"] = harm;

@@ -167,50 +167,243 @@ double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s) {
   return (double(peak) + offset) / (double(segment) * dt_s);
 }
 
+namespace {
+
+// Blocks of the steady-window test: whole periods, and at least this many samples so that
+// each block's two-term fit averages some noise (at 1.85 Hz sampling of a 0.86 Hz wave a
+// block is 8 periods, at 50 Hz one period).
+constexpr std::size_t kMinBlockSamples = 16;
+// A block differs from the reference only beyond kChangeSigma times its noise sd as well as
+// the tolerance: white noise alone exceeds 4 sd of a complex amplitude with probability
+// exp(-16) per block and channel, so noisy records do not end their window early.
+constexpr double kChangeSigma = 4.0;
+// A channel weaker than 10 % of the array's RMS amplitude (near a node) is judged against
+// 10 % of the RMS: its relative change is meaningless as its amplitude goes to zero.
+constexpr double kNodeFloor = 0.1;
+// A change must last this many blocks to end the window: a reflection arriving or the
+// ramp-down persists, a glitch does not.
+constexpr std::size_t kPersistBlocks = 3;
+// Blocks weaker than half the strongest (RMS over channels) cannot start a window: the
+// still water before the paddle starts is steady too, but carries no wave.
+constexpr double kStrongFraction = 0.5;
+
+// Per block and channel: the complex amplitude at the trial frequency (least squares of
+// x = Re(a e^{-i omega t}) over the block), and per channel the noise sd of one block's a.
+struct BlockAmplitudes {
+  std::size_t blocks = 0, nch = 0, block = 0;
+  std::vector<cplx> z;        // [b * nch + c]
+  std::vector<double> sd;     // [c]: sqrt(E|delta a|^2) from the median residual
+  std::vector<double> power;  // [b]: sum over channels of |a|^2
+  const cplx* at(std::size_t b) const { return &z[b * nch]; }
+};
+
+BlockAmplitudes block_amplitudes(const ChannelViews& channels, double dt_s, double frequency_hz,
+                                 std::size_t block) {
+  BlockAmplitudes out;
+  out.nch = channels.size();
+  out.block = block;
+  out.blocks = channels.front().size() / block;
+  const std::size_t nch = out.nch;
+  out.z.assign(out.blocks * nch, cplx(0.0, 0.0));
+  out.power.assign(out.blocks, 0.0);
+  std::vector<double> variance(out.blocks * nch);  // [c * blocks + b]
+  std::vector<double> sxc(nch), sxs(nch), sxx(nch);
+  const double omega = 2.0 * kPi * frequency_hz;
+  const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
+  for (std::size_t b = 0; b < out.blocks; ++b) {
+    std::fill(sxc.begin(), sxc.end(), 0.0);
+    std::fill(sxs.begin(), sxs.end(), 0.0);
+    std::fill(sxx.begin(), sxx.end(), 0.0);
+    double scc = 0.0, sss = 0.0, scs = 0.0;
+    const std::size_t i0 = b * block;
+    // cos and sin of omega t: exact at the block start, then rotated sample by sample.
+    double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
+    for (std::size_t i = i0; i < i0 + block; ++i) {
+      scc += c * c, sss += s * s, scs += c * s;
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        const double x = channels[ch][i];
+        sxc[ch] += x * c, sxs[ch] += x * s, sxx[ch] += x * x;
+      }
+      const double cn = c * rc - s * rs;
+      s = s * rc + c * rs;
+      c = cn;
+    }
+    const double det = scc * sss - scs * scs;
+    if (!(det > 0.0)) throw NumericalError("steady window: singular block fit", "");
+    const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
+    for (std::size_t ch = 0; ch < nch; ++ch) {
+      // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
+      const double p = (sss * sxc[ch] - scs * sxs[ch]) / det;
+      const double q = (scc * sxs[ch] - scs * sxc[ch]) / det;
+      out.z[b * nch + ch] = {p, q};
+      out.power[b] += p * p + q * q;
+      const double residual = std::max(0.0, sxx[ch] - p * sxc[ch] - q * sxs[ch]);
+      variance[ch * out.blocks + b] =
+          residual / double(std::max<std::size_t>(1, block - 2)) * trace;
+    }
+  }
+  out.sd.resize(nch);
+  for (std::size_t ch = 0; ch < nch; ++ch) {
+    auto first = variance.begin() + long(ch * out.blocks), last = first + long(out.blocks);
+    std::nth_element(first, first + long(out.blocks / 2), last);
+    out.sd[ch] = std::sqrt(*(first + long(out.blocks / 2)));
+  }
+  return out;
+}
+
+// The steady pattern of complex amplitudes across channels that blocks are compared with.
+struct Reference {
+  std::vector<cplx> r;        // [c]
+  std::vector<double> scale;  // [c]: |r| floored at kNodeFloor of the RMS, for relative changes
+  std::vector<double> noise;  // [c]: kChangeSigma noise sd of one block's amplitude
+  double tolerance = 0.0;
+  // The largest |aligned a - s r| still counted as steady, for a reference scaled by s.
+  double limit(std::size_t c, double s = 1.0) const {
+    return std::max(tolerance * s * scale[c], noise[c]);
+  }
+};
+
+// The common phase of block z against r (the coarse frequency's error turns every channel
+// alike): e^{-i theta} with theta = arg(r^H z).
+cplx common_phase(const cplx* z, const std::vector<cplx>& r) {
+  cplx s(0.0, 0.0);
+  for (std::size_t c = 0; c < r.size(); ++c) s += std::conj(r[c]) * z[c];
+  const double m = std::abs(s);
+  return m > 0.0 ? std::conj(s) / m : cplx(1.0, 0.0);
+}
+
+Reference make_reference(const BlockAmplitudes& a, std::size_t b0, std::size_t b1,
+                         double tolerance) {
+  Reference ref;
+  ref.r.assign(a.at(b0), a.at(b0) + a.nch);
+  for (int pass = 0; pass < 2; ++pass) {  // align to the first block, then to the mean
+    std::vector<cplx> mean(a.nch, cplx(0.0, 0.0));
+    for (std::size_t b = b0; b < b1; ++b) {
+      const cplx turn = common_phase(a.at(b), ref.r);
+      for (std::size_t c = 0; c < a.nch; ++c) mean[c] += a.at(b)[c] * turn / double(b1 - b0);
+    }
+    ref.r = mean;
+  }
+  double ms = 0.0;
+  for (const cplx& v : ref.r) ms += std::norm(v) / double(a.nch);
+  const double floor = kNodeFloor * std::sqrt(ms);
+  for (std::size_t c = 0; c < a.nch; ++c) {
+    ref.scale.push_back(std::max(std::abs(ref.r[c]), floor));
+    ref.noise.push_back(kChangeSigma * a.sd[c]);
+  }
+  ref.tolerance = tolerance;
+  return ref;
+}
+
+bool steady(const BlockAmplitudes& a, std::size_t b, const Reference& ref) {
+  const cplx turn = common_phase(a.at(b), ref.r);
+  for (std::size_t c = 0; c < a.nch; ++c) {
+    if (std::abs(a.at(b)[c] * turn - ref.r[c]) > ref.limit(c)) return false;
+  }
+  return true;
+}
+
+// The first block at or after `from` that starts kPersistBlocks unsteady blocks (fewer at the
+// record's end), or a.blocks if there is none.
+std::size_t first_change(const BlockAmplitudes& a, std::size_t from, const Reference& ref) {
+  std::size_t run = 0;
+  for (std::size_t b = from; b < a.blocks; ++b) {
+    run = steady(a, b, ref) ? 0 : run + 1;
+    if (run == kPersistBlocks) return b + 1 - run;
+  }
+  return run > 0 ? a.blocks - run : a.blocks;
+}
+
+// Why the window ends at block e: the blocks after the change compared with the reference,
+// first for a common change of scale (every channel alike), then for what is left.
+void classify_end(const BlockAmplitudes& a, std::size_t e, const Reference& ref, SteadyWindow& w) {
+  if (e >= a.blocks) {
+    w.end_reason = WindowEnd::record_end;
+    return;
+  }
+  w.change = e * a.block;
+  const std::size_t b = std::min(a.blocks, e + kPersistBlocks) - 1;  // well past the change
+  const cplx turn = common_phase(a.at(b), ref.r);
+  cplx num(0.0, 0.0);
+  double den = 0.0;
+  for (std::size_t c = 0; c < a.nch; ++c) {
+    num += std::conj(ref.r[c]) * a.at(b)[c] * turn;
+    den += std::norm(ref.r[c]);
+  }
+  const double rho = den > 0.0 ? num.real() / den : 0.0;
+  w.end_reason = WindowEnd::amplitude_change;
+  w.end_change = rho - 1.0;
+  if (!(rho > 0.0)) return;
+  double worst = 1.0;
+  for (std::size_t c = 0; c < a.nch; ++c) {
+    const double miss = std::abs(a.at(b)[c] * turn - rho * ref.r[c]);
+    const double limit = ref.limit(c, rho);
+    if (miss > worst * limit) {
+      worst = miss / limit;
+      w.end_reason = WindowEnd::pattern_change;
+      w.end_channel = c;
+      w.end_change = miss / (rho * ref.scale[c]);
+    }
+  }
+}
+
+}  // namespace
+
+const char* window_end_name(WindowEnd reason) {
+  switch (reason) {
+    case WindowEnd::record_end:
+      return "record_end";
+    case WindowEnd::amplitude_change:
+      return "amplitude_change";
+    case WindowEnd::pattern_change:
+      return "pattern_change";
+    case WindowEnd::not_found:
+      break;
+  }
+  return "not_found";
+}
+
 SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
                                 double tolerance, std::size_t min_periods) {
   const std::size_t n = channels.front().size();
+  const double period_samples = 1.0 / (frequency_hz * dt_s);
+  const double block_periods = std::ceil(double(kMinBlockSamples) / period_samples);
   const std::size_t block =
-      std::max<std::size_t>(2, std::size_t(std::lround(1.0 / (frequency_hz * dt_s))));
-  const std::size_t blocks = n / block;
+      std::max<std::size_t>(2, std::size_t(std::lround(block_periods * period_samples)));
+  const std::size_t need =
+      std::max<std::size_t>(1, std::size_t(std::ceil(double(min_periods) / block_periods))) + 2;
   SteadyWindow whole{0, n, false};
-  if (blocks < min_periods + 2) return whole;
-  std::vector<double> envelope(blocks, 0.0);
-  for (const auto x : channels) {
-    std::vector<double> rms(blocks, 0.0);
-    double top = 0.0;
-    for (std::size_t b = 0; b < blocks; ++b) {
-      double s = 0.0;
-      for (std::size_t i = b * block; i < (b + 1) * block; ++i) s += x[i] * x[i];
-      rms[b] = std::sqrt(s / double(block));
-      top = std::max(top, rms[b]);
-    }
-    if (top > 0.0) {
-      for (std::size_t b = 0; b < blocks; ++b)
-        envelope[b] += rms[b] / top / double(channels.size());
-    }
-  }
-  const double top = *std::max_element(envelope.begin(), envelope.end());
-  std::vector<double> strong;
-  for (double e : envelope) {
-    if (e > 0.5 * top) strong.push_back(e);
-  }
-  std::nth_element(strong.begin(), strong.begin() + strong.size() / 2, strong.end());
-  const double level = strong[strong.size() / 2];
-  std::size_t best_begin = 0, best_len = 0;
-  for (std::size_t b = 0; b < blocks;) {
-    if (std::abs(envelope[b] - level) > tolerance * level) {
-      ++b;
+  whole.end_reason = WindowEnd::not_found;
+  if (n / block < need) return whole;
+  const BlockAmplitudes a = block_amplitudes(channels, dt_s, frequency_hz, block);
+  const double strong =
+      kStrongFraction * kStrongFraction * *std::max_element(a.power.begin(), a.power.end());
+  for (std::size_t s = 0; s + need <= a.blocks; ++s) {
+    // The first `need` blocks that are strong and steady about their own mean start the window.
+    std::size_t weak = s;
+    while (weak < s + need && a.power[weak] >= strong) ++weak;
+    if (weak < s + need) {
+      s = weak;  // no start before the weak block
       continue;
     }
-    std::size_t e = b;
-    while (e < blocks && std::abs(envelope[e] - level) <= tolerance * level) ++e;
-    if (e - b > best_len) best_len = e - b, best_begin = b;
-    b = e;
+    Reference ref = make_reference(a, s, s + need, tolerance);
+    bool ok = true;
+    for (std::size_t b = s; b < s + need && ok; ++b) ok = steady(a, b, ref);
+    if (!ok) continue;
+    std::size_t e = first_change(a, s, ref);
+    // Once more against the mean of the whole stretch: the first blocks may lie on the ramp's
+    // tail, a few per cent below the steady level.
+    const Reference refined = make_reference(a, s, e, tolerance);
+    std::size_t s1 = s;
+    while (s1 < e && !steady(a, s1, refined)) ++s1;
+    const std::size_t e1 = first_change(a, s1, refined);
+    if (e1 >= s1 + need) s = s1, e = e1, ref = refined;
+    // Drop one block at each end: the amplitude there is only just inside the tolerance.
+    SteadyWindow w{(s + 1) * block, (e - 1) * block, true};
+    classify_end(a, e, ref, w);
+    return w;
   }
-  if (best_len < min_periods + 2) return whole;
-  // Drop one period at each end: the envelope there is only just inside the tolerance.
-  return {(best_begin + 1) * block, (best_begin + best_len - 1) * block, true};
+  return whole;
 }
 
 SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz) {

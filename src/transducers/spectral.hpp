@@ -54,14 +54,40 @@ std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::si
 /// log-power of the peak bin and its neighbours.
 double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s);
 
+/// Why an automatic steady window ends where it does.
+enum class WindowEnd {
+  record_end,        // steady up to the record's last block
+  amplitude_change,  // every channel changed alike: the paddle's ramp-down, a new stroke
+  pattern_change,    // the channels changed relative to each other: a reflection arriving
+  not_found,         // no steady part long enough: the whole record (found = false)
+};
+
+/// The JSON name of a WindowEnd ("record_end", "amplitude_change", ...).
+const char* window_end_name(WindowEnd reason);
+
 struct SteadyWindow {
   std::size_t begin = 0;  // first sample
   std::size_t end = 0;    // one past the last sample
   bool found = true;      // false: no steady part long enough, a fallback was used
+  WindowEnd end_reason = WindowEnd::record_end;
+  std::size_t change = 0;  // a change: the first sample of the block where it was seen
+  std::size_t end_channel =
+      0;                    // pattern_change: the channel (index into the views) that moved most
+  double end_change = 0.0;  // amplitude_change: relative change of the common scale;
+                            // pattern_change: that channel's relative change beyond it
 };
 
-/// The longest stretch where the one-period RMS envelope (averaged over channels, each
-/// normalised) stays within `tolerance` of its typical level, less one period at each end.
+/// The first steady stretch of the record. Each block of whole periods (one period, or more
+/// for at least 16 samples) gets a complex amplitude per channel (two-term least squares at
+/// frequency_hz). A block is steady when, after removing its common phase (the coarse
+/// frequency's error turns all channels alike), every channel's amplitude lies within
+/// `tolerance` (relative; channels below 10 % of the array RMS count as 10 %) and 4 noise sd
+/// of a reference pattern. The window starts at the first min_periods (+2) strong blocks that
+/// are steady about their own mean and ends where kPersistBlocks (3) blocks in a row are not;
+/// the reference is then refined to the mean of the whole stretch and the ends found again.
+/// So the paddle's ramp-up, the ramp-down and a later change of the standing pattern across
+/// the channels (a reflection arriving) all end it, even when, averaged over the channels, the
+/// envelope hardly changes. One block is dropped at each end.
 SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
                                 double tolerance, std::size_t min_periods);
 

@@ -12,5 +12,5 @@ wavetank_add_test(test_transducers_cli
 # Quality flags (clipping, aliasing) and the steady window on edited synthetic records.
 wavetank_add_test(test_waves_flags
   SOURCES test_waves_flags.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS wavetank_transducers nlohmann_json::nlohmann_json
   LABELS e2e)
