@@ -1,5 +1,5 @@
 // Kernels of `wavetank waves` on an 8-channel, 100 Hz record (Table-1 run 5 wave): CSV
-// parsing, calibration load, frequency refinement, harmonic fit, array k fit,
+// parsing, calibration load, steady window, frequency refinement, harmonic fit, array k fit,
 // pressure -> surface, and the whole analysis. Records are synthesized once per length.
 #include <benchmark/benchmark.h>
 
@@ -59,6 +59,12 @@ void BM_RefineFrequency(benchmark::State& state) {
     benchmark::DoNotOptimize(refine_frequency_hz(views, rec.time_s, begin, end, 0.8601));
 }
 
+void BM_SteadyWindow(benchmark::State& state) {
+  const Records rec = load_records(read_run(run_dir(int(state.range(0)))), 0.1);
+  ChannelViews views(rec.head_m.begin(), rec.head_m.end());
+  for (auto _ : state) benchmark::DoNotOptimize(find_steady_window(views, rec.dt_s, 0.86, 0.1, 8));
+}
+
 void BM_FitHarmonics(benchmark::State& state) {
   const Records rec = load_records(read_run(run_dir(int(state.range(0)))), 0.1);
   ChannelViews views(rec.head_m.begin(), rec.head_m.end());
@@ -96,6 +102,7 @@ void BM_AnalyzeRun(benchmark::State& state) {
 BENCHMARK(BM_ParseCsv)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LoadRecords)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RefineFrequency)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SteadyWindow)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FitHarmonics)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ArrayFit)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PressureToElevation)->Arg(120)->Arg(3600)->Unit(benchmark::kMillisecond);

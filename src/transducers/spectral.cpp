@@ -183,9 +183,12 @@ constexpr double kNodeFloor = 0.1;
 // A change must last this many blocks to end the window: a reflection arriving or the
 // ramp-down persists, a glitch does not.
 constexpr std::size_t kPersistBlocks = 3;
-// Blocks weaker than half the strongest (RMS over channels) cannot start a window: the
-// still water before the paddle starts is steady too, but carries no wave.
+// Blocks weaker than half the strongest (RMS over channels, held for kPersistBlocks blocks)
+// cannot start a window: the still water before the paddle starts is steady too, but carries
+// no wave.
 constexpr double kStrongFraction = 0.5;
+// Partial sums per block fit (see block_amplitudes).
+constexpr std::size_t kLanes = 4;
 
 // Per block and channel: the complex amplitude at the trial frequency (least squares of
 // x = Re(a e^{-i omega t}) over the block), and per channel the noise sd of one block's a.
@@ -207,26 +210,40 @@ BlockAmplitudes block_amplitudes(const ChannelViews& channels, double dt_s, doub
   out.z.assign(out.blocks * nch, cplx(0.0, 0.0));
   out.power.assign(out.blocks, 0.0);
   std::vector<double> variance(out.blocks * nch);  // [c * blocks + b]
+  std::vector<double> cosine(block), sine(block);
   std::vector<double> sxc(nch), sxs(nch), sxx(nch);
   const double omega = 2.0 * kPi * frequency_hz;
   const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
   for (std::size_t b = 0; b < out.blocks; ++b) {
-    std::fill(sxc.begin(), sxc.end(), 0.0);
-    std::fill(sxs.begin(), sxs.end(), 0.0);
-    std::fill(sxx.begin(), sxx.end(), 0.0);
-    double scc = 0.0, sss = 0.0, scs = 0.0;
     const std::size_t i0 = b * block;
     // cos and sin of omega t: exact at the block start, then rotated sample by sample.
     double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
-    for (std::size_t i = i0; i < i0 + block; ++i) {
+    double scc = 0.0, sss = 0.0, scs = 0.0;
+    for (std::size_t j = 0; j < block; ++j) {
+      cosine[j] = c, sine[j] = s;
       scc += c * c, sss += s * s, scs += c * s;
-      for (std::size_t ch = 0; ch < nch; ++ch) {
-        const double x = channels[ch][i];
-        sxc[ch] += x * c, sxs[ch] += x * s, sxx[ch] += x * x;
-      }
       const double cn = c * rc - s * rs;
       s = s * rc + c * rs;
       c = cn;
+    }
+    for (std::size_t ch = 0; ch < nch; ++ch) {
+      // Four interleaved partial sums of each: one chain of additions would wait on the
+      // adder's latency at every sample.
+      const double* x = channels[ch].data() + i0;
+      double xc[kLanes] = {}, xs[kLanes] = {}, xx[kLanes] = {};
+      std::size_t j = 0;
+      for (; j + kLanes <= block; j += kLanes) {
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          xc[l] += x[j + l] * cosine[j + l];
+          xs[l] += x[j + l] * sine[j + l];
+          xx[l] += x[j + l] * x[j + l];
+        }
+      }
+      for (; j < block; ++j)
+        xc[0] += x[j] * cosine[j], xs[0] += x[j] * sine[j], xx[0] += x[j] * x[j];
+      sxc[ch] = (xc[0] + xc[1]) + (xc[2] + xc[3]);
+      sxs[ch] = (xs[0] + xs[1]) + (xs[2] + xs[3]);
+      sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
     }
     const double det = scc * sss - scs * scs;
     if (!(det > 0.0)) throw NumericalError("steady window: singular block fit", "");
@@ -257,32 +274,53 @@ struct Reference {
   std::vector<double> scale;  // [c]: |r| floored at kNodeFloor of the RMS, for relative changes
   std::vector<double> noise;  // [c]: kChangeSigma noise sd of one block's amplitude
   double tolerance = 0.0;
+  std::vector<double> limit2;  // [c]: limit(c) squared
   // The largest |aligned a - s r| still counted as steady, for a reference scaled by s.
   double limit(std::size_t c, double s = 1.0) const {
     return std::max(tolerance * s * scale[c], noise[c]);
   }
 };
 
+// (a conj(b)) and (a b) written out: std::complex's operator* checks for infinities through
+// a library call, which dominated the search loops.
+cplx times(cplx a, cplx b) {
+  return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+
 // The common phase of block z against r (the coarse frequency's error turns every channel
 // alike): e^{-i theta} with theta = arg(r^H z).
 cplx common_phase(const cplx* z, const std::vector<cplx>& r) {
-  cplx s(0.0, 0.0);
-  for (std::size_t c = 0; c < r.size(); ++c) s += std::conj(r[c]) * z[c];
-  const double m = std::abs(s);
-  return m > 0.0 ? std::conj(s) / m : cplx(1.0, 0.0);
+  double re = 0.0, im = 0.0;
+  for (std::size_t c = 0; c < r.size(); ++c) {
+    re += r[c].real() * z[c].real() + r[c].imag() * z[c].imag();
+    im += r[c].real() * z[c].imag() - r[c].imag() * z[c].real();
+  }
+  const double m = std::sqrt(re * re + im * im);
+  return m > 0.0 ? cplx(re / m, -im / m) : cplx(1.0, 0.0);
 }
 
 Reference make_reference(const BlockAmplitudes& a, std::size_t b0, std::size_t b1,
                          double tolerance) {
   Reference ref;
   ref.r.assign(a.at(b0), a.at(b0) + a.nch);
-  for (int pass = 0; pass < 2; ++pass) {  // align to the first block, then to the mean
-    std::vector<cplx> mean(a.nch, cplx(0.0, 0.0));
+  // Aligned to the first block, then to that median: the component-wise median of the aligned
+  // blocks (a glitch or the ramp's tail in a few blocks does not move it).
+  const std::size_t count = b1 - b0;
+  std::vector<double> re(count * a.nch), im(count * a.nch);  // [c * count + b - b0]
+  for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t b = b0; b < b1; ++b) {
       const cplx turn = common_phase(a.at(b), ref.r);
-      for (std::size_t c = 0; c < a.nch; ++c) mean[c] += a.at(b)[c] * turn / double(b1 - b0);
+      for (std::size_t c = 0; c < a.nch; ++c) {
+        const cplx v = times(a.at(b)[c], turn);
+        re[c * count + b - b0] = v.real(), im[c * count + b - b0] = v.imag();
+      }
     }
-    ref.r = mean;
+    for (std::size_t c = 0; c < a.nch; ++c) {
+      const auto from = long(c * count), mid = from + long(count / 2), to = from + long(count);
+      std::nth_element(re.begin() + from, re.begin() + mid, re.begin() + to);
+      std::nth_element(im.begin() + from, im.begin() + mid, im.begin() + to);
+      ref.r[c] = {re[std::size_t(mid)], im[std::size_t(mid)]};
+    }
   }
   double ms = 0.0;
   for (const cplx& v : ref.r) ms += std::norm(v) / double(a.nch);
@@ -292,13 +330,14 @@ Reference make_reference(const BlockAmplitudes& a, std::size_t b0, std::size_t b
     ref.noise.push_back(kChangeSigma * a.sd[c]);
   }
   ref.tolerance = tolerance;
+  for (std::size_t c = 0; c < a.nch; ++c) ref.limit2.push_back(ref.limit(c) * ref.limit(c));
   return ref;
 }
 
 bool steady(const BlockAmplitudes& a, std::size_t b, const Reference& ref) {
   const cplx turn = common_phase(a.at(b), ref.r);
   for (std::size_t c = 0; c < a.nch; ++c) {
-    if (std::abs(a.at(b)[c] * turn - ref.r[c]) > ref.limit(c)) return false;
+    if (std::norm(times(a.at(b)[c], turn) - ref.r[c]) > ref.limit2[c]) return false;
   }
   return true;
 }
@@ -376,8 +415,13 @@ SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, doubl
   whole.end_reason = WindowEnd::not_found;
   if (n / block < need) return whole;
   const BlockAmplitudes a = block_amplitudes(channels, dt_s, frequency_hz, block);
-  const double strong =
-      kStrongFraction * kStrongFraction * *std::max_element(a.power.begin(), a.power.end());
+  // The strongest level held for kPersistBlocks blocks (a glitch does not set it).
+  double held = 0.0;
+  for (std::size_t b = 0; b + kPersistBlocks <= a.blocks; ++b) {
+    held = std::max(held, *std::min_element(a.power.begin() + long(b),
+                                            a.power.begin() + long(b + kPersistBlocks)));
+  }
+  const double strong = kStrongFraction * kStrongFraction * held;
   for (std::size_t s = 0; s + need <= a.blocks; ++s) {
     // The first `need` blocks that are strong and steady about their own mean start the window.
     std::size_t weak = s;

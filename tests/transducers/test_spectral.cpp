@@ -1,6 +1,7 @@
 // Steps 2-4: FFT grid, steady window, frequency refinement, harmonic fit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -127,6 +128,110 @@ TEST(Spectral, SteadyWindowExcludesRamps) {
   SteadyWindow trimmed = trim_to_periods(w, dt, f);
   const double periods = double(trimmed.end - trimmed.begin) * dt * f;
   EXPECT_NEAR(periods, std::round(periods), 0.5 * dt * f);  // whole periods to one sample
+}
+
+namespace {
+// A partial standing wave on `x_m` (k 3.2 rad/m, f 0.86 Hz, 50 Hz, 300 s, 10 s half-cosine
+// ramps): incident amplitude 1, a reflection `late_kr` from `arrival_s` on (`early_kr`
+// before), white noise for the given SNR (dB) of the incident wave, seed fixed.
+struct Tank {
+  double dt = 0.02, f = 0.86, k = 3.2, ramp = 10.0, duration = 300.0;
+  std::vector<double> x_m = {12, 12.2, 12.4, 12.6, 12.8, 13, 13.2, 13.4};
+  double early_kr = 0.0, late_kr = 0.0, arrival_s = 1e9, snr_db = 20.0;
+  std::vector<std::vector<double>> records() const {
+    const std::size_t n = std::size_t(duration / dt) + 1;
+    const double sigma = std::sqrt(0.5 * std::pow(10.0, -snr_db / 10.0));
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> noise(0.0, sigma);
+    std::vector<std::vector<double>> ch(x_m.size(), std::vector<double>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = double(i) * dt;
+      const double up = std::clamp(t / ramp, 0.0, 1.0),
+                   down = std::clamp((duration - t) / ramp, 0.0, 1.0);
+      const double g = 0.25 * (1 - std::cos(kPi * up)) * (1 - std::cos(kPi * down));
+      const double kr = t >= arrival_s ? late_kr : early_kr;
+      for (std::size_t c = 0; c < x_m.size(); ++c) {
+        const double w = 2 * kPi * f * t;
+        ch[c][i] =
+            g * (std::cos(k * x_m[c] - w) + kr * std::cos(-k * x_m[c] - w + 0.7)) + noise(rng);
+      }
+    }
+    return ch;
+  }
+  SteadyWindow window() const {
+    const auto ch = records();
+    return find_steady_window(ChannelViews(ch.begin(), ch.end()), dt, f, 0.1, 8);
+  }
+  double begin_s(const SteadyWindow& w) const { return double(w.begin) * dt; }
+  double end_s(const SteadyWindow& w) const { return double(w.end) * dt; }
+};
+}  // namespace
+
+// A reflection of 0.5 arriving at 150 s at SNR 20 dB: each channel's complex amplitude moves by
+// about 50 % (the channel-averaged envelope only a few per cent): the window ends at the
+// arrival, less the block it is seen in and the one dropped (at most 3 periods before it), and
+// the change is classified as a pattern change; the start is at the end of the ramp-up.
+TEST(Spectral, SteadyWindowEndsWhereAReflectionArrives) {
+  Tank tank;
+  tank.late_kr = 0.5, tank.arrival_s = 150.0;
+  const SteadyWindow w = tank.window();
+  ASSERT_TRUE(w.found);
+  const double period = 1.0 / tank.f;
+  EXPECT_LE(tank.end_s(w), 150.0);
+  EXPECT_GE(tank.end_s(w), 150.0 - 3 * period);
+  EXPECT_NEAR(double(w.change) * tank.dt, 150.0, period);
+  EXPECT_GT(tank.begin_s(w), 0.7 * tank.ramp);
+  EXPECT_LT(tank.begin_s(w), tank.ramp + period);
+  EXPECT_EQ(w.end_reason, WindowEnd::pattern_change);
+  EXPECT_GT(w.end_change, 0.3);  // the worst channel moves by ~0.5 / (1 - 0) of its amplitude
+  // A late reflection of 0.2 (twice the tolerance) is seen as well.
+  tank.late_kr = 0.2;
+  const SteadyWindow weak = tank.window();
+  EXPECT_LE(tank.end_s(weak), 150.0);
+  EXPECT_GE(tank.end_s(weak), 150.0 - 3 * period);
+  EXPECT_EQ(weak.end_reason, WindowEnd::pattern_change);
+}
+
+// The normal case: a reflection of 0.5 present from the start (nodes at half the incident
+// amplitude), SNR 20 dB, and also 10 dB (noise sd 0.22 of the amplitude): the window keeps the
+// whole steady part, 10-290 s, less the last 20 % of each ramp and a period at each end, and
+// ends at the ramp-down, which every channel shows alike.
+TEST(Spectral, SteadyWindowKeepsAStandingWaveWhole) {
+  for (const double snr : {20.0, 10.0}) {
+    Tank tank;
+    tank.early_kr = 0.5, tank.snr_db = snr;
+    const SteadyWindow w = tank.window();
+    ASSERT_TRUE(w.found) << snr;
+    const double period = 1.0 / tank.f;
+    EXPECT_GT(tank.begin_s(w), 0.7 * tank.ramp) << snr;
+    EXPECT_LT(tank.begin_s(w), tank.ramp + period) << snr;
+    EXPECT_GT(tank.end_s(w), tank.duration - tank.ramp - period) << snr;
+    EXPECT_LT(tank.end_s(w), tank.duration - 0.7 * tank.ramp) << snr;
+    EXPECT_EQ(w.end_reason, WindowEnd::amplitude_change) << snr;
+    EXPECT_LT(w.end_change, -0.1) << snr;  // the ramp-down: smaller, by more than the tolerance
+  }
+}
+
+// One sensor has no pattern, only its envelope: a step from 1 to 1.3 at 150 s ends the window
+// as an amplitude change of +30 %; a glitch (one period of double amplitude at 80 s) does not.
+TEST(Spectral, SteadyWindowOfOneChannelEndsAtAnEnvelopeStep) {
+  Tank tank;
+  tank.x_m = {12.0};
+  auto ch = tank.records();
+  const double period = 1.0 / tank.f;
+  for (std::size_t i = 0; i < ch[0].size(); ++i) {
+    const double t = double(i) * tank.dt;
+    if (t >= 150.0) ch[0][i] *= 1.3;
+    if (t >= 80.0 && t < 80.0 + period) ch[0][i] *= 2.0;
+  }
+  const SteadyWindow w =
+      find_steady_window(ChannelViews(ch.begin(), ch.end()), tank.dt, tank.f, 0.1, 8);
+  ASSERT_TRUE(w.found);
+  EXPECT_LT(tank.begin_s(w), tank.ramp + period);
+  EXPECT_LE(tank.end_s(w), 150.0);
+  EXPECT_GE(tank.end_s(w), 150.0 - 3 * period);
+  EXPECT_EQ(w.end_reason, WindowEnd::amplitude_change);
+  EXPECT_NEAR(w.end_change, 0.3, 0.03);  // 3 % is 2-3 sd of one block at 20 dB
 }
 
 TEST(Spectral, FftFriendlyLength) {
