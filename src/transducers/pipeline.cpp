@@ -181,8 +181,15 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
       warnings.push_back("steady window ends before " + fmt(rec.time_s[window.change]) +
                          " s: the wave pattern across the channels changed there (channel " +
                          rec.names[live_index[window.end_channel]] + " by " +
-                         fmt(100 * window.end_change, 3) +
-                         " %; a reflection arriving?), the rest of the record is not analysed");
+                         fmt(100 * window.end_change, 3) + " %; a reflection arriving?)");
+    }
+    if (window.next_end > window.next_begin) {
+      const double t0 = rec.time_s[window.next_begin], t1 = rec.time_s[window.next_end - 1];
+      warnings.push_back("the record is steady again from " + fmt(t0) + " to " + fmt(t1) +
+                         " s with a different wave (" + window_end_name(window.end_reason) +
+                         " at " + fmt(rec.time_s[window.change]) +
+                         " s): only the first steady stretch is analysed, --window " + fmt(t0) +
+                         ":" + fmt(t1) + " analyses that one");
     }
     if (!window.found) {
       window_source = "whole_record";

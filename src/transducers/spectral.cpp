@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "core/error.hpp"
@@ -402,6 +403,44 @@ const char* window_end_name(WindowEnd reason) {
   return "not_found";
 }
 
+namespace {
+
+// A steady stretch of blocks [begin, end) and the reference it was found against.
+struct Stretch {
+  std::size_t begin = 0, end = 0;
+  Reference ref;
+};
+
+// The first steady stretch starting at or after block `from`: the first `need` blocks that
+// are strong and steady about their own median start it, the first change ends it; then once
+// more against the median of the whole stretch (its first blocks may lie on the ramp's tail, a
+// few per cent below the steady level).
+std::optional<Stretch> first_stretch(const BlockAmplitudes& a, std::size_t from, std::size_t need,
+                                     double strong, double tolerance) {
+  for (std::size_t s = from; s + need <= a.blocks; ++s) {
+    std::size_t weak = s;
+    while (weak < s + need && a.power[weak] >= strong) ++weak;
+    if (weak < s + need) {
+      s = weak;  // no start before the weak block
+      continue;
+    }
+    Stretch st{s, 0, make_reference(a, s, s + need, tolerance)};
+    bool ok = true;
+    for (std::size_t b = s; b < s + need && ok; ++b) ok = steady(a, b, st.ref);
+    if (!ok) continue;
+    st.end = first_change(a, s, st.ref);
+    Reference refined = make_reference(a, s, st.end, tolerance);
+    std::size_t s1 = s;
+    while (s1 < st.end && !steady(a, s1, refined)) ++s1;
+    const std::size_t e1 = first_change(a, s1, refined);
+    if (e1 >= s1 + need) st.begin = s1, st.end = e1, st.ref = std::move(refined);
+    return st;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
                                 double tolerance, std::size_t min_periods) {
   const std::size_t n = channels.front().size();
@@ -422,32 +461,18 @@ SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, doubl
                                             a.power.begin() + long(b + kPersistBlocks)));
   }
   const double strong = kStrongFraction * kStrongFraction * held;
-  for (std::size_t s = 0; s + need <= a.blocks; ++s) {
-    // The first `need` blocks that are strong and steady about their own mean start the window.
-    std::size_t weak = s;
-    while (weak < s + need && a.power[weak] >= strong) ++weak;
-    if (weak < s + need) {
-      s = weak;  // no start before the weak block
-      continue;
+  const auto first = first_stretch(a, 0, need, strong, tolerance);
+  if (!first) return whole;
+  // Drop one block at each end: the amplitude there is only just inside the tolerance.
+  SteadyWindow w{(first->begin + 1) * block, (first->end - 1) * block, true};
+  classify_end(a, first->end, first->ref, w);
+  if (w.end_reason != WindowEnd::record_end) {
+    if (const auto next = first_stretch(a, first->end, need, strong, tolerance)) {
+      w.next_begin = (next->begin + 1) * block;
+      w.next_end = (next->end - 1) * block;
     }
-    Reference ref = make_reference(a, s, s + need, tolerance);
-    bool ok = true;
-    for (std::size_t b = s; b < s + need && ok; ++b) ok = steady(a, b, ref);
-    if (!ok) continue;
-    std::size_t e = first_change(a, s, ref);
-    // Once more against the mean of the whole stretch: the first blocks may lie on the ramp's
-    // tail, a few per cent below the steady level.
-    const Reference refined = make_reference(a, s, e, tolerance);
-    std::size_t s1 = s;
-    while (s1 < e && !steady(a, s1, refined)) ++s1;
-    const std::size_t e1 = first_change(a, s1, refined);
-    if (e1 >= s1 + need) s = s1, e = e1, ref = refined;
-    // Drop one block at each end: the amplitude there is only just inside the tolerance.
-    SteadyWindow w{(s + 1) * block, (e - 1) * block, true};
-    classify_end(a, e, ref, w);
-    return w;
   }
-  return whole;
+  return w;
 }
 
 SteadyWindow trim_to_periods(SteadyWindow w, double dt_s, double frequency_hz) {

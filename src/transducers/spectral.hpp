@@ -70,11 +70,16 @@ struct SteadyWindow {
   std::size_t end = 0;    // one past the last sample
   bool found = true;      // false: no steady part long enough, a fallback was used
   WindowEnd end_reason = WindowEnd::record_end;
-  std::size_t change = 0;  // a change: the first sample of the block where it was seen
-  std::size_t end_channel =
-      0;                    // pattern_change: the channel (index into the views) that moved most
-  double end_change = 0.0;  // amplitude_change: relative change of the common scale;
-                            // pattern_change: that channel's relative change beyond it
+  // After a change: the first sample of the block where it was seen.
+  std::size_t change = 0;
+  // pattern_change: the channel (index into the views) that moved most.
+  std::size_t end_channel = 0;
+  // amplitude_change: the relative change of the common scale; pattern_change: that channel's
+  // relative change beyond it.
+  double end_change = 0.0;
+  // After a change: the next steady stretch [next_begin, next_end) (a different wave field
+  // held for min_periods or more), not analysed; both 0 if there is none.
+  std::size_t next_begin = 0, next_end = 0;
 };
 
 /// The first steady stretch of the record. Each block of whole periods (one period, or more
@@ -82,12 +87,13 @@ struct SteadyWindow {
 /// frequency_hz). A block is steady when, after removing its common phase (the coarse
 /// frequency's error turns all channels alike), every channel's amplitude lies within
 /// `tolerance` (relative; channels below 10 % of the array RMS count as 10 %) and 4 noise sd
-/// of a reference pattern. The window starts at the first min_periods (+2) strong blocks that
-/// are steady about their own mean and ends where kPersistBlocks (3) blocks in a row are not;
-/// the reference is then refined to the mean of the whole stretch and the ends found again.
-/// So the paddle's ramp-up, the ramp-down and a later change of the standing pattern across
-/// the channels (a reflection arriving) all end it, even when, averaged over the channels, the
-/// envelope hardly changes. One block is dropped at each end.
+/// of a reference pattern. The window starts at the first min_periods (+2) strong blocks
+/// (above half the strongest level) that are steady about their own median and ends where 3
+/// blocks in a row are not; the reference is then refined to the median of the whole stretch
+/// and the ends found again. So the paddle's ramp-up, the ramp-down and a later change of the
+/// standing pattern across the channels (a reflection arriving) all end it, even when,
+/// averaged over the channels, the envelope hardly changes. One block is dropped at each end.
+/// After a change, the next steady stretch (found the same way) is reported too.
 SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, double frequency_hz,
                                 double tolerance, std::size_t min_periods);
 

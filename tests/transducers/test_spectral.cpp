@@ -184,6 +184,9 @@ TEST(Spectral, SteadyWindowEndsWhereAReflectionArrives) {
   EXPECT_LT(tank.begin_s(w), tank.ramp + period);
   EXPECT_EQ(w.end_reason, WindowEnd::pattern_change);
   EXPECT_GT(w.end_change, 0.3);  // the worst channel moves by ~0.5 / (1 - 0) of its amplitude
+  // The reflected part, 150-290 s, is the next steady stretch.
+  EXPECT_NEAR(double(w.next_begin) * tank.dt, 150.0, 3 * period);
+  EXPECT_NEAR(double(w.next_end) * tank.dt, tank.duration - tank.ramp, 3 * period);
   // A late reflection of 0.2 (twice the tolerance) is seen as well.
   tank.late_kr = 0.2;
   const SteadyWindow weak = tank.window();
@@ -209,6 +212,7 @@ TEST(Spectral, SteadyWindowKeepsAStandingWaveWhole) {
     EXPECT_LT(tank.end_s(w), tank.duration - 0.7 * tank.ramp) << snr;
     EXPECT_EQ(w.end_reason, WindowEnd::amplitude_change) << snr;
     EXPECT_LT(w.end_change, -0.1) << snr;  // the ramp-down: smaller, by more than the tolerance
+    EXPECT_EQ(w.next_end, 0u) << snr;      // and nothing steady after it
   }
 }
 

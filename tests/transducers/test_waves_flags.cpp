@@ -181,6 +181,8 @@ nlohmann::json window_at_late_reflection(double arrival_s, const std::string& sy
 void expect_pattern_change(const nlohmann::json& r) {
   EXPECT_EQ(r["window_end_reason"], "pattern_change");
   EXPECT_TRUE(warned(r, "wave pattern across the channels changed")) << r["warnings"];
+  // The reflected part after it is steady too (for 88-188 s): said, not analysed.
+  EXPECT_TRUE(warned(r, "the record is steady again from")) << r["warnings"];
   ASSERT_TRUE(r["reflection_coefficient"].is_number());
   EXPECT_LT(r["reflection_coefficient"].get<double>(), 0.02);  // truth 0 inside the window
 }
@@ -216,6 +218,7 @@ TEST(WavesFlags, SteadyWindowKeepsASteadyRecordWhole) {
     EXPECT_LE(r["window_s"][1].get<double>(), 292.0) << r["window_s"];  // ramp-down excluded
     EXPECT_EQ(r["window_end_reason"], "amplitude_change");
     EXPECT_FALSE(warned(r, "wave pattern")) << r["warnings"];
+    EXPECT_FALSE(warned(r, "steady again")) << r["warnings"];  // the ramp-down is not steady
     EXPECT_NEAR(r["reflection_coefficient"].get<double>(), kr, 0.02);
   }
 }
@@ -237,5 +240,6 @@ TEST(WavesFlags, SteadyWindowOfOneSensorEndsAtALateReflection) {
   const double envelope = std::abs(std::complex<double>(1.0, 0.0) + 0.5 * std::polar(1.0, turn));
   EXPECT_GT(envelope, 1.25);  // the test's premise: a change the envelope shows
   EXPECT_EQ(r["window_end_reason"], "amplitude_change");
+  EXPECT_TRUE(warned(r, "the record is steady again from")) << r["warnings"];
   EXPECT_TRUE(r["reflection_coefficient"].is_null());
 }
