@@ -190,6 +190,9 @@ constexpr std::size_t kPersistBlocks = 3;
 constexpr double kStrongFraction = 0.5;
 // Partial sums per block fit (see block_amplitudes).
 constexpr std::size_t kLanes = 4;
+// A block's 2x2 normal matrix with det below this times trace^2 is singular (in exact
+// arithmetic only at Nyquist; 1e-9 is far above rounding, far below any usable fit).
+constexpr double kSingularBlock = 1e-9;
 
 // Per block and channel: the complex amplitude at the trial frequency (least squares of
 // x = Re(a e^{-i omega t}) over the block), and per channel the noise sd of one block's a.
@@ -201,8 +204,10 @@ struct BlockAmplitudes {
   const cplx* at(std::size_t b) const { return &z[b * nch]; }
 };
 
-BlockAmplitudes block_amplitudes(const ChannelViews& channels, double dt_s, double frequency_hz,
-                                 std::size_t block) {
+// Nothing (std::nullopt) when a block's fit is singular: a frequency at Nyquist, where
+// sin(omega t) vanishes at every sample.
+std::optional<BlockAmplitudes> block_amplitudes(const ChannelViews& channels, double dt_s,
+                                                double frequency_hz, std::size_t block) {
   BlockAmplitudes out;
   out.nch = channels.size();
   out.block = block;
@@ -247,7 +252,7 @@ BlockAmplitudes block_amplitudes(const ChannelViews& channels, double dt_s, doub
       sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
     }
     const double det = scc * sss - scs * scs;
-    if (!(det > 0.0)) throw NumericalError("steady window: singular block fit", "");
+    if (!(det > kSingularBlock * (scc + sss) * (scc + sss))) return std::nullopt;
     const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
     for (std::size_t ch = 0; ch < nch; ++ch) {
       // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
@@ -453,7 +458,9 @@ SteadyWindow find_steady_window(const ChannelViews& channels, double dt_s, doubl
   SteadyWindow whole{0, n, false};
   whole.end_reason = WindowEnd::not_found;
   if (n / block < need) return whole;
-  const BlockAmplitudes a = block_amplitudes(channels, dt_s, frequency_hz, block);
+  const auto fitted = block_amplitudes(channels, dt_s, frequency_hz, block);
+  if (!fitted) return whole;
+  const BlockAmplitudes& a = *fitted;
   // The strongest level held for kPersistBlocks blocks (a glitch does not set it).
   double held = 0.0;
   for (std::size_t b = 0; b + kPersistBlocks <= a.blocks; ++b) {

@@ -238,6 +238,18 @@ TEST(Spectral, SteadyWindowOfOneChannelEndsAtAnEnvelopeStep) {
   EXPECT_NEAR(w.end_change, 0.3, 0.03);  // 3 % is 2-3 sd of one block at 20 dB
 }
 
+// A wave at Nyquist (cos(pi i)): sin(omega t) is zero at every sample, the block fits are
+// singular; the window is not found (the whole record, found = false), nothing is thrown.
+TEST(Spectral, SteadyWindowAtNyquistFallsBackToTheWholeRecord) {
+  std::vector<double> x(2000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = i % 2 ? -1.0 : 1.0;
+  const SteadyWindow w = find_steady_window({x}, 0.02, 25.0, 0.1, 8);
+  EXPECT_FALSE(w.found);
+  EXPECT_EQ(w.end_reason, WindowEnd::not_found);
+  EXPECT_EQ(w.begin, 0u);
+  EXPECT_EQ(w.end, x.size());
+}
+
 TEST(Spectral, FftFriendlyLength) {
   EXPECT_EQ(fft_friendly_length(1024), 1024u);
   EXPECT_EQ(fft_friendly_length(360001), 360000u);  // 2^6 3^2 5^4
