@@ -7,6 +7,7 @@ add_library(wavetank_twin
   wave_field.cpp
   buoyancy.cpp
   drag.cpp
+  added_mass.cpp
   broad_phase.cpp
   integrator.cpp
   simulation.cpp

@@ -20,6 +20,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxLengthM = 1.0e5;
 // Densities outside this range are a units mistake (kg/m^3, not g/cm^3).
 constexpr Range kDensityRange{1.0, 2.0e4};
+// An added-mass coefficient (per unit displaced mass) above this is a units mistake: a thin
+// disc's heave value (4/3) rho R^3 is C_a = 4 R / (3 pi draft), ~2 for the tank's blocks.
+constexpr double kMaxAddedMassCoefficient = 100.0;
 
 // Tank scenes (scene_from_run) by fidelity (docs/twin.md "Tank scenes and fidelity").
 enum class TankSupply {
@@ -84,6 +87,22 @@ void parse_contact(const YamlMap& root, Scene& s) {
     s.contact.skin_m = c.number_or("skin_m", 0.1 * s.floes.size_m, Range::positive());
   }
   c.finish();
+}
+
+// `hydrodynamics.added_mass`: one coefficient for every direction, or a map of surge, sway
+// and heave (each defaulting to 0).
+void parse_added_mass(const YamlMap& h, HydroSpec& hydro) {
+  constexpr Range kCoefficient{0.0, kMaxAddedMassCoefficient};
+  if (h.node()["added_mass"].IsScalar()) {
+    const double c = h.number("added_mass", kCoefficient);
+    hydro.added_mass_surge = hydro.added_mass_sway = hydro.added_mass_heave = c;
+    return;
+  }
+  YamlMap a = h.map("added_mass");
+  hydro.added_mass_surge = a.number_or("surge", 0.0, kCoefficient);
+  hydro.added_mass_sway = a.number_or("sway", 0.0, kCoefficient);
+  hydro.added_mass_heave = a.number_or("heave", 0.0, kCoefficient);
+  a.finish();
 }
 
 // Granular scenes: plain spheres out of the water in a box periodic in x and y.
@@ -178,6 +197,16 @@ void validate_scene(const Scene& s) {
   if (s.wave.amplitude_m > 0 && !(s.wave.frequency_hz > 0)) {
     fail(s, "wave.frequency_hz", "expected a positive frequency");
   }
+  if (s.wave.attenuation_per_m > 0 && s.wave.amplitude_m > 0) {
+    const double k = waves::wave_number(2.0 * waves::kPi * s.wave.frequency_hz,
+                                        s.domain.water_depth_m, s.run.gravity_m_per_s2);
+    if (!(s.wave.attenuation_per_m < k)) {
+      fail(s, "wave.attenuation.rate_per_m",
+           "rate " + std::to_string(s.wave.attenuation_per_m) +
+               " 1/m is not below the wave number " + std::to_string(k) +
+               " rad/m: the slowly varying amplitude model needs rate << k");
+    }
+  }
   if (s.probes.x_to_m < s.probes.x_from_m) fail(s, "probes.x_to_m", "expected x_to_m >= x_from_m");
   validate_granular(s);
 }
@@ -234,7 +263,15 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   s.wave.ramp_periods = w.number_or("ramp_periods", 3.0, Range::non_negative());
   s.wave.phase_rad = w.number_or("phase_rad", 0.0);
   s.wave.stokes_drift = w.boolean_or("stokes_drift", false);
-  w.choice_or("theory", {"linear"}, "linear");
+  s.wave.theory = w.choice_or("theory", {"linear", "stokes2"}, "linear") == "stokes2"
+                      ? WaveTheory::kStokes2
+                      : WaveTheory::kLinear;
+  if (w.has("attenuation")) {
+    YamlMap at = w.map("attenuation");
+    s.wave.attenuation_per_m = at.number("rate_per_m", Range::non_negative());
+    s.wave.attenuation_from_x_m = at.number("from_x_m", {-kMaxLengthM, kMaxLengthM});
+    at.finish();
+  }
   w.finish();
 
   YamlMap f = root.map("floes");
@@ -320,6 +357,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
             ? DragOn::kBottomLayer
             : DragOn::kAllWetted;
     s.hydro.quadrature = static_cast<int>(h.integer_or("quadrature", 2, {1, 5}));
+    if (h.has("added_mass")) parse_added_mass(h, s.hydro);
     h.finish();
   }
 

@@ -30,12 +30,19 @@ struct DomainSpec {
   double floor_friction = 0.0;
 };
 
+// linear: Airy kinematics; stokes2: second-order Stokes (finite depth, Dean & Dalrymple).
+enum class WaveTheory { kLinear, kStokes2 };
+
 struct WaveSpec {
   double amplitude_m = 0.0;
   double frequency_hz = 1.0;
   double ramp_periods = 3.0;  // smooth start-up (1 - cos) ramp over this many periods
   double phase_rad = 0.0;
   bool stokes_drift = false;  // add the surface Stokes drift to the water velocity felt by floes
+  WaveTheory theory = WaveTheory::kLinear;
+  // Damping by the ice (off at rate 0): A(x) = A0 exp(-rate (x - from_x)) beyond from_x.
+  double attenuation_per_m = 0.0;
+  double attenuation_from_x_m = 0.0;
 };
 
 struct PlacedFloe {  // an explicitly placed floe (tests, demos)
@@ -92,6 +99,9 @@ struct HydroSpec {
   double linear_damping = 0.4;  // Table 4: fraction of critical heave and pitch damping
   DragOn drag_on = DragOn::kAllWetted;
   int quadrature = 2;  // Gauss points per direction in core and rim regions
+  // Added mass coefficients C_a per world direction (x surge, y sway, z heave): the added mass
+  // is C_a rho_w V_submerged (docs/twin.md "Added mass"); 0 everywhere: the model is off.
+  double added_mass_surge = 0.0, added_mass_sway = 0.0, added_mass_heave = 0.0;
 };
 
 struct ProbeSpec {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "twin/added_mass.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -64,6 +65,7 @@ Simulation::Simulation(const Scene& scene)
   tangential_.damping_ratio = zeta;
   tangential_.friction = scene.floes.friction;
   drag_ = make_drag_model(scene, shape_, derived_.mass, columns_);
+  added_mass_ = make_added_mass_model(scene.hydro);
   inv_mass_ = 1.0 / m;
   inv_lateral_ = 1.0 / derived_.mass.inertia_lateral_kg_m2;
   inv_axial_ = 1.0 / derived_.mass.inertia_axial_kg_m2;
@@ -157,6 +159,7 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   floes_.in_contact.push_back(0);
   f_prev_.push_back(Eigen::Vector3d::Zero());
   tau_prev_.push_back(Eigen::Vector3d::Zero());
+  if (added_mass_.any()) inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
 }
 
 Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
@@ -261,9 +264,11 @@ void Simulation::contact_pass() {
 
 void Simulation::hydro_pass() {
   const HydroSpec& h = scene_.hydro;
-  if (!h.buoyancy && !h.froude_krylov && !drag_.any()) return;
+  const bool added = added_mass_.any();
+  if (!h.buoyancy && !h.froude_krylov && !drag_.any() && !added) return;
   const long n = static_cast<long>(floes_.size());
   const double rho = h.water_density_kg_m3, g = scene_.run.gravity_m_per_s2;
+  const double m = derived_.mass.mass_kg;
   const bool drag = drag_.any();
   const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
@@ -272,7 +277,15 @@ void Simulation::hydro_pass() {
     if (floes_.fixed[i]) continue;
     const Pose p = pose(i);
     const WetState wet = wet_state(shape_, columns_, p, wave_, t_);
+    if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
     if (wet.volume_m3 <= 0.0) continue;
+    if (added) {  // the water-acceleration part here, the floe's in the effective mass
+      const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
+      const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
+      floes_.f[i] += f_a;
+      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
+      inv_m_[i] = (Eigen::Vector3d::Constant(m) + m_a).cwiseInverse();
+    }
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
       if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
@@ -346,8 +359,37 @@ void Simulation::compute_forces() {
   wall_pass();
 }
 
+void Simulation::update_added_mass() {
+  const double m = derived_.mass.mass_kg;
+  inv_m_.assign(floes_.size(), Eigen::Vector3d::Constant(inv_mass_));
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    if (floes_.fixed[i]) continue;
+    const WetState wet = wet_state(shape_, columns_, pose(i), wave_, t_);
+    if (wet.volume_m3 <= 0.0) continue;
+    inv_m_[i] = (Eigen::Vector3d::Constant(m) + added_mass_kg(added_mass_, wet)).cwiseInverse();
+  }
+}
+
 void Simulation::step() {
+  if (added_mass_.any()) {
+    step_with<true>();
+  } else {
+    step_with<false>();
+  }
+}
+
+template <bool kAddedMass>
+void Simulation::step_with() {
   const double dt = derived_.dt_s;
+  // dt/2 x the acceleration of floe i: force over the dry mass, or with added mass over the
+  // effective mass per direction evaluated with the force (one state: Verlet stays order 2).
+  auto half_kick = [&](long i) -> Eigen::Vector3d {
+    if constexpr (kAddedMass) {
+      return 0.5 * dt * floes_.f[i].cwiseProduct(inv_m_[i]);
+    } else {
+      return 0.5 * dt * inv_mass_ * floes_.f[i];
+    }
+  };
   const long n = static_cast<long>(floes_.size());
   // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
   std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
@@ -359,12 +401,12 @@ void Simulation::step() {
       lh[i].setZero();
       continue;
     }
-    vh[i] = floes_.v[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    vh[i] = floes_.v[i] + half_kick(i);
     lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
     const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
     floes_.x[i] += dt * vh[i];
     floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
-    floes_.v[i] = vh[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    floes_.v[i] = vh[i] + half_kick(i);
     floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
     if (scene_.domain.sides == SideBoundary::kPeriodic) {
       const double w = scene_.domain.width_m;
@@ -376,7 +418,7 @@ void Simulation::step() {
 #pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
-    floes_.v[i] = vh[i] + 0.5 * dt * inv_mass_ * floes_.f[i];
+    floes_.v[i] = vh[i] + half_kick(i);
     floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
   }
   ++steps_;
@@ -603,6 +645,8 @@ void Simulation::deserialize(const std::string& bytes) {
   pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
   pair_active_.assign(np, 0);
   pair_below_.assign(np, 0);
+  // The effective masses belong to the restored forces: recomputed from the same state.
+  if (added_mass_.any()) update_added_mass();
 }
 
 }  // namespace wavetank::twin

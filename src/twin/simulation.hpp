@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "twin/added_mass.hpp"
 #include "twin/broad_phase.hpp"
 #include "twin/buoyancy.hpp"
 #include "twin/contact_friction.hpp"
@@ -90,6 +91,11 @@ class Simulation {
   void hydro_pass();
   void wall_pass();
   void check_state() const;
+  // The step with or without added mass (the per-floe effective mass; the flag is hoisted).
+  template <bool kAddedMass>
+  void step_with();
+  // Inverse effective masses 1 / (m + m_a) of every floe at its current wet state.
+  void update_added_mass();
   Eigen::Vector3d core_support(std::size_t i, const Eigen::Vector3d& direction) const;
 
   Scene scene_;
@@ -101,6 +107,8 @@ class Simulation {
   NormalLaw normal_;
   TangentialLaw tangential_;
   DragModel drag_;
+  AddedMassModel added_mass_;
+  std::vector<Eigen::Vector3d> inv_m_;  // with added mass: 1 / (m + m_a) per direction
   BroadPhase broad_;
   FloeArrays floes_;
   // Per-pair results of the contact pass (indexed like the pair list).

@@ -394,6 +394,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     warnings.push_back(
         "wave steeper than the Miche breaking limit H/lambda = 0.142 tanh kh: linear kinematics "
         "are outside their range");
+  for (const std::string& w : sim.wave().validity_warnings()) warnings.push_back(w);
   if (acc.max_overlap > 0.05 * sim.shape().thickness_m()) {
     std::ostringstream w;
     w << "largest contact overlap " << 100 * acc.max_overlap / sim.shape().thickness_m()
@@ -422,6 +423,15 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                      {"domain_width_m", scene.domain.width_m},
                      {"duration_s", scene.run.duration_s},
                      {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()}};
+  // The switchable wave and added-mass models (docs/twin.md; all off by default).
+  nlohmann::json& models = out["settings"];
+  models["wave_theory"] = scene.wave.theory == WaveTheory::kStokes2 ? "stokes2" : "linear";
+  models["second_order_amplitude_m"] = sim.wave().second_order_amplitude_m();
+  models["attenuation_per_m"] = scene.wave.attenuation_per_m;
+  models["attenuation_from_x_m"] = scene.wave.attenuation_from_x_m;
+  models["added_mass_coefficients"] = {{"surge", scene.hydro.added_mass_surge},
+                                       {"sway", scene.hydro.added_mass_sway},
+                                       {"heave", scene.hydro.added_mass_heave}};
   out["contacts"] = {
       {"mean_per_floe",
        acc.contact_samples ? acc.contacts_per_floe_sum / acc.contact_samples : 0.0},

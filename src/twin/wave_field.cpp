@@ -1,8 +1,21 @@
 #include "twin/wave_field.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace wavetank::twin {
+namespace {
+// kh beyond which tanh kh = 1 and e^{-2kh} = 0 in double precision (asymptotic deep forms).
+constexpr double kDeepKh = 20.0;
+// stokes2 is out of range when the second harmonic makes a secondary crest in the trough
+// (A2 > A / 4: eta'' changes sign at theta = pi) ...
+constexpr double kSecondaryCrestRatio = 0.25;
+// ... or in shallow water beyond Ursell 8 pi^2 / 3 (Hedges 1995; cnoidal theory applies).
+constexpr double kMaxUrsell = 8.0 * waves::kPi * waves::kPi / 3.0;
+// Attenuation: the slowly varying amplitude model is warned beyond alpha = k / 10.
+constexpr double kSlowDecayRatio = 0.1;
+}  // namespace
 
 WaveField::WaveField(const WaveSpec& spec, double depth_m, double g)
     : wave_([&] {
@@ -14,7 +27,66 @@ WaveField::WaveField(const WaveSpec& spec, double depth_m, double g)
       ramp_s_(spec.ramp_periods / spec.frequency_hz),
       stokes_(wave_.stokes_drift_surface_m_per_s()),
       add_stokes_(spec.stokes_drift),
-      depth_m_(depth_m) {}
+      depth_m_(depth_m) {
+  const auto& p = wave_.parameters();
+  const double k = p.wave_number_rad_per_m, a = p.amplitude_m;
+  if (spec.theory == WaveTheory::kStokes2) {
+    second_order_ = true;
+    // e = e^{-2kh}: cosh kh (2 + cosh 2kh) / sinh^3 kh = 2 (1 + e)(1 + 4e + e^2) / (1 - e)^3 and
+    // (3/4) cosh 2k(z+h) / sinh^4 kh = 6 (e^{2k(z-h)} + e^{-2k(z+3h)}) / (1 - e)^4.
+    const bool deep = std::isinf(depth_m) || k * depth_m > kDeepKh;
+    const double e = deep ? 0.0 : std::exp(-2.0 * k * depth_m);
+    const double one_minus = deep ? 1.0 : -std::expm1(-2.0 * k * depth_m);
+    amplitude2_ =
+        0.5 * k * a * a * (1.0 + e) * (1.0 + 4.0 * e + e * e) / (one_minus * one_minus * one_minus);
+    // Deep water: the second-order potential vanishes (its profile is e^{-2kh} e^{2kz}).
+    velocity2_ = std::isinf(depth_m) ? 0.0
+                                     : 6.0 * a * a * p.omega_rad_per_s * k /
+                                           (one_minus * one_minus * one_minus * one_minus);
+  }
+  if (spec.attenuation_per_m > 0.0) {
+    attenuated_ = true;
+    decay_per_m_ = spec.attenuation_per_m;
+    decay_from_x_m_ = spec.attenuation_from_x_m;
+  }
+}
+
+double WaveField::attenuation_factor(double x) const {
+  if (!attenuated_) return 1.0;
+  const double inside = wave_.parameters().direction * (x - decay_from_x_m_);
+  return inside > 0.0 ? std::exp(-decay_per_m_ * inside) : 1.0;
+}
+
+std::vector<std::string> WaveField::validity_warnings() const {
+  std::vector<std::string> out;
+  const auto& p = wave_.parameters();
+  const double k = p.wave_number_rad_per_m, a = p.amplitude_m;
+  if (second_order_ && a > 0.0) {
+    std::ostringstream w;
+    if (amplitude2_ > kSecondaryCrestRatio * a) {
+      w << "stokes2: second-harmonic amplitude " << amplitude2_ / a
+        << " x A exceeds 1/4: the trough grows a secondary crest (second order is out of range)";
+      out.push_back(w.str());
+      w.str("");
+    }
+    if (std::isfinite(depth_m_)) {
+      const double wavelength = 2.0 * waves::kPi / k;
+      const double ursell = 2.0 * a * wavelength * wavelength / (depth_m_ * depth_m_ * depth_m_);
+      if (ursell > kMaxUrsell) {
+        w << "stokes2: Ursell number H L^2 / h^3 = " << ursell
+          << " exceeds 8 pi^2 / 3 = 26: a shallow-water (cnoidal) wave, not a Stokes wave";
+        out.push_back(w.str());
+      }
+    }
+  }
+  if (attenuated_ && decay_per_m_ > kSlowDecayRatio * k) {
+    std::ostringstream w;
+    w << "wave.attenuation: rate " << decay_per_m_ << " 1/m is " << decay_per_m_ / k
+      << " of the wave number: the slowly varying amplitude model needs rate << k";
+    out.push_back(w.str());
+  }
+  return out;
+}
 
 double WaveField::period_s() const { return 2.0 * waves::kPi / wave_.parameters().omega_rad_per_s; }
 
@@ -24,7 +96,18 @@ double WaveField::ramp(double t) const {
   return 0.5 * (1.0 - std::cos(waves::kPi * t / ramp_s_));
 }
 
-double WaveField::elevation(double x, double t) const { return ramp(t) * wave_.elevation(x, t); }
+double WaveField::elevation(double x, double t) const {
+  if (!second_order_ && !attenuated_) return ramp(t) * wave_.elevation(x, t);
+  const double f = attenuation_factor(x);
+  double eta = f * wave_.elevation(x, t);
+  if (second_order_) {
+    const auto& p = wave_.parameters();
+    const double theta =
+        p.direction * p.wave_number_rad_per_m * x - p.omega_rad_per_s * t + p.phase_rad;
+    eta += f * f * amplitude2_ * std::cos(2.0 * theta);
+  }
+  return ramp(t) * eta;
+}
 
 namespace {
 // Above this |k dx| the Taylor series of the local surface loses accuracy: use std::cos.
@@ -41,6 +124,16 @@ LocalSurface WaveField::local(double x_ref, double t, double reach) const {
   s.cos_ref = std::cos(theta);
   s.sin_ref = std::sin(theta);
   s.series = std::fabs(p.wave_number_rad_per_m * reach) <= kSeriesLimit;
+  s.direction = p.direction;
+  if (second_order_) {
+    s.second_order = true;
+    s.amplitude2_m = ramp(t) * amplitude2_;
+  }
+  if (attenuated_) {
+    s.attenuated = true;
+    s.decay_per_m = decay_per_m_;
+    s.decay_from_x_m = decay_from_x_m_;
+  }
   return s;
 }
 
@@ -55,7 +148,13 @@ double LocalSurface::elevation(double x) const {
     c = std::cos(u);
     s = std::sin(u);
   }
-  return amplitude_m * (cos_ref * c - sin_ref * s);
+  if (!second_order && !attenuated) return amplitude_m * (cos_ref * c - sin_ref * s);
+  const double cos_theta = cos_ref * c - sin_ref * s;
+  const double inside = direction * (x - decay_from_x_m);
+  const double f = attenuated && inside > 0.0 ? std::exp(-decay_per_m * inside) : 1.0;
+  double eta = f * amplitude_m * cos_theta;
+  if (second_order) eta += f * f * amplitude2_m * (2.0 * cos_theta * cos_theta - 1.0);
+  return eta;
 }
 
 waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
@@ -74,6 +173,23 @@ waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
     k.w_m_per_s *= fw;
     k.az_m_per_s2 *= fw;
   }
+  if (second_order_ || attenuated_) {
+    const double f = attenuation_factor(x);
+    k.eta_m *= f;
+    k.u_m_per_s *= f;
+    k.w_m_per_s *= f;
+    k.ax_m_per_s2 *= f;
+    k.az_m_per_s2 *= f;
+    if (second_order_) {
+      const waves::Kinematics k2 = second_order(x, z, t);
+      const double f2 = f * f;
+      k.eta_m += f2 * k2.eta_m;
+      k.u_m_per_s += f2 * k2.u_m_per_s;
+      k.w_m_per_s += f2 * k2.w_m_per_s;
+      k.ax_m_per_s2 += f2 * k2.ax_m_per_s2;
+      k.az_m_per_s2 += f2 * k2.az_m_per_s2;
+    }
+  }
   const double r = ramp(t);
   // The acceleration is the time derivative of the ramped velocity (r a + r' u): with r a
   // alone a floe would leave the ramp with a spurious mean velocity of order A omega r'.
@@ -86,7 +202,36 @@ waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
   k.eta_m *= r;
   k.u_m_per_s *= r;
   k.w_m_per_s *= r;
-  if (add_stokes_) k.u_m_per_s += r * r * stokes_;
+  if (add_stokes_) {
+    const double f = attenuated_ ? attenuation_factor(x) : 1.0;
+    k.u_m_per_s += r * r * f * f * stokes_;
+  }
+  return k;
+}
+
+waves::Kinematics WaveField::second_order(double x, double z, double t) const {
+  const auto& p = wave_.parameters();
+  const double kk = p.wave_number_rad_per_m, omega = p.omega_rad_per_s;
+  const double two_theta = 2.0 * (p.direction * kk * x - omega * t + p.phase_rad);
+  const double c2 = std::cos(two_theta), s2 = std::sin(two_theta);
+  waves::Kinematics k;
+  k.eta_m = amplitude2_ * c2;
+  if (velocity2_ == 0.0) return k;
+  // Profiles e^{2k(z-h)} +- e^{-2k(z+3h)} at z clamped to [-h, 0] (no overflow: both
+  // exponents are <= 0), Taylor-extrapolated above calm water as the linear part is.
+  const double h = depth_m_;
+  const double zc = std::clamp(z, -h, 0.0);
+  const double upper = std::exp(2.0 * kk * (zc - h)), lower = std::exp(-2.0 * kk * (zc + 3.0 * h));
+  double horizontal = upper + lower, vertical = upper - lower;
+  if (z > 0.0) {
+    const double th = std::tanh(2.0 * kk * h);
+    horizontal *= 1.0 + 2.0 * kk * th * z;
+    vertical *= 1.0 + 2.0 * kk / th * z;
+  }
+  k.u_m_per_s = p.direction * velocity2_ * horizontal * c2;
+  k.w_m_per_s = velocity2_ * vertical * s2;
+  k.ax_m_per_s2 = p.direction * velocity2_ * horizontal * 2.0 * omega * s2;
+  k.az_m_per_s2 = -velocity2_ * vertical * 2.0 * omega * c2;
   return k;
 }
 
@@ -96,7 +241,7 @@ double WaveField::surface_displacement_x_m(double x, double t) const {
   // xi = -A cosh(kh)/sinh(kh) sin(theta) at the surface (coth -> 1 in deep water).
   const double kh = p.wave_number_rad_per_m * depth_m_;
   const double coth = std::isinf(depth_m_) || kh > 20.0 ? 1.0 : 1.0 / std::tanh(kh);
-  return -ramp(t) * p.amplitude_m * coth * std::sin(theta);
+  return -ramp(t) * attenuation_factor(x) * p.amplitude_m * coth * std::sin(theta);
 }
 
 }  // namespace wavetank::twin

@@ -1,7 +1,18 @@
 #pragma once
 // The imposed wave as the floes feel it: linear finite-depth (or deep) kinematics of
 // src/waves/linear_wave.hpp with a smooth (1 - cos) start-up ramp, and optionally the surface
-// Stokes drift added to the water velocity.
+// Stokes drift added to the water velocity. Two switchable models (off by default):
+//  * wave.theory stokes2: second-order Stokes kinematics in finite depth (Dean & Dalrymple
+//    1991, ch. 11): eta += A2 cos 2theta, A2 = (k A^2 / 4) cosh kh (2 + cosh 2kh) / sinh^3 kh,
+//    and the potential's (3/8) A^2 omega cosh 2k(z+h) / sinh^4 kh sin 2theta term, all in
+//    overflow-safe exponential form (deep water: A2 = k A^2 / 2, no second-order velocity).
+//  * wave.attenuation: damping by the ice, A(x) = A0 exp(-alpha (x - x_e)) beyond x_e (in the
+//    direction of travel), with the kinematics of the local amplitude (slowly varying amplitude,
+//    alpha << k: the O(alpha / k) corrections to the phase and the profiles are left out;
+//    second-order terms scale with A(x)^2).
+
+#include <string>
+#include <vector>
 
 #include "twin/scene.hpp"
 #include "waves/linear_wave.hpp"
@@ -11,10 +22,15 @@ namespace wavetank::twin {
 /// The surface near a reference point x_ref, for fast elevation at many nearby points:
 /// eta(x) = A_ramped cos(theta_ref + k (x - x_ref)) by angle addition, with a Taylor series
 /// for the small angle k (x - x_ref) (exact to 1e-9 for |k dx| <= 0.1, std::cos beyond 0.5).
+/// With the second order, + A2 cos 2theta; with attenuation, amplitudes x the decay at x.
 struct LocalSurface {
   double amplitude_m = 0.0, k_rad_per_m = 0.0, x_ref_m = 0.0, cos_ref = 1.0, sin_ref = 0.0;
   double direction = 1.0;
   bool series = true;
+  bool second_order = false;  // stokes2: amplitude2_m cos 2theta added
+  double amplitude2_m = 0.0;
+  bool attenuated = false;  // amplitudes x exp(-decay_per_m max(0, direction (x - from_x)))
+  double decay_per_m = 0.0, decay_from_x_m = 0.0;
   double elevation(double x_m) const;
 };
 
@@ -29,19 +45,35 @@ class WaveField {
   LocalSurface local(double x_ref_m, double t_s, double reach_m) const;
   /// Water velocity and acceleration at (x, z) (z clamped to calm water as LinearWave does).
   waves::Kinematics kinematics(double x_m, double z_m, double t_s) const;
-  /// Surface Stokes drift (added to the horizontal velocity when the option is on).
+  /// Surface Stokes drift (added to the horizontal velocity when the option is on); the
+  /// upwave value (x A(x)^2 / A0^2 in the water velocity under an attenuating cover).
   double stokes_drift_m_per_s() const { return stokes_; }
   /// Orbital horizontal displacement of the surface particle whose mean position is x.
   double surface_displacement_x_m(double x_m, double t_s) const;
   const waves::LinearWave& wave() const { return wave_; }
   double period_s() const;
+  /// Amplitude factor A(x) / A0 of the attenuation (1 without it or upwave of the edge).
+  double attenuation_factor(double x_m) const;
+  /// Second-harmonic amplitude A2 of the surface (0 for linear theory), unattenuated.
+  double second_order_amplitude_m() const { return amplitude2_; }
+  /// The scene's wave outside a model's range of validity (messages for the run's warnings).
+  std::vector<std::string> validity_warnings() const;
 
  private:
+  // The second-order terms alone (before attenuation and ramp).
+  waves::Kinematics second_order(double x_m, double z_m, double t_s) const;
+
   waves::LinearWave wave_;
   double ramp_s_;
   double stokes_;
   bool add_stokes_;
   double depth_m_;
+  // stokes2: A2 and the velocity amplitude B of u2 = B (e^{2k(z-h)} + e^{-2k(z+3h)}) cos 2theta
+  bool second_order_ = false;
+  double amplitude2_ = 0.0, velocity2_ = 0.0;
+  // attenuation
+  bool attenuated_ = false;
+  double decay_per_m_ = 0.0, decay_from_x_m_ = 0.0;
 };
 
 }  // namespace wavetank::twin

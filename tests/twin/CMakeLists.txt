@@ -17,3 +17,7 @@ wavetank_add_test(test_twin_granular
 wavetank_add_test(test_twin_frames
   SOURCES test_frame_observer.cpp
   LIBS wavetank_twin)
+# The switchable models (added mass, damping by the ice, second-order Stokes kinematics).
+wavetank_add_test(test_twin_models
+  SOURCES test_added_mass.cpp test_wave_models.cpp
+  LIBS wavetank_twin)

@@ -1,6 +1,9 @@
 #pragma once
 // Small scenes for the twin's tests: a still or wavy basin with water or none at all.
 
+#include <string>
+
+#include "core/error.hpp"
 #include "twin/scene.hpp"
 
 namespace wavetank::twin::testing {
@@ -42,6 +45,16 @@ inline void inviscid(Scene& s) {
   s.hydro.skin_drag = 0.0;
   s.hydro.vertical_drag = 0.0;
   s.hydro.linear_damping = 0.0;
+}
+
+/// The field the InputError of parse_scene names for this scene text ("" when it is accepted).
+inline std::string refused_field(const std::string& text, const std::string& path) {
+  try {
+    parse_scene(text, path);
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "";
 }
 
 }  // namespace wavetank::twin::testing

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "scene_helpers.hpp"
 #include "twin/granular.hpp"
 #include "twin/scene.hpp"
 #include "twin/twin.hpp"
@@ -190,12 +191,7 @@ std::string replace(std::string text, const std::string& from, const std::string
 }
 
 std::string field_of(const std::string& text) {
-  try {
-    parse_scene(text, "g.scene.yaml");
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "";
+  return testing::refused_field(text, "g.scene.yaml");
 }
 
 TEST(Granular, SceneKeysParseWithLammpsDefaults) {

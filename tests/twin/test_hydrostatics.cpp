@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "archimedes.hpp"
-#include "scene_helpers.hpp"
+#include "floe_experiments.hpp"
 #include "twin/simulation.hpp"
 
 using namespace wavetank::twin;
@@ -89,21 +89,10 @@ TEST(Hydrostatics, HeavePeriodIsAnalytic) {
     const double a0 = 0.005;  // 10 % of the half thickness: stays on the linear stretch
     sim.add_floe({0, 0, a0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
     sim.compute_forces();
-    double area = 0;
-    for (const Column& c : footprint_columns(sim.shape(), s.hydro.quadrature)) area += c.area_m2;
+    const double area = column_area_m2(sim, s.hydro.quadrature);
     const double omega = std::sqrt(1000.0 * 9.81 * area / sim.derived().mass.mass_kg);
     const double period = 2 * 3.14159265358979323846 / omega;
-    std::vector<double> up_crossings;
-    double previous = sim.floes().x[0].z();
-    while (sim.time_s() < 10.5 * period) {
-      const double t0 = sim.time_s();
-      sim.step();
-      const double z = sim.floes().x[0].z();
-      if (previous < 0 && z >= 0) {
-        up_crossings.push_back(t0 + sim.derived().dt_s * (-previous) / (z - previous));
-      }
-      previous = z;
-    }
+    const std::vector<double> up_crossings = heave_up_crossings(sim, 10.5 * period);
     ASSERT_GE(up_crossings.size(), 9u);
     const double measured =
         (up_crossings.back() - up_crossings.front()) / (up_crossings.size() - 1);

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "scene_helpers.hpp"
+#include "floe_experiments.hpp"
 #include "twin/buoyancy.hpp"
 #include "twin/drag.hpp"
 #include "twin/simulation.hpp"
@@ -52,20 +52,8 @@ double drift(Scene s, double periods) {
 TEST(WaveResponse, SmallFloeInALongWaveFollowsTheSurface) {
   // lambda / D = 1200 (kD = 0.005): the floe's heave and the surface coincide to O(kD) and
   // O(draft / A).
-  Scene s = wavy(0.1, 0.2, wavetank::waves::kDeepWater, 0.05);
-  Simulation sim(s);
-  const double z_eq = sim.shape().margin_m - sim.derived().equilibrium_draft_m;
-  sim.add_floe({0, 0, z_eq}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-  sim.compute_forces();
-  double max_err = 0, max_eta = 0;
-  while (sim.time_s() < 30.0) {
-    sim.step();
-    if (sim.time_s() < 12.0) continue;  // after the ramp (2 periods = 10 s)
-    const auto& x = sim.floes().x[0];
-    const double eta = sim.wave().elevation(x.x(), sim.time_s());
-    max_err = std::max(max_err, std::fabs(x.z() - z_eq - eta));
-    max_eta = std::max(max_eta, std::fabs(eta));
-  }
+  const SurfaceFollowing r = follow_surface(long_wave_block(), 0.0, 12.0, 30.0);  // ramp: 10 s
+  const double max_eta = r.max_eta_m, max_err = r.max_error_m;
   EXPECT_NEAR(max_eta, 0.1, 1e-3);
   // Heave response 1 within 1 %: the floe's natural period (0.15 s) is 30x shorter than the
   // wave's, so the quasi-static lag is ~ (T_n / T)^2 ~ 1e-3.
@@ -169,28 +157,16 @@ TEST(WaveResponse, HeaveEnergyErrorFallsAsDtSquared) {
   // Undamped heave with the waterline on the mid-plane (density 500): E = m v^2 / 2 +
   // rho g A z^2 / 2 is conserved by the exact motion; Verlet's energy error scales as dt^2.
   auto energy_error = [](double dt) {
-    Scene s = basin(ShapeKind::kSquare, 0.5, 0.1, 500.0);
-    inviscid(s);
-    s.floes.collision_time_s.reset();
-    s.floes.stiffness_n_per_m = 1.0;  // no contacts here: keep the contact limit out of the way
-    s.run.dt_s = dt;
+    const Scene s = mid_plane_heave(dt);
     Simulation sim(s);
     sim.add_floe({0, 0, 0.005}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
     sim.compute_forces();
-    double area = 0;
-    for (const Column& c : footprint_columns(sim.shape(), s.hydro.quadrature)) area += c.area_m2;
+    const double area = column_area_m2(sim, s.hydro.quadrature);
     const double m = sim.derived().mass.mass_kg, k = 1000 * 9.81 * area;
-    auto e = [&] {
+    return worst_relative_drift(sim, 3.0, [&] {
       const auto& f = sim.floes();
       return 0.5 * m * f.v[0].squaredNorm() + 0.5 * k * f.x[0].z() * f.x[0].z();
-    };
-    const double e0 = e();
-    double worst = 0;
-    while (sim.time_s() < 3.0) {
-      sim.step();
-      worst = std::max(worst, std::fabs(e() - e0));
-    }
-    return worst / e0;
+    });
   };
   const double a = energy_error(8e-3), b = energy_error(4e-3), c = energy_error(2e-3);
   std::printf("energy error %.3g %.3g %.3g\n", a, b, c);

@@ -1,0 +1,104 @@
+#pragma once
+// Single-floe experiments shared by the twin's tests: a block in a long wave compared with the
+// surface, and the heave period from upward zero crossings.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "scene_helpers.hpp"
+#include "twin/simulation.hpp"
+
+namespace wavetank::twin::testing {
+
+/// A 5 cm block in a long deep-water wave: A = 0.1 m at 0.2 Hz (lambda = 39 m, kD = 0.008),
+/// a 2-period ramp, in a strip long enough never to reach a wall.
+inline Scene long_wave_block() {
+  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+  s.domain.x_min_m = -100;
+  s.domain.barrier_x_m = 100;
+  s.domain.water_depth_m = waves::kDeepWater;
+  s.wave.amplitude_m = 0.1;
+  s.wave.frequency_hz = 0.2;
+  s.wave.ramp_periods = 2.0;
+  s.hydro.quadrature = 2;
+  return s;
+}
+
+struct SurfaceFollowing {
+  double max_error_m = 0.0;             // largest |heave - surface elevation at the floe|
+  double max_eta_m = 0.0;               // largest |surface elevation at the floe|
+  double max_heave_m = 0.0;             // largest |z - z_eq|
+  double x_min_m = 0.0, x_max_m = 0.0;  // horizontal excursion
+};
+
+/// A lone level floe starting at rest at (x0, 0, z_eq), run to `t_end_s`; its heave is compared
+/// with the surface from `t_from_s` on (after the ramp).
+inline SurfaceFollowing follow_surface(const Scene& s, double x0_m, double t_from_s,
+                                       double t_end_s) {
+  Simulation sim(s);
+  const double z_eq = sim.shape().margin_m - sim.derived().equilibrium_draft_m;
+  sim.add_floe({x0_m, 0, z_eq}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  sim.compute_forces();
+  SurfaceFollowing out;
+  out.x_min_m = out.x_max_m = x0_m;
+  while (sim.time_s() < t_end_s) {
+    sim.step();
+    if (sim.time_s() < t_from_s) continue;
+    const auto& x = sim.floes().x[0];
+    const double eta = sim.wave().elevation(x.x(), sim.time_s());
+    out.max_error_m = std::max(out.max_error_m, std::fabs(x.z() - z_eq - eta));
+    out.max_eta_m = std::max(out.max_eta_m, std::fabs(eta));
+    out.max_heave_m = std::max(out.max_heave_m, std::fabs(x.z() - z_eq));
+    out.x_min_m = std::min(out.x_min_m, x.x());
+    out.x_max_m = std::max(out.x_max_m, x.x());
+  }
+  return out;
+}
+
+/// Upward zero crossings of floe 0's z (linear interpolation within the step) until t_end.
+inline std::vector<double> heave_up_crossings(Simulation& sim, double t_end_s) {
+  std::vector<double> up;
+  double previous = sim.floes().x[0].z();
+  while (sim.time_s() < t_end_s) {
+    const double t0 = sim.time_s();
+    sim.step();
+    const double z = sim.floes().x[0].z();
+    if (previous < 0 && z >= 0)
+      up.push_back(t0 + sim.derived().dt_s * (-previous) / (z - previous));
+    previous = z;
+  }
+  return up;
+}
+
+/// Total footprint area of the quadrature columns (the waterplane of a level floe).
+inline double column_area_m2(const Simulation& sim, int quadrature) {
+  double area = 0;
+  for (const Column& c : footprint_columns(sim.shape(), quadrature)) area += c.area_m2;
+  return area;
+}
+
+/// Undamped heave: a 0.5 m square at density 500 (the waterline on the mid-plane, where every
+/// column crosses it), all dissipation off, no contact limit in the way, a fixed dt.
+inline Scene mid_plane_heave(double dt_s) {
+  Scene s = basin(ShapeKind::kSquare, 0.5, 0.1, 500.0);
+  inviscid(s);
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.0;  // no contacts here: keep the contact limit out of the way
+  s.run.dt_s = dt_s;
+  return s;
+}
+
+/// Steps `sim` to t_end and returns the largest |energy() - energy at start| / energy at start.
+template <class Energy>
+double worst_relative_drift(Simulation& sim, double t_end_s, Energy energy) {
+  const double e0 = energy();
+  double worst = 0;
+  while (sim.time_s() < t_end_s) {
+    sim.step();
+    worst = std::max(worst, std::fabs(energy() - e0));
+  }
+  return worst / e0;
+}
+
+}  // namespace wavetank::twin::testing
