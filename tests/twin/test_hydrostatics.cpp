@@ -81,7 +81,8 @@ TEST(Hydrostatics, StackOfFloesFloatsAtTheArchimedesDepth) {
 
 TEST(Hydrostatics, HeavePeriodIsAnalytic) {
   // Density 500: the waterline sits on the mid-plane, where every column crosses it and the
-  // waterplane is the whole footprint: omega^2 = rho_w g A / m (no added mass in the model).
+  // waterplane is the whole footprint: omega^2 = rho_w g A / m (added mass off; with it:
+  // test_added_mass.cpp).
   for (ShapeKind kind : {ShapeKind::kDisc, ShapeKind::kSquare}) {
     Scene s = basin(kind, 0.5, 0.1, 500.0);
     inviscid(s);

@@ -263,6 +263,31 @@ TEST(Stokes2, SecondOrderTermAveragesToZeroOverAPeriod) {
   EXPECT_GT(eta2_abs, 1e-4);  // the second harmonic is there (mean |A2 cos 2theta| = 2 A2 / pi)
 }
 
+TEST(Stokes2, RampedAccelerationIsTheTimeDerivativeOfTheRampedVelocity) {
+  // During the start-up ramp, with both models on, the acceleration the floes feel is d/dt of
+  // the velocity they feel (r a + r' u over both orders), by central differences.
+  WaveSpec w = spec(0.02, 0.86);
+  w.ramp_periods = 3.0;
+  w.theory = WaveTheory::kStokes2;
+  w.attenuation_per_m = 0.2;
+  w.attenuation_from_x_m = 0.0;
+  const WaveField field(w, 0.515, kG);
+  const double omega = field.wave().parameters().omega_rad_per_s;
+  const double h = 1e-5, scale = 0.02 * omega * omega;
+  for (double t : {0.3, 1.7, 3.2}) {
+    for (double x : {-0.5, 0.8}) {
+      for (double z : {-0.2, 0.0}) {
+        const waves::Kinematics k = field.kinematics(x, z, t);
+        const auto before = field.kinematics(x, z, t - h), after = field.kinematics(x, z, t + h);
+        EXPECT_NEAR(k.ax_m_per_s2, (after.u_m_per_s - before.u_m_per_s) / (2 * h), 1e-7 * scale);
+        EXPECT_NEAR(k.az_m_per_s2, (after.w_m_per_s - before.w_m_per_s) / (2 * h), 1e-7 * scale);
+        EXPECT_NEAR(k.eta_m, field.elevation(x, t), 1e-15);
+      }
+    }
+  }
+  EXPECT_LT(field.ramp(1.7), 1.0);  // inside the ramp
+}
+
 TEST(Stokes2, WarnsOutsideItsRange) {
   // kh = 0.3 with A = 2 cm in 10 cm of water: Ursell H L^2 / h^3 = 1.8e4 / ... >> 26 and
   // A2 / A > 1/4 (a secondary crest).
