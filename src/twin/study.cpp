@@ -139,6 +139,16 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     Scene stiff = cases[1].second;
     stiff.floes.collision_time_s = 0.5 * stiff.floes.collision_time_s.value();
     cases.emplace_back("default_stiffness_x4", stiff);
+    // The switchable models (docs/twin.md): the wave damped by the cover from its upwave edge
+    // (0.2 1/m: A at the barrier ~0.8 of A0 on this strip), and heave added mass C_a = 2 (a
+    // thin disc's free-surface value for the tank's blocks).
+    Scene damped = cases[1].second;
+    damped.wave.attenuation_per_m = 0.2;
+    damped.wave.attenuation_from_x_m = damped.supply.initial_x_from_m;
+    cases.emplace_back("default_ice_damping_0.2_per_m", damped);
+    Scene added = cases[1].second;
+    added.hydro.added_mass_heave = 2.0;
+    cases.emplace_back("default_added_mass_heave_2", added);
     if (o.full_fidelity) {
       cases.emplace_back("full",
                          scene_from_run(tank_run(), o.tank_amplitude_m, 0.86, Fidelity::kFull));
