@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "floe_experiments.hpp"
 #include "twin/simulation.hpp"
+#include "twin/twin.hpp"
 #include "twin/wave_field.hpp"
 
 namespace wavetank::twin {
@@ -301,6 +302,29 @@ TEST(Stokes2, WarnsOutsideItsRange) {
   ASSERT_EQ(warnings.size(), 2u);
   EXPECT_NE(warnings[0].find("secondary crest"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("Ursell"), std::string::npos) << warnings[1];
+}
+
+TEST(Stokes2, RunReportsTheModelAndItsWarnings) {
+  // Through simulate(): a shallow stokes2 scene with one floe, 0.2 s: the JSON carries the
+  // model settings and the validity warnings (the run's `warnings`).
+  const Scene s = parse_scene(R"(domain: {barrier_x_m: 5, width_m: 1, water_depth_m: 0.1}
+wave: {amplitude_m: 0.02, wavelength_m: 2.0, theory: stokes2,
+       attenuation: {rate_per_m: 0.05, from_x_m: 1.0}}
+floes: {size_m: 0.05, thickness_m: 0.006}
+hydrodynamics: {added_mass: {heave: 1.0}}
+supply: {placed: [{position_m: [2.0, 0.5, 0.0]}]}
+run: {duration_s: 0.2}
+)",
+                              "s.scene.yaml");
+  const nlohmann::json j = simulate(s, SimulationOptions{});
+  EXPECT_EQ(j["settings"]["wave_theory"], "stokes2");
+  EXPECT_GT(j["settings"]["second_order_amplitude_m"].get<double>(), 0.25 * 0.02);
+  EXPECT_EQ(j["settings"]["attenuation_per_m"], 0.05);
+  EXPECT_EQ(j["settings"]["added_mass_coefficients"]["heave"], 1.0);
+  int stokes_warnings = 0;
+  for (const auto& w : j["warnings"])
+    stokes_warnings += w.get<std::string>().rfind("stokes2", 0) == 0;
+  EXPECT_EQ(stokes_warnings, 2) << j["warnings"].dump();
 }
 
 // ---------- scene keys ----------
