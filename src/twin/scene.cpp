@@ -244,6 +244,8 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   dom.finish();
 
   YamlMap w = root.map("wave");
+  std::optional<double> attenuation_edge;
+  bool attenuation_from_cover = false;
   const auto amp = w.optional_number("amplitude_m", Range::non_negative());
   const auto height = w.optional_number("height_m", Range::non_negative());
   if (amp.has_value() == height.has_value())
@@ -269,7 +271,8 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (w.has("attenuation")) {
     YamlMap at = w.map("attenuation");
     s.wave.attenuation_per_m = at.number("rate_per_m", Range::non_negative());
-    s.wave.attenuation_from_x_m = at.number("from_x_m", {-kMaxLengthM, kMaxLengthM});
+    attenuation_edge = at.optional_number("from_x_m", {-kMaxLengthM, kMaxLengthM});
+    if (!attenuation_edge) attenuation_from_cover = true;  // resolved after `supply`
     at.finish();
   }
   w.finish();
@@ -387,6 +390,15 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     p.finish();
   }
   root.finish();
+  if (attenuation_from_cover) {
+    // Default edge of the damping: the initial cover's upwave edge.
+    if (!(s.supply.initial_concentration > 0)) {
+      w.fail("attenuation",
+             "give from_x_m (no supply.initial cover whose upwave edge it defaults to)");
+    }
+    attenuation_edge = s.supply.initial_x_from_m;
+  }
+  if (attenuation_edge) s.wave.attenuation_from_x_m = *attenuation_edge;
   validate_scene(s);
   return s;
 }

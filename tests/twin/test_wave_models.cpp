@@ -355,6 +355,14 @@ TEST(WaveModelKeys, ParseAndValidate) {
   EXPECT_EQ(scalar.hydro.added_mass_heave, 0.5);
   EXPECT_EQ(scalar.wave.theory, WaveTheory::kLinear);  // defaults: every model off
   EXPECT_EQ(scalar.wave.attenuation_per_m, 0.0);
+  // from_x_m defaults to the initial cover's upwave edge.
+  const Scene edge = parse_scene(std::string(kBase) +
+                                     "wave: {amplitude_m: 0.02, frequency_hz: 0.86, "
+                                     "attenuation: {rate_per_m: 0.1}}\n"
+                                     "supply: {initial: {concentration: 0.8, x_from_m: 1.5, "
+                                     "x_to_m: 4.0}}\n",
+                                 "m.scene.yaml");
+  EXPECT_EQ(edge.wave.attenuation_from_x_m, 1.5);
 
   // Refused (exit 2) naming the key: the text after the wave's frequency, the key.
   const std::string wave = std::string(kBase) + "wave: {amplitude_m: 0.02, frequency_hz: 0.86";
@@ -363,7 +371,7 @@ TEST(WaveModelKeys, ParseAndValidate) {
     const char* key;
   } refused[] = {
       {", theory: stokes5}", "wave.theory"},
-      {", attenuation: {rate_per_m: 0.1}}", "wave.attenuation.from_x_m"},
+      {", attenuation: {rate_per_m: 0.1}}", "wave.attenuation"},  // no cover to default to
       {", attenuation: {rate_per_m: 0.1, from_x_m: 0, edge: 1}}", "wave.attenuation.edge"},
       {", attenuation: {rate_per_m: -0.1, from_x_m: 0}}", "wave.attenuation.rate_per_m"},
       // k = 3.0 rad/m here: a rate of 5 1/m is not slowly varying.
