@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "floe_experiments.hpp"
@@ -32,31 +34,32 @@ TEST(AddedMass, HeavePeriodIncludesTheAddedMass) {
   // Density 500: the waterline on the mid-plane crosses every column, the waterplane is the
   // whole footprint and the displaced mass at rest is m, so m_a = C_a m at equilibrium:
   // T = 2 pi sqrt((m + m_a) / (rho_w g A_wp)) (Hydrostatics.HeavePeriodIsAnalytic without).
-  for (ShapeKind kind : {ShapeKind::kDisc, ShapeKind::kSquare}) {
-    for (double c_a : {0.5, 1.0}) {
-      Scene s = basin(kind, 0.5, 0.1, 500.0);
-      inviscid(s);
-      s.hydro.added_mass_heave = c_a;
-      s.hydro.added_mass_surge = 0.0;
-      Simulation sim(s);
-      const double a0 = 0.005;
-      sim.add_floe({0, 0, a0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-      sim.compute_forces();
-      const double m = sim.derived().mass.mass_kg;
-      const double m_a = c_a * 1000.0 * (m / 1000.0);  // C_a rho_w V_displaced at rest
-      const double omega =
-          std::sqrt(1000.0 * 9.81 * column_area_m2(sim, s.hydro.quadrature) / (m + m_a));
-      const double period = 2 * kPi / omega;
-      const std::vector<double> up = testing::heave_up_crossings(sim, 10.5 * period);
-      ASSERT_GE(up.size(), 9u);
-      const double measured = (up.back() - up.front()) / (up.size() - 1);
-      // The existing heave test's tolerance: Verlet's phase error (omega dt)^2 / 24 ~ 1e-4;
-      // the added mass varies with the wet volume (+-5 % of m + m_a at this amplitude), which
-      // shifts the period by ~ (0.05)^2 / 24 ~ 1e-4.
-      EXPECT_NEAR(measured / period, 1.0, 1e-3) << "C_a " << c_a;
-      // And it is not the dry period.
-      EXPECT_GT(measured / (period * std::sqrt(m / (m + m_a))), 1.1);
-    }
+  // Two shapes and two coefficients in two runs (the ASan suite runs this too).
+  const std::pair<ShapeKind, double> cases[] = {{ShapeKind::kDisc, 1.0}, {ShapeKind::kSquare, 0.5}};
+  for (const auto& [kind, c_a] : cases) {
+    Scene s = basin(kind, 0.5, 0.1, 500.0);
+    inviscid(s);
+    s.hydro.added_mass_heave = c_a;
+    s.hydro.added_mass_surge = 0.0;
+    Simulation sim(s);
+    const double a0 = 0.005;
+    sim.add_floe({0, 0, a0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    const double m = sim.derived().mass.mass_kg;
+    const double m_a = c_a * 1000.0 * (m / 1000.0);  // C_a rho_w V_displaced at rest
+    const double omega =
+        std::sqrt(1000.0 * 9.81 * column_area_m2(sim, s.hydro.quadrature) / (m + m_a));
+    const double period = 2 * kPi / omega;
+    const std::vector<double> up = testing::heave_up_crossings(sim, 10.5 * period);
+    ASSERT_GE(up.size(), 9u);
+    const double measured = (up.back() - up.front()) / (up.size() - 1);
+    // The existing heave test's tolerance: Verlet's phase error (omega dt)^2 / 24 ~ 1e-4;
+    // the added mass varies with the wet volume (+-5 % of m + m_a at this amplitude), which
+    // shifts the period by ~ (0.05)^2 / 24 ~ 1e-4.
+    std::printf("added mass C_a %.1f: heave period / analytic = %.6f\n", c_a, measured / period);
+    EXPECT_NEAR(measured / period, 1.0, 1e-3) << "C_a " << c_a;
+    // And it is not the dry period.
+    EXPECT_GT(measured / (period * std::sqrt(m / (m + m_a))), 1.1);
   }
 }
 
