@@ -111,8 +111,8 @@ TEST(AddedMass, UndampedHeaveEnergyErrorFallsAsDtSquared) {
   EXPECT_LT(c, 2e-4);
 }
 
-TEST(AddedMass, OffIsThePaperModelBitForBit) {
-  // Coefficients 0: the same trajectory as a scene without the key (the model costs nothing).
+TEST(AddedMass, ZeroCoefficientsSwitchTheModelOff) {
+  // Coefficients 0: the same trajectory as a scene without the key; 1: a different one.
   const Scene s = tank_wave_block();
   Scene zero = s;
   zero.hydro.added_mass_heave = 0.0;
