@@ -27,6 +27,11 @@ inline Eigen::Vector3d added_mass_kg(const AddedMassModel& m, const WetState& we
   return m.water_density_kg_m3 * wet.volume_m3 * m.coefficient;
 }
 
+/// Inverse effective mass 1 / (m + m_a) per direction: what the integrator's kicks divide by.
+inline Eigen::Vector3d inverse_effective_mass(double mass_kg, const Eigen::Vector3d& m_a) {
+  return (Eigen::Vector3d::Constant(mass_kg) + m_a).cwiseInverse();
+}
+
 /// The explicit part of the inertia force, m_a a_water, for the added mass `m_a`.
 inline Eigen::Vector3d added_mass_water_force(const Eigen::Vector3d& m_a, const WetState& wet) {
   return {m_a.x() * wet.water.ax_m_per_s2, 0.0, m_a.z() * wet.water.az_m_per_s2};

@@ -284,7 +284,7 @@ void Simulation::hydro_pass() {
       const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
       floes_.f[i] += f_a;
       floes_.tau[i] += (wet.centre - p.x).cross(f_a);
-      inv_m_[i] = (Eigen::Vector3d::Constant(m) + m_a).cwiseInverse();
+      inv_m_[i] = inverse_effective_mass(m, m_a);
     }
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
@@ -366,7 +366,7 @@ void Simulation::update_added_mass() {
     if (floes_.fixed[i]) continue;
     const WetState wet = wet_state(shape_, columns_, pose(i), wave_, t_);
     if (wet.volume_m3 <= 0.0) continue;
-    inv_m_[i] = (Eigen::Vector3d::Constant(m) + added_mass_kg(added_mass_, wet)).cwiseInverse();
+    inv_m_[i] = inverse_effective_mass(m, added_mass_kg(added_mass_, wet));
   }
 }
 
