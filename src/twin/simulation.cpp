@@ -277,15 +277,7 @@ void Simulation::hydro_pass() {
     if (floes_.fixed[i]) continue;
     const Pose p = pose(i);
     const WetState wet = wet_state(shape_, columns_, p, wave_, t_);
-    if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
     if (wet.volume_m3 <= 0.0) continue;
-    if (added) {  // the water-acceleration part here, the floe's in the effective mass
-      const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
-      const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
-      floes_.f[i] += f_a;
-      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
-      inv_m_[i] = inverse_effective_mass(m, m_a);
-    }
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
       if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
@@ -295,6 +287,13 @@ void Simulation::hydro_pass() {
       }
       floes_.f[i] += b.force;
       floes_.tau[i] += b.torque;
+    }
+    if (added) {  // the water-acceleration part here, the floe's in the effective mass
+      const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
+      const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
+      floes_.f[i] += f_a;
+      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
+      inv_m_[i] = inverse_effective_mass(m, m_a);
     }
     if (drag && !(bottom_only && floes_.has_floe_below[i])) {
       const Eigen::Vector3d w = angular_velocity(p.r, floes_.l[i], inv_lateral_, inv_axial_);
@@ -354,6 +353,8 @@ void Simulation::compute_forces() {
     floes_.f[i] = Eigen::Vector3d(0, 0, floes_.fixed[i] ? 0.0 : -weight);
     floes_.tau[i].setZero();
   }
+  // Dry (and fixed) floes keep the dry mass; the hydro pass sets the wet ones' effective mass.
+  if (added_mass_.any()) inv_m_.assign(floes_.size(), Eigen::Vector3d::Constant(inv_mass_));
   hydro_pass();
   contact_pass();
   wall_pass();

@@ -157,6 +157,11 @@ double LocalSurface::elevation(double x) const {
   return eta;
 }
 
+double LocalSurface::slope_bound() const {
+  const double k = std::fabs(k_rad_per_m);
+  return std::fabs(amplitude_m) * (k + decay_per_m) + 2.0 * k * std::fabs(amplitude2_m);
+}
+
 waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
   waves::Kinematics k = wave_.at(x, z, t);
   if (z > 0.0) {

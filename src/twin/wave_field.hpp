@@ -32,6 +32,9 @@ struct LocalSurface {
   bool attenuated = false;  // amplitudes x exp(-decay_per_m max(0, direction (x - from_x)))
   double decay_per_m = 0.0, decay_from_x_m = 0.0;
   double elevation(double x_m) const;
+  /// An upper bound of |d eta / dx| anywhere: A k, + A alpha with attenuation (the decay's
+  /// slope; A(x) <= A), + 2 k A2 with the second order (a dry-floe test's slope bound).
+  double slope_bound() const;
 };
 
 class WaveField {

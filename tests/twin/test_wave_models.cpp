@@ -289,6 +289,29 @@ TEST(Stokes2, RampedAccelerationIsTheTimeDerivativeOfTheRampedVelocity) {
   EXPECT_LT(field.ramp(1.7), 1.0);  // inside the ramp
 }
 
+TEST(Stokes2, LocalSurfaceSlopeBoundHoldsWithBothModels) {
+  // |d eta / dx| <= slope_bound() (sampled by central differences across the ice edge), and
+  // the bound is A k exactly without the models.
+  WaveSpec w = spec(0.03, 0.86);
+  w.theory = WaveTheory::kStokes2;
+  w.attenuation_per_m = 0.25;
+  w.attenuation_from_x_m = 0.5;
+  const WaveField field(w, 0.3, kG);
+  double worst = 0, bound = 0;
+  for (double t = 0; t < field.period_s(); t += 0.01) {
+    const LocalSurface s = field.local(0.5, t, 0.05);
+    bound = s.slope_bound();
+    for (double x = 0.45; x <= 0.55; x += 0.001) {
+      worst = std::max(worst, std::fabs(s.elevation(x + 1e-7) - s.elevation(x - 1e-7)) / 2e-7);
+    }
+  }
+  EXPECT_LE(worst, bound);
+  EXPECT_GT(worst, 0.5 * bound);  // and not a vacuous bound
+  const WaveField linear(spec(0.03, 0.86), 0.3, kG);
+  const LocalSurface l = linear.local(0.5, 0.2, 0.05);
+  EXPECT_EQ(l.slope_bound(), 0.03 * linear.wave().parameters().wave_number_rad_per_m);
+}
+
 TEST(Stokes2, WarnsOutsideItsRange) {
   // kh = 0.3 with A = 2 cm in 10 cm of water: Ursell H L^2 / h^3 = 1.8e4 / ... >> 26 and
   // A2 / A > 1/4 (a secondary crest).
