@@ -6,6 +6,10 @@ wavetank_add_test(test_twin_cli
   SOURCES test_twin_cli.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json
   LABELS e2e)
+# The switchable models (added mass, damping by the ice, second-order Stokes kinematics).
+wavetank_add_test(test_twin_models
+  SOURCES test_added_mass.cpp test_wave_models.cpp
+  LIBS wavetank_twin)
 wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
   LIBS nlohmann_json::nlohmann_json
@@ -16,8 +20,4 @@ wavetank_add_test(test_twin_granular
 # The frame observer of simulate() (`wavetank synth run`).
 wavetank_add_test(test_twin_frames
   SOURCES test_frame_observer.cpp
-  LIBS wavetank_twin)
-# The switchable models (added mass, damping by the ice, second-order Stokes kinematics).
-wavetank_add_test(test_twin_models
-  SOURCES test_added_mass.cpp test_wave_models.cpp
   LIBS wavetank_twin)
