@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "report/campaign.hpp"
+#include "video_plugin.hpp"
 
 namespace wavetank::app {
 
@@ -36,6 +37,10 @@ void register_campaign(CLI::App& app, AppState& state) {
     apply_threads(*common);
     options->threads = common->threads;
     options->verbosity = common->verbosity();
+    // Loads the video plugin only if a run has a video to measure.
+    options->measure_thickness = [](const RunSpec& run) {
+      return video_plugin().measure_run(run, video::ThicknessOptions{});
+    };
     auto outcome = report::run_campaign(*options);
     nlohmann::json summary = {
         {"out_dir", options->out_dir},         {"runs", outcome.results["runs"].size()},

@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/run_file.hpp"
-#include "video/pipeline.hpp"
+#include "video_plugin.hpp"
 
 namespace wavetank::app {
 namespace {
@@ -40,7 +40,7 @@ nlohmann::json run_thickness(ThicknessArgs& a, const CommonOptions& common, CLI:
                          "is for a video file input; a run directory takes it from run.yaml");
       }
     }
-    return video::measure_run(read_run(a.input), a.options);
+    return video_plugin().measure_run(read_run(a.input), a.options);
   }
   if (a.camera.empty()) {
     throw InputError(a.input, "--camera",
@@ -53,7 +53,7 @@ nlohmann::json run_thickness(ThicknessArgs& a, const CommonOptions& common, CLI:
   in.floe_thickness_m = a.floe_thickness_m;
   in.concentration = a.concentration;
   in.barrier_x_m = a.barrier_x_m;
-  return video::measure_video(in, a.options);
+  return video_plugin().measure_video(in, a.options);
 }
 
 }  // namespace

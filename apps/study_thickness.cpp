@@ -10,8 +10,7 @@
 #include "core/error.hpp"
 #include "core/gnuplot.hpp"
 #include "core/output.hpp"
-#include "video/pipeline.hpp"
-#include "video/synth.hpp"
+#include "video_plugin.hpp"
 
 namespace wavetank::app {
 namespace {
@@ -37,7 +36,7 @@ nlohmann::json run(const StudyArgs& a) {
   spec.view_centre_x_m = spec.barrier_x_m - 0.4 * spec.view_width_m;
   const std::string video_path = (fs::path(a.out) / "side_window.avi").string();
   const std::string camera_path = (fs::path(a.out) / "side_camera.yaml").string();
-  const auto truth = video::render_synthetic_video(spec, video_path, camera_path);
+  const auto truth = video_plugin().render_synthetic_video(spec, video_path, camera_path);
   video::VideoInputs in;
   in.video_path = video_path;
   in.camera_path = camera_path;
@@ -58,7 +57,7 @@ nlohmann::json run(const StudyArgs& a) {
       nlohmann::json r;
       for (int k = 0; k < a.repeats; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
-        r = video::measure_video(in, o);
+        r = video_plugin().measure_video(in, o);
         walls.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }

@@ -23,7 +23,7 @@
 #include "core/run_file.hpp"
 #include "transducers/synth.hpp"
 #include "twin/twin.hpp"
-#include "video/synth_floes.hpp"
+#include "video_plugin.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::app {
@@ -221,13 +221,14 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   s.wave_number_rad_per_m = waves::wave_number(s.omega_rad_per_s, scene.domain.water_depth_m);
   s.wave_phase_rad = scene.wave.phase_rad;
   s.seed = a.seed;
-  video::validate(s);
+  const VideoPlugin& plugin = video_plugin();
+  plugin.validate_floe_video(s);
 
   ensure_directory(a.out_dir);
   const fs::path dir(a.out_dir);
   const std::string video_path = (dir / kVideoName).string();
   const std::string camera_path = (dir / kCameraName).string();
-  video::FloeVideo video(s, video_path);
+  const std::unique_ptr<FloeVideoWriter> video = plugin.open_floe_video(s, video_path);
   video::FloeFrame frame;
   // The glass-plane thickness the window shows, averaged over the last periods (its own truth).
   const double x_lo = s.view_centre_x_m - 0.5 * s.view_width_m;
@@ -245,18 +246,18 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   so.frame_every_s = 1.0 / s.fps;
   so.frame_from_s = t0;
   so.on_frame = [&](double frame_t, const twin::FrameState& state) {
-    if (video.frames() >= frames) return;
+    if (video->frames() >= frames) return;
     to_frame(state, frame);
-    video.add(frame);
+    video->add(frame);
     if (frame_t >= glass_from - 1e-9) {
       for (int i = 0; i < kGlassPoints; ++i) {
-        const double g = video::glass_thickness_m(s, frame.floes, glass_x[i]);
+        const double g = plugin.glass_thickness_m(s, frame.floes, glass_x[i]);
         glass_h[i] += g;
         glass_present[i] += g > 0;
         double p = 0.0;
         for (int l = 0; l < kProbeLines; ++l) {
           line.glass_y_m = scene.domain.width_m * (l + 0.5) / kProbeLines;
-          p += video::glass_thickness_m(line, frame.floes, glass_x[i]) / kProbeLines;
+          p += plugin.glass_thickness_m(line, frame.floes, glass_x[i]) / kProbeLines;
         }
         probe_h[i] += p;
         probe_present[i] += p > 0;
@@ -265,11 +266,11 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
     }
   };
   const nlohmann::json twin_json = twin::simulate(scene, so);
-  if (video.frames() != frames) {
-    throw std::logic_error("the twin produced " + std::to_string(video.frames()) + " of " +
+  if (video->frames() != frames) {
+    throw std::logic_error("the twin produced " + std::to_string(video->frames()) + " of " +
                            std::to_string(frames) + " video frames");
   }
-  const nlohmann::json video_summary = video.finish(camera_path);
+  const nlohmann::json video_summary = video->finish(camera_path);
   // Means over the frames where ice is present at x, as the video's reported profile (null:
   // never), and the fraction of frames with ice.
   auto present_mean = [&](const std::vector<double>& sum, const std::vector<int>& n) {
@@ -351,7 +352,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   th["fps"] = s.fps;
   th["frames"] = frames;
   th["t0_s"] = t0;
-  th.update(video::view_and_look_truth(s, s));
+  th.update(plugin.view_and_look_truth(s, s));
   th["glass_y_m"] = s.glass_y_m;
   th["seed"] = a.seed;
   th["notes"] = nlohmann::json::array(

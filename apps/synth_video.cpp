@@ -17,7 +17,7 @@
 #include "core/output.hpp"
 #include "core/run_file.hpp"
 #include "theory/equilibrium.hpp"
-#include "video/synth.hpp"
+#include "video_plugin.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::app {
@@ -154,10 +154,10 @@ nlohmann::json run_synth(SynthArgs& a) {
     truth_path = (fs::path(dir) / "truth.json").string();
   }
   place_view(s, a);
-  video::validate(s);
+  video_plugin().validate_synth_video(s);
   const std::string video_path = (fs::path(dir) / kVideoName).string();
   const std::string camera_path = (fs::path(dir) / kCameraName).string();
-  nlohmann::json truth = video::render_synthetic_video(s, video_path, camera_path);
+  nlohmann::json truth = video_plugin().render_synthetic_video(s, video_path, camera_path);
   truth["notes"] = notes;
   truth_file["thickness"] = truth;
   if (!a.run_dir.empty()) {

@@ -10,7 +10,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
+#include <iterator>
 #include <memory>
+#include <thread>
 
 #include "core/error.hpp"
 
@@ -178,74 +181,85 @@ std::string cell_count_error(std::size_t cells, std::size_t expected) {
 
 }  // namespace
 
-CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
-  CsvTable table;
-  table.path = path;
-  if (std::memchr(content.data(), '\0', content.size()) != nullptr) {
-    throw InputError(path, "", "binary data (NUL byte), expected a text CSV file");
-  }
-  const char* p = content.data();
-  const char* const end = p + content.size();
-  std::size_t line_number = 0;
-  bool have_header = false;
-  bool skipped_since_last_row = true;  // so the first data row records its line
+namespace {
+
+// Records below this size are parsed by one thread: a thread's start costs more than it saves.
+constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
+// Number columns are reserved from the length of the first data line, plus a margin (numbers
+// vary in length): one allocation each instead of ~20 doublings for a long record.
+constexpr double kRowReserveMargin = 1.1;
+
+// What the data-row loop needs besides the table: column kinds and the increasing column.
+struct RowLayout {
   std::vector<bool> is_text;
   std::size_t increasing = static_cast<std::size_t>(-1);
-  std::size_t ncol = 0;
+};
+
+void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
+                  std::size_t first_line_bytes) {
+  if (first_line_bytes <= 1) return;
+  const auto rows = std::size_t(kRowReserveMargin * double(bytes) / double(first_line_bytes)) + 16;
+  for (std::size_t c = 0; c < layout.is_text.size(); ++c) {
+    if (layout.is_text[c])
+      table.text[c].reserve(rows);
+    else
+      table.numeric[c].reserve(rows);
+  }
+}
+
+// The line at p (without its '\n'); p moves past it.
+std::string_view next_line(const char*& p, const char* end) {
+  const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
+  if (eol == nullptr) eol = end;
+  const std::string_view line(p, std::size_t(eol - p));
+  p = eol + 1;
+  return line;
+}
+
+std::size_t line_length(const char* p, const char* end) {
+  const char* eol =
+      p < end ? static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p))) : nullptr;
+  return eol ? std::size_t(eol - p) + 1 : 0;
+}
+
+// The data rows of [p, end) into `table` (header, numeric and text already sized). Lines are
+// numbered from line_number + 1; `skipped` says whether the line before p was skipped (so the
+// next row starts a line break). Returns that state after the last line.
+bool parse_rows(const char* p, const char* const end, std::size_t line_number, bool skipped,
+                const RowLayout& layout, const CsvOptions& options, CsvTable& table) {
+  const std::size_t ncol = table.header.size();
+  const std::string& path = table.path;
   while (p < end) {
-    const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
-    if (eol == nullptr) eol = end;
-    const std::string_view line(p, std::size_t(eol - p));
-    p = eol + 1;
+    const std::string_view line = next_line(p, end);
     ++line_number;
     if (is_skipped_line(line)) {
-      skipped_since_last_row = true;
+      skipped = true;
       continue;
     }
-    if (!have_header) {
-      parse_header(line, line_number, table);
-      ncol = table.header.size();
-      for (const auto& name : table.header) is_text.push_back(options.text_columns.count(name) > 0);
-      table.numeric.resize(ncol);
-      table.text.resize(ncol);
-      for (const auto& required : options.required_columns) {
-        if (!table.find(required)) {
-          throw InputError(path, "column '" + required + "'", "missing column in header");
-        }
-      }
-      if (!options.increasing_column.empty()) {
-        auto c = table.find(options.increasing_column);
-        if (!c) {
-          throw InputError(path, "column '" + options.increasing_column + "'",
-                           "missing column in header");
-        }
-        increasing = *c;
-      }
-      have_header = true;
-      // Reserve every column from the length of the first data line (plus a margin: numbers
-      // vary in length): one allocation each instead of ~20 doublings for a long record.
-      const char* next_eol =
-          p < end ? static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p))) : nullptr;
-      const std::size_t first_length = next_eol ? std::size_t(next_eol - p) + 1 : 0;
-      if (first_length > 1) {
-        constexpr double kRowReserveMargin = 1.1;
-        const auto rows =
-            std::size_t(kRowReserveMargin * double(end - p) / double(first_length)) + 16;
-        for (std::size_t c = 0; c < ncol; ++c) {
-          if (is_text[c])
-            table.text[c].reserve(rows);
-          else
-            table.numeric[c].reserve(rows);
-        }
-      }
-      continue;
-    }
-    if (skipped_since_last_row) table.line_breaks.emplace_back(table.row_count, line_number);
-    skipped_since_last_row = false;
+    if (skipped) table.line_breaks.emplace_back(table.row_count, line_number);
+    skipped = false;
     std::size_t start = 0;
     for (std::size_t c = 0; c < ncol; ++c) {
-      const std::size_t comma = line.find(',', start);
       const bool last = c + 1 == ncol;
+      if (!layout.is_text[c] && start < line.size()) {
+        // Fast path: a number that starts the cell and ends at its comma (or the line's end
+        // for the last cell) is the cell, untrimmed; anything else takes the strict path.
+        const char* first = line.data() + start;
+        const char* const line_end = line.data() + line.size();
+        if (*first != ' ' && *first != '\t' && *first != '+') {
+          double value = 0.0;
+          const auto [ptr, ec] = std::from_chars(first, line_end, value);
+          if (ec == std::errc() && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
+              std::isfinite(value) &&
+              !(c == layout.increasing && !table.numeric[c].empty() &&
+                !(value > table.numeric[c].back()))) {
+            table.numeric[c].push_back(value);
+            start = std::size_t(ptr - line.data()) + 1;
+            continue;
+          }
+        }
+      }
+      const std::size_t comma = line.find(',', start);
       if (comma == std::string_view::npos && !last) {
         throw InputError(path, "line " + std::to_string(line_number),
                          cell_count_error(c + 1, ncol));
@@ -258,12 +272,13 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
       const std::string_view cell =
           line.substr(start, comma == std::string_view::npos ? comma : comma - start);
       start = comma + 1;
-      if (is_text[c]) {
+      if (layout.is_text[c]) {
         table.text[c].push_back(strip_quotes(cell));
         continue;
       }
       const double value = parse_number(cell, table, options, line_number, c);
-      if (c == increasing && !table.numeric[c].empty() && !(value > table.numeric[c].back())) {
+      if (c == layout.increasing && !table.numeric[c].empty() &&
+          !(value > table.numeric[c].back())) {
         throw InputError(path, line_field(line_number, table.header[c]),
                          "not increasing (" + std::string(trim(cell)) + " after previous row)");
       }
@@ -271,7 +286,144 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
     }
     ++table.row_count;
   }
-  if (!have_header) throw InputError(path, "", "empty file, expected a header line and data rows");
+  return skipped;
+}
+
+// The second half of a long record, parsed on its own thread into its own table.
+struct Chunk {
+  CsvTable table;
+  std::size_t first_line = 0;  // the file line the chunk starts with
+  bool skipped_at_end = false;
+  std::exception_ptr error;
+};
+
+// Appends `chunk` (rows after `table`'s) to `table`; false when the join is not what one pass
+// would have given: the chunk failed, or the increasing column does not increase across the
+// join (the caller then parses serially, for the one pass's exact error).
+bool append_chunk(CsvTable& table, bool& skipped_before, Chunk& chunk, const RowLayout& layout) {
+  if (chunk.error) return false;
+  CsvTable& part = chunk.table;
+  if (part.row_count > 0 && layout.increasing < part.numeric.size() &&
+      !table.numeric[layout.increasing].empty() &&
+      !(part.numeric[layout.increasing].front() > table.numeric[layout.increasing].back())) {
+    return false;
+  }
+  // The chunk was parsed as if the line before it was skipped, so its first row starts a
+  // break; it is one in a single pass only if a skipped line precedes that row.
+  std::size_t first_break = 0;
+  if (part.row_count > 0 && !skipped_before &&
+      part.line_breaks.front().second == chunk.first_line) {
+    first_break = 1;
+  }
+  for (std::size_t c = 0; c < part.numeric.size(); ++c) {
+    auto& to = table.numeric[c];
+    to.insert(to.end(), part.numeric[c].begin(), part.numeric[c].end());
+    auto& text_to = table.text[c];
+    text_to.insert(text_to.end(), std::make_move_iterator(part.text[c].begin()),
+                   std::make_move_iterator(part.text[c].end()));
+  }
+  for (std::size_t b = first_break; b < part.line_breaks.size(); ++b)
+    table.line_breaks.emplace_back(table.row_count + part.line_breaks[b].first,
+                                   part.line_breaks[b].second);
+  table.row_count += part.row_count;
+  skipped_before =
+      part.row_count > 0 ? chunk.skipped_at_end : skipped_before || chunk.skipped_at_end;
+  return true;
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
+  CsvTable table;
+  table.path = path;
+  if (std::memchr(content.data(), '\0', content.size()) != nullptr) {
+    throw InputError(path, "", "binary data (NUL byte), expected a text CSV file");
+  }
+  const char* p = content.data();
+  const char* const end = p + content.size();
+  std::size_t line_number = 0;
+  // The header: the first line that is not skipped.
+  while (p < end) {
+    const std::string_view line = next_line(p, end);
+    ++line_number;
+    if (!is_skipped_line(line)) {
+      parse_header(line, line_number, table);
+      break;
+    }
+  }
+  if (table.header.empty()) {
+    throw InputError(path, "", "empty file, expected a header line and data rows");
+  }
+  RowLayout layout;
+  for (const auto& name : table.header)
+    layout.is_text.push_back(options.text_columns.count(name) > 0);
+  table.numeric.resize(table.header.size());
+  table.text.resize(table.header.size());
+  for (const auto& required : options.required_columns) {
+    if (!table.find(required)) {
+      throw InputError(path, "column '" + required + "'", "missing column in header");
+    }
+  }
+  if (!options.increasing_column.empty()) {
+    auto c = table.find(options.increasing_column);
+    if (!c) {
+      throw InputError(path, "column '" + options.increasing_column + "'",
+                       "missing column in header");
+    }
+    layout.increasing = *c;
+  }
+  if (p >= end) return table;
+  const std::size_t first_line = line_length(p, end);
+  const std::size_t bytes = std::size_t(end - p);
+  reserve_rows(table, layout, bytes, first_line);
+  // The first data row always starts a line break (so does every row after skipped lines).
+  constexpr bool kSkippedBeforeFirstRow = true;
+  // A long record is parsed in two halves, split at a line break, the second on its own
+  // thread; the halves are joined in order, so the table (and every error) is the one pass's.
+  const char* split = nullptr;
+  if (bytes >= kParallelMinBytes && std::thread::hardware_concurrency() >= 2) {
+    const char* mid = p + bytes / 2;
+    const char* eol = static_cast<const char*>(std::memchr(mid, '\n', std::size_t(end - mid)));
+    if (eol != nullptr && eol + 1 < end) split = eol + 1;
+  }
+  if (split == nullptr) {
+    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, table);
+    return table;
+  }
+  Chunk second;
+  second.table.path = path;
+  second.table.header = table.header;
+  second.table.numeric.resize(table.header.size());
+  second.table.text.resize(table.header.size());
+  std::thread worker([&] {
+    try {
+      const std::size_t lines_before = line_number + std::size_t(std::count(p, split, '\n'));
+      second.first_line = lines_before + 1;
+      reserve_rows(second.table, layout, std::size_t(end - split), line_length(split, end));
+      second.skipped_at_end = parse_rows(split, end, lines_before, kSkippedBeforeFirstRow, layout,
+                                         options, second.table);
+    } catch (...) {
+      second.error = std::current_exception();
+    }
+  });
+  bool skipped = false;
+  try {
+    skipped = parse_rows(p, split, line_number, kSkippedBeforeFirstRow, layout, options, table);
+  } catch (...) {
+    worker.join();
+    throw;  // the first half's error is the first in the file
+  }
+  worker.join();
+  if (!append_chunk(table, skipped, second, layout)) {
+    // An error in the second half, or across the join: one pass gives its exact message.
+    CsvTable serial;
+    serial.path = path;
+    serial.header = table.header;
+    serial.numeric.assign(table.header.size(), {});
+    serial.text.assign(table.header.size(), {});
+    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, serial);
+    return serial;
+  }
   return table;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -15,7 +16,6 @@
 #include "theory/fit_table.hpp"
 #include "transducers/pipeline.hpp"
 #include "twin/twin.hpp"
-#include "video/pipeline.hpp"
 
 #ifndef WAVETANK_VERSION
 #define WAVETANK_VERSION "unknown"
@@ -108,6 +108,9 @@ std::vector<std::string> find_run_dirs(const std::string& dir) {
 
 CampaignOutcome run_campaign(const CampaignOptions& o) {
   const auto start = std::chrono::steady_clock::now();
+  if (o.run_video && !o.measure_thickness) {
+    throw std::logic_error("run_campaign: run_video needs CampaignOptions::measure_thickness");
+  }
   const twin::Fidelity fidelity = parse_fidelity(o.fidelity);
   std::vector<std::string> dirs = find_run_dirs(o.input_dir);
   if (!o.only_runs.empty()) {
@@ -174,8 +177,7 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
       ContentHash key = base;
       key.add(kThickness).add_file(run.video->file).add_file(run.video->camera);
       record.thickness = run_stage(
-          cache, kThickness, record, key.hex(),
-          [&] { return video::measure_run(run, video::ThicknessOptions{}); }, reused);
+          cache, kThickness, record, key.hex(), [&] { return o.measure_thickness(run); }, reused);
     }
     done += 1;
     progress.update(done, record.id + ": thickness");

@@ -4,10 +4,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/progress.hpp"
+#include "core/run_file.hpp"
 
 namespace wavetank::report {
 
@@ -24,6 +26,10 @@ struct CampaignOptions {
   std::vector<std::string> only_runs;  // run ids to process; empty: all
   int threads = 0;
   Verbosity verbosity = Verbosity::kNormal;
+  // The video stage's measurement (`wavetank thickness RUN` with default options). Given by
+  // the caller: the video part is a plugin the executable loads on first need, and report
+  // does not link it (apps/video_plugin.hpp). Needed when run_video and a run has a video.
+  std::function<nlohmann::json(const RunSpec& run)> measure_thickness;
 };
 
 struct CampaignOutcome {

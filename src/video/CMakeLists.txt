@@ -17,3 +17,6 @@ target_include_directories(wavetank_video SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(wavetank_video
   PUBLIC wavetank_core ${OpenCV_LIBS}
   PRIVATE GSL::gsl wavetank_warnings)
+# Linked into the video plugin (a shared module, apps/CMakeLists.txt) and the video tests.
+set_target_properties(wavetank_video PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(wavetank_video PRIVATE -fno-semantic-interposition)

@@ -1,5 +1,6 @@
 wavetank_add_test(test_cli
   SOURCES test_cli_basics.cpp test_predict.cpp test_fit.cpp test_sweep_cli.cpp
+    test_video_plugin.cpp
   LIBS nlohmann_json::nlohmann_json
   LABELS e2e)
 # `wavetank synth run` closing the loop (issue 6): a 30 s twin run rendered and measured

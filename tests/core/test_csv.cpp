@@ -1,6 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -86,4 +92,114 @@ TEST(Csv, MissingFileIsInputError) {
   EXPECT_THROW(wavetank::read_csv("/nonexistent/dir/x.csv"), InputError);
   // A directory opens like a file on Linux; its "size" must not be trusted (was bad_alloc).
   EXPECT_THROW(wavetank::read_csv("/tmp"), InputError);
+}
+
+namespace {
+
+// A record long enough to be parsed in two halves (csv.cpp: >= 1 MB after the header), with
+// its truth: values written with 17 digits (they round-trip exactly), each row's file line,
+// and the (row, line) breaks a single pass records (first row, rows after skipped lines).
+struct LongRecord {
+  std::string text;
+  std::vector<double> time, value;
+  std::vector<std::string> label;
+  std::vector<std::size_t> line;
+  std::vector<std::pair<std::size_t, std::size_t>> breaks;
+};
+
+// `skipped_at`: rows preceded by a comment and a blank line; `repeat_time_at`: a row whose
+// time repeats the previous one (not increasing).
+LongRecord long_record(std::size_t rows, std::size_t skipped_at, std::size_t repeat_time_at) {
+  LongRecord r;
+  r.text.reserve(rows * 48);
+  r.text = "# long record\ntime_s,value,label\n";
+  std::size_t line = 2;
+  bool skipped = true;
+  unsigned state = 12345;
+  char cell[64];
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (i == skipped_at || i % 7919 == 0) {
+      r.text += "# a comment\n\n";
+      line += 2;
+      skipped = true;
+    }
+    state = state * 1664525u + 1013904223u;
+    const double t = i == repeat_time_at ? r.time.back() : 0.01 * static_cast<double>(i);
+    const double v = (static_cast<double>(state) / 4294967296.0 - 0.5) * 1e-3;
+    std::snprintf(cell, sizeof cell, "%.17g,%.17g,", t, v);
+    r.text += cell;
+    r.label.push_back(i % 3 == 0 ? "a" : "bb");
+    r.text += r.label.back() + "\n";
+    ++line;
+    if (skipped) r.breaks.emplace_back(i, line);
+    skipped = false;
+    r.time.push_back(t);
+    r.value.push_back(v);
+    r.line.push_back(line);
+  }
+  return r;
+}
+
+CsvOptions long_record_options() {
+  CsvOptions o;
+  o.text_columns = {"label"};
+  o.increasing_column = "time_s";
+  return o;
+}
+
+constexpr std::size_t kLongRows = 30000;  // about 1.3 MB
+
+// The row whose line starts the second half (csv.cpp splits after the first line break at or
+// after the middle of what follows the header).
+std::size_t split_row(const LongRecord& r) {
+  const std::size_t body = r.text.find('\n', r.text.find("time_s")) + 1;
+  const std::size_t split = r.text.find('\n', body + (r.text.size() - body) / 2) + 1;
+  const auto lines_before = static_cast<std::size_t>(
+      std::count(r.text.begin(), r.text.begin() + std::ptrdiff_t(split), '\n'));
+  return static_cast<std::size_t>(std::upper_bound(r.line.begin(), r.line.end(), lines_before) -
+                                  r.line.begin());
+}
+
+}  // namespace
+
+// Skipped lines just before, at and after the split point (mid-file) and elsewhere: the
+// two-half parse gives exactly the one pass's table, breaks and row -> line numbers.
+TEST(Csv, LongRecordParsedInHalvesIsTheOnePassTable) {
+  const std::size_t mid = split_row(long_record(kLongRows, kLongRows, kLongRows));
+  for (std::size_t at = mid - 2; at <= mid + 2; ++at) {
+    const LongRecord r = long_record(kLongRows, at, kLongRows);
+    ASSERT_GE(r.text.size(), std::size_t(1) << 20);
+    const auto t = parse_csv(r.text, "t.csv", long_record_options());
+    ASSERT_EQ(t.rows(), kLongRows);
+    EXPECT_EQ(t.column("time_s"), r.time);
+    EXPECT_EQ(t.column("value"), r.value);
+    EXPECT_EQ(t.text_column("label"), r.label);
+    EXPECT_EQ(t.line_breaks, r.breaks) << "skipped lines before row " << at;
+    for (std::size_t i = 0; i < kLongRows; i += 997) ASSERT_EQ(t.line_of_row(i), r.line[i]);
+    for (std::size_t i = kLongRows / 2 - 40; i < kLongRows / 2 + 40; ++i)
+      ASSERT_EQ(t.line_of_row(i), r.line[i]) << i;
+  }
+}
+
+// Errors anywhere (also in the second half, and where the time stops increasing across the
+// split) name the line a single pass would.
+TEST(Csv, LongRecordErrorsNameTheExactLine) {
+  const std::size_t mid = split_row(long_record(kLongRows, kLongRows, kLongRows));
+  for (std::size_t at : {mid - 1, mid, mid + 1, kLongRows - 10}) {
+    const LongRecord r = long_record(kLongRows, kLongRows, at);
+    expect_error(
+        r.text, long_record_options(),
+        {("line " + std::to_string(r.line[at]) + ", column 'time_s'").c_str(), "not increasing"});
+  }
+  LongRecord r = long_record(kLongRows, kLongRows, kLongRows);
+  const std::size_t bad = kLongRows * 3 / 4;
+  // Breaks the value cell of row `bad`: its line is found by its unique time text.
+  char time_text[64];
+  std::snprintf(time_text, sizeof time_text, "\n%.17g,", r.time[bad]);
+  const std::size_t at = r.text.find(time_text);
+  ASSERT_NE(at, std::string::npos);
+  r.text.insert(at + std::strlen(time_text), "x");
+  expect_error(
+      r.text, long_record_options(),
+      {("line " + std::to_string(r.line[bad]) + ", column 'value'").c_str(), "is not a number"});
 }
