@@ -49,9 +49,12 @@ set_target_properties(wavetank_video_plugin PROPERTIES
 target_include_directories(wavetank_video_plugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wavetank_video_plugin PRIVATE wavetank_video wavetank_core wavetank_warnings)
 # Only the entry is exported (its static libraries' symbols stay inside: fewer dynamic
-# symbols to look up when it loads), and every symbol must resolve when it is linked.
-target_link_options(wavetank_video_plugin PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined
-                    -Wl,--as-needed)
+# symbols to look up when it loads), and every symbol must resolve when it is linked (not
+# under the sanitizers: their runtime comes with the executable).
+target_link_options(wavetank_video_plugin PRIVATE -Wl,--exclude-libs,ALL -Wl,--as-needed)
+if(NOT WAVETANK_SANITIZE)
+  target_link_options(wavetank_video_plugin PRIVATE -Wl,--no-undefined)
+endif()
 add_dependencies(wavetank wavetank_video_plugin)
 
 include(GNUInstallDirs)

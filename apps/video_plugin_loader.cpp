@@ -42,7 +42,7 @@ VideoPlugin load() {
   }
   auto* entry = reinterpret_cast<int (*)(VideoPlugin*)>(::dlsym(handle, kEntry));
   if (!entry) throw InputError(path, kEntry, "not a wavetank video plugin (no entry point)");
-  VideoPlugin plugin;
+  VideoPlugin plugin{};
   const int abi = entry(&plugin);
   if (abi != kVideoPluginAbi || plugin.abi != kVideoPluginAbi) {
     throw InputError(path, "abi",
