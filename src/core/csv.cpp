@@ -208,7 +208,7 @@ struct RowLayout {
 // a long record's columns are tens of MB, and page faults are dear on virtual machines.
 // Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
 void prefault(void* data, std::size_t bytes) {
-  constexpr std::size_t kMinBytes = std::size_t(1) << 21;
+  constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
   if (bytes < kMinBytes) return;
   const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
   const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
