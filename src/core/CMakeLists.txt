@@ -10,7 +10,7 @@ add_library(wavetank_core
 target_include_directories(wavetank_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wavetank_core
   PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE wavetank_warnings)
+  PRIVATE Threads::Threads wavetank_warnings)  # read_csv parses a long record in two halves
 # Position independent: the video plugin (a shared module) carries its own copy of core.
 # -fno-semantic-interposition keeps -fPIC's code as fast as the executable's (no interposable
 # calls between core's own functions).
