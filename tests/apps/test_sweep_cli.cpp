@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -69,19 +70,77 @@ TEST(SweepCli, BadCasesFileExitsTwo) {
   EXPECT_NE(r.err.find("cases[0].scene"), std::string::npos) << r.err;
 }
 
-TEST(SweepCli, MpirunTwoRanksSplitTheCases) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+// `mpirun -np 2 wavetank sweep` (issue 7): the launcher's OMPI_COMM_WORLD_RANK/SIZE split the
+// cases (case i on rank i mod 2), every case runs exactly once, whichever rank finds every case
+// file written assembles the table, and a second mpirun skips everything. `--mca plm isolated`
+// launches the two local ranks without an ssh/rsh agent (containers, CI); as root OpenMPI needs
+// --allow-run-as-root. Each rank writes its own summary (--json summary_<rank>.json).
+TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "mpirun not installed (openmpi-bin, scripts/install-deps.sh)";
+  }
   ScratchDir dir;
   write_cases(dir);
   const std::string out = dir.file("out");
-  const std::string command = "mpirun -np 2 --oversubscribe --allow-run-as-root '" +
-                              std::string(WAVETANK_EXE) + "' sweep -q " + dir.file("cases.yaml") +
-                              " --out " + out + " > " + dir.file("mpi.log") + " 2>&1";
-  const int status = std::system(command.c_str());
-  ASSERT_EQ(status, 0) << read_text(dir.file("mpi.log"));
-  // Case i ran on rank i mod 2: cases a and c on rank 0, b on rank 1.
+  write_text(dir.file("rank.sh"), "exec '" + std::string(WAVETANK_EXE) + "' sweep -q '" +
+                                      dir.file("cases.yaml") + "' --out '" + out + "' --json '" +
+                                      dir.file("pass") +
+                                      "'\"$1\"_\"$OMPI_COMM_WORLD_RANK\".json\n");
+  auto mpirun = [&](const std::string& pass) {
+    const std::string command =
+        "mpirun --mca plm isolated -np 2 --oversubscribe --allow-run-as-root sh '" +
+        dir.file("rank.sh") + "' " + pass + " > '" + dir.file("mpi.log") + "' 2>&1";
+    return std::system(command.c_str());
+  };
+  auto summary = [&](const std::string& pass, int rank) {
+    return nlohmann::json::parse(
+        read_text(dir.file("pass" + pass + "_" + std::to_string(rank) + ".json")));
+  };
+
+  ASSERT_EQ(mpirun("1"), 0) << read_text(dir.file("mpi.log"));
+  const nlohmann::json r0 = summary("1", 0), r1 = summary("1", 1);
+  for (const auto* s : {&r0, &r1}) {
+    EXPECT_EQ((*s)["ranks"], 2);
+    EXPECT_EQ((*s)["rank_source"], "OMPI_COMM_WORLD_RANK");
+    EXPECT_EQ((*s)["failed"], 0);
+    EXPECT_EQ((*s)["skipped_finished"], 0);
+    // A rank that saw every case finished wrote the table, and says so.
+    EXPECT_EQ((*s)["complete"].get<bool>(), s->contains("results_csv")) << s->dump();
+  }
+  EXPECT_EQ(r0["rank"], 0);
+  EXPECT_EQ(r1["rank"], 1);
+  // Exactly once: rank 0 ran a and c, rank 1 ran b, and each left the others alone.
+  EXPECT_EQ(r0["ran"], 2);
+  EXPECT_EQ(r0["on_other_ranks"], 1);
+  EXPECT_EQ(r1["ran"], 1);
+  EXPECT_EQ(r1["on_other_ranks"], 2);
+  // The rank finishing last sees every case file (each rank writes its cases before it
+  // looks), so at least one rank assembled the table.
+  EXPECT_TRUE(r0["complete"].get<bool>() || r1["complete"].get<bool>());
   EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/a.json"))["rank"], 0);
   EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/b.json"))["rank"], 1);
   EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/c.json"))["rank"], 0);
-  EXPECT_EQ(count_lines(read_text(out + "/results.csv")), 4);
+  const std::string csv = read_text(out + "/results.csv");
+  ASSERT_EQ(count_lines(csv), 4) << csv;  // header + 3 cases, in case order
+  EXPECT_EQ(csv.find("\na,small,"), csv.find('\n')) << csv;
+  EXPECT_NE(csv.find("\nb,small,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nc,large,"), std::string::npos) << csv;
+  const auto results = nlohmann::json::parse(read_text(out + "/results.json"));
+  ASSERT_EQ(results["cases"].size(), 3u);
+  EXPECT_EQ(results["cases"][1]["name"], "b");
+
+  // Again under mpirun: nothing runs, and both ranks now find every case finished and write
+  // the same table at the same time (atomic renames of per-process temporaries): same bytes,
+  // no temporaries left behind.
+  ASSERT_EQ(mpirun("2"), 0) << read_text(dir.file("mpi.log"));
+  for (int rank : {0, 1}) {
+    const nlohmann::json s = summary("2", rank);
+    EXPECT_EQ(s["ran"], 0) << s.dump();
+    EXPECT_EQ(s["skipped_finished"], rank == 0 ? 2 : 1) << s.dump();
+    EXPECT_TRUE(s["complete"]) << s.dump();
+  }
+  EXPECT_EQ(read_text(out + "/results.csv"), csv);
+  for (const auto& e : std::filesystem::directory_iterator(out)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
