@@ -62,6 +62,8 @@ class Simulation {
   double time_s() const { return t_; }
   long steps() const { return steps_; }
   const StepStats& last_stats() const { return stats_; }
+  /// Neighbour-list rebuilds so far (benchmarks amortise their cost over the steps).
+  long neighbour_rebuilds() const { return broad_.rebuilds(); }
 
   /// Adds a floe (body z axis = world z rotated by `q`).
   void add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v, const Eigen::Quaterniond& q,
