@@ -8,16 +8,19 @@
 // whose length grows with the floe count (9 floes per 1.118 m row spacing), and the wave ramp
 // removed so that the floes move from the first step (the neighbour list is rebuilt as often as
 // in a running field case). After a warm-up the benchmark times a fixed number of steps, so the
-// neighbour-list rebuilds the motion triggers are amortised in the time per step.
+// neighbour-list rebuilds the motion triggers are amortised in the time per step. Times are
+// wall ("Time") and process CPU ("CPU"); run with OMP_NUM_THREADS=1 for the one-core curve.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
+
+#include <time.h>
 
 #include "twin/broad_phase.hpp"
 #include "twin/scene.hpp"
@@ -29,10 +32,24 @@ namespace {
 
 constexpr int kCoverLayers = 3;
 constexpr double kCoverConcentration = 0.8;
-constexpr int kWarmupSteps = 5;
-// Timed steps: about 3e6 floe-steps, at least 30 (the list is rebuilt every 20-30 steps in
-// these waves, so even the largest cover pays its rebuilds), at most 1000.
-long timed_steps(long floes) { return std::clamp(3'000'000L / floes, 30L, 1000L); }
+// Every floe count is timed over the same window of simulated time, steps 20 to 50 (0.05 to
+// 0.12 s at dt = 2.4 ms), so the cover is in the same state (contacts per floe, neighbour-list
+// rebuilds: the list is rebuilt every 10-15 steps in these waves) whatever its size; small
+// covers are repeated (--benchmark_repetitions) rather than run longer.
+constexpr int kWarmupSteps = 20;
+constexpr int kTimedSteps = 30;
+constexpr int kRebuildRepeats = 3;
+// The early window sees few rebuilds (the floes start at rest); the smallest cover then runs
+// on to 2.5 s simulated, where the cover moves with the waves, to count the steps per rebuild
+// there: bench/twin/scaling.sh amortises the rebuild time with that interval at every size.
+constexpr long kIntervalCoverFloes = 1000;
+constexpr int kIntervalSteps = 1000;
+
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Resident set size of this process from /proc/self/statm, bytes.
 double rss_bytes() {
@@ -71,22 +88,33 @@ void BM_FieldCover(benchmark::State& state) {
   for (auto _ : state) sim.step();
   const double rss_after = rss_bytes();
   const long rebuilds = sim.neighbour_rebuilds() - rebuilds_before;
-  // One rebuild of a fresh list on the final positions, timed alone.
+  // A rebuild of the list on the final positions, timed alone (process CPU time, the median
+  // of three: the first fills a fresh list, the others reuse its storage as the simulation's).
   const double reach = 2.0 * sim.shape().bounding_radius_m();
   BroadPhase broad(reach, 0.15 * reach, scene.domain.width_m, true);
-  const auto start = std::chrono::steady_clock::now();
-  broad.rebuild(sim.floes().x);
-  const double rebuild_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::vector<double> rebuild_cpu_s;
+  for (int k = 0; k < kRebuildRepeats; ++k) {
+    const double start = cpu_seconds();
+    broad.rebuild(sim.floes().x);
+    rebuild_cpu_s.push_back(cpu_seconds() - start);
+  }
+  std::sort(rebuild_cpu_s.begin(), rebuild_cpu_s.end());
+  const double rebuild_s = rebuild_cpu_s[kRebuildRepeats / 2];
   state.counters["floes"] = n;
   state.counters["pairs_per_floe"] = static_cast<double>(broad.pairs().size()) / n;
   state.counters["contacts_per_floe"] = static_cast<double>(sim.last_stats().contacts) / n;
   state.counters["rebuilds"] = static_cast<double>(rebuilds);
-  state.counters["rebuild_ms"] = 1e3 * rebuild_s;
+  state.counters["rebuild_cpu_ms"] = 1e3 * rebuild_s;
   state.counters["dt_ms"] = 1e3 * sim.derived().dt_s;
   state.counters["rss_bytes_per_floe"] = (rss_after - rss_before) / n;
   state.counters["floe_steps_per_s"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+  if (state.range(0) <= kIntervalCoverFloes) {
+    const long before = sim.neighbour_rebuilds();
+    for (int k = 0; k < kIntervalSteps; ++k) sim.step();
+    state.counters["steps_per_rebuild_moving"] =
+        kIntervalSteps / std::max(1.0, static_cast<double>(sim.neighbour_rebuilds() - before));
+  }
 }
 
 // One benchmark per floe count, each with its own fixed step count.
@@ -94,7 +122,7 @@ const bool kRegistered = [] {
   for (long floes : {1'000L, 3'000L, 10'000L, 30'000L, 100'000L, 300'000L, 1'000'000L}) {
     benchmark::RegisterBenchmark("BM_FieldCover", BM_FieldCover)
         ->Arg(floes)
-        ->Iterations(timed_steps(floes))
+        ->Iterations(kTimedSteps)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);

@@ -19,6 +19,18 @@ bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
   return false;
 }
 
+namespace {
+
+// std::round(t) for the wrapped offsets of periodic sides (|t| < 1.5 but for round-off): the
+// same value, zero's sign included, without the libm call; anything else falls back.
+double round_offset(double t) {
+  if (t >= 0.5) return t < 1.5 ? 1.0 : std::round(t);
+  if (t <= -0.5) return t > -1.5 ? -1.0 : std::round(t);
+  return std::copysign(0.0, t);
+}
+
+}  // namespace
+
 void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   ++rebuilds_;
   const std::size_t n = x.size();
@@ -36,73 +48,92 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   const int nx = std::max(1, static_cast<int>((x_hi - x_lo) / cutoff) + 1);
   const int ny = std::max(1, static_cast<int>(width_ / cutoff));
   const double cell_y = width_ / ny;
-  auto cell_index = [&](const Eigen::Vector3d& p, int& cx, int& cy) {
-    cx = std::clamp(static_cast<int>((p.x() - x_lo) / cutoff), 0, nx - 1);
-    double y = p.y();
-    if (periodic_) y -= width_ * std::floor(y / width_);
-    cy = std::clamp(static_cast<int>(y / cell_y), 0, ny - 1);
-  };
-  // Counting sort of floes into cells.
-  cell_start_.assign(static_cast<std::size_t>(nx) * ny + 1, 0);
+  const std::size_t cells = static_cast<std::size_t>(nx) * ny;
+  // Counting sort of floes into cells; positions copied in cell order.
+  cell_start_.assign(cells + 1, 0);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    int cx, cy;
-    cell_index(x[i], cx, cy);
+    const int cx = std::clamp(static_cast<int>((x[i].x() - x_lo) / cutoff), 0, nx - 1);
+    double y = x[i].y();
+    if (periodic_) y -= width_ * std::floor(y / width_);
+    const int cy = std::clamp(static_cast<int>(y / cell_y), 0, ny - 1);
     cell_of_[i] = static_cast<std::uint32_t>(cx * ny + cy);
     ++cell_start_[cell_of_[i] + 1];
   }
-  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  for (std::size_t c = 1; c <= cells; ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
-  scratch_.clear();
-  // Walls: cells beyond the ends are not neighbours; in y the grid wraps when periodic. With
-  // fewer than three cells across, several offsets reach the same cell: visit each once.
+  cell_x_.resize(n);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) {
-    const int cx = static_cast<int>(cell_of_[i]) / ny, cy = static_cast<int>(cell_of_[i]) % ny;
-    int seen[3] = {-1, -1, -1};
-    int seen_count = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      int ky = cy + dy;
-      if (periodic_) {
-        ky = ((ky % ny) + ny) % ny;
-      } else if (ky < 0 || ky >= ny) {
-        continue;
+    const std::uint32_t slot = fill_[cell_of_[i]]++;
+    cell_items_[slot] = static_cast<std::uint32_t>(i);
+    cell_x_[slot] = x[i];
+  }
+  // Scan cell by cell against the 3 x 3 neighbourhood. Walls: cells beyond the ends are not
+  // neighbours; in y the grid wraps when periodic. With fewer than three cells across,
+  // several offsets reach the same cell: visit each once.
+  found_.clear();
+  for (int cx = 0; cx < nx; ++cx) {
+    for (int cy = 0; cy < ny; ++cy) {
+      const std::uint32_t home = static_cast<std::uint32_t>(cx * ny + cy);
+      if (cell_start_[home] == cell_start_[home + 1]) continue;
+      std::uint32_t near[9];
+      int near_count = 0;
+      int seen[3] = {-1, -1, -1};
+      int seen_count = 0;
+      for (int dy = -1; dy <= 1; ++dy) {
+        int ky = cy + dy;
+        if (periodic_) {
+          ky = ((ky % ny) + ny) % ny;
+        } else if (ky < 0 || ky >= ny) {
+          continue;
+        }
+        bool dup = false;
+        for (int s = 0; s < seen_count; ++s) dup = dup || seen[s] == ky;
+        if (dup) continue;
+        seen[seen_count++] = ky;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int kx = cx + dx;
+          if (kx >= 0 && kx < nx) near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
+        }
       }
-      bool dup = false;
-      for (int s = 0; s < seen_count; ++s) dup = dup || seen[s] == ky;
-      if (dup) continue;
-      seen[seen_count++] = ky;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int kx = cx + dx;
-        if (kx < 0 || kx >= nx) continue;
-        const std::uint32_t cell = static_cast<std::uint32_t>(kx * ny + ky);
-        for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
-          const std::uint32_t j = cell_items_[s];
-          if (j <= i) continue;
-          Eigen::Vector3d d = x[j] - x[i];
-          double shift = 0.0;
-          if (periodic_) {
-            shift = -width_ * std::round(d.y() / width_);
-            d.y() += shift;
-          }
-          if (d.squaredNorm() < cutoff2) {
-            PairEntry e;
-            e.i = static_cast<std::uint32_t>(i);
-            e.j = j;
-            e.shift_y_m = shift;
-            scratch_.push_back(e);
+      for (std::uint32_t a = cell_start_[home]; a < cell_start_[home + 1]; ++a) {
+        const std::uint32_t i = cell_items_[a];
+        const Eigen::Vector3d xi = cell_x_[a];
+        for (int k = 0; k < near_count; ++k) {
+          const std::uint32_t cell = near[k];
+          for (std::uint32_t b = cell_start_[cell]; b < cell_start_[cell + 1]; ++b) {
+            const std::uint32_t j = cell_items_[b];
+            if (j <= i) continue;
+            Eigen::Vector3d d = cell_x_[b] - xi;
+            double shift = 0.0;
+            if (periodic_) {
+              shift = -width_ * round_offset(d.y() / width_);
+              d.y() += shift;
+            }
+            if (d.squaredNorm() < cutoff2) {
+              PairEntry e;
+              e.i = i;
+              e.j = j;
+              e.shift_y_m = shift;
+              found_.push_back(e);
+            }
           }
         }
       }
     }
   }
-  std::sort(scratch_.begin(), scratch_.end(), [](const PairEntry& a, const PairEntry& b) {
-    return a.i != b.i ? a.i < b.i : a.j < b.j;
-  });
+  // Order by (i, j): bucket by i (counting sort), then sort each short bucket by j.
+  fill_.assign(n + 1, 0);
+  for (const PairEntry& e : found_) ++fill_[e.i + 1];
+  for (std::size_t i = 1; i <= n; ++i) fill_[i] += fill_[i - 1];
+  scratch_.resize(found_.size());
+  for (const PairEntry& e : found_) scratch_[fill_[e.i]++] = e;
+  for (std::size_t i = 0, begin = 0; i < n; begin = fill_[i], ++i) {
+    std::sort(scratch_.begin() + static_cast<std::ptrdiff_t>(begin),
+              scratch_.begin() + static_cast<std::ptrdiff_t>(fill_[i]),
+              [](const PairEntry& a, const PairEntry& b) { return a.j < b.j; });
+  }
   // Carry the tangential history over (both lists sorted).
   std::size_t k = 0;
   for (PairEntry& e : scratch_) {
@@ -119,10 +150,10 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
   for (std::size_t i = 1; i <= n; ++i) offsets_[i] += offsets_[i - 1];
   members_.resize(offsets_[n]);
-  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  fill_.assign(offsets_.begin(), offsets_.end() - 1);
   for (std::size_t p = 0; p < pairs_.size(); ++p) {
-    members_[fill[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
-    members_[fill[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
+    members_[fill_[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
+    members_[fill_[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
   }
 }
 

@@ -4,6 +4,10 @@
 // kept until some floe has moved more than half the skin. Periodic width is handled with a
 // per-pair image shift. Pairs are sorted (i < j, then by j) so results do not depend on the
 // thread count, and the per-pair tangential history survives a rebuild.
+// A rebuild is linear in the floe count: floes are binned by a counting sort with their
+// positions copied in cell order (the neighbour scan reads memory in order whatever the floe
+// numbering), the pairs are bucketed by i with a second counting sort and sorted by j within
+// a bucket, and every work array is a member reused from one rebuild to the next.
 
 #include <Eigen/Core>
 
@@ -43,7 +47,9 @@ class BroadPhase {
   std::vector<PairEntry> pairs_, scratch_;
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
   std::vector<std::uint32_t> offsets_, members_;
-  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
+  std::vector<Eigen::Vector3d> cell_x_;  // positions in cell order
+  std::vector<PairEntry> found_;         // pairs in scan order, before the sort by (i, j)
   long rebuilds_ = 0;
 };
 
