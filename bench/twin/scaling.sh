@@ -79,6 +79,7 @@ set terminal pngcairo size 720,480 font ",11"
 set output "$out/scaling.png"
 set datafile separator ","
 set logscale xy
+set xrange [500:2e6]
 set format x "10^{%L}"
 set xlabel "floes"
 set ylabel "CPU time per step (ms), one core"

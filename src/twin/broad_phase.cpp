@@ -111,13 +111,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
               shift = -width_ * round_offset(d.y() / width_);
               d.y() += shift;
             }
-            if (d.squaredNorm() < cutoff2) {
-              PairEntry e;
-              e.i = i;
-              e.j = j;
-              e.shift_y_m = shift;
-              found_.push_back(e);
-            }
+            if (d.squaredNorm() < cutoff2) found_.push_back({i, j, shift});
           }
         }
       }
@@ -125,10 +119,16 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
   // Order by (i, j): bucket by i (counting sort), then sort each short bucket by j.
   fill_.assign(n + 1, 0);
-  for (const PairEntry& e : found_) ++fill_[e.i + 1];
+  for (const Found& f : found_) ++fill_[f.i + 1];
   for (std::size_t i = 1; i <= n; ++i) fill_[i] += fill_[i - 1];
   scratch_.resize(found_.size());
-  for (const PairEntry& e : found_) scratch_[fill_[e.i]++] = e;
+  for (const Found& f : found_) {
+    PairEntry& e = scratch_[fill_[f.i]++];
+    e.i = f.i;
+    e.j = f.j;
+    e.shift_y_m = f.shift_y_m;
+    e.spring.setZero();
+  }
   for (std::size_t i = 0, begin = 0; i < n; begin = fill_[i], ++i) {
     std::sort(scratch_.begin() + static_cast<std::ptrdiff_t>(begin),
               scratch_.begin() + static_cast<std::ptrdiff_t>(fill_[i]),

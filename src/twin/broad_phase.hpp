@@ -49,7 +49,11 @@ class BroadPhase {
   std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
   std::vector<Eigen::Vector3d> cell_x_;  // positions in cell order
-  std::vector<PairEntry> found_;         // pairs in scan order, before the sort by (i, j)
+  struct Found {  // a pair in scan order, before the sort by (i, j): 16 bytes, not 40
+    std::uint32_t i, j;
+    double shift_y_m;
+  };
+  std::vector<Found> found_;
   long rebuilds_ = 0;
 };
 
