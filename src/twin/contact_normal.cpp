@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace wavetank::twin {
 namespace {
@@ -67,7 +68,348 @@ double refine(const Shape& shape, const Relative& rel, double s0, double half_wi
   return f(best_s);
 }
 
+// ---- Disc-disc: exact distance between two flat discs of core radius a (docs/twin.md).
+
+constexpr int kRimSamples = 16;
+constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
+// Newton on the rim angle stops below this step (rad): 1e-13 x a is far below round-off of
+// the distance, which is quadratic in the angle error at the minimum.
+constexpr double kAngleTolerance = 1e-13;
+constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
+// Discs whose axes are within this angle are treated face to face: the force acts at the
+// pressure centroid of the overlap lens (30 degrees: beyond it the touching region is a thin
+// strip near the closest pair, whose midpoint the lens formula then returns anyway).
+constexpr double kFaceCos = 0.8660254037844386;
+
+struct RimTable {
+  double c[kRimSamples], s[kRimSamples];
+  RimTable() {
+    for (int i = 0; i < kRimSamples; ++i) {
+      c[i] = std::cos(kRimSpacing * i);
+      s[i] = std::sin(kRimSpacing * i);
+    }
+  }
+};
+const RimTable& rim_table() {
+  static const RimTable table;
+  return table;
+}
+
+// The rim of one disc in the other's body frame: q(theta) = t + mc cos(theta) + ms sin(theta).
+struct RimCurve {
+  Eigen::Vector3d t, mc, ms;
+  RimCurve(const Pose& rim_of, const Pose& frame_of, double a)
+      : t(frame_of.r.transpose() * (rim_of.x - frame_of.x)) {
+    const Eigen::Matrix<double, 3, 2> m = frame_of.r.transpose() * rim_of.r.leftCols<2>();
+    mc = a * m.col(0);
+    ms = a * m.col(1);
+  }
+};
+
+// Squared distance from q (body frame) to the flat disc of radius a in the body x-y plane.
+inline double disc_gap2(double x, double y, double z, double a) {
+  const double rho2 = x * x + y * y;
+  if (rho2 <= a * a) return z * z;
+  const double e = std::sqrt(rho2) - a;
+  return z * z + e * e;
+}
+
+// g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
+// squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
+struct RimGap {
+  double g, d1, d2;
+};
+RimGap rim_gap(const RimCurve& rim, double theta, double a) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
+  const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;
+  const Eigen::Vector3d ddq = rim.t - q;
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  if (rho2 <= a * a) {  // over the face: e = (0, 0, z), Hessian diag(0, 0, 1)
+    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z())};
+  }
+  const double rho = std::sqrt(rho2);
+  const double f = 1.0 - a / rho;
+  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
+  // Hessian of the squared distance: 2 (I - (a / rho)(I_xy - r r^T)).
+  const double dxy2 = dq.x() * dq.x() + dq.y() * dq.y();
+  const double radial = (q.x() * dq.x() + q.y() * dq.y()) / rho;
+  const double quad = dxy2 - a / rho * (dxy2 - radial * radial) + dq.z() * dq.z();
+  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
+}
+
+// Safeguarded Newton on g'(theta) = 0 in [lo, hi] starting at theta0 (where g = g0); returns
+// the best angle seen and its g.
+double refine_rim(const RimCurve& rim, double a, double lo, double hi, double theta0, double g0,
+                  double& best_theta) {
+  double best_g = g0;
+  best_theta = theta0;
+  double theta = theta0;
+  for (int it = 0; it < kMaxNewtonSteps; ++it) {
+    const RimGap r = rim_gap(rim, theta, a);
+    if (r.g < best_g) {
+      best_g = r.g;
+      best_theta = theta;
+    }
+    if (r.d1 == 0.0) break;
+    (r.d1 > 0.0 ? hi : lo) = theta;
+    double next = r.d2 > 0.0 ? theta - r.d1 / r.d2 : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::fabs(next - theta) < kAngleTolerance;
+    theta = next;
+    if (done || hi - lo < kAngleTolerance) {
+      const double g = rim_gap(rim, theta, a).g;
+      if (g < best_g) {
+        best_g = g;
+        best_theta = theta;
+      }
+      break;
+    }
+  }
+  return best_g;
+}
+
+struct RimBest {
+  double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
+  double theta = 0.0;
+};
+
+// Closest point of a rim to the other disc, given the rim's samples g[i] (squared distances):
+// every discrete local minimum whose Lipschitz bound (the distance changes by at most a per
+// radian along the rim) could beat `cutoff` and the best found so far is refined.
+void search_rim(const RimCurve& rim, double a, const double* g, double cutoff, RimBest& best) {
+  int order[kRimSamples];
+  int count = 0;
+  for (int i = 0; i < kRimSamples; ++i) {
+    const double prev = g[(i + kRimSamples - 1) % kRimSamples], next = g[(i + 1) % kRimSamples];
+    if (g[i] <= prev && g[i] < next) order[count++] = i;
+  }
+  if (count == 0) {  // constant over the rim (concentric, parallel): any sample is a minimum
+    order[count++] = 0;
+  }
+  std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
+  for (int k = 0; k < count; ++k) {
+    const int i = order[k];
+    const double bound = std::sqrt(g[i]) - a * kRimSpacing;
+    if (bound >= std::min(cutoff, best.f)) break;  // sorted: no later candidate can win
+    const double theta0 = kRimSpacing * i;
+    double theta = theta0;
+    const double gr =
+        refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0, g[i], theta);
+    const double f = std::sqrt(gr);
+    if (f < best.f) {
+      best.f = f;
+      best.theta = theta;
+    }
+  }
+}
+
+void sample_rim(const RimCurve& rim, double a, double* g) {
+  const RimTable& tab = rim_table();
+  for (int i = 0; i < kRimSamples; ++i) {
+    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
+    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
+    const double z = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
+    g[i] = disc_gap2(x, y, z, a);
+  }
+}
+
+// Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
+// meet the planes' common line in chords, and the chords overlap; parallel planes: coplanar
+// within `coplanar_m` with overlapping circles.
+bool discs_intersect(const Eigen::Vector3d& d, const Eigen::Vector3d& na, const Eigen::Vector3d& nb,
+                     double a, double coplanar_m) {
+  const Eigen::Vector3d l = na.cross(nb);
+  const double sin2 = l.squaredNorm();
+  if (sin2 < 1e-18) {
+    const double h = d.dot(na);
+    return std::fabs(h) <= coplanar_m && (d - h * na).squaredNorm() <= 4.0 * a * a;
+  }
+  // A point of the common line, relative to ca: p0 = (nb . d)(nb - c na) / sin^2.
+  const double c = na.dot(nb);
+  const Eigen::Vector3d p0 = (nb.dot(d) / sin2) * (nb - c * na);
+  const Eigen::Vector3d lu = l / std::sqrt(sin2);
+  const double ta = -p0.dot(lu), tb = (d - p0).dot(lu);
+  const double da2 = p0.squaredNorm() - ta * ta, db2 = (d - p0).squaredNorm() - tb * tb;
+  if (da2 > a * a || db2 > a * a) return false;
+  return std::fabs(ta - tb) <= std::sqrt(a * a - da2) + std::sqrt(a * a - db2);
+}
+
+// Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected
+// on the mid-plane), pressure = reach - local gap between the two planes (linear across the
+// lens, clipped at zero), by Gauss quadrature on the lens' two circular segments; blended with
+// the exact closest pair's midpoint `exact` so the point moves continuously as the touching
+// region shrinks onto it.
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                           double reach, double overlap, const Eigen::Vector3d& exact) {
+  Eigen::Vector3d n = (na.dot(nb) >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb));
+  n.normalize();
+  const Eigen::Vector3d d = cb - ca;
+  if (d.dot(n) < 0.0) n = -n;
+  const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+  const double dist = in_plane.norm();
+  if (dist >= 2.0 * a) return exact;
+  Eigen::Vector3d u;
+  if (dist > 1e-12 * a) {
+    u = in_plane / dist;
+  } else {  // concentric: any in-plane direction
+    u = n.cross(std::fabs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+    u.normalize();
+  }
+  const Eigen::Vector3d v = n.cross(u);
+  const Eigen::Vector3d m0 = 0.5 * (ca + cb);
+  // Position of plane P along n above the mid-plane point m0 + s u + t v:
+  // lambda_P = ((c_P - m0) . n_P - s u . n_P - t v . n_P) / (n . n_P).
+  const double ina = 1.0 / n.dot(na), inb = 1.0 / n.dot(nb);
+  const double g0 = (cb - m0).dot(nb) * inb - (ca - m0).dot(na) * ina;
+  const double gs = -u.dot(nb) * inb + u.dot(na) * ina;
+  const double gt = -v.dot(nb) * inb + v.dot(na) * ina;
+  // The lens is two circular segments back to back (s > 0 cut from A's circle, s < 0 from
+  // B's). Strips at fixed t = a sin(phi), phi in [-alpha, alpha], cos(alpha) = dist / (2 a):
+  // s runs over [0, a cos(phi) - dist / 2]; along s the clipped linear pressure is integrated
+  // exactly, across the strips by 5-point Gauss in phi (smooth: no square-root endpoint).
+  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                   0.5384693101056831, 0.9061798459386640};
+  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                   0.4786286704993665, 0.2369268850561891};
+  const double alpha = std::acos(std::min(1.0, 0.5 * dist / a));
+  double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
+  double p_max = 0.0;  // deepest point the strips reach
+  for (int i = 0; i < 5; ++i) {
+    const double phi = alpha * kX[i];
+    const double c = std::cos(phi);
+    const double t = a * std::sin(phi);
+    const double w = alpha * kW[i] * a * c;  // dt = a cos(phi) dphi
+    const double len = std::max(0.0, a * c - 0.5 * dist);
+    const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
+    for (double side : {1.0, -1.0}) {
+      // p(sigma) = p_t - slope sigma for sigma = |s| in [0, len]: its positive part.
+      const double slope = gs * side;
+      double lo = 0.0, hi = len;
+      if (slope > 0.0) {
+        hi = std::min(len, p_t / slope);
+      } else if (slope < 0.0) {
+        lo = std::max(0.0, p_t / slope);
+      } else if (p_t <= 0.0) {
+        hi = 0.0;
+      }
+      sum_w += w * len;
+      if (hi <= lo) continue;
+      p_max = std::max(p_max, p_t - slope * (slope > 0.0 ? lo : hi));
+      const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi * hi - lo * lo);
+      const double i1 =
+          0.5 * p_t * (hi * hi - lo * lo) - slope * (hi * hi * hi - lo * lo * lo) / 3.0;
+      sum_wp += w * i0;
+      sum_wps += w * side * i1;
+      sum_wpt += w * t * i0;
+    }
+  }
+  // The exact closest pair as one more strip's worth of area, weighted by how much deeper it
+  // is than the deepest point the strips reach: zero when they resolve it (parallel discs:
+  // uniform pressure), dominant when the touching region falls between strips; continuous.
+  const double w_exact = sum_w / 10.0 * std::max(0.0, overlap - p_max);
+  const double total = sum_wp + w_exact;
+  if (!(total > 0.0)) return exact;
+  return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) / total;
+}
+
+ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
+  ContactGeometry g;
+  const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
+  const Eigen::Vector3d d = b.x - a.x;
+  const Eigen::Vector3d na = a.r.col(2), nb = b.r.col(2);
+  const double cos_ab = na.dot(nb);
+  // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
+  const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
+  if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
+  const bool face = std::fabs(cos_ab) >= kFaceCos;
+  if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
+    // Cores intersect (spawned overlapping or coincident): separate along A's axis.
+    const double h = d.dot(na);
+    g.touching = true;
+    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
+    g.overlap_m = reach - std::fabs(h);
+    const Eigen::Vector3d mid = a.x + 0.5 * d;
+    g.point = face ? lens_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid) : mid;
+    return g;
+  }
+  const RimCurve rim_a(a, b, r), rim_b(b, a, r);
+  double ga[kRimSamples], gb[kRimSamples];
+  sample_rim(rim_a, r, ga);
+  sample_rim(rim_b, r, gb);
+  const double min_a = *std::min_element(ga, ga + kRimSamples);
+  const double min_b = *std::min_element(gb, gb + kRimSamples);
+  // Lipschitz bound between samples: no rim point is closer than the best sample minus a times
+  // half the spacing.
+  if (std::sqrt(std::min(min_a, min_b)) - 0.5 * r * kRimSpacing >= reach) return g;
+  RimBest best_a, best_b;
+  if (min_a <= min_b) {
+    search_rim(rim_a, r, ga, reach, best_a);
+    best_b.f = best_a.f;  // the other rim must beat it
+    search_rim(rim_b, r, gb, reach, best_b);
+  } else {
+    search_rim(rim_b, r, gb, reach, best_b);
+    best_a.f = best_b.f;
+    search_rim(rim_a, r, ga, reach, best_a);
+  }
+  const bool on_a = best_a.f <= best_b.f;
+  const double dist = on_a ? best_a.f : best_b.f;
+  if (!(dist < reach)) return g;
+  const Pose& p = on_a ? a : b;
+  const Pose& q = on_a ? b : a;
+  const double theta = on_a ? best_a.theta : best_b.theta;
+  const Eigen::Vector3d on_p =
+      p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
+  const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
+  g.touching = true;
+  g.overlap_m = reach - dist;
+  if (dist > kIntersectFraction * shape.margin_m) {
+    const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
+    g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
+  } else {
+    const double h = d.dot(na);
+    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
+    g.overlap_m = reach - std::fabs(h);
+  }
+  const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
+  g.point = face ? lens_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact) : exact;
+  return g;
+}
+
 }  // namespace
+
+CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
+  CorePair out;
+  const double r = shape.core_half_m;
+  const Eigen::Vector3d d = b.x - a.x;
+  if (discs_intersect(d, a.r.col(2), b.r.col(2), r, 0.0)) {
+    out.intersecting = true;
+    out.distance_m = 0.0;
+    out.on_a = out.on_b = a.x + 0.5 * d;
+    return out;
+  }
+  const RimCurve rim_a(a, b, r), rim_b(b, a, r);
+  double ga[kRimSamples], gb[kRimSamples];
+  sample_rim(rim_a, r, ga);
+  sample_rim(rim_b, r, gb);
+  const double inf = std::numeric_limits<double>::infinity();
+  RimBest best_a, best_b;
+  search_rim(rim_a, r, ga, inf, best_a);
+  best_b.f = best_a.f;
+  search_rim(rim_b, r, gb, inf, best_b);
+  const bool on_a = best_a.f <= best_b.f;
+  const Pose& p = on_a ? a : b;
+  const Pose& q = on_a ? b : a;
+  const double theta = on_a ? best_a.theta : best_b.theta;
+  const Eigen::Vector3d on_p =
+      p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
+  const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
+  out.distance_m = on_a ? best_a.f : best_b.f;
+  out.on_a = on_a ? on_p : on_q;
+  out.on_b = on_a ? on_q : on_p;
+  return out;
+}
 
 double damping_ratio_from_restitution(double e) {
   if (e <= 0.0) return 1.0;
@@ -91,6 +433,7 @@ double NormalLaw::force(double overlap, double approach, double m_eff) const {
 
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b) {
+  if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) return disc_contact(shape, a, b);
   ContactGeometry g;
   const double reach = 2.0 * shape.margin_m;
   if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0) {

@@ -1,8 +1,9 @@
 #pragma once
 // Normal contact between two floes of the same shape: the exact distance between the swept
-// cores (sampled boundary + 1-D refinement, analytic point-to-core distance) gives the normal
-// and overlap; the overlap-weighted centroid of all touching boundary samples is where the
-// force acts, so face-to-face stacks get the right torques. Linear spring-dashpot law with the
+// cores gives the normal and overlap (discs: rim-angle minimisation of the closed-form
+// point-to-disc distance, face-to-face pairs at the overlap lens' pressure centroid; squares:
+// sampled boundary + 1-D refinement, the overlap-weighted centroid of all touching boundary
+// samples), so face-to-face stacks get the right torques. Linear spring-dashpot law with the
 // damping from the restitution coefficient.
 
 #include <Eigen/Core>
@@ -26,9 +27,23 @@ struct ContactGeometry {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world point where the force acts
 };
 
-/// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape).
+/// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
+/// (used by squares; discs have their own exact path and ignore them).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b);
+
+/// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.
+struct CorePair {
+  bool intersecting = false;  // the cores cross or touch: distance 0, on_a = on_b = midpoint
+  double distance_m = 0.0;
+  Eigen::Vector3d on_a = Eigen::Vector3d::Zero(), on_b = Eigen::Vector3d::Zero();
+};
+
+/// Exact distance between the cores of two discs (any poses): the closest pair has a point on
+/// one rim, so it is the smaller of the two 1-D minimisations over a rim angle of the
+/// closed-form point-to-disc distance (16 samples, every candidate minimum refined by
+/// safeguarded Newton). The same search contact_between uses for discs.
+CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 
 /// Damping ratio of a linear spring-dashpot giving restitution e:
 /// zeta = -ln e / sqrt(pi^2 + ln^2 e) (1 for e = 0).

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
@@ -165,4 +168,210 @@ TEST(Contacts, FaceToFaceStackHasNoSpuriousTorque) {
   const Eigen::Vector3d axis = sim.floes().q[1].toRotationMatrix().col(2);
   EXPECT_GT(axis.z(), 0.99999);                    // not tipped (tilt < 0.26 degrees)
   EXPECT_NEAR(sim.floes().x[1].x(), 0.015, 1e-4);  // not slid
+}
+
+// ---- Disc-disc distance against an independent truth (any poses, degenerate ones included).
+
+namespace {
+
+// Distance from a point to a flat disc of radius a (pose q): in-plane overshoot and height.
+double point_to_disc(const Eigen::Vector3d& p, const Pose& q, double a) {
+  const Eigen::Vector3d l = q.r.transpose() * (p - q.x);
+  return std::hypot(std::max(0.0, std::hypot(l.x(), l.y()) - a), l.z());
+}
+
+template <class F>
+double golden_min(F f, double lo, double hi, int iterations) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double c = hi - kInvPhi * (hi - lo), d = lo + kInvPhi * (hi - lo);
+  double fc = f(c), fd = f(d);
+  double best = std::min({f(lo), f(hi), fc, fd});
+  for (int i = 0; i < iterations; ++i) {
+    if (fc < fd) {
+      hi = d, d = c, fd = fc, c = hi - kInvPhi * (hi - lo), fc = f(c);
+    } else {
+      lo = c, c = d, fc = fd, d = lo + kInvPhi * (hi - lo), fd = f(d);
+    }
+    best = std::min({best, fc, fd});
+  }
+  return best;
+}
+
+// Truth: min over x in disc A of dist(x, disc B). dist(., B) is convex and so is its minimum
+// over v at fixed u (a partial minimum of a convex function over a convex set): nested golden
+// sections on convex functions find the global minimum, to 0.618^64 of the disc diameter
+// (~1e-13 m) in the parameters, hence in the distance (1-Lipschitz). Shares no code with
+// contact_normal.cpp (no rim search, no samples, no Newton).
+double reference_distance(const Pose& a, const Pose& b, double r) {
+  auto inner = [&](double u) {
+    const double w = std::sqrt(std::max(0.0, r * r - u * u));
+    return golden_min(
+        [&](double v) { return point_to_disc(a.x + a.r * Eigen::Vector3d(u, v, 0.0), b, r); }, -w,
+        w, 64);
+  };
+  return golden_min(inner, -r, r, 64);
+}
+
+// Largest extent of a flat disc along `dir` (its support value).
+double disc_support(const Pose& q, double a, const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d n = q.r.col(2);
+  return q.x.dot(dir) + a * (dir - dir.dot(n) * n).norm();
+}
+
+Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+}
+
+struct PosePair {
+  Pose a, b;
+};
+
+// Random pose pairs of field discs in five families: any orientation; near parallel (tilt
+// 1e-9..0.3 rad, the rafted stack); exactly parallel (stacked, concentric, coincident);
+// near-coplanar rim to rim; perpendicular and edge-on.
+std::vector<PosePair> random_pose_pairs(double a, double reach, int count) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<PosePair> out;
+  for (int i = 0; i < count; ++i) {
+    PosePair p;
+    p.a.r = random_rotation(rng);
+    p.a.x = Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+    const Eigen::Matrix3d& ra = p.a.r;
+    const double az = 2.0 * 3.14159265358979323846 * u01(rng);
+    const Eigen::Vector3d in_plane = std::cos(az) * ra.col(0) + std::sin(az) * ra.col(1);
+    const int family = i % 5;
+    if (family == 0) {
+      p.b.r = random_rotation(rng);
+      Eigen::Vector3d dir(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+      p.b.x = p.a.x + dir.normalized() * (2.0 * a + 1.5 * reach) * u01(rng);
+    } else if (family == 1 || family == 2) {
+      const double tilt = family == 1 ? std::pow(10.0, -9.0 + 8.5 * u01(rng)) : 0.0;
+      const Eigen::Vector3d axis = (u01(rng) - 0.5) * ra.col(0) + (u01(rng) - 0.5) * ra.col(1);
+      p.b.r = Eigen::AngleAxisd(tilt, axis.normalized()).toRotationMatrix() * ra;
+      const double off = i % 25 == 2 ? 0.0 : 2.2 * a * u01(rng);  // some concentric
+      const double up = i % 50 == 7 ? 0.0 : 1.2 * reach * (2.0 * u01(rng) - 1.0);
+      p.b.x = p.a.x + off * in_plane + up * ra.col(2);
+    } else if (family == 3) {
+      const double tilt = 0.05 * u01(rng);
+      const Eigen::Vector3d axis = (u01(rng) - 0.5) * ra.col(0) + (u01(rng) - 0.5) * ra.col(1);
+      p.b.r = Eigen::AngleAxisd(tilt, axis.normalized()).toRotationMatrix() * ra;
+      p.b.x = p.a.x + (2.0 * a + reach * u01(rng)) * in_plane +
+              0.5 * reach * (2.0 * u01(rng) - 1.0) * ra.col(2);
+    } else {
+      // Perpendicular: B's axis in A's plane (edge-on when B's centre is in A's plane).
+      p.b.r = Eigen::AngleAxisd(0.5 * 3.14159265358979323846, in_plane.cross(ra.col(2)))
+                  .toRotationMatrix() *
+              Eigen::AngleAxisd(az, ra.col(2)).toRotationMatrix() * ra;
+      const double up = i % 10 == 4 ? 0.0 : (a + reach) * (2.0 * u01(rng) - 1.0);
+      p.b.x = p.a.x + (2.2 * a * u01(rng)) * in_plane + up * ra.col(2);
+    }
+    out.push_back(p);
+  }
+  PosePair same;  // coincident
+  same.a.x = same.b.x = Eigen::Vector3d(0.3, 0.2, 0.1);
+  out.push_back(same);
+  return out;
+}
+
+}  // namespace
+
+TEST(Contacts, DiscCoreDistanceMatchesBruteForceTruth) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  int intersecting = 0, touching = 0;
+  for (const PosePair& p : random_pose_pairs(a, reach, 3000)) {
+    const double truth = reference_distance(p.a, p.b, a);
+    const CorePair c = disc_core_distance(disc, p.a, p.b);
+    // 1e-9 m: the truth is good to ~1e-13 m, the rim search to round-off (Newton to 1e-13 rad).
+    if (truth < 1e-9) {
+      ++intersecting;
+      EXPECT_LT(c.distance_m, 1e-9) << "truth " << truth;
+      continue;
+    }
+    ASSERT_FALSE(c.intersecting) << "truth " << truth;
+    EXPECT_NEAR(c.distance_m, truth, 1e-9);
+    // The pair lies on the cores and realises the distance.
+    EXPECT_NEAR((c.on_b - c.on_a).norm(), c.distance_m, 1e-12);
+    EXPECT_LT(point_to_disc(c.on_a, p.a, a), 1e-12);
+    EXPECT_LT(point_to_disc(c.on_b, p.b, a), 1e-12);
+    // The normal separates the cores: the plane through on_a normal to it has all of A
+    // behind, all of B beyond (support functions in closed form). To 1e-9 m, plus a sin(tilt)
+    // for nearly parallel discs: there a whole arc of pairs is optimal to round-off, and the
+    // support of one disc along the other's axis varies by a sin(tilt) over its rim.
+    const Eigen::Vector3d n = (c.on_b - c.on_a) / c.distance_m;
+    const double sin_tilt = p.a.r.col(2).cross(p.b.r.col(2)).norm();
+    const double tol = 1e-9 + (sin_tilt < 1e-6 ? a * sin_tilt : 0.0);
+    EXPECT_LT(disc_support(p.a, a, n) - n.dot(c.on_a), tol);
+    EXPECT_LT(n.dot(c.on_b) + disc_support(p.b, a, -n), tol);
+    // contact_between: touching exactly when the cores are closer than the reach, with the
+    // overlap and normal of this pair.
+    const ContactGeometry g = contact_between(disc, {}, p.a, p.b);
+    ASSERT_EQ(g.touching, truth < reach) << "truth " << truth;
+    if (!g.touching) continue;
+    ++touching;
+    EXPECT_NEAR(g.overlap_m, reach - truth, 1e-9);
+    EXPECT_GT(g.normal.dot(n), 1.0 - 1e-9);
+  }
+  EXPECT_GT(intersecting, 100);  // the degenerate families are exercised
+  EXPECT_GT(touching, 500);
+}
+
+TEST(Contacts, ParallelDiscStackActsAtTheLensCentroid) {
+  // Two parallel discs, one on top of the other and offset: uniform pressure over the
+  // overlap lens, whose centroid is the midpoint of the centres (the lens of two equal circles
+  // is symmetric about both the centre line and its bisector).
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  Pose a, b;
+  b.x = Eigen::Vector3d(0.3, 0.1, 0.16);
+  const ContactGeometry g = contact_between(disc, {}, a, b);
+  ASSERT_TRUE(g.touching);
+  EXPECT_NEAR(g.overlap_m, 0.167 - 0.16, 1e-12);
+  EXPECT_NEAR((g.point - 0.5 * b.x).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(g.normal.z(), 1.0, 1e-12);
+  // Tilt B so its side towards +x comes down: the pressure (reach - local gap, linear across
+  // the lens) grows towards +x and its centroid moves that way (a restoring torque). Truth: the
+  // pressure centroid on a 1000 x 1000 grid over the lens (cell 0.8 mm: centroid to ~1e-5 m).
+  b.r = Eigen::AngleAxisd(0.002, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const ContactGeometry t = contact_between(disc, {}, a, b);
+  ASSERT_TRUE(t.touching);
+  const double r = disc.core_half_m;
+  const Eigen::Vector3d nb = b.r.col(2);
+  double sp = 0, spx = 0, spy = 0;
+  constexpr int kGrid = 1000;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const double x = -r + 2 * r * (i + 0.5) / kGrid, y = -r + 2 * r * (j + 0.5) / kGrid;
+      if (x * x + y * y > r * r) continue;
+      if ((x - 0.3) * (x - 0.3) + (y - 0.1) * (y - 0.1) > r * r) continue;
+      // Height of B's mid-plane over (x, y); A's is z = 0.
+      const double z = b.x.z() - (nb.x() * (x - b.x.x()) + nb.y() * (y - b.x.y())) / nb.z();
+      const double p = std::max(0.0, 0.167 - z);
+      sp += p, spx += p * x, spy += p * y;
+    }
+  }
+  EXPECT_GT(spx / sp, 0.155);  // the shift the check below resolves: 5 mm
+  // 5-point Gauss across the lens strips (exact along them) and the exact pair's small weight:
+  // measured 1.6e-4 m off the grid; 3e-4 m = 6 % of the shift.
+  EXPECT_NEAR(t.point.x(), spx / sp, 3e-4);
+  EXPECT_NEAR(t.point.y(), spy / sp, 3e-4);
+}
+
+TEST(Contacts, FaceToFaceDiscStackHasNoSpuriousTorque) {
+  // As for the square plates: a disc resting off-centre (its centre over the base) on a fixed
+  // disc neither tips nor slides.
+  Scene s = basin(ShapeKind::kDisc, 0.05, 0.006);
+  dry(s);
+  s.floes.friction = 0.5;
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.0e4;
+  Simulation sim(s);
+  sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
+  sim.add_floe({0.015, 0.0, 0.006}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  sim.compute_forces();
+  while (sim.time_s() < 1.0) sim.step();
+  const Eigen::Vector3d axis = sim.floes().q[1].toRotationMatrix().col(2);
+  EXPECT_GT(axis.z(), 0.99999);  // not tipped (tilt < 0.26 degrees)
+  EXPECT_NEAR(sim.floes().x[1].x(), 0.015, 1e-4);
 }
