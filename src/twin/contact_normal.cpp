@@ -72,9 +72,10 @@ double refine(const Shape& shape, const Relative& rel, double s0, double half_wi
 
 constexpr int kRimSamples = 16;
 constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
-// Newton on the rim angle stops below this step (rad): 1e-13 x a is far below round-off of
-// the distance, which is quadratic in the angle error at the minimum.
-constexpr double kAngleTolerance = 1e-13;
+// Newton on the rim angle stops after a step below this (rad): Newton converges
+// quadratically, so the step taken leaves ~1e-18 rad, and the distance is quadratic in the
+// angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
+constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
 // Discs whose axes are within this angle are treated face to face: the force acts at the
 // pressure centroid of the overlap lens (30 degrees: beyond it the touching region is a thin
@@ -119,8 +120,7 @@ inline double disc_gap2(double x, double y, double z, double a) {
 struct RimGap {
   double g, d1, d2;
 };
-RimGap rim_gap(const RimCurve& rim, double theta, double a) {
-  const double c = std::cos(theta), s = std::sin(theta);
+RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
   const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;
   const Eigen::Vector3d ddq = rim.t - q;
@@ -138,46 +138,126 @@ RimGap rim_gap(const RimCurve& rim, double theta, double a) {
   return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
 }
 
-// Safeguarded Newton on g'(theta) = 0 in [lo, hi] starting at theta0 (where g = g0); returns
-// the best angle seen and its g.
-double refine_rim(const RimCurve& rim, double a, double lo, double hi, double theta0, double g0,
-                  double& best_theta) {
-  double best_g = g0;
-  best_theta = theta0;
-  double theta = theta0;
+// An angle with its cosine and sine; small turns by angle addition with Taylor series (the
+// Newton steps after the first: no libm call), large ones by cos/sin.
+struct Angle {
+  double theta, c, s;
+  explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
+  void turn_to(double next) {
+    const double d = next - theta;
+    if (std::fabs(d) >= 1e-2) {
+      *this = Angle(next);
+      return;
+    }
+    // Truncation below d^8 / 8! < 3e-21.
+    const double d2 = d * d;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    const double c2 = c * cd - s * sd;
+    s = s * cd + c * sd;
+    c = c2;
+    theta = next;
+  }
+};
+
+// Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_theta`, `best_g` (the
+// sample the bracket was built on) are replaced by any better point seen.
+void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
+                double& best_theta) {
+  Angle x(start);
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
-    const RimGap r = rim_gap(rim, theta, a);
+    const RimGap r = rim_gap(rim, x.c, x.s, a);
     if (r.g < best_g) {
       best_g = r.g;
-      best_theta = theta;
+      best_theta = x.theta;
     }
     if (r.d1 == 0.0) break;
-    (r.d1 > 0.0 ? hi : lo) = theta;
-    double next = r.d2 > 0.0 ? theta - r.d1 / r.d2 : 0.5 * (lo + hi);
+    (r.d1 > 0.0 ? hi : lo) = x.theta;
+    // Flat: even a straight descent over the whole bracket would gain less than 1e-13 g.
+    if (std::fabs(r.d1) * (hi - lo) <= 1e-13 * r.g) break;
+    double next = r.d2 > 0.0 ? x.theta - r.d1 / r.d2 : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool done = std::fabs(next - theta) < kAngleTolerance;
-    theta = next;
+    const bool done = std::fabs(next - x.theta) < kAngleTolerance;
+    x.turn_to(next);
     if (done || hi - lo < kAngleTolerance) {
-      const double g = rim_gap(rim, theta, a).g;
+      const double g = rim_gap(rim, x.c, x.s, a).g;
       if (g < best_g) {
         best_g = g;
-        best_theta = theta;
+        best_theta = x.theta;
       }
       break;
     }
   }
-  return best_g;
 }
 
 struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
   double theta = 0.0;
+  int rim = -1;  // which rim holds it
 };
 
-// Closest point of a rim to the other disc, given the rim's samples g[i] (squared distances):
-// every discrete local minimum whose Lipschitz bound (the distance changes by at most a per
-// radian along the rim) could beat `cutoff` and the best found so far is refined.
-void search_rim(const RimCurve& rim, double a, const double* g, double cutoff, RimBest& best) {
+// Height of the rim over the other disc's plane: z(theta) = tz + amp cos(theta - phase).
+struct RimHeight {
+  double tz, amp, phase;
+  explicit RimHeight(const RimCurve& rim)
+      : tz(rim.t.z()),
+        amp(std::sqrt(rim.mc.z() * rim.mc.z() + rim.ms.z() * rim.ms.z())),
+        phase(std::atan2(rim.ms.z(), rim.mc.z())) {}
+  // Lower bound of z^2 over the whole rim (0 if the rim crosses the plane).
+  double min_z2() const {
+    const double m = std::max(0.0, std::fabs(tz) - amp);
+    return m * m;
+  }
+  // Lower bound of z^2 over the arc [lo, hi] (hi - lo < pi): the sinusoid's smallest |z|
+  // there (its extreme if inside, else an endpoint; 0 if it changes sign).
+  double min_z2(double lo, double hi) const {
+    const double zl = tz + amp * std::cos(lo - phase), zh = tz + amp * std::cos(hi - phase);
+    if (zl * zh <= 0.0) return 0.0;
+    double m = std::min(std::fabs(zl), std::fabs(zh));
+    // The extreme nearer to zero is at phase + pi (minimum of z) when z > 0, else at phase.
+    const double ext = zl > 0.0 ? phase + kPi : phase;
+    const double k = std::ceil((lo - ext) / (2.0 * kPi));
+    if (ext + 2.0 * kPi * k <= hi) m = std::min(m, std::fabs(tz) - amp);
+    return m > 0.0 ? m * m : 0.0;
+  }
+};
+
+void sample_rim(const RimCurve& rim, double a, double* g) {
+  const RimTable& tab = rim_table();
+  for (int i = 0; i < kRimSamples; ++i) {
+    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
+    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
+    const double z = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
+    // Branch-free disc_gap2 (vectorises): the in-plane overshoot is max(0, rho - a).
+    const double e = std::max(0.0, std::sqrt(x * x + y * y) - a);
+    g[i] = z * z + e * e;
+  }
+}
+
+// Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
+// 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
+// 2. Closed form: if the rim stays on one side of the plane and its point nearest the plane
+//    lies over the face, that point is the exact minimum (g = z^2 there, its lower bound).
+// 3. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
+//    could still win - by the Lipschitz bound (the distance changes by at most a per radian
+//    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
+void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& best) {
+  const RimHeight height(rim);
+  const double lb = height.min_z2();
+  const double beat = std::min(cutoff, best.f);
+  if (lb >= beat * beat) return;
+  if (lb > 0.0) {
+    const double theta = height.tz > 0.0 ? height.phase + kPi : height.phase;
+    const Eigen::Vector3d q = rim.t + std::cos(theta) * rim.mc + std::sin(theta) * rim.ms;
+    if (q.x() * q.x() + q.y() * q.y() <= a * a) {
+      best = {std::fabs(q.z()), theta, id};
+      return;
+    }
+  }
+  double g[kRimSamples];
+  sample_rim(rim, a, g);
+  const double min_g = *std::min_element(g, g + kRimSamples);
+  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return;
   int order[kRimSamples];
   int count = 0;
   for (int i = 0; i < kRimSamples; ++i) {
@@ -190,27 +270,21 @@ void search_rim(const RimCurve& rim, double a, const double* g, double cutoff, R
   std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
   for (int k = 0; k < count; ++k) {
     const int i = order[k];
-    const double bound = std::sqrt(g[i]) - a * kRimSpacing;
-    if (bound >= std::min(cutoff, best.f)) break;  // sorted: no later candidate can win
+    const double limit = std::min(cutoff, best.f);
+    if (std::sqrt(g[i]) - a * kRimSpacing >= limit) break;  // sorted: no later one can win
     const double theta0 = kRimSpacing * i;
-    double theta = theta0;
-    const double gr =
-        refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0, g[i], theta);
-    const double f = std::sqrt(gr);
-    if (f < best.f) {
-      best.f = f;
-      best.theta = theta;
-    }
-  }
-}
-
-void sample_rim(const RimCurve& rim, double a, double* g) {
-  const RimTable& tab = rim_table();
-  for (int i = 0; i < kRimSamples; ++i) {
-    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
-    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
-    const double z = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
-    g[i] = disc_gap2(x, y, z, a);
+    const double lo = theta0 - kRimSpacing, hi = theta0 + kRimSpacing;
+    if (height.min_z2(lo, hi) >= limit * limit) continue;
+    // Start at the vertex of the parabola through the three samples.
+    const double gm = g[(i + kRimSamples - 1) % kRimSamples], gp = g[(i + 1) % kRimSamples];
+    const double curv = gm - 2.0 * g[i] + gp;
+    const double shift = curv > 0.0 ? std::clamp(0.5 * kRimSpacing * (gm - gp) / curv,
+                                                 -0.5 * kRimSpacing, 0.5 * kRimSpacing)
+                                    : 0.0;
+    double theta = theta0, gi = g[i];
+    refine_rim(rim, a, lo, hi, theta0 + shift, gi, theta);
+    const double f = std::sqrt(gi);
+    if (f < best.f) best = {f, theta, id};
   }
 }
 
@@ -276,10 +350,11 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
   const double alpha = std::acos(std::min(1.0, 0.5 * dist / a));
   double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
   double p_max = 0.0;  // deepest point the strips reach
-  for (int i = 0; i < 5; ++i) {
-    const double phi = alpha * kX[i];
-    const double c = std::cos(phi);
-    const double t = a * std::sin(phi);
+  const double c_node[3] = {std::cos(alpha * kX[0]), std::cos(alpha * kX[1]), 1.0};
+  const double s_node[3] = {std::sin(alpha * kX[0]), std::sin(alpha * kX[1]), 0.0};
+  for (int i = 0; i < 5; ++i) {  // nodes symmetric about phi = 0: cos even, sin odd
+    const double c = c_node[i < 3 ? i : 4 - i];
+    const double t = a * (i < 3 ? s_node[i] : -s_node[4 - i]);
     const double w = alpha * kW[i] * a * c;  // dt = a cos(phi) dphi
     const double len = std::max(0.0, a * c - 0.5 * dist);
     const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
@@ -334,31 +409,18 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.point = face ? lens_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid) : mid;
     return g;
   }
-  const RimCurve rim_a(a, b, r), rim_b(b, a, r);
-  double ga[kRimSamples], gb[kRimSamples];
-  sample_rim(rim_a, r, ga);
-  sample_rim(rim_b, r, gb);
-  const double min_a = *std::min_element(ga, ga + kRimSamples);
-  const double min_b = *std::min_element(gb, gb + kRimSamples);
-  // Lipschitz bound between samples: no rim point is closer than the best sample minus a times
-  // half the spacing.
-  if (std::sqrt(std::min(min_a, min_b)) - 0.5 * r * kRimSpacing >= reach) return g;
-  RimBest best_a, best_b;
-  if (min_a <= min_b) {
-    search_rim(rim_a, r, ga, reach, best_a);
-    best_b.f = best_a.f;  // the other rim must beat it
-    search_rim(rim_b, r, gb, reach, best_b);
-  } else {
-    search_rim(rim_b, r, gb, reach, best_b);
-    best_a.f = best_b.f;
-    search_rim(rim_a, r, ga, reach, best_a);
-  }
-  const bool on_a = best_a.f <= best_b.f;
-  const double dist = on_a ? best_a.f : best_b.f;
-  if (!(dist < reach)) return g;
+  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimBest best;
+  // The rim that may come closer first, so its result prunes the other's search.
+  const int first = RimHeight(rims[0]).min_z2() <= RimHeight(rims[1]).min_z2() ? 0 : 1;
+  search_rim(rims[first], first, r, reach, best);
+  search_rim(rims[1 - first], 1 - first, r, reach, best);
+  if (best.rim < 0 || !(best.f < reach)) return g;
+  const bool on_a = best.rim == 0;
+  const double dist = best.f;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
-  const double theta = on_a ? best_a.theta : best_b.theta;
+  const double theta = best.theta;
   const Eigen::Vector3d on_p =
       p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
   const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
@@ -389,23 +451,19 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
     out.on_a = out.on_b = a.x + 0.5 * d;
     return out;
   }
-  const RimCurve rim_a(a, b, r), rim_b(b, a, r);
-  double ga[kRimSamples], gb[kRimSamples];
-  sample_rim(rim_a, r, ga);
-  sample_rim(rim_b, r, gb);
+  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimBest best;
   const double inf = std::numeric_limits<double>::infinity();
-  RimBest best_a, best_b;
-  search_rim(rim_a, r, ga, inf, best_a);
-  best_b.f = best_a.f;
-  search_rim(rim_b, r, gb, inf, best_b);
-  const bool on_a = best_a.f <= best_b.f;
+  search_rim(rims[0], 0, r, inf, best);
+  search_rim(rims[1], 1, r, inf, best);
+  const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
-  const double theta = on_a ? best_a.theta : best_b.theta;
+  const double theta = best.theta;
   const Eigen::Vector3d on_p =
       p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
   const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
-  out.distance_m = on_a ? best_a.f : best_b.f;
+  out.distance_m = best.f;
   out.on_a = on_a ? on_p : on_q;
   out.on_b = on_a ? on_q : on_p;
   return out;
