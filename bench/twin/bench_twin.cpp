@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <random>
+#include <vector>
 #include "core/run_file.hpp"
 
 #include "twin/broad_phase.hpp"
@@ -88,6 +89,45 @@ static void BM_ContactDiscsStacked(benchmark::State& state) {
   contact_loop(state, Shape::make(ShapeKind::kDisc, 1.0, 0.167), Eigen::Vector3d(0.3, 0.1, 0.16));
 }
 BENCHMARK(BM_ContactDiscsStacked);
+
+// Field discs in random poses: `touching` pairs with the cores closer than the reach (any
+// orientation: mostly the general, non-parallel case), or pairs the caller's bounding-sphere
+// test passes that do not touch (the early-out). 64 poses cycled.
+static void disc_pose_loop(benchmark::State& state, bool touching) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double reach = 2.0 * s.margin_m, bound = 2.0 * s.bounding_radius_m();
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-bound, bound);
+  std::vector<Pose> a, b;
+  while (a.size() < 64) {
+    Pose p, q;
+    p.r = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    q.r = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    q.x = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    if (q.x.norm() >= bound) continue;
+    const CorePair c = disc_core_distance(s, p, q);
+    if (c.intersecting || (c.distance_m < reach) != touching) continue;
+    a.push_back(p);
+    b.push_back(q);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(contact_between(s, {}, a[i], b[i]));
+    i = (i + 1) & 63;
+  }
+}
+static void BM_ContactDiscsGeneral(benchmark::State& state) { disc_pose_loop(state, true); }
+BENCHMARK(BM_ContactDiscsGeneral);
+static void BM_ContactDiscsEarlyOut(benchmark::State& state) { disc_pose_loop(state, false); }
+BENCHMARK(BM_ContactDiscsEarlyOut);
+
+// A rafted pair: the upper disc tilted 3 degrees on the lower one (face to face, not parallel).
+static void BM_ContactDiscsTiltedStack(benchmark::State& state) {
+  contact_loop(state, Shape::make(ShapeKind::kDisc, 1.0, 0.167), Eigen::Vector3d(0.3, 0.1, 0.16),
+               Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)));
+}
+BENCHMARK(BM_ContactDiscsTiltedStack);
 
 static void BM_ContactSquaresEdge(benchmark::State& state) {
   contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),

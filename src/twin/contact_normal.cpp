@@ -128,13 +128,14 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   if (rho2 <= a * a) {  // over the face: e = (0, 0, z), Hessian diag(0, 0, 1)
     return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z())};
   }
-  const double rho = std::sqrt(rho2);
-  const double f = 1.0 - a / rho;
+  const double inv_rho = 1.0 / std::sqrt(rho2);
+  const double a_rho = a * inv_rho;
+  const double f = 1.0 - a_rho;
   const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
   // Hessian of the squared distance: 2 (I - (a / rho)(I_xy - r r^T)).
   const double dxy2 = dq.x() * dq.x() + dq.y() * dq.y();
-  const double radial = (q.x() * dq.x() + q.y() * dq.y()) / rho;
-  const double quad = dxy2 - a / rho * (dxy2 - radial * radial) + dq.z() * dq.z();
+  const double radial = (q.x() * dq.x() + q.y() * dq.y()) * inv_rho;
+  const double quad = dxy2 - a_rho * (dxy2 - radial * radial) + dq.z() * dq.z();
   return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
 }
 
@@ -160,16 +161,16 @@ struct Angle {
   }
 };
 
-// Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_theta`, `best_g` (the
+// Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
 // sample the bracket was built on) are replaced by any better point seen.
 void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
-                double& best_theta) {
+                Angle& best) {
   Angle x(start);
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
     const RimGap r = rim_gap(rim, x.c, x.s, a);
     if (r.g < best_g) {
       best_g = r.g;
-      best_theta = x.theta;
+      best = x;
     }
     if (r.d1 == 0.0) break;
     (r.d1 > 0.0 ? hi : lo) = x.theta;
@@ -183,7 +184,7 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
       const double g = rim_gap(rim, x.c, x.s, a).g;
       if (g < best_g) {
         best_g = g;
-        best_theta = x.theta;
+        best = x;
       }
       break;
     }
@@ -192,45 +193,34 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
 
 struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
-  double theta = 0.0;
-  int rim = -1;  // which rim holds it
+  double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
+  int rim = -1;                                        // which rim holds it
 };
 
-// Height of the rim over the other disc's plane: z(theta) = tz + amp cos(theta - phase).
+// Height of the rim over the other disc's plane: z(theta) = tz + amp (ux cos + uy sin)(theta).
 struct RimHeight {
-  double tz, amp, phase;
+  double tz, amp, ux = 1.0, uy = 0.0;
   explicit RimHeight(const RimCurve& rim)
-      : tz(rim.t.z()),
-        amp(std::sqrt(rim.mc.z() * rim.mc.z() + rim.ms.z() * rim.ms.z())),
-        phase(std::atan2(rim.ms.z(), rim.mc.z())) {}
+      : tz(rim.t.z()), amp(std::sqrt(rim.mc.z() * rim.mc.z() + rim.ms.z() * rim.ms.z())) {
+    if (amp > 0.0) {
+      ux = rim.mc.z() / amp;
+      uy = rim.ms.z() / amp;
+    }
+  }
   // Lower bound of z^2 over the whole rim (0 if the rim crosses the plane).
   double min_z2() const {
     const double m = std::max(0.0, std::fabs(tz) - amp);
     return m * m;
   }
-  // Lower bound of z^2 over the arc [lo, hi] (hi - lo < pi): the sinusoid's smallest |z|
-  // there (its extreme if inside, else an endpoint; 0 if it changes sign).
-  double min_z2(double lo, double hi) const {
-    const double zl = tz + amp * std::cos(lo - phase), zh = tz + amp * std::cos(hi - phase);
-    if (zl * zh <= 0.0) return 0.0;
-    double m = std::min(std::fabs(zl), std::fabs(zh));
-    // The extreme nearer to zero is at phase + pi (minimum of z) when z > 0, else at phase.
-    const double ext = zl > 0.0 ? phase + kPi : phase;
-    const double k = std::ceil((lo - ext) / (2.0 * kPi));
-    if (ext + 2.0 * kPi * k <= hi) m = std::min(m, std::fabs(tz) - amp);
-    return m > 0.0 ? m * m : 0.0;
-  }
 };
 
-void sample_rim(const RimCurve& rim, double a, double* g) {
+void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
   const RimTable& tab = rim_table();
   for (int i = 0; i < kRimSamples; ++i) {
     const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
     const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
-    const double z = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
-    // Branch-free disc_gap2 (vectorises): the in-plane overshoot is max(0, rho - a).
-    const double e = std::max(0.0, std::sqrt(x * x + y * y) - a);
-    g[i] = z * z + e * e;
+    z[i] = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
+    g[i] = disc_gap2(x, y, z[i], a);
   }
 }
 
@@ -246,16 +236,26 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
   if (lb >= beat * beat) return;
+  // The direction (cos, sin) of the rim point nearest the plane: against the height's phase;
+  // for a rim parallel to the plane (amp at round-off) any point over the face is that near,
+  // so take the one nearest the other disc's axis.
+  const double side = height.tz > 0.0 ? -1.0 : 1.0;
+  double ec = side * height.ux, es = side * height.uy;
   if (lb > 0.0) {
-    const double theta = height.tz > 0.0 ? height.phase + kPi : height.phase;
-    const Eigen::Vector3d q = rim.t + std::cos(theta) * rim.mc + std::sin(theta) * rim.ms;
+    if (height.amp <= 1e-15 * a) {
+      const double pc = -rim.t.dot(rim.mc), ps = -rim.t.dot(rim.ms);
+      const double len = std::sqrt(pc * pc + ps * ps);
+      ec = len > 0.0 ? pc / len : 1.0;
+      es = len > 0.0 ? ps / len : 0.0;
+    }
+    const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
     if (q.x() * q.x() + q.y() * q.y() <= a * a) {
-      best = {std::fabs(q.z()), theta, id};
+      best = {std::fabs(q.z()), ec, es, id};
       return;
     }
   }
-  double g[kRimSamples];
-  sample_rim(rim, a, g);
+  double g[kRimSamples], z[kRimSamples];
+  sample_rim(rim, a, g, z);
   const double min_g = *std::min_element(g, g + kRimSamples);
   if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return;
   int order[kRimSamples];
@@ -268,23 +268,32 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
     order[count++] = 0;
   }
   std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
+  const RimTable& tab = rim_table();
+  const double cos_spacing = tab.c[1];
   for (int k = 0; k < count; ++k) {
     const int i = order[k];
     const double limit = std::min(cutoff, best.f);
     if (std::sqrt(g[i]) - a * kRimSpacing >= limit) break;  // sorted: no later one can win
-    const double theta0 = kRimSpacing * i;
-    const double lo = theta0 - kRimSpacing, hi = theta0 + kRimSpacing;
-    if (height.min_z2(lo, hi) >= limit * limit) continue;
+    // Least z^2 over the bracket (one sample either side): 0 if z changes sign, else the
+    // smaller end, or the sinusoid's extreme nearer the plane if it lies inside.
+    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
+    double zmin = z[im] * z[ip] <= 0.0 ? 0.0 : std::min(std::fabs(z[im]), std::fabs(z[ip]));
+    if (zmin > 0.0 && ec * tab.c[i] + es * tab.s[i] >= cos_spacing) {
+      zmin = std::max(0.0, std::fabs(height.tz) - height.amp);
+    }
+    if (zmin >= limit) continue;
     // Start at the vertex of the parabola through the three samples.
-    const double gm = g[(i + kRimSamples - 1) % kRimSamples], gp = g[(i + 1) % kRimSamples];
+    const double gm = g[im], gp = g[ip];
     const double curv = gm - 2.0 * g[i] + gp;
     const double shift = curv > 0.0 ? std::clamp(0.5 * kRimSpacing * (gm - gp) / curv,
                                                  -0.5 * kRimSpacing, 0.5 * kRimSpacing)
                                     : 0.0;
-    double theta = theta0, gi = g[i];
-    refine_rim(rim, a, lo, hi, theta0 + shift, gi, theta);
+    const double theta0 = kRimSpacing * i;
+    Angle at(theta0);
+    double gi = g[i];
+    refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
     const double f = std::sqrt(gi);
-    if (f < best.f) best = {f, theta, id};
+    if (f < best.f) best = {f, at.c, at.s, id};
   }
 }
 
@@ -340,41 +349,51 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
   const double gs = -u.dot(nb) * inb + u.dot(na) * ina;
   const double gt = -v.dot(nb) * inb + v.dot(na) * ina;
   // The lens is two circular segments back to back (s > 0 cut from A's circle, s < 0 from
-  // B's). Strips at fixed t = a sin(phi), phi in [-alpha, alpha], cos(alpha) = dist / (2 a):
-  // s runs over [0, a cos(phi) - dist / 2]; along s the clipped linear pressure is integrated
-  // exactly, across the strips by 5-point Gauss in phi (smooth: no square-root endpoint).
-  static constexpr double kX[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                   0.5384693101056831, 0.9061798459386640};
+  // B's). Strips at fixed t in [-T, T], T = sqrt(a^2 - dist^2 / 4) the lens' half width; on
+  // each, s runs over [0, sqrt(a^2 - t^2) - dist / 2] and the clipped linear pressure is
+  // integrated exactly; across the strips 5-point Gauss in psi, t = T sin(psi) (the strip
+  // length is smooth in psi even for the full disc, dist = 0). Nodes are constants: no trig.
   static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
                                    0.4786286704993665, 0.2369268850561891};
-  const double alpha = std::acos(std::min(1.0, 0.5 * dist / a));
+  // sin and cos of psi = (pi / 2) x at the Gauss nodes x = 0, +-0.5384693, +-0.9061798.
+  static constexpr double kSinPsi[5] = {-0.9891603345918137, -0.7485188432979580, 0.0,
+                                        0.7485188432979580, 0.9891603345918137};
+  static constexpr double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0,
+                                        0.6631135206191221, 0.1468394785819229};
+  const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist * dist));
   double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
   double p_max = 0.0;  // deepest point the strips reach
-  const double c_node[3] = {std::cos(alpha * kX[0]), std::cos(alpha * kX[1]), 1.0};
-  const double s_node[3] = {std::sin(alpha * kX[0]), std::sin(alpha * kX[1]), 0.0};
-  for (int i = 0; i < 5; ++i) {  // nodes symmetric about phi = 0: cos even, sin odd
-    const double c = c_node[i < 3 ? i : 4 - i];
-    const double t = a * (i < 3 ? s_node[i] : -s_node[4 - i]);
-    const double w = alpha * kW[i] * a * c;  // dt = a cos(phi) dphi
-    const double len = std::max(0.0, a * c - 0.5 * dist);
+  const double inv_gs = gs != 0.0 ? 1.0 / gs : 0.0;
+  constexpr double kThird = 1.0 / 3.0;
+  double lens_len[3];
+  for (int i = 0; i < 3; ++i) {  // nodes symmetric about t = 0
+    const double t = half_width * kSinPsi[i];
+    lens_len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - 0.5 * dist);
+  }
+  for (int i = 0; i < 5; ++i) {
+    const double t = half_width * kSinPsi[i];
+    const double w = 0.5 * kPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi
+    const double len = lens_len[i < 3 ? i : 4 - i];
     const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
+    // Where the pressure on this strip crosses zero, |s| = p_t / gs (same on both sides).
+    const double zero = gs != 0.0 ? std::fabs(p_t * inv_gs) : 0.0;
+    sum_w += 2.0 * w * len;
     for (double side : {1.0, -1.0}) {
       // p(sigma) = p_t - slope sigma for sigma = |s| in [0, len]: its positive part.
       const double slope = gs * side;
       double lo = 0.0, hi = len;
       if (slope > 0.0) {
-        hi = std::min(len, p_t / slope);
+        hi = p_t > 0.0 ? std::min(len, zero) : 0.0;
       } else if (slope < 0.0) {
-        lo = std::max(0.0, p_t / slope);
+        lo = p_t > 0.0 ? 0.0 : zero;
       } else if (p_t <= 0.0) {
         hi = 0.0;
       }
-      sum_w += w * len;
       if (hi <= lo) continue;
       p_max = std::max(p_max, p_t - slope * (slope > 0.0 ? lo : hi));
-      const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi * hi - lo * lo);
-      const double i1 =
-          0.5 * p_t * (hi * hi - lo * lo) - slope * (hi * hi * hi - lo * lo * lo) / 3.0;
+      const double lo2 = lo * lo, hi2 = hi * hi;
+      const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi2 - lo2);
+      const double i1 = 0.5 * p_t * (hi2 - lo2) - kThird * slope * (hi2 * hi - lo2 * lo);
       sum_wp += w * i0;
       sum_wps += w * side * i1;
       sum_wpt += w * t * i0;
@@ -420,9 +439,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   const double dist = best.f;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
-  const double theta = best.theta;
-  const Eigen::Vector3d on_p =
-      p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
+  const Eigen::Vector3d on_p = p.x + p.r * Eigen::Vector3d(r * best.c, r * best.s, 0.0);
   const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
   g.touching = true;
   g.overlap_m = reach - dist;
@@ -459,9 +476,7 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
   const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
-  const double theta = best.theta;
-  const Eigen::Vector3d on_p =
-      p.x + p.r * Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), 0.0);
+  const Eigen::Vector3d on_p = p.x + p.r * Eigen::Vector3d(r * best.c, r * best.s, 0.0);
   const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
   out.distance_m = best.f;
   out.on_a = on_a ? on_p : on_q;
