@@ -95,10 +95,11 @@ BENCHMARK(BM_ContactDiscsStacked);
 // test passes that do not touch (the early-out). 64 poses cycled.
 static void disc_pose_loop(benchmark::State& state, bool touching) {
   const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const double reach = 2.0 * s.margin_m, bound = 2.0 * s.bounding_radius_m();
+  const double bound = 2.0 * s.bounding_radius_m();
   std::mt19937_64 rng(5);
   std::normal_distribution<double> g;
   std::uniform_real_distribution<double> u(-bound, bound);
+  const auto samples = core_boundary_samples(s, 16);
   std::vector<Pose> a, b;
   while (a.size() < 64) {
     Pose p, q;
@@ -106,14 +107,13 @@ static void disc_pose_loop(benchmark::State& state, bool touching) {
     q.r = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
     q.x = Eigen::Vector3d(u(rng), u(rng), u(rng));
     if (q.x.norm() >= bound) continue;
-    const CorePair c = disc_core_distance(s, p, q);
-    if (c.intersecting || (c.distance_m < reach) != touching) continue;
+    if (contact_between(s, samples, p, q).touching != touching) continue;
     a.push_back(p);
     b.push_back(q);
   }
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(contact_between(s, {}, a[i], b[i]));
+    benchmark::DoNotOptimize(contact_between(s, samples, a[i], b[i]));
     i = (i + 1) & 63;
   }
 }
