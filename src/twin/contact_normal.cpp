@@ -144,6 +144,7 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
 struct Angle {
   double theta, c, s;
   explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
+  Angle(double t, double cos_t, double sin_t) : theta(t), c(cos_t), s(sin_t) {}
   void turn_to(double next) {
     const double d = next - theta;
     if (std::fabs(d) >= 1e-2) {
@@ -289,7 +290,7 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
                                                  -0.5 * kRimSpacing, 0.5 * kRimSpacing)
                                     : 0.0;
     const double theta0 = kRimSpacing * i;
-    Angle at(theta0);
+    Angle at(theta0, tab.c[i], tab.s[i]);
     double gi = g[i];
     refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
     const double f = std::sqrt(gi);

@@ -105,6 +105,29 @@ TEST(Contacts, ReboundAveragedOverTheTouchPhaseIsRestitution) {
   }
 }
 
+TEST(Contacts, DiscReboundAveragedOverTheTouchPhaseIsRestitution) {
+  // The same 16-phase mean for rounded discs meeting rim to rim: the exact disc-disc path
+  // (normal, overlap, force point) in the full 3-D step; same tolerance as above.
+  for (double e : {0.25, 0.7}) {
+    for (double fraction : {0.2, 0.4}) {
+      Scene s = basin(ShapeKind::kDisc, 0.05, 0.006);
+      dry(s);
+      s.floes.restitution = e;
+      s.floes.collision_time_s.reset();
+      s.floes.stiffness_n_per_m = 1.0e3;
+      s.run.dt_safety = fraction;
+      const double dt = Simulation(s).derived().dt_s;
+      constexpr int kPhases = 16;
+      double mean = 0.0;
+      for (int p = 0; p < kPhases; ++p) {
+        mean +=
+            rebound(ShapeKind::kDisc, e, 1.0e3, fraction, 0.4 * dt * (p + 0.5) / kPhases) / kPhases;
+      }
+      EXPECT_NEAR(mean / e, 1.0, 0.02) << "e " << e << " safety " << fraction;
+    }
+  }
+}
+
 TEST(Contacts, DiscreteRestitutionConvergesToTheAnalyticValue) {
   // With the analytic damping ratio the discrete collision tends to e as dt -> 0 (second
   // order in the mean), and the calibrated ratio reproduces e at a coarse step.
