@@ -77,10 +77,30 @@ constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
 // angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
 constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
-// Discs whose axes are within this angle are treated face to face: the force acts at the
-// pressure centroid of the overlap lens (30 degrees: beyond it the touching region is a thin
-// strip near the closest pair, whose midpoint the lens formula then returns anyway).
-constexpr double kFaceCos = 0.8660254037844386;
+// Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
+// centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
+// region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
+// the force point moves continuously with the pose (tested at both ends).
+constexpr double kFaceCos = 0.9396926207859084;   // cos 20 degrees
+constexpr double kPointCos = 0.8660254037844386;  // cos 30 degrees
+
+// Weight of the lens point against the closest pair's midpoint for axes at cos_ab.
+double face_weight(double cos_ab) {
+  return std::clamp((std::fabs(cos_ab) - kPointCos) / (kFaceCos - kPointCos), 0.0, 1.0);
+}
+
+// The force point: the lens pressure centroid blended with `exact` by face_weight.
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                           double reach, double overlap, const Eigen::Vector3d& exact);
+Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                            const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                            double reach, double overlap, const Eigen::Vector3d& exact) {
+  const double w = face_weight(na.dot(nb));
+  if (w <= 0.0) return exact;
+  const Eigen::Vector3d lens = lens_point(ca, na, cb, nb, a, reach, overlap, exact);
+  return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
+}
 
 struct RimTable {
   double c[kRimSamples], s[kRimSamples];
@@ -418,7 +438,6 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
   const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
   if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
-  const bool face = std::fabs(cos_ab) >= kFaceCos;
   if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
     // Cores intersect (spawned overlapping or coincident): separate along A's axis.
     const double h = d.dot(na);
@@ -426,7 +445,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
     g.overlap_m = reach - std::fabs(h);
     const Eigen::Vector3d mid = a.x + 0.5 * d;
-    g.point = face ? lens_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid) : mid;
+    g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid);
     return g;
   }
   const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
@@ -453,7 +472,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.overlap_m = reach - std::fabs(h);
   }
   const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
-  g.point = face ? lens_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact) : exact;
+  g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact);
   return g;
 }
 

@@ -381,6 +381,32 @@ TEST(Contacts, ParallelDiscStackActsAtTheLensCentroid) {
   EXPECT_NEAR(t.point.y(), spy / sp, 3e-4);
 }
 
+TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
+  // The force point blends from the lens centroid (axes within 20 degrees) to the closest
+  // pair (beyond 30): a tilt change of 2e-9 rad at either end moves it by round-off only
+  // (a hard switch at 30 degrees moved it 5.4 cm on the deepest of these poses).
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  int touching = 0;
+  for (double degrees : {20.0, 30.0}) {
+    const double tilt = degrees * 3.14159265358979323846 / 180.0;
+    for (double x : {0.0, 0.2, 0.35}) {
+      for (double up : {0.12, 0.18, 0.25, 0.3}) {
+        Pose a, lo, hi;
+        lo.x = hi.x = Eigen::Vector3d(x, 0.05, up);
+        lo.r = Eigen::AngleAxisd(tilt - 1e-9, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        hi.r = Eigen::AngleAxisd(tilt + 1e-9, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        const ContactGeometry gl = contact_between(disc, {}, a, lo);
+        const ContactGeometry gh = contact_between(disc, {}, a, hi);
+        ASSERT_EQ(gl.touching, gh.touching);
+        if (!gl.touching) continue;
+        ++touching;
+        EXPECT_LT((gl.point - gh.point).norm(), 1e-6) << degrees << " " << x << " " << up;
+      }
+    }
+  }
+  EXPECT_GE(touching, 10);
+}
+
 TEST(Contacts, FaceToFaceDiscStackHasNoSpuriousTorque) {
   // As for the square plates: a disc resting off-centre (its centre over the base) on a fixed
   // disc neither tips nor slides.
