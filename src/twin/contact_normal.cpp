@@ -89,10 +89,12 @@ double face_weight(double cos_ab) {
   return std::clamp((std::fabs(cos_ab) - kPointCos) / (kFaceCos - kPointCos), 0.0, 1.0);
 }
 
-// The force point: the lens pressure centroid blended with `exact` by face_weight.
 Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
                            const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
                            double reach, double overlap, const Eigen::Vector3d& exact);
+
+// The force point: the lens pressure centroid (below) blended with the closest pair's
+// midpoint `exact` by face_weight.
 Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
                             const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
                             double reach, double overlap, const Eigen::Vector3d& exact) {
@@ -439,11 +441,13 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
   if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
   if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
-    // Cores intersect (spawned overlapping or coincident): separate along A's axis.
+    // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
+    // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
+    // alone would pull crossed discs whose centres are far apart along A's axis together).
     const double h = d.dot(na);
     g.touching = true;
     g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
-    g.overlap_m = reach - std::fabs(h);
+    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
     const Eigen::Vector3d mid = a.x + 0.5 * d;
     g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid);
     return g;
@@ -466,10 +470,10 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   if (dist > kIntersectFraction * shape.margin_m) {
     const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
     g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
-  } else {
+  } else {  // touching cores: as intersecting ones
     const double h = d.dot(na);
     g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
-    g.overlap_m = reach - std::fabs(h);
+    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
   }
   const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
   g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact);

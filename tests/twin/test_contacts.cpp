@@ -341,6 +341,21 @@ TEST(Contacts, DiscCoreDistanceMatchesBruteForceTruth) {
   EXPECT_GT(touching, 500);
 }
 
+TEST(Contacts, CrossedDiscsPushApart) {
+  // B perpendicular to A, its centre 0.3 m above A's plane, its core crossing A's: the cores
+  // intersect, so the pair separates along A's axis with at least the capped overlap (the
+  // plane-separation rule alone would give 0.167 - 0.3 < 0, an attraction).
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  Pose a, b;
+  b.r =
+      Eigen::AngleAxisd(0.5 * 3.14159265358979323846, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  b.x = Eigen::Vector3d(0.1, 0.0, 0.3);
+  const ContactGeometry g = contact_between(disc, {}, a, b);
+  ASSERT_TRUE(g.touching);
+  EXPECT_GE(g.overlap_m, kOverlapCapFraction * 0.167);
+  EXPECT_NEAR(g.normal.z(), 1.0, 1e-15);
+}
+
 TEST(Contacts, ParallelDiscStackActsAtTheLensCentroid) {
   // Two parallel discs, one on top of the other and offset: uniform pressure over the
   // overlap lens, whose centroid is the midpoint of the centres (the lens of two equal circles
