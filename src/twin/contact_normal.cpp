@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace wavetank::twin {
 namespace {
@@ -67,7 +68,445 @@ double refine(const Shape& shape, const Relative& rel, double s0, double half_wi
   return f(best_s);
 }
 
+// ---- Disc-disc: exact distance between two flat discs of core radius a (docs/twin.md).
+
+constexpr int kRimSamples = 16;
+constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
+// Newton on the rim angle stops after a step below this (rad): Newton converges
+// quadratically, so the step taken leaves ~1e-18 rad, and the distance is quadratic in the
+// angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
+constexpr double kAngleTolerance = 1e-9;
+constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
+// Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
+// centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
+// region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
+// the force point moves continuously with the pose (tested at both ends).
+constexpr double kFaceCos = 0.9396926207859084;   // cos 20 degrees
+constexpr double kPointCos = 0.8660254037844386;  // cos 30 degrees
+
+// Weight of the lens point against the closest pair's midpoint for axes at cos_ab.
+double face_weight(double cos_ab) {
+  return std::clamp((std::fabs(cos_ab) - kPointCos) / (kFaceCos - kPointCos), 0.0, 1.0);
+}
+
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                           double reach, double overlap, const Eigen::Vector3d& exact);
+
+// The force point: the lens pressure centroid (below) blended with the closest pair's
+// midpoint `exact` by face_weight.
+Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                            const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                            double reach, double overlap, const Eigen::Vector3d& exact) {
+  const double w = face_weight(na.dot(nb));
+  if (w <= 0.0) return exact;
+  const Eigen::Vector3d lens = lens_point(ca, na, cb, nb, a, reach, overlap, exact);
+  return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
+}
+
+struct RimTable {
+  double c[kRimSamples], s[kRimSamples];
+  RimTable() {
+    for (int i = 0; i < kRimSamples; ++i) {
+      c[i] = std::cos(kRimSpacing * i);
+      s[i] = std::sin(kRimSpacing * i);
+    }
+  }
+};
+const RimTable& rim_table() {
+  static const RimTable table;
+  return table;
+}
+
+// The rim of one disc in the other's body frame: q(theta) = t + mc cos(theta) + ms sin(theta).
+struct RimCurve {
+  Eigen::Vector3d t, mc, ms;
+  RimCurve(const Pose& rim_of, const Pose& frame_of, double a)
+      : t(frame_of.r.transpose() * (rim_of.x - frame_of.x)) {
+    const Eigen::Matrix<double, 3, 2> m = frame_of.r.transpose() * rim_of.r.leftCols<2>();
+    mc = a * m.col(0);
+    ms = a * m.col(1);
+  }
+};
+
+// Squared distance from q (body frame) to the flat disc of radius a in the body x-y plane.
+inline double disc_gap2(double x, double y, double z, double a) {
+  const double rho2 = x * x + y * y;
+  if (rho2 <= a * a) return z * z;
+  const double e = std::sqrt(rho2) - a;
+  return z * z + e * e;
+}
+
+// g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
+// squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
+struct RimGap {
+  double g, d1, d2;
+};
+RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
+  const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
+  const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;
+  const Eigen::Vector3d ddq = rim.t - q;
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  if (rho2 <= a * a) {  // over the face: e = (0, 0, z), Hessian diag(0, 0, 1)
+    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z())};
+  }
+  const double inv_rho = 1.0 / std::sqrt(rho2);
+  const double a_rho = a * inv_rho;
+  const double f = 1.0 - a_rho;
+  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
+  // Hessian of the squared distance: 2 (I - (a / rho)(I_xy - r r^T)).
+  const double dxy2 = dq.x() * dq.x() + dq.y() * dq.y();
+  const double radial = (q.x() * dq.x() + q.y() * dq.y()) * inv_rho;
+  const double quad = dxy2 - a_rho * (dxy2 - radial * radial) + dq.z() * dq.z();
+  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
+}
+
+// An angle with its cosine and sine; small turns by angle addition with Taylor series (the
+// Newton steps after the first: no libm call), large ones by cos/sin.
+struct Angle {
+  double theta, c, s;
+  explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
+  Angle(double t, double cos_t, double sin_t) : theta(t), c(cos_t), s(sin_t) {}
+  void turn_to(double next) {
+    const double d = next - theta;
+    if (std::fabs(d) >= 1e-2) {
+      *this = Angle(next);
+      return;
+    }
+    // Truncation below d^8 / 8! < 3e-21.
+    const double d2 = d * d;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    const double c2 = c * cd - s * sd;
+    s = s * cd + c * sd;
+    c = c2;
+    theta = next;
+  }
+};
+
+// Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
+// sample the bracket was built on) are replaced by any better point seen.
+void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
+                Angle& best) {
+  Angle x(start);
+  for (int it = 0; it < kMaxNewtonSteps; ++it) {
+    const RimGap r = rim_gap(rim, x.c, x.s, a);
+    if (r.g < best_g) {
+      best_g = r.g;
+      best = x;
+    }
+    if (r.d1 == 0.0) break;
+    (r.d1 > 0.0 ? hi : lo) = x.theta;
+    // Flat: even a straight descent over the whole bracket would gain less than 1e-13 g.
+    if (std::fabs(r.d1) * (hi - lo) <= 1e-13 * r.g) break;
+    double next = r.d2 > 0.0 ? x.theta - r.d1 / r.d2 : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::fabs(next - x.theta) < kAngleTolerance;
+    x.turn_to(next);
+    if (done || hi - lo < kAngleTolerance) {
+      const double g = rim_gap(rim, x.c, x.s, a).g;
+      if (g < best_g) {
+        best_g = g;
+        best = x;
+      }
+      break;
+    }
+  }
+}
+
+struct RimBest {
+  double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
+  double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
+  int rim = -1;                                        // which rim holds it
+};
+
+// Height of the rim over the other disc's plane: z(theta) = tz + amp (ux cos + uy sin)(theta).
+struct RimHeight {
+  double tz, amp, ux = 1.0, uy = 0.0;
+  explicit RimHeight(const RimCurve& rim)
+      : tz(rim.t.z()), amp(std::sqrt(rim.mc.z() * rim.mc.z() + rim.ms.z() * rim.ms.z())) {
+    if (amp > 0.0) {
+      ux = rim.mc.z() / amp;
+      uy = rim.ms.z() / amp;
+    }
+  }
+  // Lower bound of z^2 over the whole rim (0 if the rim crosses the plane).
+  double min_z2() const {
+    const double m = std::max(0.0, std::fabs(tz) - amp);
+    return m * m;
+  }
+};
+
+void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
+  const RimTable& tab = rim_table();
+  for (int i = 0; i < kRimSamples; ++i) {
+    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
+    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
+    z[i] = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
+    g[i] = disc_gap2(x, y, z[i], a);
+  }
+}
+
+// Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
+// 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
+// 2. Closed form: if the rim stays on one side of the plane and its point nearest the plane
+//    lies over the face, that point is the exact minimum (g = z^2 there, its lower bound).
+// 3. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
+//    could still win - by the Lipschitz bound (the distance changes by at most a per radian
+//    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
+void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& best) {
+  const RimHeight height(rim);
+  const double lb = height.min_z2();
+  const double beat = std::min(cutoff, best.f);
+  if (lb >= beat * beat) return;
+  // The direction (cos, sin) of the rim point nearest the plane: against the height's phase;
+  // for a rim parallel to the plane (amp at round-off) any point over the face is that near,
+  // so take the one nearest the other disc's axis.
+  const double side = height.tz > 0.0 ? -1.0 : 1.0;
+  double ec = side * height.ux, es = side * height.uy;
+  if (lb > 0.0) {
+    if (height.amp <= 1e-15 * a) {
+      const double pc = -rim.t.dot(rim.mc), ps = -rim.t.dot(rim.ms);
+      const double len = std::sqrt(pc * pc + ps * ps);
+      ec = len > 0.0 ? pc / len : 1.0;
+      es = len > 0.0 ? ps / len : 0.0;
+    }
+    const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
+    if (q.x() * q.x() + q.y() * q.y() <= a * a) {
+      best = {std::fabs(q.z()), ec, es, id};
+      return;
+    }
+  }
+  double g[kRimSamples], z[kRimSamples];
+  sample_rim(rim, a, g, z);
+  const double min_g = *std::min_element(g, g + kRimSamples);
+  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return;
+  int order[kRimSamples];
+  int count = 0;
+  for (int i = 0; i < kRimSamples; ++i) {
+    const double prev = g[(i + kRimSamples - 1) % kRimSamples], next = g[(i + 1) % kRimSamples];
+    if (g[i] <= prev && g[i] < next) order[count++] = i;
+  }
+  if (count == 0) {  // constant over the rim (concentric, parallel): any sample is a minimum
+    order[count++] = 0;
+  }
+  std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
+  const RimTable& tab = rim_table();
+  const double cos_spacing = tab.c[1];
+  for (int k = 0; k < count; ++k) {
+    const int i = order[k];
+    const double limit = std::min(cutoff, best.f);
+    if (std::sqrt(g[i]) - a * kRimSpacing >= limit) break;  // sorted: no later one can win
+    // Least z^2 over the bracket (one sample either side): 0 if z changes sign, else the
+    // smaller end, or the sinusoid's extreme nearer the plane if it lies inside.
+    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
+    double zmin = z[im] * z[ip] <= 0.0 ? 0.0 : std::min(std::fabs(z[im]), std::fabs(z[ip]));
+    if (zmin > 0.0 && ec * tab.c[i] + es * tab.s[i] >= cos_spacing) {
+      zmin = std::max(0.0, std::fabs(height.tz) - height.amp);
+    }
+    if (zmin >= limit) continue;
+    // Start at the vertex of the parabola through the three samples.
+    const double gm = g[im], gp = g[ip];
+    const double curv = gm - 2.0 * g[i] + gp;
+    const double shift = curv > 0.0 ? std::clamp(0.5 * kRimSpacing * (gm - gp) / curv,
+                                                 -0.5 * kRimSpacing, 0.5 * kRimSpacing)
+                                    : 0.0;
+    const double theta0 = kRimSpacing * i;
+    Angle at(theta0, tab.c[i], tab.s[i]);
+    double gi = g[i];
+    refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
+    const double f = std::sqrt(gi);
+    if (f < best.f) best = {f, at.c, at.s, id};
+  }
+}
+
+// Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
+// meet the planes' common line in chords, and the chords overlap; parallel planes: coplanar
+// within `coplanar_m` with overlapping circles.
+bool discs_intersect(const Eigen::Vector3d& d, const Eigen::Vector3d& na, const Eigen::Vector3d& nb,
+                     double a, double coplanar_m) {
+  const Eigen::Vector3d l = na.cross(nb);
+  const double sin2 = l.squaredNorm();
+  if (sin2 < 1e-18) {
+    const double h = d.dot(na);
+    return std::fabs(h) <= coplanar_m && (d - h * na).squaredNorm() <= 4.0 * a * a;
+  }
+  // A point of the common line, relative to ca: p0 = (nb . d)(nb - c na) / sin^2.
+  const double c = na.dot(nb);
+  const Eigen::Vector3d p0 = (nb.dot(d) / sin2) * (nb - c * na);
+  const Eigen::Vector3d lu = l / std::sqrt(sin2);
+  const double ta = -p0.dot(lu), tb = (d - p0).dot(lu);
+  const double da2 = p0.squaredNorm() - ta * ta, db2 = (d - p0).squaredNorm() - tb * tb;
+  if (da2 > a * a || db2 > a * a) return false;
+  return std::fabs(ta - tb) <= std::sqrt(a * a - da2) + std::sqrt(a * a - db2);
+}
+
+// Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected
+// on the mid-plane), pressure = reach - local gap between the two planes (linear across the
+// lens, clipped at zero), by Gauss quadrature on the lens' two circular segments; blended with
+// the exact closest pair's midpoint `exact` so the point moves continuously as the touching
+// region shrinks onto it.
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                           double reach, double overlap, const Eigen::Vector3d& exact) {
+  Eigen::Vector3d n = (na.dot(nb) >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb));
+  n.normalize();
+  const Eigen::Vector3d d = cb - ca;
+  if (d.dot(n) < 0.0) n = -n;
+  const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+  const double dist = in_plane.norm();
+  if (dist >= 2.0 * a) return exact;
+  Eigen::Vector3d u;
+  if (dist > 1e-12 * a) {
+    u = in_plane / dist;
+  } else {  // concentric: any in-plane direction
+    u = n.cross(std::fabs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+    u.normalize();
+  }
+  const Eigen::Vector3d v = n.cross(u);
+  const Eigen::Vector3d m0 = 0.5 * (ca + cb);
+  // Position of plane P along n above the mid-plane point m0 + s u + t v:
+  // lambda_P = ((c_P - m0) . n_P - s u . n_P - t v . n_P) / (n . n_P).
+  const double ina = 1.0 / n.dot(na), inb = 1.0 / n.dot(nb);
+  const double g0 = (cb - m0).dot(nb) * inb - (ca - m0).dot(na) * ina;
+  const double gs = -u.dot(nb) * inb + u.dot(na) * ina;
+  const double gt = -v.dot(nb) * inb + v.dot(na) * ina;
+  // The lens is two circular segments back to back (s > 0 cut from A's circle, s < 0 from
+  // B's). Strips at fixed t in [-T, T], T = sqrt(a^2 - dist^2 / 4) the lens' half width; on
+  // each, s runs over [0, sqrt(a^2 - t^2) - dist / 2] and the clipped linear pressure is
+  // integrated exactly; across the strips 5-point Gauss in psi, t = T sin(psi) (the strip
+  // length is smooth in psi even for the full disc, dist = 0). Nodes are constants: no trig.
+  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                                   0.4786286704993665, 0.2369268850561891};
+  // sin and cos of psi = (pi / 2) x at the Gauss nodes x = 0, +-0.5384693, +-0.9061798.
+  static constexpr double kSinPsi[5] = {-0.9891603345918137, -0.7485188432979580, 0.0,
+                                        0.7485188432979580, 0.9891603345918137};
+  static constexpr double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0,
+                                        0.6631135206191221, 0.1468394785819229};
+  const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist * dist));
+  double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
+  double p_max = 0.0;  // deepest point the strips reach
+  const double inv_gs = gs != 0.0 ? 1.0 / gs : 0.0;
+  constexpr double kThird = 1.0 / 3.0;
+  double lens_len[3];
+  for (int i = 0; i < 3; ++i) {  // nodes symmetric about t = 0
+    const double t = half_width * kSinPsi[i];
+    lens_len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - 0.5 * dist);
+  }
+  for (int i = 0; i < 5; ++i) {
+    const double t = half_width * kSinPsi[i];
+    const double w = 0.5 * kPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi
+    const double len = lens_len[i < 3 ? i : 4 - i];
+    const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
+    // Where the pressure on this strip crosses zero, |s| = p_t / gs (same on both sides).
+    const double zero = gs != 0.0 ? std::fabs(p_t * inv_gs) : 0.0;
+    sum_w += 2.0 * w * len;
+    for (double side : {1.0, -1.0}) {
+      // p(sigma) = p_t - slope sigma for sigma = |s| in [0, len]: its positive part.
+      const double slope = gs * side;
+      double lo = 0.0, hi = len;
+      if (slope > 0.0) {
+        hi = p_t > 0.0 ? std::min(len, zero) : 0.0;
+      } else if (slope < 0.0) {
+        lo = p_t > 0.0 ? 0.0 : zero;
+      } else if (p_t <= 0.0) {
+        hi = 0.0;
+      }
+      if (hi <= lo) continue;
+      p_max = std::max(p_max, p_t - slope * (slope > 0.0 ? lo : hi));
+      const double lo2 = lo * lo, hi2 = hi * hi;
+      const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi2 - lo2);
+      const double i1 = 0.5 * p_t * (hi2 - lo2) - kThird * slope * (hi2 * hi - lo2 * lo);
+      sum_wp += w * i0;
+      sum_wps += w * side * i1;
+      sum_wpt += w * t * i0;
+    }
+  }
+  // The exact closest pair as one more strip's worth of area, weighted by how much deeper it
+  // is than the deepest point the strips reach: zero when they resolve it (parallel discs:
+  // uniform pressure), dominant when the touching region falls between strips; continuous.
+  const double w_exact = sum_w / 10.0 * std::max(0.0, overlap - p_max);
+  const double total = sum_wp + w_exact;
+  if (!(total > 0.0)) return exact;
+  return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) / total;
+}
+
+ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
+  ContactGeometry g;
+  const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
+  const Eigen::Vector3d d = b.x - a.x;
+  const Eigen::Vector3d na = a.r.col(2), nb = b.r.col(2);
+  const double cos_ab = na.dot(nb);
+  // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
+  const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
+  if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
+  if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
+    // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
+    // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
+    // alone would pull crossed discs whose centres are far apart along A's axis together).
+    const double h = d.dot(na);
+    g.touching = true;
+    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
+    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
+    const Eigen::Vector3d mid = a.x + 0.5 * d;
+    g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid);
+    return g;
+  }
+  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimBest best;
+  // The rim that may come closer first, so its result prunes the other's search.
+  const int first = RimHeight(rims[0]).min_z2() <= RimHeight(rims[1]).min_z2() ? 0 : 1;
+  search_rim(rims[first], first, r, reach, best);
+  search_rim(rims[1 - first], 1 - first, r, reach, best);
+  if (best.rim < 0 || !(best.f < reach)) return g;
+  const bool on_a = best.rim == 0;
+  const double dist = best.f;
+  const Pose& p = on_a ? a : b;
+  const Pose& q = on_a ? b : a;
+  const Eigen::Vector3d on_p = p.x + p.r * Eigen::Vector3d(r * best.c, r * best.s, 0.0);
+  const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
+  g.touching = true;
+  g.overlap_m = reach - dist;
+  if (dist > kIntersectFraction * shape.margin_m) {
+    const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
+    g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
+  } else {  // touching cores: as intersecting ones
+    const double h = d.dot(na);
+    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
+    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
+  }
+  const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
+  g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact);
+  return g;
+}
+
 }  // namespace
+
+CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
+  CorePair out;
+  const double r = shape.core_half_m;
+  const Eigen::Vector3d d = b.x - a.x;
+  if (discs_intersect(d, a.r.col(2), b.r.col(2), r, 0.0)) {
+    out.intersecting = true;
+    out.distance_m = 0.0;
+    out.on_a = out.on_b = a.x + 0.5 * d;
+    return out;
+  }
+  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimBest best;
+  const double inf = std::numeric_limits<double>::infinity();
+  search_rim(rims[0], 0, r, inf, best);
+  search_rim(rims[1], 1, r, inf, best);
+  const bool on_a = best.rim == 0;
+  const Pose& p = on_a ? a : b;
+  const Pose& q = on_a ? b : a;
+  const Eigen::Vector3d on_p = p.x + p.r * Eigen::Vector3d(r * best.c, r * best.s, 0.0);
+  const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
+  out.distance_m = best.f;
+  out.on_a = on_a ? on_p : on_q;
+  out.on_b = on_a ? on_q : on_p;
+  return out;
+}
 
 double damping_ratio_from_restitution(double e) {
   if (e <= 0.0) return 1.0;
@@ -91,6 +530,7 @@ double NormalLaw::force(double overlap, double approach, double m_eff) const {
 
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b) {
+  if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) return disc_contact(shape, a, b);
   ContactGeometry g;
   const double reach = 2.0 * shape.margin_m;
   if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0) {
