@@ -10,6 +10,7 @@ add_library(wavetank_twin
   broad_phase.cpp
   integrator.cpp
   simulation.cpp
+  feeder.cpp
   probes.cpp
   scene.cpp
   twin.cpp

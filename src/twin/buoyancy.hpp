@@ -26,10 +26,26 @@ struct HydroLoad {
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();  // about the floe centre
 };
 
+/// How far the columns reach from the floe centre: the largest in-plane offset sqrt(u^2+v^2)
+/// and the largest half height (for the dry-floe bound of wet_state).
+struct ColumnExtent {
+  double radial_m = 0.0, half_height_m = 0.0;
+};
+ColumnExtent column_extent(const std::vector<Column>& columns);
+
+/// True when every column end of a floe centred at `centre` whose columns run along an axis
+/// with vertical component `axis_z` is above the surface (`surface` = the wave's local
+/// expansion about centre.x): a conservative bound, never true for a floe with a wet column.
+bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
+                   const LocalSurface& surface);
+
 /// Submerged volume, centre of buoyancy and wetted area of a floe at `pose`; the water motion
 /// at the centre is filled in when the floe is wet. Spheres use world-vertical columns.
+/// With `extent` (of these columns), a floe whose lowest column end lies above the highest the
+/// surface reaches under it returns the dry state at once, without the quadrature: the same
+/// state (zero volume and area, centre = pose.x) the column loop would give.
 WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const Pose& pose,
-                   const WaveField& wave, double t_s);
+                   const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
 
 /// Buoyancy (+ Froude-Krylov when `froude_krylov`) from a wet state.
 HydroLoad buoyancy_load(const WetState& wet, const Pose& pose, double water_density_kg_m3,

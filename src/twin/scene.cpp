@@ -175,6 +175,19 @@ void validate_scene(const Scene& s) {
     fail(s, "supply.feeder.x_m",
          "the feed line must lie inside the domain, half a floe from x_min_m");
   }
+  if (s.supply.feeder && s.supply.feeder_follow == FeederFollow::kPile) {
+    // The near feeder's first line, barrier - gap, must lie downwave of the far feed line (the
+    // difference is the free drift not simulated) and leave room for a row before the barrier.
+    const double line = s.domain.barrier_x_m - s.supply.feeder_gap_m;
+    if (!(s.supply.feeder_gap_m >= 2.0 * s.floes.size_m) || !(line > s.supply.feeder_x_m)) {
+      fail(s, "supply.feeder.gap_m",
+           "the near feeder's line barrier_x_m - gap_m must lie between supply.feeder.x_m and two "
+           "floe sizes before the barrier");
+    }
+    if (s.wave.amplitude_m <= 0 && !s.supply.feeder_drift_m_per_s) {
+      fail(s, "supply.feeder.follow", "follow: pile needs a wave (or drift_m_per_s) to drift in");
+    }
+  }
   if (s.wave.amplitude_m > 0 && !(s.wave.frequency_hz > 0)) {
     fail(s, "wave.frequency_hz", "expected a positive frequency");
   }
@@ -279,6 +292,20 @@ Scene parse_scene(const std::string& text, const std::string& path) {
       s.supply.feeder_concentration = fe.number_or("concentration", 0.8, {0.0, 1.0, true, false});
       s.supply.feeder_x_m =
           fe.number_or("x_m", s.domain.x_min_m + s.floes.size_m, {-kMaxLengthM, kMaxLengthM});
+      s.supply.feeder_follow = fe.choice_or("follow", {"none", "pile"}, "none") == "pile"
+                                   ? FeederFollow::kPile
+                                   : FeederFollow::kNone;
+      if (s.supply.feeder_follow == FeederFollow::kPile) {
+        const double wavelength =
+            2.0 * waves::kPi /
+            waves::wave_number(2.0 * waves::kPi * s.wave.frequency_hz, s.domain.water_depth_m);
+        s.supply.feeder_gap_m = fe.number_or("gap_m", wavelength, {0.0, kMaxLengthM, true, false});
+        s.supply.feeder_drift_m_per_s = fe.optional_number("drift_m_per_s", Range::positive());
+      } else {
+        for (const char* key : {"gap_m", "drift_m_per_s"}) {
+          if (fe.has(key)) fe.fail(key, "only with follow: pile");
+        }
+      }
       fe.finish();
     }
     if (sup.has("placed")) {

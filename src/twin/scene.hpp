@@ -69,13 +69,25 @@ struct ContactSpec {
   double skin_m = 0.0;  // neighbour-list skin (0: a tenth of the diameter)
 };
 
+// Where the feed line is (docs/scenes.md `supply.feeder.follow`).
+enum class FeederFollow {
+  kNone,  // fixed at feeder_x_m: the cover drifts the whole way in (the paper's setup)
+  // A near feeder: the line stays feeder_gap_m upwave of the rafted zone's front (never moving
+  // downwave), the single-layer free drift from feeder_x_m to there is not simulated, and the
+  // clock starts at t0 = (barrier - gap - feeder_x_m) / V so the pile's history matches.
+  kPile,
+};
+
 struct SupplySpec {
   double initial_concentration = 0.0;  // areal cover C0 of the initial floes in [x_from, x_to]
   double initial_x_from_m = 0.0, initial_x_to_m = 0.0;
   int initial_layers = 1;
   bool feeder = false;                // place rows of floes at the upwave end as space frees
   double feeder_concentration = 0.8;  // C0 of the fed floes
-  double feeder_x_m = 0.0;
+  double feeder_x_m = 0.0;            // the feed line (with follow: where the cover enters)
+  FeederFollow feeder_follow = FeederFollow::kNone;
+  double feeder_gap_m = 0.0;                   // follow: pile: line to rafted-zone front
+  std::optional<double> feeder_drift_m_per_s;  // follow: pile: V for t0 (none: lone-floe probe)
   double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
   unsigned seed = 1;
   std::vector<PlacedFloe> placed;

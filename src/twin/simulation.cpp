@@ -134,7 +134,21 @@ Simulation::Simulation(const Scene& scene)
   } else {
     derived_.equilibrium_draft_m = 0.0;
   }
-  feeder_last_row_x_ = scene.supply.feeder_x_m;
+  column_extent_ = column_extent(columns_);
+  feed_line_x_ = scene.supply.feeder_follow == FeederFollow::kPile
+                     ? scene.domain.barrier_x_m - scene.supply.feeder_gap_m
+                     : scene.supply.feeder_x_m;
+}
+
+void Simulation::follow_front(double x0_m) {
+  const SupplySpec& s = scene_.supply;
+  if (!s.feeder || s.feeder_follow != FeederFollow::kPile) return;
+  feed_line_x_ = std::max(s.feeder_x_m, std::min(feed_line_x_, x0_m - s.feeder_gap_m));
+}
+
+void Simulation::start_clock(double t_s) {
+  if (steps_ != 0) throw InputError(scene_.source, "run", "the clock is set before the first step");
+  t_ = t_s;
 }
 
 Pose Simulation::pose(std::size_t i) const {
@@ -267,12 +281,17 @@ void Simulation::hydro_pass() {
   const bool drag = drag_.any();
   const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
-#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
+  long dry = 0;
+  const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
+#pragma omp parallel for schedule(static) reduction(+ : dry) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
     const Pose p = pose(i);
-    const WetState wet = wet_state(shape_, columns_, p, wave_, t_);
-    if (wet.volume_m3 <= 0.0) continue;
+    const WetState wet = wet_state(shape_, columns_, p, wave_, t_, extent);
+    if (wet.volume_m3 <= 0.0) {  // out of the water: no buoyancy, no drag
+      ++dry;
+      continue;
+    }
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
       if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
@@ -290,6 +309,7 @@ void Simulation::hydro_pass() {
       floes_.tau[i] += d.torque;
     }
   }
+  stats_.dry_floes = dry;
 }
 
 void Simulation::wall_pass() {
@@ -480,6 +500,14 @@ void Simulation::place_initial_cover() {
   }
 }
 
+void Simulation::add_fed_floe(double x_mean, double y) {
+  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
+  const double x = x_mean + wave_.surface_displacement_x_m(x_mean, t_);
+  const waves::Kinematics k = wave_.kinematics(x, 0.0, t_);
+  add_floe({x, y, z0 + k.eta_m}, {k.u_m_per_s + wave_.stokes_drift_m_per_s(), 0.0, k.w_m_per_s},
+           Eigen::Quaterniond::Identity());
+}
+
 void Simulation::feed() {
   const SupplySpec& s = scene_.supply;
   if (!s.feeder) return;
@@ -492,22 +520,26 @@ void Simulation::feed() {
     const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
     upwave_most = std::min(upwave_most, mean_x);
   }
-  if (upwave_most < s.feeder_x_m + spacing) return;
+  if (upwave_most < feed_line_x_ + spacing) return;
   const double width = scene_.domain.width_m;
   const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
   const double dy = width / across;
   std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
-  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
-  const double drift = wave_.stokes_drift_m_per_s();
-  for (int c = 0; c < across; ++c) {
-    const double x_mean = s.feeder_x_m + jitter(rng_) * (spacing - size);
-    const double x = x_mean + wave_.surface_displacement_x_m(x_mean, t_);
-    const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
-    const waves::Kinematics k = wave_.kinematics(x, 0.0, t_);
-    add_floe({x, y, z0 + k.eta_m}, {k.u_m_per_s + drift, 0.0, k.w_m_per_s},
-             Eigen::Quaterniond::Identity());
-  }
-  ++feeder_rows_;
+  // The fixed feeder puts its row on the line. The near feeder puts rows one spacing behind the
+  // last row (the stream the far feeder's cover would bring: C0 at the free-drift rate), filling
+  // the stretch the line jumped when the zone's front advanced.
+  const bool near = s.feeder_follow == FeederFollow::kPile;
+  const bool first = floes_.size() == 0;
+  double row_x = near && !first ? upwave_most - spacing : feed_line_x_;
+  do {
+    for (int c = 0; c < across; ++c) {
+      const double x_mean = row_x + jitter(rng_) * (spacing - size);
+      const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
+      add_fed_floe(x_mean, y);
+    }
+    ++feeder_rows_;
+    row_x -= spacing;
+  } while (near && row_x >= feed_line_x_);
 }
 
 std::string Simulation::serialize() const {

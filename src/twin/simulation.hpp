@@ -47,6 +47,7 @@ struct FloeArrays {
 struct StepStats {
   long contacts = 0;
   double max_overlap_m = 0.0;
+  long dry_floes = 0;  // floes out of the water (no quadrature, no drag) in the last force pass
 };
 
 class Simulation {
@@ -73,6 +74,20 @@ class Simulation {
   /// Places initial cover and runs the feeder check (called by simulate()).
   void place_initial_cover();
   void feed();
+  /// A floe entering as the feeder places it: mean position x_mean (displaced by the orbital
+  /// excursion), at rest on the surface, orbital velocity plus the surface Stokes drift.
+  void add_fed_floe(double x_mean_m, double y_m);
+  /// The feed line now (supply.feeder.x_m, or with follow: pile the near feeder's line).
+  double feed_line_x_m() const { return feed_line_x_; }
+  /// follow: pile: the rafted zone's front is at x0; the line moves to x0 - gap if that is
+  /// upwave of it (never downwave, never upwave of supply.feeder.x_m). No-op otherwise.
+  void follow_front(double x0_m);
+  long feeder_rows() const { return feeder_rows_; }
+  /// Sets the clock before the first step (the near feeder's shifted start).
+  void start_clock(double t_s);
+  /// Floes out of the water skip the quadrature (on by default; off only to test that the
+  /// skip changes nothing).
+  void skip_dry_floes(bool on) { skip_dry_ = on; }
   /// Kinetic energy (translation + rotation) of all floes.
   double kinetic_energy_j() const;
   /// World pose of floe i.
@@ -112,7 +127,9 @@ class Simulation {
   long steps_ = 0;
   double inv_mass_ = 0.0, inv_lateral_ = 0.0, inv_axial_ = 0.0;
   double runaway_speed_ = 0.0;
-  double feeder_last_row_x_ = 0.0;
+  double feed_line_x_ = 0.0;
+  ColumnExtent column_extent_;
+  bool skip_dry_ = true;
   long feeder_rows_ = 0;
   StepStats stats_;
 };

@@ -14,6 +14,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
+#include "twin/feeder.hpp"
 #include "twin/granular.hpp"
 #include "twin/probes.hpp"
 #include "twin/simulation.hpp"
@@ -24,8 +25,6 @@ namespace {
 // Version 2 added the checksum; a file of another version is refused, never guessed at.
 constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
 constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-2";
-// Feeder checks per wave period: frequent enough that rows enter at their spacing.
-constexpr int kFeedChecksPerPeriod = 20;
 // Thickness lines across the width (strip average, probes.hpp).
 constexpr int kProfileLines = 4;
 
@@ -227,19 +226,29 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   const Derived& d = sim.derived();
   const double dt = d.dt_s;
   Accumulators acc;
+  // A near feeder starts the clock when the far feeder's cover would reach its line (0 else).
+  const NearFeederClock clock = near_feeder_clock(scene);
   if (!options.resume_path.empty()) {
     read_checkpoint(options.resume_path, scene, sim, acc);  // forces restored, not recomputed
+    // The near feeder's line is the running minimum of the fronts seen (minus the gap): replay.
+    for (double x0 : acc.x0) sim.follow_front(x0);
   } else {
+    sim.start_clock(clock.start_s);
     sim.place_initial_cover();
     sim.compute_forces();
   }
   nlohmann::json warnings = nlohmann::json::array();
   const double period = sim.wave().period_s();
-  const long total = static_cast<long>(std::ceil(scene.run.duration_s / dt - 1e-9));
+  const long total =
+      static_cast<long>(std::ceil((scene.run.duration_s - clock.start_s) / dt - 1e-9));
   const long stop =
       options.stop_after_s > 0
-          ? std::min(total, static_cast<long>(std::llround(options.stop_after_s / dt)))
+          ? std::min(total, std::max(0L, static_cast<long>(std::llround(
+                                             (options.stop_after_s - clock.start_s) / dt))))
           : total;
+  // Floe-steps by kind (this process: after a resume, since the resume): free = touching
+  // nothing (the single-layer drift), touching = in a contact (the pile), dry = out of the water.
+  long floe_steps_free = 0, floe_steps_touching = 0, floe_steps_dry = 0;
   const long probe_every = steps_for(scene.probes.interval_s, dt);
   const long feed_every = steps_for(period / kFeedChecksPerPeriod, dt);
   const long vtk_every =
@@ -301,6 +310,14 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     sim.step();
     emit_frames();
     const long s = sim.steps();
+    {
+      const auto& f = sim.floes();
+      long touching = 0;
+      for (std::size_t i = 0; i < f.size(); ++i) touching += f.in_contact[i];
+      floe_steps_touching += touching;
+      floe_steps_free += static_cast<long>(f.size()) - touching;
+      floe_steps_dry += sim.last_stats().dry_floes;
+    }
     // Free-floe drift: time-weighted mean x velocity of wet floes touching nothing.
     if (sim.time_s() > ramp_end) {
       const auto& f = sim.floes();
@@ -320,6 +337,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       if (z.present) {
         acc.x0_t.push_back(sim.time_s());
         acc.x0.push_back(z.x0_m);
+        sim.follow_front(z.x0_m);
       }
       acc.kinetic_max = std::max(acc.kinetic_max, sim.kinetic_energy_j());
       acc.contacts_per_floe_sum +=
@@ -382,6 +400,32 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   if (acc.drift_weight <= 0)
     warnings.push_back("no free floe after the ramp: drift speed not measured");
   out["floes"] = sim.floes().size();
+  out["floe_steps"] = {
+      {"free", floe_steps_free}, {"touching", floe_steps_touching}, {"dry", floe_steps_dry}};
+  if (scene.supply.feeder) {
+    const double spacing = scene.floes.size_m / std::sqrt(scene.supply.feeder_concentration);
+    const int across = std::max(1, static_cast<int>(std::floor(scene.domain.width_m / spacing)));
+    const bool near = scene.supply.feeder_follow == FeederFollow::kPile;
+    nlohmann::json fj = {{"follow", near ? "pile" : "none"},
+                         {"x_m", scene.supply.feeder_x_m},
+                         {"line_x_m", sim.feed_line_x_m()},
+                         {"rows", sim.feeder_rows()},
+                         {"floes_fed", sim.feeder_rows() * across},
+                         {"row_spacing_m", spacing},
+                         // The cover's speed at the line: rows placed x spacing per time fed.
+                         {"fed_cover_speed_m_per_s",
+                          sim.time_s() > clock.start_s
+                              ? (sim.feeder_rows() - 1) * spacing / (sim.time_s() - clock.start_s)
+                              : 0.0},
+                         {"floes_per_row", across}};
+    if (near) {
+      fj["gap_m"] = scene.supply.feeder_gap_m;
+      fj["drift_m_per_s"] = clock.drift_m_per_s;
+      fj["drift_source"] = clock.drift_measured ? "lone_floe" : "scene";
+      fj["clock_start_s"] = clock.start_s;
+    }
+    out["feeder"] = fj;
+  }
   out["steps"] = sim.steps();
   out["dt_s"] = dt;
   out["simulated_s"] = sim.time_s();

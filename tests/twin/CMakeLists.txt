@@ -17,3 +17,7 @@ wavetank_add_test(test_twin_granular
 wavetank_add_test(test_twin_frames
   SOURCES test_frame_observer.cpp
   LIBS wavetank_twin)
+# The near feeder and the dry-floe skip (docs/twin.md "Field cases at speed").
+wavetank_add_test(test_twin_feeder
+  SOURCES test_feeder.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
