@@ -24,11 +24,21 @@ void register_study_twin(CLI::App& study, AppState& /*state*/) {
   sub->add_option("--amplitude-m", o->tank_amplitude_m, "tank wave amplitude")
       ->capture_default_str();
   sub->add_flag("--full", o->full_fidelity, "also run the (slow) full-fidelity tank scene");
+  sub->add_flag("--feeder", o->feeder,
+                "also the near-feeder error study: a reduced field case with the far feeder "
+                "against the near feeder, and the near feeder at dt / 4 (minutes of CPU)");
+  sub->add_option("--feeder-scene", o->feeder_scene,
+                  "far-feeder scene for --feeder (default: the built-in reduced field case)");
+  sub->add_option("--feeder-gap-m", o->feeder_gap_m, "the near feeder's gap_m for --feeder")
+      ->capture_default_str();
+  auto no_quarter = std::make_shared<bool>(false);
+  sub->add_flag("--no-quarter-dt", *no_quarter, "skip the dt / 4 run of --feeder");
   auto no_tank = std::make_shared<bool>(false);
   sub->add_flag("--no-tank", *no_tank, "skip the tank fidelity runs");
-  sub->callback([o, common, no_tank] {
+  sub->callback([o, common, no_tank, no_quarter] {
     apply_threads(*common);
     o->tank = !*no_tank;
+    o->feeder_quarter_dt = !*no_quarter;
     emit_result(*common, twin::run_twin_study(*o));
   });
 }

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes the shipped twin scenes (docs/scenes.md): the 8 Table-1 tank runs and the 27
 field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
-Run from this directory: python3 make_scenes.py"""
+Run from this directory: python3 make_scenes.py [--feeder near|far]
+(field scenes: `near` = supply.feeder.follow: pile, the default; `far` = the paper's feeder at
+x = 1 m with the whole single-layer drift simulated; docs/twin.md "Field cases at speed")."""
 
 TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
     (3, 0.515, 0.78, "maximum"), (4, 0.515, 0.82, "maximum"), (1, 0.560, 0.86, "maximum"),
@@ -24,6 +26,10 @@ FIELD_FRICTIONAL = [
 ]
 
 import math
+import sys
+
+# The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
+NEAR_FEEDER_GAP_M = 30
 
 
 # Default-fidelity closed-cover sizing (src/twin/scene.cpp, docs/twin.md "Tank scenes and
@@ -116,11 +122,23 @@ probes:
 """
 
 
-def field(index, height, wavelength, duration, friction):
+def field(index, height, wavelength, duration, friction, feeder):
     tag = "mu035" if friction > 0 else "mu0"
+    if feeder == "near":
+        supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
+                  f"gap_m: {NEAR_FEEDER_GAP_M}}}")
+        note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of the rafted
+# zone at C0 = 0.8 and the clock starts when the paper's feeder at x = 1 m would have brought
+# it there (docs/twin.md "Field cases at speed": the error study against the far feeder);
+# `python3 make_scenes.py --feeder far` writes the paper's setup (feeder: {{concentration: 0.8,
+# x_m: 1.0}}, the whole single-layer drift simulated)."""
+    else:
+        supply = "feeder: {concentration: 0.8, x_m: 1.0}"
+        note = "# Far feeder: the paper's setup (make_scenes.py --feeder far)."
     return f"""# Field-scale DEM case {index} (PHYSICS.md s. 5, Table 4 common values): H = {height} m,
 # wavelength {wavelength} m (deep water), floe friction {friction}, {duration} s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
+{note}
 name: field_{tag}_H{height}_L{wavelength}
 fidelity: full
 domain:
@@ -142,7 +160,7 @@ floes:
   restitution: 0.25
   stiffness_n_per_m: 167000
 supply:
-  feeder: {{concentration: 0.8, x_m: 1.0}}
+  {supply}
 hydrodynamics:
   water_density_kg_m3: 1000
   form_drag: 0.6
@@ -160,6 +178,11 @@ probes:
 
 
 def main():
+    feeder = "near"
+    if len(sys.argv) == 3 and sys.argv[1] == "--feeder" and sys.argv[2] in ("near", "far"):
+        feeder = sys.argv[2]
+    elif len(sys.argv) != 1:
+        sys.exit("usage: make_scenes.py [--feeder near|far]")
     for run, depth, freq, stroke in TANK:
         with open(f"tank_run{run}.scene.yaml", "w") as out:
             out.write(tank(run, depth, freq, stroke))
@@ -167,11 +190,11 @@ def main():
     for h, wl, dur in FIELD_FRICTIONLESS:
         i += 1
         with open(f"field_mu0_H{h}_L{wl}.scene.yaml", "w") as out:
-            out.write(field(i, h, wl, dur, 0.0))
+            out.write(field(i, h, wl, dur, 0.0, feeder))
     for h, wl in FIELD_FRICTIONAL:
         i += 1
         with open(f"field_mu035_H{h}_L{wl}.scene.yaml", "w") as out:
-            out.write(field(i, h, wl, 8000, 0.35))
+            out.write(field(i, h, wl, 8000, 0.35, feeder))
 
 
 if __name__ == "__main__":

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "core/gnuplot.hpp"
@@ -86,6 +88,43 @@ Timed collision(double safety, int repeats) {
   return {ratio, median(walls)};
 }
 
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// One feeder-study run: the theory's quantities, the cost and where the floe-steps went.
+nlohmann::json feeder_row(const std::string& label, const Scene& scene) {
+  SimulationOptions so;
+  so.threads = 1;
+  const double cpu0 = cpu_seconds();
+  const auto j = simulate(scene, so);
+  const double cpu = cpu_seconds() - cpu0;
+  const auto& bt = j["boundary"]["t_s"];
+  nlohmann::json row = {{"case", "feeder"},
+                        {"setting", label},
+                        {"equilibrium_thickness_m", j["equilibrium_thickness_m"]},
+                        {"equilibrium_thickness_sd_m", j["equilibrium_thickness_sd_m"]},
+                        {"equilibrium_reached", j["equilibrium_reached"]},
+                        {"boundary_speed_m_per_s", j["boundary_speed_m_per_s"]},
+                        {"drift_speed_m_per_s", j["drift_speed_m_per_s"]},
+                        {"zone_first_t_s", bt.empty() ? nlohmann::json(nullptr) : bt.front()},
+                        {"floes", j["floes"]},
+                        {"steps", j["steps"]},
+                        {"dt_s", j["dt_s"]},
+                        {"floe_steps", j["floe_steps"]},
+                        {"feeder", j["feeder"]},
+                        {"wall_s", j["wall_s"]},
+                        {"cpu_s", cpu}};
+  const double floe_steps =
+      j["floe_steps"]["free"].get<double>() + j["floe_steps"]["touching"].get<double>();
+  row["us_per_floe_step"] = floe_steps > 0 ? 1e6 * cpu / floe_steps : 0.0;
+  return row;
+}
+
+double relative_difference(const nlohmann::json& a, const nlohmann::json& b, const char* key) {
+  if (!a[key].is_number() || !b[key].is_number()) return std::nan("");
+  const double ref = b[key].get<double>();
+  return (a[key].get<double>() - ref) / std::fabs(ref);
+}
+
 RunSpec tank_run() {
   RunSpec run;
   run.id = "study_run5";
@@ -96,6 +135,35 @@ RunSpec tank_run() {
 }
 
 }  // namespace
+
+Scene reduced_field_scene() {
+  Scene s;
+  s.name = "reduced_field";
+  s.fidelity = Fidelity::kFull;
+  s.domain.x_min_m = 0.0;
+  s.domain.barrier_x_m = 150.0;
+  s.domain.width_m = 2.5;  // 2 floes a row: the field's fed density (3 a row in 3.75 m)
+  s.domain.water_depth_m = std::numeric_limits<double>::infinity();
+  s.wave.amplitude_m = 2.5;  // H 5 m: drifts (and piles) ~3 x faster than H 3 m
+  const double k = 2.0 * 3.14159265358979323846 / 80.0;
+  s.wave.frequency_hz = std::sqrt(9.81 * k) / (2.0 * 3.14159265358979323846);
+  s.wave.ramp_periods = 3.0;
+  s.floes.shape = ShapeKind::kDisc;
+  s.floes.size_m = 1.0;
+  s.floes.thickness_m = 0.167;
+  s.floes.stiffness_n_per_m = 167000.0;
+  s.supply.feeder = true;
+  s.supply.feeder_concentration = 0.8;
+  s.supply.feeder_x_m = 1.0;
+  s.hydro.drag_on = DragOn::kBottomLayer;
+  s.hydro.quadrature = 2;
+  s.run.duration_s = 1000.0;
+  s.probes.points = 1500;
+  s.probes.interval_s = 5.0;
+  s.probes.smoothing_m = 2.0;
+  validate_scene(s);
+  return s;
+}
 
 nlohmann::json run_twin_study(const StudyOptions& o) {
   ensure_directory(o.out_dir);
@@ -157,6 +225,46 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
                       {"max_overlap_fraction_of_thickness",
                        j["contacts"]["max_overlap_fraction_of_thickness"]},
                       {"wall_s", j["wall_s"]}});
+    }
+  }
+  if (o.feeder) {
+    const Scene far = o.feeder_scene.empty() ? reduced_field_scene() : read_scene(o.feeder_scene);
+    Scene near = far;
+    near.name = far.name + "_near";
+    near.supply.feeder_follow = FeederFollow::kPile;
+    near.supply.feeder_gap_m = o.feeder_gap_m;
+    validate_scene(near);
+    nlohmann::json far_row = feeder_row("far", far);
+    nlohmann::json near_row = feeder_row("near", near);
+    for (const char* key : {"equilibrium_thickness_m", "boundary_speed_m_per_s"}) {
+      near_row[std::string("relative_difference_to_far_") + key] =
+          relative_difference(near_row, far_row, key);
+    }
+    rows.push_back(far_row);
+    rows.push_back(near_row);
+    auto csv_row = [&](const nlohmann::json& r, double error) {
+      csv << "feeder," << r["setting"].get<std::string>() << ',' << r["dt_s"].get<double>() << ','
+          << error << ',' << r["wall_s"].get<double>() << ','
+          << (r["equilibrium_thickness_m"].is_number() ? r["equilibrium_thickness_m"].get<double>()
+                                                       : std::nan(""))
+          << '\n';
+    };
+    csv_row(far_row, 0.0);
+    csv_row(near_row, relative_difference(near_row, far_row, "equilibrium_thickness_m"));
+    if (o.feeder_quarter_dt) {
+      // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety).
+      Scene quarter = near;
+      quarter.name = near.name + "_dt_quarter";
+      if (quarter.run.dt_s) {
+        quarter.run.dt_s = 0.25 * *quarter.run.dt_s;
+      } else {
+        quarter.run.dt_safety *= 0.25;
+      }
+      nlohmann::json q = feeder_row("near_dt_quarter", quarter);
+      const double dh = relative_difference(near_row, q, "equilibrium_thickness_m");
+      q["relative_difference_of_near_to_this_equilibrium_thickness_m"] = dh;
+      rows.push_back(q);
+      csv_row(q, dh);
     }
   }
   const std::string csv_path = (std::filesystem::path(o.out_dir) / "study_twin.csv").string();

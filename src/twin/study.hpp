@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "twin/scene.hpp"
+
 namespace wavetank::twin {
 
 struct StudyOptions {
@@ -17,7 +19,18 @@ struct StudyOptions {
   bool full_fidelity = false;  // add the (slow) full-fidelity tank run
   double tank_amplitude_m = 0.025;
   int repeats = 3;  // timing repeats: the median wall time is reported
+  // The near-feeder error study (docs/twin.md "Field cases at speed"): a reduced field case with
+  // the far feeder (the paper's setup) against the near feeder, and the near feeder at a
+  // quarter of the step (the dt check: h_eq within 5 %).
+  bool feeder = false;
+  std::string feeder_scene;       // far-feeder scene (empty: the built-in reduced field case)
+  double feeder_gap_m = 30.0;     // the near feeder's gap
+  bool feeder_quarter_dt = true;  // also the near feeder at dt / 4
 };
+
+/// The reduced field case of the feeder study: 1 m discs (Table 4's field values), H 5 m,
+/// 80 m waves (deep), 150 m x 2.5 m periodic, feeder at x = 1 m at C0 = 0.8, 1000 s.
+Scene reduced_field_scene();
 
 /// Runs the study; returns its rows as JSON (also written as CSV, plus a PNG when gnuplot
 /// is available).
