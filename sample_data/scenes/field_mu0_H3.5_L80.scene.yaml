@@ -1,7 +1,9 @@
 # Field-scale DEM case 5 (PHYSICS.md s. 5, Table 4 common values): H = 3.5 m,
 # wavelength 80 m (deep water), floe friction 0.0, 8000 s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
-# Far feeder: the paper's setup (make_scenes.py --feeder far).
+# Far feeder: the paper's setup (make_scenes.py --feeder far, the default). The near feeder
+# (--feeder near: supply.feeder.follow: pile, 5x fewer floe-steps over the 27 cases) is not the
+# default until its error at equilibrium is measured (docs/performance.md section 2a).
 name: field_mu0_H3.5_L80
 fidelity: full
 domain:

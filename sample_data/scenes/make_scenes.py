@@ -2,8 +2,10 @@
 """Writes the shipped twin scenes (docs/scenes.md): the 8 Table-1 tank runs and the 27
 field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
 Run from this directory: python3 make_scenes.py [--feeder near|far]
-(field scenes: `near` = supply.feeder.follow: pile, the default; `far` = the paper's feeder at
-x = 1 m with the whole single-layer drift simulated; docs/twin.md "Field cases at speed")."""
+(field scenes: `far` = the paper's feeder at x = 1 m with the whole single-layer drift
+simulated, the default; `near` = supply.feeder.follow: pile, docs/twin.md "Field cases at
+speed"; not the default because its error study has not yet shown the near feeder's error at
+equilibrium, docs/performance.md section 2a)."""
 
 TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
     (3, 0.515, 0.78, "maximum"), (4, 0.515, 0.82, "maximum"), (1, 0.560, 0.86, "maximum"),
@@ -134,7 +136,9 @@ def field(index, height, wavelength, duration, friction, feeder):
 # x_m: 1.0}}, the whole single-layer drift simulated)."""
     else:
         supply = "feeder: {concentration: 0.8, x_m: 1.0}"
-        note = "# Far feeder: the paper's setup (make_scenes.py --feeder far)."
+        note = """# Far feeder: the paper's setup (make_scenes.py --feeder far, the default). The near feeder
+# (--feeder near: supply.feeder.follow: pile, 5x fewer floe-steps over the 27 cases) is not the
+# default until its error at equilibrium is measured (docs/performance.md section 2a)."""
     return f"""# Field-scale DEM case {index} (PHYSICS.md s. 5, Table 4 common values): H = {height} m,
 # wavelength {wavelength} m (deep water), floe friction {friction}, {duration} s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
@@ -178,7 +182,7 @@ probes:
 
 
 def main():
-    feeder = "near"
+    feeder = "far"
     if len(sys.argv) == 3 and sys.argv[1] == "--feeder" and sys.argv[2] in ("near", "far"):
         feeder = sys.argv[2]
     elif len(sys.argv) != 1:
