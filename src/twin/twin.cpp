@@ -35,6 +35,9 @@ struct Accumulators {
   long contact_samples = 0;
   double contacts_per_floe_sum = 0.0;
   double max_overlap = 0.0;
+  // Floe-steps by kind: free = touching nothing (the single-layer drift), touching = in a
+  // contact (the pile), dry = out of the water.
+  std::int64_t floe_steps[3] = {0, 0, 0};
 };
 
 void put_vector(std::ostringstream& out, const std::vector<double>& v) {
@@ -56,6 +59,7 @@ std::string serialize(const Accumulators& a) {
                             a.contacts_per_floe_sum,
                             a.max_overlap};
   out.write(reinterpret_cast<const char*>(scalars), sizeof scalars);
+  out.write(reinterpret_cast<const char*>(a.floe_steps), sizeof a.floe_steps);
   return out.str();
 }
 
@@ -88,6 +92,8 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   a.contact_samples = static_cast<long>(scalars[3]);
   a.contacts_per_floe_sum = scalars[4];
   a.max_overlap = scalars[5];
+  // Written since the floe-step counts were added; a checkpoint without them resumes at zero.
+  if (pos < s.size()) get(a.floe_steps, sizeof a.floe_steps);
   return a;
 }
 
@@ -246,9 +252,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
           ? std::min(total, std::max(0L, static_cast<long>(std::llround(
                                              (options.stop_after_s - clock.start_s) / dt))))
           : total;
-  // Floe-steps by kind (this process: after a resume, since the resume): free = touching
-  // nothing (the single-layer drift), touching = in a contact (the pile), dry = out of the water.
-  long floe_steps_free = 0, floe_steps_touching = 0, floe_steps_dry = 0;
   const long probe_every = steps_for(scene.probes.interval_s, dt);
   const long feed_every = steps_for(period / kFeedChecksPerPeriod, dt);
   const long vtk_every =
@@ -314,9 +317,9 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       const auto& f = sim.floes();
       long touching = 0;
       for (std::size_t i = 0; i < f.size(); ++i) touching += f.in_contact[i];
-      floe_steps_touching += touching;
-      floe_steps_free += static_cast<long>(f.size()) - touching;
-      floe_steps_dry += sim.last_stats().dry_floes;
+      acc.floe_steps[0] += static_cast<long>(f.size()) - touching;
+      acc.floe_steps[1] += touching;
+      acc.floe_steps[2] += sim.last_stats().dry_floes;
     }
     // Free-floe drift: time-weighted mean x velocity of wet floes touching nothing.
     if (sim.time_s() > ramp_end) {
@@ -401,7 +404,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     warnings.push_back("no free floe after the ramp: drift speed not measured");
   out["floes"] = sim.floes().size();
   out["floe_steps"] = {
-      {"free", floe_steps_free}, {"touching", floe_steps_touching}, {"dry", floe_steps_dry}};
+      {"free", acc.floe_steps[0]}, {"touching", acc.floe_steps[1]}, {"dry", acc.floe_steps[2]}};
   if (scene.supply.feeder) {
     const double spacing = scene.floes.size_m / std::sqrt(scene.supply.feeder_concentration);
     const int across = std::max(1, static_cast<int>(std::floor(scene.domain.width_m / spacing)));

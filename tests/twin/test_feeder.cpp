@@ -7,8 +7,11 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <random>
 #include <string>
+
+#include <unistd.h>
 
 #include "core/error.hpp"
 #include "scene_helpers.hpp"
@@ -173,6 +176,56 @@ TEST(NearFeeder, ClockBeyondTheRunIsRefusedNamingTheGap) {
   const NearFeederClock c = near_feeder_clock(s);
   EXPECT_FALSE(c.drift_measured);
   EXPECT_DOUBLE_EQ(c.start_s, 9.9);
+}
+
+// Kill and resume with a near feeder whose line has followed the zone: the line is not in the
+// checkpoint, it is replayed from the recorded fronts; the continuation is bitwise.
+TEST(NearFeeder, CheckpointResumeIsBitwiseWithAFollowedLine) {
+  Scene s;
+  s.name = "near_resume";
+  s.domain.x_min_m = 14.2;
+  s.domain.barrier_x_m = 15.0;
+  s.domain.width_m = 0.2;
+  s.domain.water_depth_m = 0.515;
+  s.wave.amplitude_m = 0.02;
+  s.wave.frequency_hz = 0.86;
+  s.floes.collision_time_s = 0.02;
+  s.supply.initial_concentration = 1.0;  // a 3-layer zone from the start: the line follows it
+  s.supply.initial_x_from_m = 14.7;
+  s.supply.initial_x_to_m = 15.0;
+  s.supply.initial_layers = 3;
+  s.supply.feeder = true;
+  s.supply.feeder_concentration = 0.85;
+  s.supply.feeder_x_m = 14.25;
+  s.supply.feeder_follow = FeederFollow::kPile;
+  s.supply.feeder_gap_m = 0.2;
+  s.supply.feeder_drift_m_per_s = 0.01;  // t0 = (14.8 - 14.25) / 0.01 = 55 s
+  s.hydro.quadrature = 1;
+  s.run.duration_s = 56.0;
+  s.probes.points = 50;
+  s.probes.interval_s = 0.25;
+  validate_scene(s);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("twin-near-ckpt-" + std::to_string(::getpid())))
+          .string();
+  const auto whole = simulate(s, SimulationOptions{});
+  SimulationOptions first;
+  first.checkpoint_path = path;
+  first.checkpoint_every_s = 0.25;
+  first.stop_after_s = 55.5;  // on the far feeder's clock: 0.5 s after t0
+  simulate(s, first);
+  SimulationOptions second;
+  second.resume_path = path;
+  const auto resumed = simulate(s, second);
+  std::filesystem::remove(path);
+  EXPECT_NEAR(whole["feeder"]["clock_start_s"].get<double>(), 55.0, 1e-9);
+  EXPECT_LT(whole["feeder"]["line_x_m"].get<double>(), 14.8);  // it followed the zone
+  EXPECT_EQ(whole["feeder"]["line_x_m"], resumed["feeder"]["line_x_m"]);
+  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
+  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
+  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
+  EXPECT_EQ(whole["steps"], resumed["steps"]);
+  EXPECT_GT(whole["thickness_history"]["t_s"][0].get<double>(), 55.0);
 }
 
 // ---- dry floes ------------------------------------------------------------------------------
