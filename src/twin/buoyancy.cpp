@@ -26,13 +26,13 @@ bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, do
                    const LocalSurface& surface) {
   // A column end is x + u r0 + v r1 +- h/2 axis: its height is at least z - radial |(r0z, r1z)|
   // - h/2 |axis_z| (Cauchy-Schwarz; r0z^2 + r1z^2 + axis_z^2 = 1), and it lies within `radial`
-  // of x horizontally, where the surface is at most eta(x) + |A| k radial (|d eta/dx| <= A k).
+  // of x horizontally, where the surface is at most eta(x) + radial x the slope bound (A k for a
+  // linear wave, plus the attenuation's and the second order's share: LocalSurface::slope_bound).
   const double az = std::fabs(axis_z);
   const double lowest = centre.z() - extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) -
                         extent.half_height_m * az;
   const double a = std::fabs(surface.amplitude_m);
-  const double highest =
-      surface.elevation(centre.x()) + a * std::fabs(surface.k_rad_per_m) * extent.radial_m;
+  const double highest = surface.elevation(centre.x()) + surface.slope_bound() * extent.radial_m;
   const double margin =
       kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
   return lowest > highest + margin;

@@ -159,7 +159,9 @@ double LocalSurface::elevation(double x) const {
 
 double LocalSurface::slope_bound() const {
   const double k = std::fabs(k_rad_per_m);
-  return std::fabs(amplitude_m) * (k + decay_per_m) + 2.0 * k * std::fabs(amplitude2_m);
+  // d/dx of f A cos th + f^2 A2 cos 2th with f = exp(-alpha x'), f <= 1: at most
+  // A (k + alpha) + 2 A2 (k + alpha).
+  return (std::fabs(amplitude_m) + 2.0 * std::fabs(amplitude2_m)) * (k + decay_per_m);
 }
 
 waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
