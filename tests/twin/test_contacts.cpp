@@ -175,10 +175,13 @@ TEST(Contacts, SlidingFloeStopsAtTheCoulombDistance) {
   EXPECT_NEAR(stopped_at - x0, truth, 0.03 * truth);
 }
 
-TEST(Contacts, FaceToFaceStackHasNoSpuriousTorque) {
-  // A plate resting off-centre on a fixed plate: the contact force must act at the overlap's
-  // centroid, so the resting plate neither tips nor slides while its centre is over the base.
-  Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
+namespace {
+
+// A 5 cm floe resting off-centre (its centre over the base) on a fixed one of the same shape,
+// in air, for 1 s: the contact force must act at the overlap's centroid, so the resting floe
+// neither tips nor slides.
+void expect_off_centre_stack_rests(ShapeKind shape) {
+  Scene s = basin(shape, 0.05, 0.006);
   dry(s);
   s.floes.friction = 0.5;
   s.floes.collision_time_s.reset();
@@ -191,6 +194,12 @@ TEST(Contacts, FaceToFaceStackHasNoSpuriousTorque) {
   const Eigen::Vector3d axis = sim.floes().q[1].toRotationMatrix().col(2);
   EXPECT_GT(axis.z(), 0.99999);                    // not tipped (tilt < 0.26 degrees)
   EXPECT_NEAR(sim.floes().x[1].x(), 0.015, 1e-4);  // not slid
+}
+
+}  // namespace
+
+TEST(Contacts, FaceToFaceStackHasNoSpuriousTorque) {
+  expect_off_centre_stack_rests(ShapeKind::kSquare);
 }
 
 // ---- Disc-disc distance against an independent truth (any poses, degenerate ones included).
@@ -423,19 +432,5 @@ TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
 }
 
 TEST(Contacts, FaceToFaceDiscStackHasNoSpuriousTorque) {
-  // As for the square plates: a disc resting off-centre (its centre over the base) on a fixed
-  // disc neither tips nor slides.
-  Scene s = basin(ShapeKind::kDisc, 0.05, 0.006);
-  dry(s);
-  s.floes.friction = 0.5;
-  s.floes.collision_time_s.reset();
-  s.floes.stiffness_n_per_m = 1.0e4;
-  Simulation sim(s);
-  sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
-  sim.add_floe({0.015, 0.0, 0.006}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-  sim.compute_forces();
-  while (sim.time_s() < 1.0) sim.step();
-  const Eigen::Vector3d axis = sim.floes().q[1].toRotationMatrix().col(2);
-  EXPECT_GT(axis.z(), 0.99999);  // not tipped (tilt < 0.26 degrees)
-  EXPECT_NEAR(sim.floes().x[1].x(), 0.015, 1e-4);
+  expect_off_centre_stack_rests(ShapeKind::kDisc);
 }
