@@ -187,29 +187,16 @@ TEST(NearFeeder, ClockBeyondTheRunIsRefusedNamingTheGap) {
 // Kill and resume with a near feeder whose line has followed the zone: the line is not in the
 // checkpoint, it is replayed from the recorded fronts; the continuation is bitwise.
 TEST(NearFeeder, CheckpointResumeIsBitwiseWithAFollowedLine) {
-  Scene s;
+  Scene s = testing::small_tank();
   s.name = "near_resume";
-  s.domain.x_min_m = 14.2;
-  s.domain.barrier_x_m = 15.0;
-  s.domain.width_m = 0.2;
-  s.domain.water_depth_m = 0.515;
-  s.wave.amplitude_m = 0.02;
-  s.wave.frequency_hz = 0.86;
-  s.floes.collision_time_s = 0.02;
+  s.wave.ramp_periods = Scene{}.wave.ramp_periods;
   s.supply.initial_concentration = 1.0;  // a 3-layer zone from the start: the line follows it
   s.supply.initial_x_from_m = 14.7;
-  s.supply.initial_x_to_m = 15.0;
   s.supply.initial_layers = 3;
-  s.supply.feeder = true;
-  s.supply.feeder_concentration = 0.85;
-  s.supply.feeder_x_m = 14.25;
   s.supply.feeder_follow = FeederFollow::kPile;
   s.supply.feeder_gap_m = 0.2;
   s.supply.feeder_drift_m_per_s = 0.01;  // t0 = (14.8 - 14.25) / 0.01 = 55 s
-  s.hydro.quadrature = 1;
   s.run.duration_s = 56.0;
-  s.probes.points = 50;
-  s.probes.interval_s = 0.25;
   validate_scene(s);
   const std::string path =
       (std::filesystem::temp_directory_path() / ("twin-near-ckpt-" + std::to_string(::getpid())))

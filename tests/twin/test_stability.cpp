@@ -16,34 +16,6 @@
 using namespace wavetank::twin;
 using namespace wavetank::twin::testing;
 
-namespace {
-
-Scene small_tank() {
-  Scene s;
-  s.name = "small_tank";
-  s.domain.x_min_m = 14.2;
-  s.domain.barrier_x_m = 15.0;
-  s.domain.width_m = 0.2;
-  s.domain.water_depth_m = 0.515;
-  s.wave.amplitude_m = 0.02;
-  s.wave.frequency_hz = 0.86;
-  s.wave.ramp_periods = 1.0;
-  s.floes.collision_time_s = 0.02;
-  s.supply.initial_concentration = 0.85;
-  s.supply.initial_x_from_m = 14.25;
-  s.supply.initial_x_to_m = 15.0;
-  s.supply.feeder = true;
-  s.supply.feeder_concentration = 0.85;
-  s.supply.feeder_x_m = 14.25;
-  s.hydro.quadrature = 1;
-  s.run.duration_s = 2.0;
-  s.probes.points = 50;
-  s.probes.interval_s = 0.25;
-  return s;
-}
-
-}  // namespace
-
 TEST(Stability, StiffnessTimesThousandWithAutoDtStaysStable) {
   Scene s = basin(ShapeKind::kSquare, 0.05, 0.006);
   s.floes.collision_time_s.reset();
