@@ -1,4 +1,5 @@
 #include "twin/contact_normal.hpp"
+#include "waves/dispersion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,7 @@
 namespace wavetank::twin {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using waves::kPi;
 // Golden-section steps refining the closest pair between two boundary samples: 0.618^22 of
 // the sample spacing is 2.5e-5 of it (a micrometre on a 5 cm block), finer than any overlap
 // that matters.

@@ -9,11 +9,12 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "twin/twin.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using waves::kPi;
 // Solid sphere: I = 2/5 m r^2 (LAMMPS fix nve/sphere's default).
 constexpr double kInertiaFactor = 0.4;
 // Auto time step: 50 steps per binary collision (the usual DEM choice); a given dt must leave

@@ -1,10 +1,11 @@
 #include "twin/hooke_history.hpp"
+#include "waves/dispersion.hpp"
 
 #include <algorithm>
 
 namespace wavetank::twin {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using waves::kPi;
 }
 
 double HookeHistoryLaw::collision_time_s(double meff) const {

@@ -1,4 +1,5 @@
 #include "twin/integrator.hpp"
+#include "waves/dispersion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,7 @@ double discrete_restitution(double k, double m_eff, double zeta, double dt, int 
   const double c = 2.0 * zeta * std::sqrt(k * m_eff);
   const double omega0 = std::sqrt(k / m_eff);
   const long max_steps =
-      static_cast<long>(kMaxCollisionDurations * 3.14159265358979323846 / (omega0 * dt)) + 10;
+      static_cast<long>(kMaxCollisionDurations * waves::kPi / (omega0 * dt)) + 10;
   const double u0 = 1.0;  // the law is linear: the ratio does not depend on the speed
   auto accel = [&](double overlap, double approach) {
     return overlap > 0.0 ? -(k * overlap + c * approach) / m_eff : 0.0;
@@ -46,8 +47,7 @@ double discrete_restitution(double k, double m_eff, double zeta, double dt, int 
 
 double calibrated_damping_ratio(double e, double k, double m_eff, double dt) {
   const double l = std::log(std::clamp(e, 1e-300, 1.0));
-  const double analytic =
-      e <= 0.0 ? 1.0 : -l / std::sqrt(3.14159265358979323846 * 3.14159265358979323846 + l * l);
+  const double analytic = e <= 0.0 ? 1.0 : -l / std::sqrt(waves::kPi * waves::kPi + l * l);
   if (!(e > 0.0 && e < 1.0) || !(k > 0 && m_eff > 0 && dt > 0)) return analytic;
   // discrete_restitution falls as zeta grows: bisection on [0, 1].
   double lo = 0.0, hi = 1.0;

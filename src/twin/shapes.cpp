@@ -1,4 +1,5 @@
 #include "twin/shapes.hpp"
+#include "waves/dispersion.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +8,7 @@
 namespace wavetank::twin {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using waves::kPi;
 
 // Gauss-Legendre nodes and weights on [-1, 1] for n = 1..5 (enough for smooth columns).
 struct GaussRule {

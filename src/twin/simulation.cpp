@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "twin/added_mass.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -57,7 +58,7 @@ Simulation::Simulation(const Scene& scene)
   }
   const double k = derived_.stiffness_n_per_m;
   derived_.collision_time_s =
-      3.14159265358979323846 / (std::sqrt(k / m_eff) * std::sqrt(std::max(1e-12, 1 - zeta * zeta)));
+      waves::kPi / (std::sqrt(k / m_eff) * std::sqrt(std::max(1e-12, 1 - zeta * zeta)));
   normal_.stiffness_n_per_m = k;
   normal_.damping_ratio = zeta;
   normal_.overlap_cap_m = kOverlapCapFraction * shape_.thickness_m();

@@ -13,6 +13,7 @@
 #include "core/run_file.hpp"
 #include "twin/simulation.hpp"
 #include "twin/twin.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -145,8 +146,8 @@ Scene reduced_field_scene() {
   s.domain.width_m = 2.5;  // 2 floes a row: the field's fed density (3 a row in 3.75 m)
   s.domain.water_depth_m = std::numeric_limits<double>::infinity();
   s.wave.amplitude_m = 2.5;  // H 5 m: drifts (and piles) ~3 x faster than H 3 m
-  const double k = 2.0 * 3.14159265358979323846 / 80.0;
-  s.wave.frequency_hz = std::sqrt(9.81 * k) / (2.0 * 3.14159265358979323846);
+  const double k = 2.0 * waves::kPi / 80.0;
+  s.wave.frequency_hz = std::sqrt(9.81 * k) / (2.0 * waves::kPi);
   s.wave.ramp_periods = 3.0;
   s.floes.shape = ShapeKind::kDisc;
   s.floes.size_m = 1.0;

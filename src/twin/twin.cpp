@@ -18,6 +18,7 @@
 #include "twin/granular.hpp"
 #include "twin/probes.hpp"
 #include "twin/simulation.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -433,7 +434,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   out["dt_s"] = dt;
   out["simulated_s"] = sim.time_s();
   const double wave_steepness =
-      2.0 * scene.wave.amplitude_m * d.wave_number_rad_per_m / (2.0 * 3.14159265358979323846);
+      2.0 * scene.wave.amplitude_m * d.wave_number_rad_per_m / (2.0 * waves::kPi);
   const double depth = scene.domain.water_depth_m;
   const double miche =
       0.142 * (std::isinf(depth) ? 1.0 : std::tanh(d.wave_number_rad_per_m * depth));
