@@ -315,22 +315,21 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     emit_frames();
     const long s = sim.steps();
     {
+      // One pass over the floes: the floe-step counts and, after the ramp, the free-floe drift
+      // (time-weighted mean x velocity of floes touching nothing).
       const auto& f = sim.floes();
+      const bool drift = sim.time_s() > ramp_end;
       long touching = 0;
-      for (std::size_t i = 0; i < f.size(); ++i) touching += f.in_contact[i];
-      acc.floe_steps[0] += static_cast<long>(f.size()) - touching;
-      acc.floe_steps[1] += touching;
-      acc.floe_steps[2] += sim.last_stats().dry_floes;
-    }
-    // Free-floe drift: time-weighted mean x velocity of wet floes touching nothing.
-    if (sim.time_s() > ramp_end) {
-      const auto& f = sim.floes();
       for (std::size_t i = 0; i < f.size(); ++i) {
-        if (!f.in_contact[i] && !f.fixed[i]) {
+        touching += f.in_contact[i];
+        if (drift && !f.in_contact[i] && !f.fixed[i]) {
           acc.drift_sum += f.v[i].x() * dt;
           acc.drift_weight += dt;
         }
       }
+      acc.floe_steps[0] += static_cast<long>(f.size()) - touching;
+      acc.floe_steps[1] += touching;
+      acc.floe_steps[2] += sim.last_stats().dry_floes;
     }
     if (s % probe_every == 0) {
       const Profile p =
