@@ -233,6 +233,11 @@ void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
   }
 }
 
+// Whether `value` may follow the increasing column's rows so far (strictly above the last one).
+bool increases(const std::vector<double>& column, double value) {
+  return column.empty() || value > column.back();
+}
+
 // The line at p (without its '\n'); p moves past it.
 std::string_view next_line(const char*& p, const char* end) {
   const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
@@ -277,8 +282,7 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
           const auto [ptr, ec] = std::from_chars(first, line_end, value);
           if (ec == std::errc() && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
               std::isfinite(value) &&
-              !(c == layout.increasing && !table.numeric[c].empty() &&
-                !(value > table.numeric[c].back()))) {
+              (c != layout.increasing || increases(table.numeric[c], value))) {
             table.numeric[c].push_back(value);
             start = std::size_t(ptr - line.data()) + 1;
             continue;
@@ -303,8 +307,7 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
         continue;
       }
       const double value = parse_number(cell, table, options, line_number, c);
-      if (c == layout.increasing && !table.numeric[c].empty() &&
-          !(value > table.numeric[c].back())) {
+      if (c == layout.increasing && !increases(table.numeric[c], value)) {
         throw InputError(path, line_field(line_number, table.header[c]),
                          "not increasing (" + std::string(trim(cell)) + " after previous row)");
       }
@@ -330,8 +333,7 @@ bool append_chunk(CsvTable& table, bool& skipped_before, Chunk& chunk, const Row
   if (chunk.error) return false;
   CsvTable& part = chunk.table;
   if (part.row_count > 0 && layout.increasing < part.numeric.size() &&
-      !table.numeric[layout.increasing].empty() &&
-      !(part.numeric[layout.increasing].front() > table.numeric[layout.increasing].back())) {
+      !increases(table.numeric[layout.increasing], part.numeric[layout.increasing].front())) {
     return false;
   }
   // The chunk was parsed as if the line before it was skipped, so its first row starts a
