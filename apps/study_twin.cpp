@@ -24,6 +24,9 @@ void register_study_twin(CLI::App& study, AppState& /*state*/) {
   sub->add_option("--amplitude-m", o->tank_amplitude_m, "tank wave amplitude")
       ->capture_default_str();
   sub->add_flag("--full", o->full_fidelity, "also run the (slow) full-fidelity tank scene");
+  sub->add_flag("--full-numerics", o->full_numerics,
+                "also the default tank strip at the full preset's numerics (collision time, "
+                "quadrature, dt, probes): the reference of study_twin_tank.png (minutes of CPU)");
   sub->add_flag("--feeder", o->feeder,
                 "also the near-feeder error study: a reduced field case with the far feeder "
                 "against the near feeder, and the near feeder at dt / 4 (minutes of CPU)");

@@ -52,6 +52,11 @@ constexpr TankPreset kTankDefault{
     4.0, 0.6, 30.0, 60.0, 300, 1, 0.015, 0.4, TankSupply::kClosedCover};
 constexpr TankPreset kTankFull{12.0, 1.5, 400.0, 400.0, 1000, 3, 0.004, 0.2, TankSupply::kDriftIn};
 constexpr double kDefaultTankBarrierXm = 15.0;
+const TankPreset& tank_preset(Fidelity fidelity) {
+  return fidelity == Fidelity::kLow    ? kTankLow
+         : fidelity == Fidelity::kFull ? kTankFull
+                                       : kTankDefault;
+}
 // Closed-cover sizing: the rafted zone must grow to this many floe sizes (the zone probe's
 // seed length) beyond the orbital gap at the barrier before the plateau window starts ...
 constexpr double kZoneTargetSizes = 3.0;
@@ -440,9 +445,7 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   if (!(frequency_hz > 0 && std::isfinite(frequency_hz))) {
     throw InputError(run.path, "frequency_hz", "expected a positive wave frequency");
   }
-  const TankPreset& preset = fidelity == Fidelity::kLow    ? kTankLow
-                             : fidelity == Fidelity::kFull ? kTankFull
-                                                           : kTankDefault;
+  const TankPreset& preset = tank_preset(fidelity);
   Scene s;
   s.name = run.id;
   s.source = run.path;
@@ -455,9 +458,7 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   s.floes.density_kg_m3 = run.floes.density_kg_m3;
   s.floes.friction = run.floes.friction;
   s.floes.restitution = 0.25;  // Table 4's value; the plastic's is not given
-  s.floes.collision_time_s = preset.collision_time_s;
   s.hydro.water_density_kg_m3 = run.water_density_kg_m3;
-  s.hydro.quadrature = preset.quadrature;
   s.domain.water_depth_m = run.water_depth_m;
   // run.yaml without barrier_x_m: the Clarkson barrier stands 15 m from the paddle (flume 18 m).
   s.domain.barrier_x_m = run.barrier_x_m > 0 ? run.barrier_x_m : kDefaultTankBarrierXm;
@@ -506,11 +507,20 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   s.supply.feeder = true;
   s.supply.feeder_x_m = s.domain.x_min_m + run.floes.size_m;
   s.run.duration_s = duration;
-  s.run.dt_safety = preset.dt_safety;
-  s.probes.points = preset.probe_points;
+  apply_tank_numerics(s, fidelity);
   s.probes.interval_s = 0.25 / frequency_hz;
   validate_scene(s);
   return s;
+}
+
+void apply_tank_numerics(Scene& scene, Fidelity fidelity) {
+  const TankPreset& preset = tank_preset(fidelity);
+  scene.floes.stiffness_n_per_m.reset();
+  scene.floes.collision_time_s = preset.collision_time_s;
+  scene.hydro.quadrature = preset.quadrature;
+  scene.run.dt_s.reset();
+  scene.run.dt_safety = preset.dt_safety;
+  scene.probes.points = preset.probe_points;
 }
 
 }  // namespace wavetank::twin

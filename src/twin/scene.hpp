@@ -157,6 +157,12 @@ Scene parse_scene(const std::string& text, const std::string& path);
 Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz,
                      Fidelity fidelity);
 
+/// Sets the numerics of a tank preset (collision time, quadrature, auto dt at the preset's
+/// safety, probe points) and nothing else: supply, strip and duration stay as they are. The
+/// study's "default strip at full numerics" row separates the numerical error of a preset from
+/// its reduced supply and strip (docs/twin.md).
+void apply_tank_numerics(Scene& scene, Fidelity fidelity);
+
 /// Checks cross-field consistency (floe lighter than water, barrier beyond x_min, ...);
 /// throws InputError naming the key. read_scene and scene_from_run call it.
 void validate_scene(const Scene& scene);

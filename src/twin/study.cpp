@@ -126,6 +126,32 @@ double relative_difference(const nlohmann::json& a, const nlohmann::json& b, con
   return (a[key].get<double>() - ref) / std::fabs(ref);
 }
 
+// The tank row run at the full preset's numerics on the default's strip (StudyOptions).
+constexpr const char* kFullNumericsRow = "default_full_numerics";
+
+double number_or_nan(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+
+// h_eq (with the plateau's sd) of each tank row against its wall time; the full-numerics row's
+// h_eq as the reference line when it was run.
+void draw_tank_rows(const std::string& data, double reference_mm, double amplitude_m,
+                    const std::string& png) {
+  std::ostringstream gp;
+  gp << "set logscale x\nset xlabel 'wall time (s)'\nset ylabel 'h_{eq} (mm)'\nset grid\n"
+        "set key top left\nset offsets graph 0.1, graph 0.3, graph 0.1, graph 0.1\n"
+        "set title 'twin tank presets (run 5 geometry, A = "
+     << 1e3 * amplitude_m
+     << " mm): h_{eq} +- plateau sd against run time'\n"
+        "plot 'tank.dat' using 1:2:3 with yerrorbars pt 7 title 'h_{eq} of the row', "
+        "'' using 1:2:4 with labels offset 0,1.2 font ',8' notitle";
+  if (std::isfinite(reference_mm)) {
+    gp << ", " << reference_mm << " with lines dt 2 title 'default strip at full numerics'";
+  }
+  gp << '\n';
+  render_png(gp.str(), {{"tank.dat", data}}, png);
+}
+
 RunSpec tank_run() {
   RunSpec run;
   run.id = "study_run5";
@@ -218,24 +244,61 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     Scene added = cases[1].second;
     added.hydro.added_mass_heave = 2.0;
     cases.emplace_back("default_added_mass_heave_2", added);
+    if (o.full_numerics) {
+      // The default's strip, supply and duration at the full preset's numerics: the reference
+      // for the numerical error of the presets (the figure study_twin_tank.png).
+      Scene fine = cases[1].second;
+      apply_tank_numerics(fine, Fidelity::kFull);
+      cases.emplace_back(kFullNumericsRow, fine);
+    }
     if (o.full_fidelity) {
       cases.emplace_back("full",
                          scene_from_run(tank_run(), o.tank_amplitude_m, 0.86, Fidelity::kFull));
     }
+    std::vector<nlohmann::json> tank_rows;
     for (const auto& [label, scene] : cases) {
       SimulationOptions so;
       const auto j = simulate(scene, so);
-      csv << "tank_fidelity," << label << ',' << j["dt_s"].get<double>() << ",,"
-          << j["wall_s"].get<double>() << ',' << j["equilibrium_thickness_m"].get<double>() << '\n';
-      rows.push_back({{"case", "tank_fidelity"},
-                      {"setting", label},
-                      {"equilibrium_thickness_m", j["equilibrium_thickness_m"]},
-                      {"drift_speed_m_per_s", j["drift_speed_m_per_s"]},
-                      {"equilibrium_reached", j["equilibrium_reached"]},
-                      {"floes", j["floes"]},
-                      {"max_overlap_fraction_of_thickness",
-                       j["contacts"]["max_overlap_fraction_of_thickness"]},
-                      {"wall_s", j["wall_s"]}});
+      tank_rows.push_back({{"case", "tank_fidelity"},
+                           {"setting", label},
+                           {"dt_s", j["dt_s"]},
+                           {"equilibrium_thickness_m", j["equilibrium_thickness_m"]},
+                           {"equilibrium_thickness_sd_m", j["equilibrium_thickness_sd_m"]},
+                           {"drift_speed_m_per_s", j["drift_speed_m_per_s"]},
+                           {"equilibrium_reached", j["equilibrium_reached"]},
+                           {"floes", j["floes"]},
+                           {"max_overlap_fraction_of_thickness",
+                            j["contacts"]["max_overlap_fraction_of_thickness"]},
+                           {"wall_s", j["wall_s"]}});
+    }
+    const nlohmann::json* reference = nullptr;
+    for (const auto& r : tank_rows) {
+      if (r["setting"] == kFullNumericsRow) reference = &r;
+    }
+    std::ostringstream tank_dat;
+    for (auto& r : tank_rows) {
+      // The csv's error column: |h_eq - h_eq(full numerics)| / h_eq(full numerics), when run.
+      const double err =
+          reference ? std::fabs(relative_difference(r, *reference, "equilibrium_thickness_m"))
+                    : std::nan("");
+      if (reference) {
+        r["relative_difference_to_full_numerics_equilibrium_thickness"] =
+            relative_difference(r, *reference, "equilibrium_thickness_m");
+      }
+      const double h = number_or_nan(r["equilibrium_thickness_m"]);
+      csv << "tank_fidelity," << r["setting"].get<std::string>() << ',' << r["dt_s"].get<double>()
+          << ',' << (reference ? std::to_string(err) : std::string()) << ','
+          << r["wall_s"].get<double>() << ',' << h << '\n';
+      tank_dat << r["wall_s"].get<double>() << ' ' << 1e3 * h << ' '
+               << 1e3 * number_or_nan(r["equilibrium_thickness_sd_m"]) << ' '
+               << r["setting"].get<std::string>() << '\n';
+      rows.push_back(r);
+    }
+    if (gnuplot_available()) {
+      draw_tank_rows(
+          tank_dat.str(),
+          reference ? 1e3 * number_or_nan((*reference)["equilibrium_thickness_m"]) : std::nan(""),
+          o.tank_amplitude_m, (std::filesystem::path(o.out_dir) / "study_twin_tank.png").string());
     }
   }
   if (o.feeder) {

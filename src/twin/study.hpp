@@ -1,7 +1,8 @@
 #pragma once
 // `wavetank study twin`: error against run time (work-precision) for the time-step choices,
 // and what the fidelity presets and the linear-damping reading do to the tank results.
-// Writes study_twin.csv and study_twin.png (gnuplot) to the output directory.
+// Writes study_twin.csv, study_twin.png and study_twin_tank.png (gnuplot) to the output
+// directory.
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,8 @@ struct StudyOptions {
   std::vector<double> dt_safety = {0.8, 0.4, 0.2, 0.1, 0.05};
   bool tank = true;            // also run the tank scene at low and default fidelity
   bool full_fidelity = false;  // add the (slow) full-fidelity tank run
+  // add the default strip at the full preset's numerics (the reference of study_twin_tank.png)
+  bool full_numerics = false;
   double tank_amplitude_m = 0.025;
   int repeats = 3;  // timing repeats: the median wall time is reported
   // The near-feeder error study (docs/twin.md "Field cases at speed"): a reduced field case with

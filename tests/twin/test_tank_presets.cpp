@@ -1,0 +1,58 @@
+// The tank presets' numerics (docs/twin.md "Tank scenes and fidelity"): apply_tank_numerics
+// gives a scene the numerics of a preset and leaves its strip, supply and duration alone, so
+// the study's "default strip at full numerics" row differs from the default in numerics only.
+
+#include <gtest/gtest.h>
+
+#include "core/run_file.hpp"
+#include "twin/scene.hpp"
+
+namespace {
+
+using wavetank::RunSpec;
+using wavetank::twin::apply_tank_numerics;
+using wavetank::twin::Fidelity;
+using wavetank::twin::Scene;
+using wavetank::twin::scene_from_run;
+
+RunSpec run5() {
+  RunSpec run;
+  run.id = "run5";
+  run.path = "run5/run.yaml";
+  run.water_depth_m = 0.515;
+  run.nominal_frequency_hz = 0.86;
+  run.barrier_x_m = 15.0;
+  return run;
+}
+
+TEST(TankPresets, FullNumericsOnTheDefaultStripChangeOnlyTheNumerics) {
+  const Scene def = scene_from_run(run5(), 0.0264, 0.86, Fidelity::kDefault);
+  const Scene full = scene_from_run(run5(), 0.0264, 0.86, Fidelity::kFull);
+  Scene fine = def;
+  apply_tank_numerics(fine, Fidelity::kFull);
+  // The numerics are the full preset's ...
+  EXPECT_EQ(fine.floes.collision_time_s, full.floes.collision_time_s);
+  EXPECT_EQ(fine.hydro.quadrature, full.hydro.quadrature);
+  EXPECT_EQ(fine.run.dt_safety, full.run.dt_safety);
+  EXPECT_FALSE(fine.run.dt_s.has_value());
+  EXPECT_EQ(fine.probes.points, full.probes.points);
+  // ... and they differ from the default's (else the row would measure nothing).
+  EXPECT_NE(fine.floes.collision_time_s, def.floes.collision_time_s);
+  EXPECT_NE(fine.hydro.quadrature, def.hydro.quadrature);
+  EXPECT_NE(fine.run.dt_safety, def.run.dt_safety);
+  // Strip, supply, wave and duration stay the default's.
+  EXPECT_EQ(fine.domain.x_min_m, def.domain.x_min_m);
+  EXPECT_EQ(fine.domain.width_m, def.domain.width_m);
+  EXPECT_EQ(fine.run.duration_s, def.run.duration_s);
+  EXPECT_EQ(fine.supply.initial_concentration, def.supply.initial_concentration);
+  EXPECT_EQ(fine.supply.feeder_concentration, def.supply.feeder_concentration);
+  EXPECT_EQ(fine.wave.amplitude_m, def.wave.amplitude_m);
+  EXPECT_EQ(fine.probes.interval_s, def.probes.interval_s);
+  // And scene_from_run's own presets are what apply_tank_numerics sets.
+  Scene again = full;
+  apply_tank_numerics(again, Fidelity::kFull);
+  EXPECT_EQ(again.floes.collision_time_s, full.floes.collision_time_s);
+  EXPECT_EQ(again.probes.points, full.probes.points);
+}
+
+}  // namespace
