@@ -144,7 +144,7 @@ void draw_tank_rows(const std::string& data, double reference_mm, double amplitu
      << 1e3 * amplitude_m
      << " mm): h_{eq} +- plateau sd against run time'\n"
         "plot 'tank.dat' using 1:2:3 with yerrorbars pt 7 title 'h_{eq} of the row', "
-        "'' using 1:2:4 with labels offset 0,1.2 font ',8' notitle";
+        "'' using 1:2:4 with labels left offset 1,0 font ',8' noenhanced notitle";
   if (std::isfinite(reference_mm)) {
     gp << ", " << reference_mm << " with lines dt 2 title 'default strip at full numerics'";
   }
