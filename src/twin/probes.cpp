@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace wavetank::twin {
 namespace {
@@ -63,6 +64,7 @@ Profile thickness_profile(const Simulation& sim, int points, double x_from, doub
     p.x_m[k] = x_from + k * dx;
     p.thickness_m[k] = s / (e - a + 1);
   }
+  p.raw_thickness_m = std::move(raw);
   return p;
 }
 
@@ -117,6 +119,28 @@ RaftedZone rafted_zone(const Profile& p, double cover, double floe_size, double 
   z.present = true;
   z.thickness_m = ref;
   return z;
+}
+
+double pile_porosity(const Simulation& sim, const Profile& p, double a, double b) {
+  // Trapezoid rule of the raw h(x) over [a, b] on the profile's grid, the end segments clipped.
+  double area = 0.0;
+  for (std::size_t k = 1; k < p.x_m.size(); ++k) {
+    const double x0 = p.x_m[k - 1], x1 = p.x_m[k];
+    const double lo = std::max(a, x0), hi = std::min(b, x1);
+    if (!(hi > lo) || !(x1 > x0)) continue;
+    const std::vector<double>& h = p.raw_thickness_m;
+    auto h_at = [&](double x) { return h[k - 1] + (h[k] - h[k - 1]) * (x - x0) / (x1 - x0); };
+    area += 0.5 * (h_at(lo) + h_at(hi)) * (hi - lo);
+  }
+  const double zone_volume = area * sim.scene().domain.width_m;
+  if (!(zone_volume > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double half = 0.5 * sim.scene().floes.size_m;
+  double inside = 0.0;  // floes' worth of volume inside [a, b]
+  for (const Eigen::Vector3d& x : sim.floes().x) {
+    const double lo = std::max(a, x.x() - half), hi = std::min(b, x.x() + half);
+    if (hi > lo) inside += (hi - lo) / (2.0 * half);
+  }
+  return 1.0 - inside * sim.derived().mass.volume_m3 / zone_volume;
 }
 
 double trend(const std::vector<double>& t, const std::vector<double>& y) {

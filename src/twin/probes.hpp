@@ -13,6 +13,7 @@ namespace wavetank::twin {
 
 struct Profile {
   std::vector<double> x_m, thickness_m;
+  std::vector<double> raw_thickness_m;  // before the running average (volumes: pile_porosity)
 };
 
 struct RaftedZone {
@@ -39,6 +40,13 @@ Profile thickness_profile(const Simulation& sim, int points, double x_from_m, do
 /// seed and of the zone mean, so the zone is the pile's thickness, not the pile's phase.
 RaftedZone rafted_zone(const Profile& profile, double cover_m, double floe_size_m,
                        double barrier_gap_m = 0.0);
+
+/// Porosity of the pile between x_from_m and x_to_m: 1 - (floe volume) / (width x the integral
+/// of the profile's unsmoothed thickness: the running average would move volume across the
+/// range's ends). A floe counts with the fraction of its x extent
+/// [x - size/2, x + size/2] inside the range (a flat, unrotated block's; the edges' error is
+/// about a floe's tilt or yaw over the range). NaN when the profile encloses no volume.
+double pile_porosity(const Simulation& sim, const Profile& profile, double x_from_m, double x_to_m);
 
 /// Plateau test on a history: over the last `window_s`, the least-squares trend times the
 /// window must stay below `tolerance` of the mean.

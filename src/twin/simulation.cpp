@@ -342,6 +342,7 @@ void Simulation::wall_pass() {
                      {Eigen::Vector3d::UnitY(), dom.width_m},
                      {-Eigen::Vector3d::UnitY(), 0.0}};
   const int count = walls ? 4 : 2;
+  barrier_fx_.assign(floes_.size(), 0.0);
 #pragma omp parallel for schedule(static) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) continue;
@@ -363,15 +364,21 @@ void Simulation::wall_pass() {
       }
       floes_.f[i] += force;
       floes_.tau[i] += (point - floes_.x[i]).cross(force);
+      if (w == 0) barrier_fx_[i] = -force.x();  // Newton's third law: the floe pushes back
     }
   }
+  // Summed in floe order: the same at every thread count.
+  double barrier = 0.0;
+  for (long i = 0; i < n; ++i) barrier += barrier_fx_[i];
+  stats_.barrier_force_n = barrier;
 }
 
 void Simulation::compute_forces() {
   const long n = static_cast<long>(floes_.size());
   const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
   for (long i = 0; i < n; ++i) {
-    floes_.f[i] = Eigen::Vector3d(0, 0, floes_.fixed[i] ? 0.0 : -weight);
+    floes_.f[i] = floes_.fixed[i] ? Eigen::Vector3d::Zero()
+                                  : Eigen::Vector3d(Eigen::Vector3d(0, 0, -weight) + body_force_);
     floes_.tau[i].setZero();
   }
   // Dry (and fixed) floes keep the dry mass; the hydro pass sets the wet ones' effective mass.

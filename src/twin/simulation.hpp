@@ -49,6 +49,9 @@ struct StepStats {
   long contacts = 0;
   double max_overlap_m = 0.0;
   long dry_floes = 0;  // floes out of the water (no quadrature, no drag) in the last force pass
+  // x force the floes exert on the barrier plane in the last force pass (N; positive = pushed
+  // downwave; the dashpot may make it negative), summed over the floes in index order.
+  double barrier_force_n = 0.0;
 };
 
 class Simulation {
@@ -91,6 +94,9 @@ class Simulation {
   /// Floes out of the water skip the quadrature (on by default; off only to test that the
   /// skip changes nothing).
   void skip_dry_floes(bool on) { skip_dry_ = on; }
+  /// A constant force on every free floe, added to its weight (tests: a known push against the
+  /// barrier; zero by default, never set by scenes).
+  void set_body_force_n(const Eigen::Vector3d& force) { body_force_ = force; }
   /// Kinetic energy (translation + rotation) of all floes.
   double kinetic_energy_j() const;
   /// World pose of floe i.
@@ -132,6 +138,8 @@ class Simulation {
   std::vector<Eigen::Vector3d> pair_force_, pair_torque_i_, pair_torque_j_;
   std::vector<unsigned char> pair_active_, pair_below_;
   std::vector<Eigen::Vector3d> f_prev_, tau_prev_;
+  std::vector<double> barrier_fx_;  // per floe: x force on the barrier (wall pass)
+  Eigen::Vector3d body_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   double t_ = 0.0;
   long steps_ = 0;

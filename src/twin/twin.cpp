@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -28,6 +30,9 @@ constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
 constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-2";
 // Thickness lines across the width (strip average, probes.hpp).
 constexpr int kProfileLines = 4;
+// Without a rafted zone the pile's porosity is measured over the zone probe's seed (floe sizes
+// upwave of the orbital gap).
+constexpr double kPileSeedSizes = 3.0;
 
 struct Accumulators {
   std::vector<double> t, h, x0_t, x0;
@@ -39,6 +44,12 @@ struct Accumulators {
   // Floe-steps by kind: free = touching nothing (the single-layer drift), touching = in a
   // contact (the pile), dry = out of the water.
   std::int64_t floe_steps[3] = {0, 0, 0};
+  // Force balance (docs/twin.md): at each thickness sample (aligned with t) the mean x force
+  // per unit width the floes exerted on the barrier since the last sample, and the porosity of
+  // the pile region; the running sum of barrier force over the steps since the last sample.
+  std::vector<double> barrier_n_per_m, porosity;
+  double barrier_sum_n = 0.0;
+  std::int64_t barrier_steps = 0;
 };
 
 void put_vector(std::ostringstream& out, const std::vector<double>& v) {
@@ -61,6 +72,10 @@ std::string serialize(const Accumulators& a) {
                             a.max_overlap};
   out.write(reinterpret_cast<const char*>(scalars), sizeof scalars);
   out.write(reinterpret_cast<const char*>(a.floe_steps), sizeof a.floe_steps);
+  put_vector(out, a.barrier_n_per_m);
+  put_vector(out, a.porosity);
+  out.write(reinterpret_cast<const char*>(&a.barrier_sum_n), sizeof a.barrier_sum_n);
+  out.write(reinterpret_cast<const char*>(&a.barrier_steps), sizeof a.barrier_steps);
   return out.str();
 }
 
@@ -95,6 +110,18 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   a.max_overlap = scalars[5];
   // Written since the floe-step counts were added; a checkpoint without them resumes at zero.
   if (pos < s.size()) get(a.floe_steps, sizeof a.floe_steps);
+  // Written since the barrier force was added; older checkpoints resume with the samples
+  // before the resume unknown (NaN, left out of the means).
+  if (pos < s.size()) {
+    vec(a.barrier_n_per_m);
+    vec(a.porosity);
+    get(&a.barrier_sum_n, sizeof a.barrier_sum_n);
+    get(&a.barrier_steps, sizeof a.barrier_steps);
+  }
+  if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
+    a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
+    a.porosity.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
+  }
   return a;
 }
 
@@ -210,6 +237,58 @@ void write_vtp(const std::string& path, const Simulation& sim) {
   for (std::size_t i = 0; i < n; ++i) o << i + 1 << '\n';
   o << "</DataArray></Verts>\n</Piece></PolyData></VTKFile>\n";
   write_text_atomic(path, o.str());
+}
+
+// Mean and sample sd of the finite entries of v whose time t is within the last window_s.
+std::pair<double, double> window_mean(const std::vector<double>& t, const std::vector<double>& v,
+                                      double window_s) {
+  double sum = 0.0, sum2 = 0.0;
+  long n = 0;
+  for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
+    if (t[i] < t.back() - window_s || !std::isfinite(v[i])) continue;
+    sum += v[i];
+    sum2 += v[i] * v[i];
+    ++n;
+  }
+  if (n == 0) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
+  const double mean = sum / n;
+  return {mean, n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1))) : 0.0};
+}
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+// The force balance of PHYSICS.md s. 2 as the twin has it over the plateau window: the barrier
+// force F_b per unit width, the pile's porosity, and the constants the theory's balance needs to
+// give the twin's own h_eq with that force: K_r' = F_b / (rho_i g h^2) and
+// K_c = F_b 2k / (C g A^2 k^3 rho_i D^2 (1 - e^{-2kh})) with C = 1 (the rafted zone's; deep-water
+// omega^2 = g k as eq 11), and the theory's K_r' from the porosity with phi = 0 (passive
+// coefficient 1): 0.5 (1 - n) (1 - rho_i / rho_w).
+nlohmann::json force_balance(const Scene& scene, const Derived& d, const Accumulators& acc,
+                             const Plateau& pl) {
+  const auto [fb, fb_sd] = window_mean(acc.t, acc.barrier_n_per_m, pl.window_s);
+  const auto [n, n_sd] = window_mean(acc.t, acc.porosity, pl.window_s);
+  const double g = scene.run.gravity_m_per_s2;
+  const double rho_i = scene.floes.density_kg_m3;
+  const double h = pl.mean_m;
+  const double k = d.wave_number_rad_per_m;
+  const double a = scene.wave.amplitude_m;
+  const double size = scene.floes.size_m;
+  const double kr_twin =
+      h > 0 ? fb / (rho_i * g * h * h) : std::numeric_limits<double>::quiet_NaN();
+  const double drive = g * a * a * k * k * k * rho_i * size * size * -std::expm1(-2.0 * k * h);
+  const double kc_twin =
+      drive > 0 ? fb * 2.0 * k / drive : std::numeric_limits<double>::quiet_NaN();
+  const double kr_theory = 0.5 * (1.0 - n) * (1.0 - rho_i / scene.hydro.water_density_kg_m3);
+  return {{"barrier_force_n_per_m", finite_or_null(fb)},
+          {"barrier_force_sd_n_per_m", fb_sd},
+          {"pile_porosity", finite_or_null(n)},
+          {"pile_porosity_sd", n_sd},
+          {"window_s", pl.window_s},
+          {"thickness_m", h},
+          {"kr_prime", finite_or_null(kr_twin)},
+          {"kc", finite_or_null(kc_twin)},
+          {"kc_over_kr_prime", finite_or_null(kc_twin / kr_twin)},
+          {"kr_prime_theory_phi0", finite_or_null(kr_theory)}};
 }
 
 long steps_for(double interval_s, double dt) {
@@ -330,6 +409,8 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       acc.floe_steps[0] += static_cast<long>(f.size()) - touching;
       acc.floe_steps[1] += touching;
       acc.floe_steps[2] += sim.last_stats().dry_floes;
+      acc.barrier_sum_n += sim.last_stats().barrier_force_n;
+      ++acc.barrier_steps;
     }
     if (s % probe_every == 0) {
       const Profile p =
@@ -337,6 +418,14 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       const RaftedZone z = rafted_zone(p, cover, scene.floes.size_m, barrier_gap);
       acc.t.push_back(sim.time_s());
       acc.h.push_back(z.thickness_m);
+      acc.barrier_n_per_m.push_back(
+          acc.barrier_sum_n / std::max<std::int64_t>(1, acc.barrier_steps) / scene.domain.width_m);
+      acc.barrier_sum_n = 0.0;
+      acc.barrier_steps = 0;
+      // The pile: the zone from x0 to the orbital gap, or without a zone its seed (3 sizes).
+      const double pile_to = scene.domain.barrier_x_m - barrier_gap;
+      const double pile_from = z.present ? z.x0_m : pile_to - kPileSeedSizes * scene.floes.size_m;
+      acc.porosity.push_back(pile_porosity(sim, p, pile_from, pile_to));
       if (z.present) {
         acc.x0_t.push_back(sim.time_s());
         acc.x0.push_back(z.x0_m);
@@ -381,6 +470,10 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       << " %); equilibrium_thickness_m is the mean over that window";
     warnings.push_back(w.str());
   }
+  out["force_balance"] = force_balance(scene, d, acc, pl);
+  out["barrier_force_n_per_m"] = out["force_balance"]["barrier_force_n_per_m"];
+  out["pile_porosity"] = out["force_balance"]["pile_porosity"];
+  out["barrier_force_history"] = {{"t_s", acc.t}, {"f_n_per_m", acc.barrier_n_per_m}};
   out["profile"] = {{"x_m", final_profile.x_m}, {"thickness_m", final_profile.thickness_m}};
   out["thickness_history"] = {{"t_s", acc.t}, {"h_m", acc.h}};
   out["boundary"] = {{"t_s", acc.x0_t}, {"x0_m", acc.x0}};

@@ -25,3 +25,7 @@ wavetank_add_test(test_twin_frames
 wavetank_add_test(test_twin_feeder
   SOURCES test_feeder.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json)
+# The force-balance probes: barrier force and pile porosity (docs/twin.md "Force balance").
+wavetank_add_test(test_twin_barrier
+  SOURCES test_barrier_force.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
