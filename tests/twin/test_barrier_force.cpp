@@ -163,11 +163,13 @@ TEST(BarrierForce, LoneFloeInCalmWaterLeavesNoForceOnTheBarrierAndTheJsonReports
 
 TEST(BarrierForce, CheckpointResumeMidIntervalIsBitwise) {
   // The running sum since the last thickness sample is in the checkpoint: a kill between
-  // samples (checkpoints every 0.3 s, samples every 0.25 s) resumes to the same history.
+  // samples (samples every 0.25 s, the checkpoint at 0.6 s) resumes to the same history. The
+  // closed cover leans on the barrier from ~0.3 s to ~1 s (then the wave pulls it off), so the
+  // interval the checkpoint splits carries force (asserted: else the test could not fail).
   Scene s = testing::small_tank();
   s.name = "barrier_resume";
   s.supply.initial_concentration = 1.0;  // closed rows: the last one touches the barrier
-  s.run.duration_s = 3.0;
+  s.run.duration_s = 1.5;
   const std::string path =
       (std::filesystem::temp_directory_path() / ("twin-barrier-ckpt-" + std::to_string(::getpid())))
           .string();
@@ -175,16 +177,18 @@ TEST(BarrierForce, CheckpointResumeMidIntervalIsBitwise) {
   SimulationOptions first;
   first.checkpoint_path = path;
   first.checkpoint_every_s = 0.3;
-  first.stop_after_s = 2.1;
+  first.stop_after_s = 0.6;
   simulate(s, first);
   SimulationOptions second;
   second.resume_path = path;
   const auto resumed = simulate(s, second);
   std::filesystem::remove(path);
-  double peak = 0.0;
-  for (const auto& v : whole["barrier_force_history"]["f_n_per_m"])
-    peak = std::max(peak, v.get<double>());
-  EXPECT_GT(peak, 0.0);  // the wave drives the cover against the barrier
+  const auto& t = whole["barrier_force_history"]["t_s"];
+  const auto& f = whole["barrier_force_history"]["f_n_per_m"];
+  std::size_t split = 0;
+  while (split < t.size() && t[split].get<double>() < 0.6) ++split;
+  ASSERT_LT(split, t.size());
+  EXPECT_GT(f[split].get<double>(), 0.0);
   EXPECT_EQ(whole["barrier_force_history"], resumed["barrier_force_history"]);
   EXPECT_EQ(whole["force_balance"], resumed["force_balance"]);
 }
