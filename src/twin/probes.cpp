@@ -143,6 +143,28 @@ double pile_porosity(const Simulation& sim, const Profile& p, double a, double b
   return 1.0 - inside * sim.derived().mass.volume_m3 / zone_volume;
 }
 
+void add_compression(const Simulation& sim, double barrier, double spacing,
+                     std::vector<double>& sum_n) {
+  const auto& pairs = sim.pairs();
+  const auto& force = sim.pair_forces();
+  const auto& active = sim.pair_active();
+  const auto& x = sim.floes().x;
+  const long sections = static_cast<long>(sum_n.size());
+  for (std::size_t p = 0; p < pairs.size() && p < active.size(); ++p) {
+    if (!active[p]) continue;
+    const double xi = x[pairs[p].i].x(), xj = x[pairs[p].j].x();
+    if (xi == xj) continue;
+    // The force of the upwave floe on the downwave one (pair_forces acts on j).
+    const double fx = xj > xi ? force[p].x() : -force[p].x();
+    const double lo = std::min(xi, xj), hi = std::max(xi, xj);
+    // Sections with lo < barrier - k spacing <= hi.
+    const long k_min = std::max(1L, static_cast<long>(std::ceil((barrier - hi) / spacing)));
+    const long k_max =
+        std::min(sections, static_cast<long>(std::ceil((barrier - lo) / spacing)) - 1);
+    for (long k = k_min; k <= k_max; ++k) sum_n[k - 1] += fx;
+  }
+}
+
 double trend(const std::vector<double>& t, const std::vector<double>& y) {
   const std::size_t n = t.size();
   if (n < 3) return std::numeric_limits<double>::quiet_NaN();

@@ -48,6 +48,13 @@ RaftedZone rafted_zone(const Profile& profile, double cover_m, double floe_size_
 /// about a floe's tilt or yaw over the range). NaN when the profile encloses no volume.
 double pile_porosity(const Simulation& sim, const Profile& profile, double x_from_m, double x_to_m);
 
+/// Adds to sum_n[k - 1] the x force that the floes upwave of the section x = barrier_x_m -
+/// k spacing_m (k = 1..sum_n.size()) exert through their contacts on the floes downwave of it
+/// (by centre; positive = compression) in the last force pass. For the floes downwave of a
+/// section, this plus their own load is what the barrier carries.
+void add_compression(const Simulation& sim, double barrier_x_m, double spacing_m,
+                     std::vector<double>& sum_n);
+
 /// Plateau test on a history: over the last `window_s`, the least-squares trend times the
 /// window must stay below `tolerance` of the mean.
 Plateau plateau(const std::vector<double>& t_s, const std::vector<double>& h_m, double window_s,

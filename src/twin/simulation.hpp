@@ -67,6 +67,11 @@ class Simulation {
   double time_s() const { return t_; }
   long steps() const { return steps_; }
   const StepStats& last_stats() const { return stats_; }
+  /// Contacts of the last force pass: where pair_active()[p], pair p of pairs() pushes floe j
+  /// with pair_forces()[p] and floe i with its negative (probes: the compression profile).
+  const std::vector<PairEntry>& pairs() const { return broad_.pairs(); }
+  const std::vector<Eigen::Vector3d>& pair_forces() const { return pair_force_; }
+  const std::vector<unsigned char>& pair_active() const { return pair_active_; }
   /// Neighbour-list rebuilds so far (benchmarks amortise their cost over the steps).
   long neighbour_rebuilds() const { return broad_.rebuilds(); }
 

@@ -50,6 +50,10 @@ struct Accumulators {
   std::vector<double> barrier_n_per_m, porosity;
   double barrier_sum_n = 0.0;
   std::int64_t barrier_steps = 0;
+  // Over the plateau window, every step: the contact force across sections every half floe
+  // size upwave of the barrier (add_compression), summed, and the steps summed.
+  std::vector<double> compression_sum_n;
+  std::int64_t compression_steps = 0;
 };
 
 void put_vector(std::ostringstream& out, const std::vector<double>& v) {
@@ -76,6 +80,8 @@ std::string serialize(const Accumulators& a) {
   put_vector(out, a.porosity);
   out.write(reinterpret_cast<const char*>(&a.barrier_sum_n), sizeof a.barrier_sum_n);
   out.write(reinterpret_cast<const char*>(&a.barrier_steps), sizeof a.barrier_steps);
+  put_vector(out, a.compression_sum_n);
+  out.write(reinterpret_cast<const char*>(&a.compression_steps), sizeof a.compression_steps);
   return out.str();
 }
 
@@ -117,6 +123,10 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
     vec(a.porosity);
     get(&a.barrier_sum_n, sizeof a.barrier_sum_n);
     get(&a.barrier_steps, sizeof a.barrier_steps);
+  }
+  if (pos < s.size()) {
+    vec(a.compression_sum_n);
+    get(&a.compression_steps, sizeof a.compression_steps);
   }
   if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
     a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
@@ -385,6 +395,17 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   };
   emit_frames();
 
+  // The compression profile is averaged over the plateau window (the last `window` seconds).
+  const double window = scene.probes.plateau_window_s > 0 ? scene.probes.plateau_window_s
+                                                          : 0.25 * scene.run.duration_s;
+  const double compression_from_s = scene.run.duration_s - window;
+  const double compression_spacing = 0.5 * scene.floes.size_m;
+  const std::size_t sections = static_cast<std::size_t>(
+      std::ceil((scene.domain.barrier_x_m - scene.domain.x_min_m) / compression_spacing - 1e-9));
+  if (acc.compression_sum_n.size() != sections) {  // a fresh run (or an older checkpoint)
+    acc.compression_sum_n.assign(sections, 0.0);
+    acc.compression_steps = 0;
+  }
   Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
   while (sim.steps() < stop) {
     if (scene.supply.feeder && sim.steps() % feed_every == 0) {
@@ -411,6 +432,10 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       acc.floe_steps[2] += sim.last_stats().dry_floes;
       acc.barrier_sum_n += sim.last_stats().barrier_force_n;
       ++acc.barrier_steps;
+      if (sim.time_s() >= compression_from_s) {
+        add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
+        ++acc.compression_steps;
+      }
     }
     if (s % probe_every == 0) {
       const Profile p =
@@ -454,8 +479,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   nlohmann::json out;
   const Profile final_profile =
       thickness_profile(sim, scene.probes.points, x_from, x_to, smoothing, kProfileLines);
-  const double window = scene.probes.plateau_window_s > 0 ? scene.probes.plateau_window_s
-                                                          : 0.25 * scene.run.duration_s;
   const Plateau pl = plateau(acc.t, acc.h, window, scene.probes.plateau_tolerance);
   out["equilibrium_thickness_m"] = pl.mean_m;
   out["equilibrium_thickness_sd_m"] = pl.sd_m;
@@ -471,6 +494,14 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     warnings.push_back(w.str());
   }
   out["force_balance"] = force_balance(scene, d, acc, pl);
+  if (acc.compression_steps > 0) {
+    std::vector<double> xs, fs;
+    for (std::size_t k = 0; k < acc.compression_sum_n.size(); ++k) {
+      xs.push_back(scene.domain.barrier_x_m - (k + 1) * compression_spacing);
+      fs.push_back(acc.compression_sum_n[k] / acc.compression_steps / scene.domain.width_m);
+    }
+    out["force_balance"]["compression_profile"] = {{"x_m", xs}, {"f_n_per_m", fs}};
+  }
   out["barrier_force_n_per_m"] = out["force_balance"]["barrier_force_n_per_m"];
   out["pile_porosity"] = out["force_balance"]["pile_porosity"];
   out["barrier_force_history"] = {{"t_s", acc.t}, {"f_n_per_m", acc.barrier_n_per_m}};

@@ -90,6 +90,16 @@ TEST(BarrierForce, StaticPilePushedByAKnownForceLoadsTheBarrierWithItAll) {
   sim.set_body_force_n({push_n, 0.0, 0.0});
   const double f = mean_barrier_force_n(sim, 4.0, 1.0);
   EXPECT_NEAR(f, floes * push_n, 1e-3 * floes * push_n);
+  // The contact force across a section carries the push on every floe upwave of it (by
+  // centre, at the settled state): sections every half block over the 3 rows.
+  std::vector<double> across(6, 0.0);
+  add_compression(sim, kBarrier, 0.5 * kSize, across);
+  for (std::size_t k = 0; k < across.size(); ++k) {
+    const double section = kBarrier - (k + 1) * 0.5 * kSize;
+    int upwave = 0;
+    for (const Eigen::Vector3d& x : sim.floes().x) upwave += x.x() < section ? 1 : 0;
+    EXPECT_NEAR(across[k], upwave * push_n, 1e-3 * floes * push_n) << "section " << section;
+  }
   // Pushed the other way, the pile leaves the barrier: no force on it.
   sim.set_body_force_n({-push_n, 0.0, 0.0});
   EXPECT_EQ(mean_barrier_force_n(sim, sim.time_s() + 1.0, 0.5), 0.0);
