@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace wavetank::twin {
 namespace {
@@ -63,6 +64,7 @@ Profile thickness_profile(const Simulation& sim, int points, double x_from, doub
     p.x_m[k] = x_from + k * dx;
     p.thickness_m[k] = s / (e - a + 1);
   }
+  p.raw_thickness_m = std::move(raw);
   return p;
 }
 
@@ -117,6 +119,50 @@ RaftedZone rafted_zone(const Profile& p, double cover, double floe_size, double 
   z.present = true;
   z.thickness_m = ref;
   return z;
+}
+
+double pile_porosity(const Simulation& sim, const Profile& p, double a, double b) {
+  // Trapezoid rule of the raw h(x) over [a, b] on the profile's grid, the end segments clipped.
+  double area = 0.0;
+  for (std::size_t k = 1; k < p.x_m.size(); ++k) {
+    const double x0 = p.x_m[k - 1], x1 = p.x_m[k];
+    const double lo = std::max(a, x0), hi = std::min(b, x1);
+    if (!(hi > lo) || !(x1 > x0)) continue;
+    const std::vector<double>& h = p.raw_thickness_m;
+    auto h_at = [&](double x) { return h[k - 1] + (h[k] - h[k - 1]) * (x - x0) / (x1 - x0); };
+    area += 0.5 * (h_at(lo) + h_at(hi)) * (hi - lo);
+  }
+  const double zone_volume = area * sim.scene().domain.width_m;
+  if (!(zone_volume > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double half = 0.5 * sim.scene().floes.size_m;
+  double inside = 0.0;  // floes' worth of volume inside [a, b]
+  for (const Eigen::Vector3d& x : sim.floes().x) {
+    const double lo = std::max(a, x.x() - half), hi = std::min(b, x.x() + half);
+    if (hi > lo) inside += (hi - lo) / (2.0 * half);
+  }
+  return 1.0 - inside * sim.derived().mass.volume_m3 / zone_volume;
+}
+
+void add_compression(const Simulation& sim, double barrier, double spacing,
+                     std::vector<double>& sum_n) {
+  const auto& pairs = sim.pairs();
+  const auto& force = sim.pair_forces();
+  const auto& active = sim.pair_active();
+  const auto& x = sim.floes().x;
+  const long sections = static_cast<long>(sum_n.size());
+  for (std::size_t p = 0; p < pairs.size() && p < active.size(); ++p) {
+    if (!active[p]) continue;
+    const double xi = x[pairs[p].i].x(), xj = x[pairs[p].j].x();
+    if (xi == xj) continue;
+    // The force of the upwave floe on the downwave one (pair_forces acts on j).
+    const double fx = xj > xi ? force[p].x() : -force[p].x();
+    const double lo = std::min(xi, xj), hi = std::max(xi, xj);
+    // Sections with lo < barrier - k spacing <= hi.
+    const long k_min = std::max(1L, static_cast<long>(std::ceil((barrier - hi) / spacing)));
+    const long k_max =
+        std::min(sections, static_cast<long>(std::ceil((barrier - lo) / spacing)) - 1);
+    for (long k = k_min; k <= k_max; ++k) sum_n[k - 1] += fx;
+  }
 }
 
 double trend(const std::vector<double>& t, const std::vector<double>& y) {
