@@ -43,6 +43,66 @@ std::string strip_quotes(std::string_view s) {
   return std::string(s);
 }
 
+// Powers of ten that are exact doubles: 5^22 < 2^53 < 5^23.
+constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kMaxExactPow10 = 22;
+// Integers up to 2^53 are exact doubles.
+constexpr std::uint64_t kMaxExactInteger = std::uint64_t(1) << 53;
+// 19 decimal digits always fit a uint64 (10^19 - 1 < 2^64).
+constexpr int kMaxFastDigits = 19;
+// Exponents of more digits than this are left to std::from_chars (the fast path needs 2).
+constexpr int kMaxFastExponentDigits = 4;
+
+bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+}  // namespace
+
+std::from_chars_result parse_double(const char* first, const char* last, double& value) {
+  // [-]digits[.digits][(e|E)[+|-]digits]; anything else (".5", "1.", "nan", "inf", a missing
+  // exponent, too many digits) is std::from_chars's.
+  const auto general = [&] { return std::from_chars(first, last, value); };
+  const char* p = first;
+  const bool negative = p < last && *p == '-';
+  if (negative) ++p;
+  std::uint64_t w = 0;
+  const char* const integer = p;
+  while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+  if (p == integer) return general();
+  long digits = p - integer, fraction = 0;
+  if (p < last && *p == '.') {
+    const char* const after_point = ++p;
+    while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+    fraction = p - after_point;
+    if (fraction == 0) return general();
+    digits += fraction;
+  }
+  int exponent = 0;
+  if (p < last && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    const bool negative_exponent = q < last && *q == '-';
+    if (q < last && (*q == '-' || *q == '+')) ++q;
+    const char* const exponent_digits = q;
+    while (q < last && is_digit(*q) && q - exponent_digits < kMaxFastExponentDigits)
+      exponent = 10 * exponent + (*q++ - '0');
+    if (q == exponent_digits || (q < last && is_digit(*q))) return general();
+    if (negative_exponent) exponent = -exponent;
+    p = q;
+  }
+  const long power = exponent - fraction;
+  if (digits > kMaxFastDigits || w > kMaxExactInteger || power < -kMaxExactPow10 ||
+      power > kMaxExactPow10) {
+    return general();
+  }
+  const double magnitude =
+      power < 0 ? double(w) / kExactPow10[-power] : double(w) * kExactPow10[power];
+  value = negative ? -magnitude : magnitude;
+  return {p, std::errc()};
+}
+
+namespace {
+
 // Parses one numeric cell. Returns NaN for an allowed empty/nan cell.
 double parse_number(std::string_view cell, const CsvTable& table, const CsvOptions& options,
                     std::size_t line, std::size_t column) {
@@ -63,7 +123,7 @@ double parse_number(std::string_view cell, const CsvTable& table, const CsvOptio
   double value = 0.0;
   const char* first = cell.data();
   const char* last = cell.data() + cell.size();
-  auto [ptr, ec] = std::from_chars(first, last, value);
+  auto [ptr, ec] = parse_double(first, last, value);
   if (ec == std::errc::result_out_of_range) fail("number '", cell, "' is out of range");
   if (ec != std::errc() || ptr != last) {
     fail("'", cell, "' is not a number");
@@ -279,7 +339,7 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
         const char* const line_end = line.data() + line.size();
         if (*first != ' ' && *first != '\t' && *first != '+') {
           double value = 0.0;
-          const auto [ptr, ec] = std::from_chars(first, line_end, value);
+          const auto [ptr, ec] = parse_double(first, line_end, value);
           if (ec == std::errc() && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
               std::isfinite(value) &&
               (c != layout.increasing || increases(table.numeric[c], value))) {

@@ -4,6 +4,7 @@
 // long transducer records (tens of MB): the file is mapped, not copied, columns are reserved
 // from the first data line, and row -> line numbers are kept as a short list of breaks.
 
+#include <charconv>
 #include <cstddef>
 #include <optional>
 #include <set>
@@ -52,6 +53,13 @@ CsvTable read_csv(const std::string& path, const CsvOptions& options = {});
 /// Parses CSV held in memory; `path` is used in messages only.
 CsvTable parse_csv(std::string_view content, const std::string& path,
                    const CsvOptions& options = {});
+
+/// std::from_chars(first, last, value) for a double (chars_format::general): the same value, bit
+/// for bit, and the same end and error. Faster on the short decimals of transducer records: at
+/// most 19 digits and a power of ten within 1e+-22 are converted with one exact product or
+/// quotient (both operands are exact doubles, so the one rounding is the correct one); any other
+/// text is handed to std::from_chars.
+std::from_chars_result parse_double(const char* first, const char* last, double& value);
 
 /// Reads a whole file into a string; throws InputError if it cannot be read.
 std::string read_file_text(const std::string& path);

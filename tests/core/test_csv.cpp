@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -202,4 +205,139 @@ TEST(Csv, LongRecordErrorsNameTheExactLine) {
   expect_error(
       r.text, long_record_options(),
       {("line " + std::to_string(r.line[bad]) + ", column 'value'").c_str(), "is not a number"});
+}
+
+namespace {
+
+// parse_double against std::from_chars on one text: the same end, error and (when parsed)
+// the same bits.
+void expect_same_as_from_chars(const std::string& text) {
+  double ours = -1.0, theirs = -1.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  const auto a = wavetank::parse_double(first, last, ours);
+  const auto b = std::from_chars(first, last, theirs);
+  ASSERT_EQ(a.ptr - first, b.ptr - first) << "'" << text << "'";
+  ASSERT_EQ(int(a.ec), int(b.ec)) << "'" << text << "'";
+  if (b.ec == std::errc()) {
+    std::uint64_t x = 0, y = 0;
+    std::memcpy(&x, &ours, sizeof x);
+    std::memcpy(&y, &theirs, sizeof y);
+    ASSERT_EQ(x, y) << "'" << text << "': " << ours << " vs " << theirs;
+  }
+}
+
+}  // namespace
+
+// The fast path's edges: the largest exact integer and power of ten, one past each, signed
+// zeros, forms it leaves to from_chars (no integer digit, bare point, missing or long exponent,
+// 20 digits, nan/inf), range errors, and the end at a comma or a second point.
+TEST(Csv, ParseDoubleEdgesMatchFromChars) {
+  for (const char* text : {"0",
+                           "-0",
+                           "0.0",
+                           "-0.000",
+                           "1",
+                           "-1",
+                           "9007199254740992",
+                           "9007199254740993",
+                           "9007199254740993e-5",
+                           "1e22",
+                           "1e23",
+                           "1e-22",
+                           "1e-23",
+                           "4.5e22",
+                           "9999999999999999999",
+                           "99999999999999999999",
+                           "12345678901234567890e-10",
+                           "0000000000000000000001",
+                           "0.00000000000000000001",
+                           "1.7976931348623157e308",
+                           "4.9e-324",
+                           "2.2250738585072014e-308",
+                           "1e400",
+                           "-1e400",
+                           "1e-400",
+                           "1E5",
+                           "1e+5",
+                           "1e-5",
+                           "1e0005",
+                           "1e00005",
+                           "1e",
+                           "1e+",
+                           "1e-",
+                           "1ex",
+                           "1.",
+                           "1.e3",
+                           ".5",
+                           "-.5",
+                           "-",
+                           "",
+                           "+1",
+                           "nan",
+                           "-nan",
+                           "inf",
+                           "-inf",
+                           "infinity",
+                           "0x10",
+                           "12,3",
+                           "1.2.3",
+                           "3599.99",
+                           "1.20229555",
+                           "-2e-3",
+                           "0.01",
+                           "1.23456789e-05",
+                           "8.5e+02",
+                           "7e-22",
+                           "7e22",
+                           " 1",
+                           "1 "}) {
+    expect_same_as_from_chars(text);
+  }
+}
+
+// One million numbers of the forms transducer records and their writers use (to_chars general
+// at 6 to 17 digits of volts, pascals, metres and times; fixed decimals; random digit strings
+// with a point and an exponent anywhere, which reach the rounding ties the fast path must not
+// get wrong): bit for bit what from_chars gives.
+TEST(Csv, ParseDoubleMatchesFromCharsOnAMillionNumbers) {
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> digits_of(1, 22), precision_of(6, 17), exponent_of(-30, 30);
+  char buf[64];
+  for (int i = 0; i < 1000000; ++i) {
+    std::string text;
+    switch (i % 4) {
+      case 0: {  // a sensor value of any magnitude and sign, general format
+        const double v = (unit(rng) - 0.3) * std::pow(10.0, exponent_of(rng) / 3.0);
+        text.assign(buf, std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general,
+                                       precision_of(rng))
+                             .ptr);
+        break;
+      }
+      case 1: {  // a time stamp at 100 Hz to 1 kHz
+        const double t = double(i / 4) / (i % 8 == 1 ? 100.0 : 1000.0);
+        text.assign(buf, std::to_chars(buf, buf + sizeof buf, t, std::chars_format::general,
+                                       precision_of(rng))
+                             .ptr);
+        break;
+      }
+      case 2: {  // shortest round trip
+        const double v = (unit(rng) - 0.5) * std::pow(10.0, exponent_of(rng) / 2.0);
+        text.assign(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+        break;
+      }
+      default: {  // random digits, a point anywhere, maybe an exponent
+        const int n = digits_of(rng);
+        for (int d = 0; d < n; ++d) text += char('0' + rng() % 10);
+        if (rng() % 4 != 0) text.insert(rng() % (text.size() + 1), ".");
+        if (text.front() == '.') text.insert(0, "0");
+        if (text.back() == '.') text += '5';
+        if (rng() % 2) text += "e" + std::to_string(exponent_of(rng));
+        if (rng() % 2) text.insert(0, "-");
+      }
+    }
+    expect_same_as_from_chars(text);
+    if (HasFatalFailure()) return;
+  }
 }
