@@ -69,7 +69,49 @@ double maximise(const std::function<double(double)>& f, double lo, double hi, in
   return x;
 }
 
+// A grid offset turning the phase by less than this is added to first order: the dropped
+// second-order term, below 5e-17, is under the rounding of the values themselves.
+constexpr double kFirstOrderPhase = 1e-8;
+
+// Partial sums per lane of lane_dot: one chain of additions would wait on the adder's latency
+// at every sample; four independent ones keep it busy (and vectorise).
+constexpr std::size_t kDotLanes = 4;
+
+// sum_j u[j] v[j] in kDotLanes interleaved partial sums.
+double lane_dot(const double* u, const double* v, std::size_t n) {
+  double acc[kDotLanes] = {};
+  std::size_t j = 0;
+  for (; j + kDotLanes <= n; j += kDotLanes) {
+    for (std::size_t l = 0; l < kDotLanes; ++l) acc[l] += u[j + l] * v[j + l];
+  }
+  for (; j < n; ++j) acc[0] += u[j] * v[j];
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
 }  // namespace
+
+void unit_phasors(double omega, const double* time_s, std::size_t n, double dt_s, double* cosine,
+                  double* sine) {
+  const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
+  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
+    const std::size_t i1 = std::min(n, i0 + kPhasorReseed);
+    const double t0 = time_s[i0];
+    double c = std::cos(omega * t0), s = std::sin(omega * t0);  // on the grid t0 + (i - i0) dt
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double phase = omega * (time_s[i] - (t0 + double(i - i0) * dt_s));
+      if (std::abs(phase) < kFirstOrderPhase) {
+        cosine[i] = c - s * phase;
+        sine[i] = s + c * phase;
+      } else {
+        cosine[i] = std::cos(omega * time_s[i]);
+        sine[i] = std::sin(omega * time_s[i]);
+      }
+      const double cn = c * rc - s * rs;
+      s = s * rc + c * rs;
+      c = cn;
+    }
+  }
+}
 
 RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
@@ -503,43 +545,32 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     // 2 pi delta / f, so block sums stand for the samples while delta << f.
     const std::size_t block = std::max<std::size_t>(1, std::size_t(std::lround(1.0 / (f * dt))));
     const std::size_t blocks = (n + block - 1) / block;
-    std::vector<double> centre(blocks, 0.0);
+    std::vector<double> lag(blocks, 0.0);  // block centre minus the first block's
     std::vector<double> zr(nch * blocks, 0.0), zi(nch * blocks, 0.0);  // block sums [c][b]
-    const double sr = std::cos(2.0 * kPi * f * dt), si = -std::sin(2.0 * kPi * f * dt);
+    std::vector<double> cosine(block), sine(block);
+    const double omega = 2.0 * kPi * f;
+    const double centre0 = 0.5 * (time_s[begin] + time_s[begin + std::min(n, block) - 1]);
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      centre[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]);
-      // e^{-i omega t}: exact at the block start, then rotated sample by sample (one sincos
-      // a block, rounding reset before it can grow).
-      double pr = std::cos(2.0 * kPi * f * time_s[begin + i0]);
-      double pi = -std::sin(2.0 * kPi * f * time_s[begin + i0]);
-      for (std::size_t i = i0; i < i1; ++i) {
-        for (std::size_t c = 0; c < nch; ++c) {
-          const double x = channels[c][begin + i];
-          zr[c * blocks + b] += x * pr;
-          zi[c * blocks + b] += x * pi;
-        }
-        const double nr = pr * sr - pi * si;
-        pi = pr * si + pi * sr;
-        pr = nr;
+      lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
+      // x e^{-i omega t} summed over the block.
+      unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
+      for (std::size_t c = 0; c < nch; ++c) {
+        const double* x = channels[c].data() + begin + i0;
+        zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
+        zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
       }
     }
-    std::vector<double> tr(blocks), ti(blocks);
+    std::vector<double> tr(blocks), ts(blocks);
     auto power = [&](double delta) {
-      for (std::size_t b = 0; b < blocks; ++b) {  // shared by all channels
-        const double ph = 2.0 * kPi * delta * (centre[b] - centre[0]);
-        tr[b] = std::cos(ph);
-        ti[b] = -std::sin(ph);
-      }
+      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels.
+      unit_phasors(2.0 * kPi * delta, lag.data(), blocks, double(block) * dt, tr.data(), ts.data());
       double p = 0.0;
       for (std::size_t c = 0; c < nch; ++c) {
         const double* ar = &zr[c * blocks];
         const double* ai = &zi[c * blocks];
-        double re = 0.0, im = 0.0;
-        for (std::size_t b = 0; b < blocks; ++b) {
-          re += ar[b] * tr[b] - ai[b] * ti[b];
-          im += ar[b] * ti[b] + ai[b] * tr[b];
-        }
+        const double re = lane_dot(ar, tr.data(), blocks) + lane_dot(ai, ts.data(), blocks);
+        const double im = lane_dot(ai, tr.data(), blocks) - lane_dot(ar, ts.data(), blocks);
         p += re * re + im * im;
       }
       return p;
@@ -567,31 +598,48 @@ std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
   const double t_mid = 0.5 * (time_s[begin] + time_s[end - 1]);
   const double half = std::max(1e-30, 0.5 * (time_s[end - 1] - time_s[begin]));
   const double omega = 2.0 * kPi * frequency_hz;
+  const double dt = (time_s[end - 1] - time_s[begin]) / double(std::max<std::size_t>(1, n - 1));
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(columns, columns);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(columns, Eigen::Index(nch));
   std::vector<double> xx(nch, 0.0), xs(nch, 0.0);
-  std::vector<double> row(std::size_t(columns), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = time_s[begin + i];
-    row[0] = 1.0;
-    row[1] = (t - t_mid) / half;
-    const double c1 = std::cos(omega * t), s1 = std::sin(omega * t);
-    double c = c1, s = s1;
-    for (int m = 0; m < harmonics; ++m) {
-      row[std::size_t(2 + 2 * m)] = c;
-      row[std::size_t(3 + 2 * m)] = s;
-      const double cn = c * c1 - s * s1;  // angle addition: cos((m+1) w t), sin((m+1) w t)
-      s = s * c1 + c * s1;
-      c = cn;
+  // The design matrix a chunk at a time, column by column ([a * kPhasorReseed + j]: 1, the
+  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk.
+  const std::size_t cols = std::size_t(columns);
+  std::vector<double> design(cols * kPhasorReseed);
+  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
+    const std::size_t len = std::min(kPhasorReseed, n - i0);
+    const double* t = time_s.data() + begin + i0;
+    double* const one = design.data();
+    double* const tau = one + kPhasorReseed;
+    for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
+    double* const c1 = tau + kPhasorReseed;
+    double* const s1 = c1 + kPhasorReseed;
+    unit_phasors(omega, t, len, dt, c1, s1);
+    for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
+      const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
+      const double* s = c + kPhasorReseed;
+      double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
+      double* sn = cn + kPhasorReseed;
+      for (std::size_t j = 0; j < len; ++j) {
+        cn[j] = c[j] * c1[j] - s[j] * s1[j];
+        sn[j] = s[j] * c1[j] + c[j] * s1[j];
+      }
     }
-    for (int a = 0; a < columns; ++a) {
-      for (int b = a; b < columns; ++b) normal(a, b) += row[std::size_t(a)] * row[std::size_t(b)];
+    for (std::size_t a = 0; a < cols; ++a) {
+      const double* u = design.data() + a * kPhasorReseed;
+      for (std::size_t b = a; b < cols; ++b) {
+        normal(Eigen::Index(a), Eigen::Index(b)) +=
+            lane_dot(u, design.data() + b * kPhasorReseed, len);
+      }
     }
     for (std::size_t ch = 0; ch < nch; ++ch) {
-      const double v = channels[ch][begin + i];
-      for (int a = 0; a < columns; ++a) rhs(a, Eigen::Index(ch)) += row[std::size_t(a)] * v;
-      xx[ch] += v * v;
-      xs[ch] += v;
+      const double* x = channels[ch].data() + begin + i0;
+      for (std::size_t a = 0; a < cols; ++a) {
+        rhs(Eigen::Index(a), Eigen::Index(ch)) +=
+            lane_dot(design.data() + a * kPhasorReseed, x, len);
+      }
+      xx[ch] += lane_dot(x, x, len);
+      xs[ch] += lane_dot(one, x, len);
     }
   }
   for (int a = 0; a < columns; ++a) {

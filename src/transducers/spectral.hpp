@@ -54,6 +54,18 @@ std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::si
 /// log-power of the peak bin and its neighbours.
 double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s);
 
+/// Samples between exact sincos seeds in unit_phasors: the rotation's rounding grows by a few
+/// ulp a step, so the phase error stays below 1e-12 rad between seeds.
+inline constexpr std::size_t kPhasorReseed = 1024;
+
+/// cos(omega t_i) and sin(omega t_i) for the n near-uniform times t_i = time_s[i] (spacing
+/// about dt_s): one exact sincos every kPhasorReseed samples, in between the previous value
+/// turned by e^{i omega dt_s}, and a sample's offset from the uniform grid added to first
+/// order where it is below 1e-8 rad (its square is below rounding), else an exact sincos.
+/// Error about (|omega t| + 4 kPhasorReseed) 2^-53, against sincos's 0.5 |omega t| 2^-53.
+void unit_phasors(double omega, const double* time_s, std::size_t n, double dt_s, double* cosine,
+                  double* sine);
+
 /// Why an automatic steady window ends where it does.
 enum class WindowEnd {
   record_end,        // steady up to the record's last block

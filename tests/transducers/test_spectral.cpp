@@ -255,3 +255,44 @@ TEST(Spectral, FftFriendlyLength) {
   EXPECT_EQ(fft_friendly_length(360001), 360000u);  // 2^6 3^2 5^4
   EXPECT_EQ(fft_friendly_length(997), 980u);        // 997 is prime; 980 = 2^2 5 7^2
 }
+
+namespace {
+
+// unit_phasors against sincos in long double. Bound: the seed's argument omega t is rounded
+// once (|omega t| 2^-53), the grid time t0 + k dt once more (as much again), and each of at
+// most kPhasorReseed rotations adds a few ulp (4 per step allowed).
+void expect_phasors_match_sincos(const std::vector<double>& t, double dt, double omega) {
+  std::vector<double> cosine(t.size()), sine(t.size());
+  unit_phasors(omega, t.data(), t.size(), dt, cosine.data(), sine.data());
+  const double eps = std::ldexp(1.0, -53);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const long double arg = static_cast<long double>(omega) * t[i];
+    const double bound = (2.0 * std::abs(omega * t[i]) + 4.0 * double(kPhasorReseed)) * eps;
+    const double err =
+        std::hypot(double(cosine[i] - std::cos(arg)), double(sine[i] - std::sin(arg)));
+    ASSERT_LE(err, bound) << "omega " << omega << " rad/s, sample " << i << " at " << t[i] << " s";
+  }
+}
+
+}  // namespace
+
+// An hour at 100 Hz (360000 samples; time stamps as a logger writes them, decimal, rounded to
+// the nearest double) at the lowest and highest tank frequencies and a harmonic near Nyquist:
+// the error stays within the bound above (about 1e-12 at the hour's end, 5e-13 early on).
+TEST(Spectral, UnitPhasorsMatchSincosOnAnHourRecord) {
+  std::vector<double> t(360000);
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = double(i) / 100.0;
+  for (double f_hz : {0.05, 0.86, 3.3, 49.7})
+    expect_phasors_match_sincos(t, 0.01, 2.0 * kPi * f_hz);
+}
+
+// Off-grid times (a logger's jitter of up to 1 % of a step on every third sample, the seeds'
+// included) get their exact sincos.
+TEST(Spectral, UnitPhasorsFollowJitteredTimes) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  std::vector<double> t(5000);
+  for (std::size_t i = 0; i < t.size(); ++i)
+    t[i] = 0.02 * (double(i) + (i % 3 == 0 ? jitter(rng) : 0.0));
+  expect_phasors_match_sincos(t, 0.02, 2.0 * kPi * 1.3);
+}
