@@ -22,8 +22,6 @@ using cplx = std::complex<double>;
 // Coarse Welch segments: at most 2^14 samples (164 s at 100 Hz): enough resolution for a
 // starting guess that the refinement then takes far below one bin.
 constexpr std::size_t kMaxWelchSegment = 16384;
-// The refinement stops when the frequency moves by less than this, relative.
-constexpr double kFrequencyTolerance = 1e-12;
 // Demodulation passes: each one removes most of the block approximation error.
 constexpr int kMaxRefinePasses = 6;
 // The coarse (Welch) peak is within 1 % of f0: its bin is below 0.6 % for tank waves.
@@ -34,8 +32,21 @@ constexpr double kGridStepBins = 0.25;
 // Search half-width of the refinement, in bins of the analysis window.
 constexpr double kRefineHalfWidthBins = 1.5;
 
-// Maximises f on [lo, hi] with GSL Brent from a grid start; returns the arg max.
-double maximise(const std::function<double(double)>& f, double lo, double hi, int grid) {
+// The refinement's power near its peak is P0 (1 - (pi delta T)^2 / 3) for a window of T s,
+// and P carries a relative rounding of about 1e-14 (sums of a few thousand block terms): two
+// offsets closer than sqrt(3e-14) / pi ~ 6e-8 window bins cannot be told apart (passes after
+// the first do move f by +-6e-8 bins, at random). A pass moving f by less than
+// kResolvedBins is done: the next one would move it by rounding only (the first pass takes
+// the coarse error of a few bins to below 1e-7 bins).
+constexpr double kResolvedBins = 1e-6;
+// Brent's bracket narrower than this, in window bins, holds no better point (50 times below
+// the resolution above): iterating further only shrinks it about the same x.
+constexpr double kBracketBins = 1e-9;
+
+// Maximises f on [lo, hi] with GSL Brent from a grid start, to a bracket of `tolerance`
+// (absolute) or 1e-14 of x (relative); returns the arg max.
+double maximise(const std::function<double(double)>& f, double lo, double hi, int grid,
+                double tolerance) {
   double best_x = lo, best_f = -INFINITY;
   for (int i = 0; i <= grid; ++i) {
     const double x = lo + (hi - lo) * i / grid;
@@ -62,7 +73,7 @@ double maximise(const std::function<double(double)>& f, double lo, double hi, in
     x = gsl_min_fminimizer_x_minimum(s);
     a = gsl_min_fminimizer_x_lower(s);
     b = gsl_min_fminimizer_x_upper(s);
-    if (gsl_min_test_interval(a, b, 0.0, 1e-14) == GSL_SUCCESS) break;
+    if (gsl_min_test_interval(a, b, tolerance, 1e-14) == GSL_SUCCESS) break;
   }
   gsl_min_fminimizer_free(s);
   gsl_set_error_handler(old);
@@ -581,9 +592,9 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     const double half = pass == 0 ? std::max(kRefineHalfWidthBins * bin, kCoarseRelativeError * f)
                                   : kRefineHalfWidthBins * bin;
     const int grid = std::max(30, int(std::ceil(2.0 * half / (kGridStepBins * bin))));
-    const double delta = maximise(power, -half, half, grid);
+    const double delta = maximise(power, -half, half, grid, kBracketBins * bin);
     f += delta;
-    if (std::abs(delta) < kFrequencyTolerance * f) break;
+    if (std::abs(delta) < kResolvedBins * bin) break;
   }
   require_finite(f, "refined frequency");
   return f;
