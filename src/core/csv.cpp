@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -57,6 +58,32 @@ constexpr int kMaxFastExponentDigits = 4;
 
 bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
+// Eight digits at p (at least eight bytes readable) as one number, read as a little-endian
+// word: false when a byte is not a digit. Bytes 0x30-0x39 are the ones whose high nibble is 3
+// before and after adding 6 (0x3a-0x3f become 0x40-0x45); then pairs, quads and the octet
+// are combined by multiplies that carry nothing across lanes (at most 99, 9999, 99999999).
+[[gnu::always_inline]] inline bool eight_digits(const char* p, std::uint64_t& value) {
+  if constexpr (std::endian::native != std::endian::little) return false;
+  constexpr std::uint64_t kHighNibbles = 0xF0F0F0F0F0F0F0F0, kZeros = 0x3030303030303030;
+  std::uint64_t v = 0;
+  std::memcpy(&v, p, sizeof v);
+  if ((v & kHighNibbles) != kZeros || ((v + 0x0606060606060606) & kHighNibbles) != kZeros)
+    return false;
+  v -= kZeros;
+  v = (v * 10 + (v >> 8)) & 0x00FF00FF00FF00FF;
+  v = (v * 100 + (v >> 16)) & 0x0000FFFF0000FFFF;
+  value = (v * 10000 + (v >> 32)) & 0xFFFFFFFF;
+  return true;
+}
+
+// Appends the digits at p to w (decimal); p moves past them. The first eight in one step when
+// they are eight (a record's fraction digits often are), the rest one by one.
+[[gnu::always_inline]] inline void read_digits(const char*& p, const char* last, std::uint64_t& w) {
+  std::uint64_t octet = 0;
+  if (last - p >= 8 && eight_digits(p, octet)) w = 100000000 * w + octet, p += 8;
+  while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+}
+
 }  // namespace
 
 std::from_chars_result parse_double(const char* first, const char* last, double& value) {
@@ -68,12 +95,12 @@ std::from_chars_result parse_double(const char* first, const char* last, double&
   if (negative) ++p;
   std::uint64_t w = 0;
   const char* const integer = p;
-  while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+  read_digits(p, last, w);
   if (p == integer) return general();
   long digits = p - integer, fraction = 0;
   if (p < last && *p == '.') {
     const char* const after_point = ++p;
-    while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+    read_digits(p, last, w);
     fraction = p - after_point;
     if (fraction == 0) return general();
     digits += fraction;

@@ -229,9 +229,10 @@ void expect_same_as_from_chars(const std::string& text) {
 
 }  // namespace
 
-// The fast path's edges: the largest exact integer and power of ten, one past each, signed
-// zeros, forms it leaves to from_chars (no integer digit, bare point, missing or long exponent,
-// 20 digits, nan/inf), range errors, and the end at a comma or a second point.
+// The fast path's edges (bytes next to the digits in eight-digit steps as well): the largest exact
+// integer and power of ten, one past each, signed zeros, forms it leaves to from_chars (no integer
+// digit, bare point, missing or long exponent, 20 digits, nan/inf), range errors, and the end at a
+// comma or a second point.
 TEST(Csv, ParseDoubleEdgesMatchFromChars) {
   for (const char* text : {"0",
                            "-0",
