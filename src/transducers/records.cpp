@@ -160,8 +160,13 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
     std::vector<double> x = std::move(table.numeric[c]);
     // Clipping: count samples at the raw extremes before any scaling.
     double lo = INFINITY, hi = -INFINITY;
+    std::size_t gaps = 0;
     for (double v : x) {
-      if (!std::isnan(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+      if (std::isnan(v)) {
+        ++gaps;
+      } else {
+        lo = std::min(lo, v), hi = std::max(hi, v);
+      }
     }
     std::size_t at_extreme = 0;
     for (double v : x) at_extreme += (v == lo || v == hi) ? 1 : 0;
@@ -191,7 +196,9 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
                              std::to_string(kMaxHeadM) + " m: wrong units?");
       }
     }
-    const std::size_t filled = fill_gaps(x, max_gap, spec.file, "column '" + name + "'");
+    // Without gaps there is nothing to fill (and n >= 16 valid samples).
+    const std::size_t filled =
+        gaps > 0 ? fill_gaps(x, max_gap, spec.file, "column '" + name + "'") : 0;
     if (filled > 0) {
       r.warnings.push_back("channel " + name + ": " + std::to_string(filled) +
                            " missing samples interpolated");
