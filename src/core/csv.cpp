@@ -84,25 +84,25 @@ bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
   while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
 }
 
-}  // namespace
-
-std::from_chars_result parse_double(const char* first, const char* last, double& value) {
+// The fast path of parse_double: the end of the number (value set), or nullptr for text it
+// leaves to std::from_chars. Inlined into the row loop, where nearly every cell takes it.
+[[gnu::always_inline]] inline const char* fast_decimal(const char* first, const char* last,
+                                                       double& value) {
   // [-]digits[.digits][(e|E)[+|-]digits]; anything else (".5", "1.", "nan", "inf", a missing
   // exponent, too many digits) is std::from_chars's.
-  const auto general = [&] { return std::from_chars(first, last, value); };
   const char* p = first;
   const bool negative = p < last && *p == '-';
   if (negative) ++p;
   std::uint64_t w = 0;
   const char* const integer = p;
   read_digits(p, last, w);
-  if (p == integer) return general();
+  if (p == integer) return nullptr;
   long digits = p - integer, fraction = 0;
   if (p < last && *p == '.') {
     const char* const after_point = ++p;
     read_digits(p, last, w);
     fraction = p - after_point;
-    if (fraction == 0) return general();
+    if (fraction == 0) return nullptr;
     digits += fraction;
   }
   int exponent = 0;
@@ -113,19 +113,26 @@ std::from_chars_result parse_double(const char* first, const char* last, double&
     const char* const exponent_digits = q;
     while (q < last && is_digit(*q) && q - exponent_digits < kMaxFastExponentDigits)
       exponent = 10 * exponent + (*q++ - '0');
-    if (q == exponent_digits || (q < last && is_digit(*q))) return general();
+    if (q == exponent_digits || (q < last && is_digit(*q))) return nullptr;
     if (negative_exponent) exponent = -exponent;
     p = q;
   }
   const long power = exponent - fraction;
   if (digits > kMaxFastDigits || w > kMaxExactInteger || power < -kMaxExactPow10 ||
       power > kMaxExactPow10) {
-    return general();
+    return nullptr;
   }
   const double magnitude =
       power < 0 ? double(w) / kExactPow10[-power] : double(w) * kExactPow10[power];
   value = negative ? -magnitude : magnitude;
-  return {p, std::errc()};
+  return p;
+}
+
+}  // namespace
+
+std::from_chars_result parse_double(const char* first, const char* last, double& value) {
+  if (const char* end = fast_decimal(first, last, value)) return {end, std::errc()};
+  return std::from_chars(first, last, value);
 }
 
 namespace {
@@ -360,14 +367,15 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
     for (std::size_t c = 0; c < ncol; ++c) {
       const bool last = c + 1 == ncol;
       if (!layout.is_text[c] && start < line.size()) {
-        // Fast path: a number that starts the cell and ends at its comma (or the line's end
-        // for the last cell) is the cell, untrimmed; anything else takes the strict path.
+        // Fast path: a short decimal (fast_decimal) that starts the cell and ends at its comma
+        // (or the line's end for the last cell) is the cell, untrimmed; anything else takes
+        // the strict path (from_chars for the other number forms).
         const char* first = line.data() + start;
         const char* const line_end = line.data() + line.size();
         if (*first != ' ' && *first != '\t' && *first != '+') {
           double value = 0.0;
-          const auto [ptr, ec] = parse_double(first, line_end, value);
-          if (ec == std::errc() && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
+          const char* const ptr = fast_decimal(first, line_end, value);
+          if (ptr != nullptr && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
               std::isfinite(value) &&
               (c != layout.increasing || increases(table.numeric[c], value))) {
             table.numeric[c].push_back(value);
