@@ -202,6 +202,33 @@ const std::vector<std::string>& CsvTable::text_column(std::string_view name) con
   return text[*c];
 }
 
+namespace {
+
+// MADV_POPULATE_WRITE (Linux 5.14) where the C library's headers predate it.
+#ifdef MADV_POPULATE_WRITE
+constexpr int kMadvPopulateWrite = MADV_POPULATE_WRITE;
+#else
+constexpr int kMadvPopulateWrite = 23;
+#endif
+
+}  // namespace
+
+// Maps the pages of a fresh buffer in one call (transparent huge pages where the system
+// allows them on request) instead of one page fault per 4 KB as the parse first writes them:
+// a long record's columns are tens of MB, and page faults are dear on virtual machines.
+// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
+void prefault_pages(void* data, std::size_t bytes) {
+  constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
+  if (bytes < kMinBytes) return;
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
+  if (last <= first) return;
+  void* at = reinterpret_cast<void*>(first);
+  ::madvise(at, last - first, MADV_HUGEPAGE);
+  ::madvise(at, last - first, kMadvPopulateWrite);
+}
+
 std::string read_file_text(const std::string& path) {
   std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) throw InputError(path, "", "cannot open file for reading");
@@ -278,13 +305,6 @@ std::string cell_count_error(std::size_t cells, std::size_t expected) {
 
 namespace {
 
-// MADV_POPULATE_WRITE (Linux 5.14) where the C library's headers predate it.
-#ifdef MADV_POPULATE_WRITE
-constexpr int kMadvPopulateWrite = MADV_POPULATE_WRITE;
-#else
-constexpr int kMadvPopulateWrite = 23;
-#endif
-
 // Records below this size are parsed by one thread: a thread's start costs more than it saves.
 constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
 // Number columns are reserved from the length of the first data line, plus a margin (numbers
@@ -297,22 +317,6 @@ struct RowLayout {
   std::size_t increasing = static_cast<std::size_t>(-1);
 };
 
-// Maps the pages of a fresh buffer in one call (transparent huge pages where the system
-// allows them on request) instead of one page fault per 4 KB as the parse first writes them:
-// a long record's columns are tens of MB, and page faults are dear on virtual machines.
-// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
-void prefault(void* data, std::size_t bytes) {
-  constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
-  if (bytes < kMinBytes) return;
-  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
-  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
-  if (last <= first) return;
-  void* at = reinterpret_cast<void*>(first);
-  ::madvise(at, last - first, MADV_HUGEPAGE);
-  ::madvise(at, last - first, kMadvPopulateWrite);
-}
-
 void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
                   std::size_t first_line_bytes) {
   if (first_line_bytes <= 1) return;
@@ -322,7 +326,7 @@ void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
       table.text[c].reserve(rows);
     } else {
       table.numeric[c].reserve(rows);
-      prefault(table.numeric[c].data(), rows * sizeof(double));
+      prefault_pages(table.numeric[c].data(), rows * sizeof(double));
     }
   }
 }

@@ -61,6 +61,12 @@ CsvTable parse_csv(std::string_view content, const std::string& path,
 /// text is handed to std::from_chars.
 std::from_chars_result parse_double(const char* first, const char* last, double& value);
 
+/// Maps the pages of a fresh buffer of `bytes` in one call (transparent huge pages where the
+/// system allows them on request) instead of a page fault per 4 KB at first write: for buffers
+/// of long records (tens of MB), where page faults are dear on virtual machines. Advisory: does
+/// nothing below 256 KB or where the kernel does not know the calls.
+void prefault_pages(void* data, std::size_t bytes);
+
 /// Reads a whole file into a string; throws InputError if it cannot be read.
 std::string read_file_text(const std::string& path);
 

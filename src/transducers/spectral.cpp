@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "waves/dispersion.hpp"
 
@@ -128,6 +129,9 @@ RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
   real_ = fftw_alloc_real(n);
   spec_ = fftw_alloc_complex(n / 2 + 1);
+  // A long record's transform buffers are MB: mapped at once, not a fault per page.
+  prefault_pages(real_, n * sizeof(double));
+  prefault_pages(spec_, (n / 2 + 1) * sizeof(fftw_complex));
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
   inverse_plan_ = fftw_plan_dft_c2r_1d(int(n), spec_, real_, FFTW_ESTIMATE);
 }
@@ -142,8 +146,10 @@ RealFft::~RealFft() {
 std::vector<cplx> RealFft::forward(const double* x) {
   std::copy(x, x + n_, real_);
   fftw_execute(forward_plan_);
-  std::vector<cplx> out(n_ / 2 + 1);
-  for (std::size_t m = 0; m < out.size(); ++m) out[m] = {spec_[m][0], spec_[m][1]};
+  std::vector<cplx> out;
+  out.reserve(n_ / 2 + 1);
+  prefault_pages(out.data(), out.capacity() * sizeof(cplx));
+  for (std::size_t m = 0; m <= n_ / 2; ++m) out.emplace_back(spec_[m][0], spec_[m][1]);
   return out;
 }
 
@@ -154,8 +160,10 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   spec_[0][1] = 0.0;                        // DC is real
   if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
   fftw_execute(inverse_plan_);              // c2r destroys its input: bins were copied
-  std::vector<double> out(real_, real_ + n_);
-  for (double& v : out) v /= double(n_);
+  std::vector<double> out;
+  out.reserve(n_);
+  prefault_pages(out.data(), n_ * sizeof(double));
+  for (std::size_t i = 0; i < n_; ++i) out.push_back(real_[i] / double(n_));
   return out;
 }
 
