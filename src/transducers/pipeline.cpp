@@ -5,6 +5,7 @@
 #include <complex>
 #include <sstream>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/gnuplot.hpp"
 #include "transducers/array_fit.hpp"
@@ -54,6 +55,16 @@ constexpr double kAliasBandFraction = 0.1;
 constexpr double kAliasPowerFraction = 0.01;
 // Decimation of records for the plot: at most this many points per channel.
 constexpr std::size_t kPlotPoints = 4000;
+
+// A copy of [first, last) in pages mapped at once (a window of a long record is MB).
+std::vector<double> copy_prefaulted(std::vector<double>::const_iterator first,
+                                    std::vector<double>::const_iterator last) {
+  std::vector<double> out;
+  out.reserve(std::size_t(last - first));
+  prefault_pages(out.data(), out.capacity() * sizeof(double));
+  out.assign(first, last);
+  return out;
+}
 
 std::string fmt(double v, int precision = 4) {
   std::ostringstream s;
@@ -451,8 +462,9 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   // The window's first fft_friendly_length samples: a fast FFT size, at most a few
   // samples shorter (statistics need no whole number of periods).
   const std::size_t stat_len = fft_friendly_length(window.end - window.begin);
-  std::vector<double> segment(rec.head_m[stat_c].begin() + long(window.begin),
-                              rec.head_m[stat_c].begin() + long(window.begin + stat_len));
+  std::vector<double> segment =
+      copy_prefaulted(rec.head_m[stat_c].begin() + long(window.begin),
+                      rec.head_m[stat_c].begin() + long(window.begin + stat_len));
   CutoffPolicy policy;
   policy.response_floor = options.response_floor;
   policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
@@ -484,8 +496,9 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
 
   // Aliasing hint: power near Nyquist in the loudest channel's window spectrum.
   {
-    std::vector<double> win(rec.head_m[loudest].begin() + long(window.begin),
-                            rec.head_m[loudest].begin() + long(window.end));
+    const std::vector<double> win =
+        copy_prefaulted(rec.head_m[loudest].begin() + long(window.begin),
+                        rec.head_m[loudest].begin() + long(window.end));
     std::size_t seg = 1;
     while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
     auto psd = welch_psd(win, rec.dt_s, seg);
