@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -43,6 +44,99 @@ std::string strip_quotes(std::string_view s) {
   return std::string(s);
 }
 
+// Powers of ten that are exact doubles: 5^22 < 2^53 < 5^23.
+constexpr double kExactPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr int kMaxExactPow10 = 22;
+// Integers up to 2^53 are exact doubles.
+constexpr std::uint64_t kMaxExactInteger = std::uint64_t(1) << 53;
+// 19 decimal digits always fit a uint64 (10^19 - 1 < 2^64).
+constexpr int kMaxFastDigits = 19;
+// Exponents of more digits than this are left to std::from_chars (the fast path needs 2).
+constexpr int kMaxFastExponentDigits = 4;
+
+bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+// Eight digits at p (at least eight bytes readable) as one number, read as a little-endian
+// word: false when a byte is not a digit. Bytes 0x30-0x39 are the ones whose high nibble is 3
+// before and after adding 6 (0x3a-0x3f become 0x40-0x45); then pairs, quads and the octet
+// are combined by multiplies that carry nothing across lanes (at most 99, 9999, 99999999).
+[[gnu::always_inline]] inline bool eight_digits(const char* p, std::uint64_t& value) {
+  if constexpr (std::endian::native != std::endian::little) return false;
+  constexpr std::uint64_t kHighNibbles = 0xF0F0F0F0F0F0F0F0, kZeros = 0x3030303030303030;
+  std::uint64_t v = 0;
+  std::memcpy(&v, p, sizeof v);
+  if ((v & kHighNibbles) != kZeros || ((v + 0x0606060606060606) & kHighNibbles) != kZeros)
+    return false;
+  v -= kZeros;
+  v = (v * 10 + (v >> 8)) & 0x00FF00FF00FF00FF;
+  v = (v * 100 + (v >> 16)) & 0x0000FFFF0000FFFF;
+  value = (v * 10000 + (v >> 32)) & 0xFFFFFFFF;
+  return true;
+}
+
+// Appends the digits at p to w (decimal); p moves past them. The first eight in one step when
+// they are eight (a record's fraction digits often are), the rest one by one.
+[[gnu::always_inline]] inline void read_digits(const char*& p, const char* last, std::uint64_t& w) {
+  std::uint64_t octet = 0;
+  if (last - p >= 8 && eight_digits(p, octet)) w = 100000000 * w + octet, p += 8;
+  while (p < last && is_digit(*p)) w = 10 * w + std::uint64_t(*p++ - '0');
+}
+
+// The fast path of parse_double: the end of the number (value set), or nullptr for text it
+// leaves to std::from_chars. Inlined into the row loop, where nearly every cell takes it.
+[[gnu::always_inline]] inline const char* fast_decimal(const char* first, const char* last,
+                                                       double& value) {
+  // [-]digits[.digits][(e|E)[+|-]digits]; anything else (".5", "1.", "nan", "inf", a missing
+  // exponent, too many digits) is std::from_chars's.
+  const char* p = first;
+  const bool negative = p < last && *p == '-';
+  if (negative) ++p;
+  std::uint64_t w = 0;
+  const char* const integer = p;
+  read_digits(p, last, w);
+  if (p == integer) return nullptr;
+  long digits = p - integer, fraction = 0;
+  if (p < last && *p == '.') {
+    const char* const after_point = ++p;
+    read_digits(p, last, w);
+    fraction = p - after_point;
+    if (fraction == 0) return nullptr;
+    digits += fraction;
+  }
+  int exponent = 0;
+  if (p < last && (*p == 'e' || *p == 'E')) {
+    const char* q = p + 1;
+    const bool negative_exponent = q < last && *q == '-';
+    if (q < last && (*q == '-' || *q == '+')) ++q;
+    const char* const exponent_digits = q;
+    while (q < last && is_digit(*q) && q - exponent_digits < kMaxFastExponentDigits)
+      exponent = 10 * exponent + (*q++ - '0');
+    if (q == exponent_digits || (q < last && is_digit(*q))) return nullptr;
+    if (negative_exponent) exponent = -exponent;
+    p = q;
+  }
+  const long power = exponent - fraction;
+  if (digits > kMaxFastDigits || w > kMaxExactInteger || power < -kMaxExactPow10 ||
+      power > kMaxExactPow10) {
+    return nullptr;
+  }
+  const double magnitude =
+      power < 0 ? double(w) / kExactPow10[-power] : double(w) * kExactPow10[power];
+  value = negative ? -magnitude : magnitude;
+  return p;
+}
+
+}  // namespace
+
+std::from_chars_result parse_double(const char* first, const char* last, double& value) {
+  if (const char* end = fast_decimal(first, last, value)) return {end, std::errc()};
+  return std::from_chars(first, last, value);
+}
+
+namespace {
+
 // Parses one numeric cell. Returns NaN for an allowed empty/nan cell.
 double parse_number(std::string_view cell, const CsvTable& table, const CsvOptions& options,
                     std::size_t line, std::size_t column) {
@@ -63,7 +157,7 @@ double parse_number(std::string_view cell, const CsvTable& table, const CsvOptio
   double value = 0.0;
   const char* first = cell.data();
   const char* last = cell.data() + cell.size();
-  auto [ptr, ec] = std::from_chars(first, last, value);
+  auto [ptr, ec] = parse_double(first, last, value);
   if (ec == std::errc::result_out_of_range) fail("number '", cell, "' is out of range");
   if (ec != std::errc() || ptr != last) {
     fail("'", cell, "' is not a number");
@@ -106,6 +200,33 @@ const std::vector<std::string>& CsvTable::text_column(std::string_view name) con
   auto c = find(name);
   if (!c) throw InputError(path, "column '" + std::string(name) + "'", "missing column");
   return text[*c];
+}
+
+namespace {
+
+// MADV_POPULATE_WRITE (Linux 5.14) where the C library's headers predate it.
+#ifdef MADV_POPULATE_WRITE
+constexpr int kMadvPopulateWrite = MADV_POPULATE_WRITE;
+#else
+constexpr int kMadvPopulateWrite = 23;
+#endif
+
+}  // namespace
+
+// Maps the pages of a fresh buffer in one call (transparent huge pages where the system
+// allows them on request) instead of one page fault per 4 KB as the parse first writes them:
+// a long record's columns are tens of MB, and page faults are dear on virtual machines.
+// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
+void prefault_pages(void* data, std::size_t bytes) {
+  constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
+  if (bytes < kMinBytes) return;
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
+  if (last <= first) return;
+  void* at = reinterpret_cast<void*>(first);
+  ::madvise(at, last - first, MADV_HUGEPAGE);
+  ::madvise(at, last - first, kMadvPopulateWrite);
 }
 
 std::string read_file_text(const std::string& path) {
@@ -184,13 +305,6 @@ std::string cell_count_error(std::size_t cells, std::size_t expected) {
 
 namespace {
 
-// MADV_POPULATE_WRITE (Linux 5.14) where the C library's headers predate it.
-#ifdef MADV_POPULATE_WRITE
-constexpr int kMadvPopulateWrite = MADV_POPULATE_WRITE;
-#else
-constexpr int kMadvPopulateWrite = 23;
-#endif
-
 // Records below this size are parsed by one thread: a thread's start costs more than it saves.
 constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
 // Number columns are reserved from the length of the first data line, plus a margin (numbers
@@ -203,22 +317,6 @@ struct RowLayout {
   std::size_t increasing = static_cast<std::size_t>(-1);
 };
 
-// Maps the pages of a fresh buffer in one call (transparent huge pages where the system
-// allows them on request) instead of one page fault per 4 KB as the parse first writes them:
-// a long record's columns are tens of MB, and page faults are dear on virtual machines.
-// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
-void prefault(void* data, std::size_t bytes) {
-  constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
-  if (bytes < kMinBytes) return;
-  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
-  const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
-  if (last <= first) return;
-  void* at = reinterpret_cast<void*>(first);
-  ::madvise(at, last - first, MADV_HUGEPAGE);
-  ::madvise(at, last - first, kMadvPopulateWrite);
-}
-
 void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
                   std::size_t first_line_bytes) {
   if (first_line_bytes <= 1) return;
@@ -228,7 +326,7 @@ void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
       table.text[c].reserve(rows);
     } else {
       table.numeric[c].reserve(rows);
-      prefault(table.numeric[c].data(), rows * sizeof(double));
+      prefault_pages(table.numeric[c].data(), rows * sizeof(double));
     }
   }
 }
@@ -273,14 +371,15 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
     for (std::size_t c = 0; c < ncol; ++c) {
       const bool last = c + 1 == ncol;
       if (!layout.is_text[c] && start < line.size()) {
-        // Fast path: a number that starts the cell and ends at its comma (or the line's end
-        // for the last cell) is the cell, untrimmed; anything else takes the strict path.
+        // Fast path: a short decimal (fast_decimal) that starts the cell and ends at its comma
+        // (or the line's end for the last cell) is the cell, untrimmed; anything else takes
+        // the strict path (from_chars for the other number forms).
         const char* first = line.data() + start;
         const char* const line_end = line.data() + line.size();
         if (*first != ' ' && *first != '\t' && *first != '+') {
           double value = 0.0;
-          const auto [ptr, ec] = std::from_chars(first, line_end, value);
-          if (ec == std::errc() && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
+          const char* const ptr = fast_decimal(first, line_end, value);
+          if (ptr != nullptr && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
               std::isfinite(value) &&
               (c != layout.increasing || increases(table.numeric[c], value))) {
             table.numeric[c].push_back(value);

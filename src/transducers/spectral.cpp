@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "waves/dispersion.hpp"
 
@@ -22,8 +23,6 @@ using cplx = std::complex<double>;
 // Coarse Welch segments: at most 2^14 samples (164 s at 100 Hz): enough resolution for a
 // starting guess that the refinement then takes far below one bin.
 constexpr std::size_t kMaxWelchSegment = 16384;
-// The refinement stops when the frequency moves by less than this, relative.
-constexpr double kFrequencyTolerance = 1e-12;
 // Demodulation passes: each one removes most of the block approximation error.
 constexpr int kMaxRefinePasses = 6;
 // The coarse (Welch) peak is within 1 % of f0: its bin is below 0.6 % for tank waves.
@@ -34,8 +33,21 @@ constexpr double kGridStepBins = 0.25;
 // Search half-width of the refinement, in bins of the analysis window.
 constexpr double kRefineHalfWidthBins = 1.5;
 
-// Maximises f on [lo, hi] with GSL Brent from a grid start; returns the arg max.
-double maximise(const std::function<double(double)>& f, double lo, double hi, int grid) {
+// The refinement's power near its peak is P0 (1 - (pi delta T)^2 / 3) for a window of T s,
+// and P carries a relative rounding of about 1e-14 (sums of a few thousand block terms): two
+// offsets closer than sqrt(3e-14) / pi ~ 6e-8 window bins cannot be told apart (passes after
+// the first do move f by +-6e-8 bins, at random). A pass moving f by less than
+// kResolvedBins is done: the next one would move it by rounding only (the first pass takes
+// the coarse error of a few bins to below 1e-7 bins).
+constexpr double kResolvedBins = 1e-6;
+// Brent's bracket narrower than this, in window bins, holds no better point (50 times below
+// the resolution above): iterating further only shrinks it about the same x.
+constexpr double kBracketBins = 1e-9;
+
+// Maximises f on [lo, hi] with GSL Brent from a grid start, to a bracket of `tolerance`
+// (absolute) or 1e-14 of x (relative); returns the arg max.
+double maximise(const std::function<double(double)>& f, double lo, double hi, int grid,
+                double tolerance) {
   double best_x = lo, best_f = -INFINITY;
   for (int i = 0; i <= grid; ++i) {
     const double x = lo + (hi - lo) * i / grid;
@@ -62,19 +74,64 @@ double maximise(const std::function<double(double)>& f, double lo, double hi, in
     x = gsl_min_fminimizer_x_minimum(s);
     a = gsl_min_fminimizer_x_lower(s);
     b = gsl_min_fminimizer_x_upper(s);
-    if (gsl_min_test_interval(a, b, 0.0, 1e-14) == GSL_SUCCESS) break;
+    if (gsl_min_test_interval(a, b, tolerance, 1e-14) == GSL_SUCCESS) break;
   }
   gsl_min_fminimizer_free(s);
   gsl_set_error_handler(old);
   return x;
 }
 
+// A grid offset turning the phase by less than this is added to first order: the dropped
+// second-order term, below 5e-17, is under the rounding of the values themselves.
+constexpr double kFirstOrderPhase = 1e-8;
+
+// Partial sums per lane of lane_dot: one chain of additions would wait on the adder's latency
+// at every sample; four independent ones keep it busy (and vectorise).
+constexpr std::size_t kDotLanes = 4;
+
+// sum_j u[j] v[j] in kDotLanes interleaved partial sums.
+double lane_dot(const double* u, const double* v, std::size_t n) {
+  double acc[kDotLanes] = {};
+  std::size_t j = 0;
+  for (; j + kDotLanes <= n; j += kDotLanes) {
+    for (std::size_t l = 0; l < kDotLanes; ++l) acc[l] += u[j + l] * v[j + l];
+  }
+  for (; j < n; ++j) acc[0] += u[j] * v[j];
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
 }  // namespace
+
+void unit_phasors(double omega, const double* time_s, std::size_t n, double dt_s, double* cosine,
+                  double* sine) {
+  const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
+  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
+    const std::size_t i1 = std::min(n, i0 + kPhasorReseed);
+    const double t0 = time_s[i0];
+    double c = std::cos(omega * t0), s = std::sin(omega * t0);  // on the grid t0 + (i - i0) dt
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double phase = omega * (time_s[i] - (t0 + double(i - i0) * dt_s));
+      if (std::abs(phase) < kFirstOrderPhase) {
+        cosine[i] = c - s * phase;
+        sine[i] = s + c * phase;
+      } else {
+        cosine[i] = std::cos(omega * time_s[i]);
+        sine[i] = std::sin(omega * time_s[i]);
+      }
+      const double cn = c * rc - s * rs;
+      s = s * rc + c * rs;
+      c = cn;
+    }
+  }
+}
 
 RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
   real_ = fftw_alloc_real(n);
   spec_ = fftw_alloc_complex(n / 2 + 1);
+  // A long record's transform buffers are MB: mapped at once, not a fault per page.
+  prefault_pages(real_, n * sizeof(double));
+  prefault_pages(spec_, (n / 2 + 1) * sizeof(fftw_complex));
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
   inverse_plan_ = fftw_plan_dft_c2r_1d(int(n), spec_, real_, FFTW_ESTIMATE);
 }
@@ -89,8 +146,10 @@ RealFft::~RealFft() {
 std::vector<cplx> RealFft::forward(const double* x) {
   std::copy(x, x + n_, real_);
   fftw_execute(forward_plan_);
-  std::vector<cplx> out(n_ / 2 + 1);
-  for (std::size_t m = 0; m < out.size(); ++m) out[m] = {spec_[m][0], spec_[m][1]};
+  std::vector<cplx> out;
+  out.reserve(n_ / 2 + 1);
+  prefault_pages(out.data(), out.capacity() * sizeof(cplx));
+  for (std::size_t m = 0; m <= n_ / 2; ++m) out.emplace_back(spec_[m][0], spec_[m][1]);
   return out;
 }
 
@@ -101,8 +160,10 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   spec_[0][1] = 0.0;                        // DC is real
   if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
   fftw_execute(inverse_plan_);              // c2r destroys its input: bins were copied
-  std::vector<double> out(real_, real_ + n_);
-  for (double& v : out) v /= double(n_);
+  std::vector<double> out;
+  out.reserve(n_);
+  prefault_pages(out.data(), n_ * sizeof(double));
+  for (std::size_t i = 0; i < n_; ++i) out.push_back(real_[i] / double(n_));
   return out;
 }
 
@@ -503,43 +564,32 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     // 2 pi delta / f, so block sums stand for the samples while delta << f.
     const std::size_t block = std::max<std::size_t>(1, std::size_t(std::lround(1.0 / (f * dt))));
     const std::size_t blocks = (n + block - 1) / block;
-    std::vector<double> centre(blocks, 0.0);
+    std::vector<double> lag(blocks, 0.0);  // block centre minus the first block's
     std::vector<double> zr(nch * blocks, 0.0), zi(nch * blocks, 0.0);  // block sums [c][b]
-    const double sr = std::cos(2.0 * kPi * f * dt), si = -std::sin(2.0 * kPi * f * dt);
+    std::vector<double> cosine(block), sine(block);
+    const double omega = 2.0 * kPi * f;
+    const double centre0 = 0.5 * (time_s[begin] + time_s[begin + std::min(n, block) - 1]);
     for (std::size_t b = 0; b < blocks; ++b) {
       const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      centre[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]);
-      // e^{-i omega t}: exact at the block start, then rotated sample by sample (one sincos
-      // a block, rounding reset before it can grow).
-      double pr = std::cos(2.0 * kPi * f * time_s[begin + i0]);
-      double pi = -std::sin(2.0 * kPi * f * time_s[begin + i0]);
-      for (std::size_t i = i0; i < i1; ++i) {
-        for (std::size_t c = 0; c < nch; ++c) {
-          const double x = channels[c][begin + i];
-          zr[c * blocks + b] += x * pr;
-          zi[c * blocks + b] += x * pi;
-        }
-        const double nr = pr * sr - pi * si;
-        pi = pr * si + pi * sr;
-        pr = nr;
+      lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
+      // x e^{-i omega t} summed over the block.
+      unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
+      for (std::size_t c = 0; c < nch; ++c) {
+        const double* x = channels[c].data() + begin + i0;
+        zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
+        zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
       }
     }
-    std::vector<double> tr(blocks), ti(blocks);
+    std::vector<double> tr(blocks), ts(blocks);
     auto power = [&](double delta) {
-      for (std::size_t b = 0; b < blocks; ++b) {  // shared by all channels
-        const double ph = 2.0 * kPi * delta * (centre[b] - centre[0]);
-        tr[b] = std::cos(ph);
-        ti[b] = -std::sin(ph);
-      }
+      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels.
+      unit_phasors(2.0 * kPi * delta, lag.data(), blocks, double(block) * dt, tr.data(), ts.data());
       double p = 0.0;
       for (std::size_t c = 0; c < nch; ++c) {
         const double* ar = &zr[c * blocks];
         const double* ai = &zi[c * blocks];
-        double re = 0.0, im = 0.0;
-        for (std::size_t b = 0; b < blocks; ++b) {
-          re += ar[b] * tr[b] - ai[b] * ti[b];
-          im += ar[b] * ti[b] + ai[b] * tr[b];
-        }
+        const double re = lane_dot(ar, tr.data(), blocks) + lane_dot(ai, ts.data(), blocks);
+        const double im = lane_dot(ai, tr.data(), blocks) - lane_dot(ar, ts.data(), blocks);
         p += re * re + im * im;
       }
       return p;
@@ -550,9 +600,9 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     const double half = pass == 0 ? std::max(kRefineHalfWidthBins * bin, kCoarseRelativeError * f)
                                   : kRefineHalfWidthBins * bin;
     const int grid = std::max(30, int(std::ceil(2.0 * half / (kGridStepBins * bin))));
-    const double delta = maximise(power, -half, half, grid);
+    const double delta = maximise(power, -half, half, grid, kBracketBins * bin);
     f += delta;
-    if (std::abs(delta) < kFrequencyTolerance * f) break;
+    if (std::abs(delta) < kResolvedBins * bin) break;
   }
   require_finite(f, "refined frequency");
   return f;
@@ -567,31 +617,48 @@ std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
   const double t_mid = 0.5 * (time_s[begin] + time_s[end - 1]);
   const double half = std::max(1e-30, 0.5 * (time_s[end - 1] - time_s[begin]));
   const double omega = 2.0 * kPi * frequency_hz;
+  const double dt = (time_s[end - 1] - time_s[begin]) / double(std::max<std::size_t>(1, n - 1));
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(columns, columns);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(columns, Eigen::Index(nch));
   std::vector<double> xx(nch, 0.0), xs(nch, 0.0);
-  std::vector<double> row(std::size_t(columns), 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = time_s[begin + i];
-    row[0] = 1.0;
-    row[1] = (t - t_mid) / half;
-    const double c1 = std::cos(omega * t), s1 = std::sin(omega * t);
-    double c = c1, s = s1;
-    for (int m = 0; m < harmonics; ++m) {
-      row[std::size_t(2 + 2 * m)] = c;
-      row[std::size_t(3 + 2 * m)] = s;
-      const double cn = c * c1 - s * s1;  // angle addition: cos((m+1) w t), sin((m+1) w t)
-      s = s * c1 + c * s1;
-      c = cn;
+  // The design matrix a chunk at a time, column by column ([a * kPhasorReseed + j]: 1, the
+  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk.
+  const std::size_t cols = std::size_t(columns);
+  std::vector<double> design(cols * kPhasorReseed);
+  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
+    const std::size_t len = std::min(kPhasorReseed, n - i0);
+    const double* t = time_s.data() + begin + i0;
+    double* const one = design.data();
+    double* const tau = one + kPhasorReseed;
+    for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
+    double* const c1 = tau + kPhasorReseed;
+    double* const s1 = c1 + kPhasorReseed;
+    unit_phasors(omega, t, len, dt, c1, s1);
+    for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
+      const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
+      const double* s = c + kPhasorReseed;
+      double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
+      double* sn = cn + kPhasorReseed;
+      for (std::size_t j = 0; j < len; ++j) {
+        cn[j] = c[j] * c1[j] - s[j] * s1[j];
+        sn[j] = s[j] * c1[j] + c[j] * s1[j];
+      }
     }
-    for (int a = 0; a < columns; ++a) {
-      for (int b = a; b < columns; ++b) normal(a, b) += row[std::size_t(a)] * row[std::size_t(b)];
+    for (std::size_t a = 0; a < cols; ++a) {
+      const double* u = design.data() + a * kPhasorReseed;
+      for (std::size_t b = a; b < cols; ++b) {
+        normal(Eigen::Index(a), Eigen::Index(b)) +=
+            lane_dot(u, design.data() + b * kPhasorReseed, len);
+      }
     }
     for (std::size_t ch = 0; ch < nch; ++ch) {
-      const double v = channels[ch][begin + i];
-      for (int a = 0; a < columns; ++a) rhs(a, Eigen::Index(ch)) += row[std::size_t(a)] * v;
-      xx[ch] += v * v;
-      xs[ch] += v;
+      const double* x = channels[ch].data() + begin + i0;
+      for (std::size_t a = 0; a < cols; ++a) {
+        rhs(Eigen::Index(a), Eigen::Index(ch)) +=
+            lane_dot(design.data() + a * kPhasorReseed, x, len);
+      }
+      xx[ch] += lane_dot(x, x, len);
+      xs[ch] += lane_dot(one, x, len);
     }
   }
   for (int a = 0; a < columns; ++a) {
