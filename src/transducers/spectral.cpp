@@ -133,12 +133,11 @@ RealFft::RealFft(std::size_t n) : n_(n) {
   prefault_pages(real_, n * sizeof(double));
   prefault_pages(spec_, (n / 2 + 1) * sizeof(fftw_complex));
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
-  inverse_plan_ = fftw_plan_dft_c2r_1d(int(n), spec_, real_, FFTW_ESTIMATE);
 }
 
 RealFft::~RealFft() {
   fftw_destroy_plan(forward_plan_);
-  fftw_destroy_plan(inverse_plan_);
+  if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
   fftw_free(real_);
   fftw_free(spec_);
 }
@@ -159,7 +158,10 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
     spec_[m][0] = bins[m].real(), spec_[m][1] = bins[m].imag();
   spec_[0][1] = 0.0;                        // DC is real
   if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
-  fftw_execute(inverse_plan_);              // c2r destroys its input: bins were copied
+  // Planned on first use: most transforms of a size are forward only (planning costs as much
+  // as several transforms of a long record).
+  if (!inverse_plan_) inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
+  fftw_execute(inverse_plan_);  // c2r destroys its input: bins were copied
   std::vector<double> out;
   out.reserve(n_);
   prefault_pages(out.data(), n_ * sizeof(double));

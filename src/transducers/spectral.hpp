@@ -15,8 +15,9 @@ namespace wavetank::transducers {
 /// Read-only views of channel records (no copies of long records).
 using ChannelViews = std::vector<std::span<const double>>;
 
-/// A real-to-complex FFT of one size: the FFTW plans are made once, in the constructor
-/// (FFTW_ESTIMATE: no timing runs), and reused for every transform of that size.
+/// A real-to-complex FFT of one size: the FFTW plans are made once (FFTW_ESTIMATE: no timing
+/// runs; the forward plan in the constructor, the inverse on the first inverse()) and reused
+/// for every transform of that size. Not thread-safe (FFTW's planner is not).
 class RealFft {
  public:
   explicit RealFft(std::size_t n);
@@ -36,7 +37,7 @@ class RealFft {
   double* real_;
   fftw_complex* spec_;
   fftw_plan forward_plan_;
-  fftw_plan inverse_plan_;
+  fftw_plan inverse_plan_ = nullptr;
 };
 
 /// The largest n' <= n whose prime factors are all 2, 3, 5 or 7 (FFTW is fastest there;
