@@ -10,11 +10,8 @@ BroadPhase::BroadPhase(double reach, double skin, double width, bool periodic)
 
 bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
   if (x.size() != reference_.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    Eigen::Vector3d d = x[i] - reference_[i];
-    if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
-    if (d.squaredNorm() > limit2) return true;
+    if (moved_beyond_skin(i, x[i])) return true;
   }
   return false;
 }

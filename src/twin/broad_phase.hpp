@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,15 @@ class BroadPhase {
 
   /// True when the list must be rebuilt for the positions `x`.
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
+  /// True when floe i, now at `x`, has moved more than half the skin since the last rebuild
+  /// (i < listed_floes()); needs_rebuild is this over all floes plus a change of floe count.
+  bool moved_beyond_skin(std::size_t i, const Eigen::Vector3d& x) const {
+    Eigen::Vector3d d = x - reference_[i];
+    if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
+    return d.squaredNorm() > 0.25 * skin_ * skin_;
+  }
+  /// Floes in the last rebuild.
+  std::size_t listed_floes() const { return reference_.size(); }
   /// Rebuilds the pair list (keeping the history of pairs still listed).
   void rebuild(const std::vector<Eigen::Vector3d>& x);
 

@@ -27,6 +27,10 @@ constexpr double kWallSlipSpeedM = 1e-4;
 // Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
 // saves, and on a shared 2-core machine idle spinning threads slow everyone down.
 constexpr long kMinParallelItems = 1000;
+// Floes per chunk of the dynamic schedule of the per-floe force loop: a floe's cost varies
+// (wet or dry, with or without drag, contacts, walls) and the cover is placed layer by layer, so
+// a static split by index gives one thread most of the wet bottom layer; 64 floes are ~0.15 ms.
+constexpr long kFloeChunk = 64;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 
@@ -193,9 +197,8 @@ Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& d
   return x + s1 * r.col(0) + s2 * r.col(1);
 }
 
-void Simulation::contact_pass() {
-  const std::size_t n = floes_.size();
-  if (broad_.needs_rebuild(floes_.x)) {
+void Simulation::contact_pass(bool rebuild) {
+  if (rebuild) {
     broad_.rebuild(floes_.x);
     const std::size_t np = broad_.pairs().size();
     pair_force_.assign(np, Eigen::Vector3d::Zero());
@@ -252,52 +255,51 @@ void Simulation::contact_pass() {
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
-  const auto& offsets = broad_.offsets();
-  const auto& members = broad_.members();
-  const long nl = static_cast<long>(n);
-#pragma omp parallel for schedule(static) if (nl > kMinParallelItems)
-  for (long k = 0; k < nl; ++k) {
-    unsigned char below = 0, touching = 0;
-    for (std::uint32_t s = offsets[k]; s < offsets[k + 1]; ++s) {
-      const std::uint32_t p = members[s];
-      if (!pair_active_[p]) continue;
-      touching = 1;
-      if (pairs[p].i == static_cast<std::uint32_t>(k)) {
-        floes_.f[k] -= pair_force_[p];
-        floes_.tau[k] += pair_torque_i_[p];
-        below |= pair_below_[p] == 2;
-      } else {
-        floes_.f[k] += pair_force_[p];
-        floes_.tau[k] += pair_torque_j_[p];
-        below |= pair_below_[p] == 1;
-      }
-    }
-    floes_.has_floe_below[k] = below;
-    floes_.in_contact[k] = touching;
-  }
 }
 
-void Simulation::hydro_pass() {
+template <bool kKick, bool kAddedMass>
+long Simulation::floe_pass() {
+  const long n = static_cast<long>(floes_.size());
+  const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
+  // Hydrodynamics.
   const HydroSpec& h = scene_.hydro;
   const bool added = added_mass_.any();
-  if (!h.buoyancy && !h.froude_krylov && !drag_.any() && !added) return;
-  const long n = static_cast<long>(floes_.size());
+  const bool hydro = h.buoyancy || h.froude_krylov || drag_.any() || added;
   const double rho = h.water_density_kg_m3, g = scene_.run.gravity_m_per_s2;
   const double m = derived_.mass.mass_kg;
   const bool drag = drag_.any();
   const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
-  long dry = 0;
   const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
-#pragma omp parallel for schedule(static) reduction(+ : dry) if (n > kMinParallelItems)
-  for (long i = 0; i < n; ++i) {
-    if (floes_.fixed[i]) continue;
+  // Contacts: the pair forces of the pair pass, gathered per floe in pair order (CSR lists).
+  const auto& pairs = broad_.pairs();
+  const auto& offsets = broad_.offsets();
+  const auto& members = broad_.members();
+  // Walls.
+  const DomainSpec& dom = scene_.domain;
+  const double r = shape_.margin_m;
+  const double k = normal_.stiffness_n_per_m;
+  const double c = 2.0 * normal_.damping_ratio * std::sqrt(k * derived_.mass.mass_kg);
+  const double mu = dom.wall_friction;
+  const bool walls = dom.sides == SideBoundary::kWalls;
+  struct Plane {
+    Eigen::Vector3d outward;  // direction out of the domain
+    double position;          // plane: outward . x = position
+  };
+  Plane planes[4] = {{Eigen::Vector3d::UnitX(), dom.barrier_x_m},
+                     {-Eigen::Vector3d::UnitX(), -dom.x_min_m},
+                     {Eigen::Vector3d::UnitY(), dom.width_m},
+                     {-Eigen::Vector3d::UnitY(), 0.0}};
+  const int count = walls ? 4 : 2;
+  const double dt = derived_.dt_s;
+  // Dry (and fixed) floes keep the dry mass; the hydro part sets the wet ones' effective mass.
+  if (added) inv_m_.resize(floes_.size());
+
+  // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
+  auto hydro_floe = [&](long i) {
     const Pose p = pose(i);
     const WetState wet = wet_state(shape_, columns_, p, wave_, t_, extent);
-    if (wet.volume_m3 <= 0.0) {  // out of the water: no buoyancy, no drag
-      ++dry;
-      continue;
-    }
+    if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
       if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
@@ -321,30 +323,30 @@ void Simulation::hydro_pass() {
       floes_.f[i] += d.force;
       floes_.tau[i] += d.torque;
     }
-  }
-  stats_.dry_floes = dry;
-}
-
-void Simulation::wall_pass() {
-  const DomainSpec& dom = scene_.domain;
-  const long n = static_cast<long>(floes_.size());
-  const double r = shape_.margin_m;
-  const double k = normal_.stiffness_n_per_m;
-  const double c = 2.0 * normal_.damping_ratio * std::sqrt(k * derived_.mass.mass_kg);
-  const double mu = dom.wall_friction;
-  const bool walls = dom.sides == SideBoundary::kWalls;
-  struct Plane {
-    Eigen::Vector3d outward;  // direction out of the domain
-    double position;          // plane: outward . x = position
+    return true;
   };
-  Plane planes[4] = {{Eigen::Vector3d::UnitX(), dom.barrier_x_m},
-                     {-Eigen::Vector3d::UnitX(), -dom.x_min_m},
-                     {Eigen::Vector3d::UnitY(), dom.width_m},
-                     {-Eigen::Vector3d::UnitY(), 0.0}};
-  const int count = walls ? 4 : 2;
-#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
-  for (long i = 0; i < n; ++i) {
-    if (floes_.fixed[i]) continue;
+  // The forces of floe i's touching pairs, and its stacking and contact flags.
+  auto gather_floe = [&](long i) {
+    unsigned char below = 0, touching = 0;
+    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
+      const std::uint32_t p = members[s];
+      if (!pair_active_[p]) continue;
+      touching = 1;
+      if (pairs[p].i == static_cast<std::uint32_t>(i)) {
+        floes_.f[i] -= pair_force_[p];
+        floes_.tau[i] += pair_torque_i_[p];
+        below |= pair_below_[p] == 2;
+      } else {
+        floes_.f[i] += pair_force_[p];
+        floes_.tau[i] += pair_torque_j_[p];
+        below |= pair_below_[p] == 1;
+      }
+    }
+    floes_.has_floe_below[i] = below;
+    floes_.in_contact[i] = touching;
+  };
+  // The end walls (and the side walls) on free floe i.
+  auto wall_floe = [&](long i) {
     for (int w = 0; w < count; ++w) {
       const Plane& pl = planes[w];
       const Eigen::Vector3d s = core_support(i, pl.outward);
@@ -364,21 +366,35 @@ void Simulation::wall_pass() {
       floes_.f[i] += force;
       floes_.tau[i] += (point - floes_.x[i]).cross(force);
     }
+  };
+
+  long dry = 0;
+  long first_bad = n;
+#pragma omp parallel for schedule(dynamic, kFloeChunk) reduction(+ : dry) reduction(min : first_bad) if (n > kMinParallelItems)
+  for (long i = 0; i < n; ++i) {
+    const bool fixed = floes_.fixed[i] != 0;
+    floes_.f[i] = Eigen::Vector3d(0, 0, fixed ? 0.0 : -weight);
+    floes_.tau[i].setZero();
+    if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
+    // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
+    if (hydro && !fixed && !hydro_floe(i)) ++dry;
+    gather_floe(i);
+    if (!fixed) wall_floe(i);
+    if constexpr (kKick) {
+      if (!fixed) {
+        floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
+        floes_.l[i] = tau_prev_[i] + 0.5 * dt * floes_.tau[i];
+      }
+      if (!state_ok(i)) first_bad = std::min(first_bad, i);
+    }
   }
+  if (hydro) stats_.dry_floes = dry;
+  return first_bad;
 }
 
 void Simulation::compute_forces() {
-  const long n = static_cast<long>(floes_.size());
-  const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
-  for (long i = 0; i < n; ++i) {
-    floes_.f[i] = Eigen::Vector3d(0, 0, floes_.fixed[i] ? 0.0 : -weight);
-    floes_.tau[i].setZero();
-  }
-  // Dry (and fixed) floes keep the dry mass; the hydro pass sets the wet ones' effective mass.
-  if (added_mass_.any()) inv_m_.assign(floes_.size(), Eigen::Vector3d::Constant(inv_mass_));
-  hydro_pass();
-  contact_pass();
-  wall_pass();
+  contact_pass(broad_.needs_rebuild(floes_.x));
+  floe_pass<false, false>();
 }
 
 void Simulation::update_added_mass() {
@@ -401,69 +417,72 @@ void Simulation::step() {
 }
 
 template <bool kAddedMass>
-void Simulation::step_with() {
-  const double dt = derived_.dt_s;
+Eigen::Vector3d Simulation::half_kick(long i, double dt) const {
   // dt/2 x the acceleration of floe i: force over the dry mass, or with added mass over the
   // effective mass per direction evaluated with the force (one state: Verlet stays order 2).
-  auto half_kick = [&](long i) -> Eigen::Vector3d {
-    if constexpr (kAddedMass) {
-      return 0.5 * dt * floes_.f[i].cwiseProduct(inv_m_[i]);
-    } else {
-      return 0.5 * dt * inv_mass_ * floes_.f[i];
-    }
-  };
+  if constexpr (kAddedMass) {
+    return 0.5 * dt * floes_.f[i].cwiseProduct(inv_m_[i]);
+  } else {
+    return 0.5 * dt * inv_mass_ * floes_.f[i];
+  }
+}
+
+template <bool kAddedMass>
+void Simulation::step_with() {
+  const double dt = derived_.dt_s;
   const long n = static_cast<long>(floes_.size());
-  // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
+  // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces;
+  // the same pass tells whether a floe has moved far enough for a new neighbour list.
   std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
   std::vector<Eigen::Vector3d>& lh = tau_prev_;
-#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
+  const bool same_floes = broad_.listed_floes() == floes_.size();
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) {
       vh[i].setZero();
       lh[i].setZero();
-      continue;
+    } else {
+      vh[i] = floes_.v[i] + half_kick<kAddedMass>(i, dt);
+      lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
+      const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+      floes_.x[i] += dt * vh[i];
+      floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
+      floes_.v[i] = vh[i] + half_kick<kAddedMass>(i, dt);
+      floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
+      if (scene_.domain.sides == SideBoundary::kPeriodic) {
+        const double w = scene_.domain.width_m;
+        floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
+      }
     }
-    vh[i] = floes_.v[i] + half_kick(i);
-    lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
-    const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
-    floes_.x[i] += dt * vh[i];
-    floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
-    floes_.v[i] = vh[i] + half_kick(i);
-    floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
-    if (scene_.domain.sides == SideBoundary::kPeriodic) {
-      const double w = scene_.domain.width_m;
-      floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
-    }
+    moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
   }
   t_ += dt;
-  compute_forces();
-#pragma omp parallel for schedule(static) if (n > kMinParallelItems)
-  for (long i = 0; i < n; ++i) {
-    if (floes_.fixed[i]) continue;
-    floes_.v[i] = vh[i] + half_kick(i);
-    floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
-  }
+  contact_pass(!same_floes || moved);
+  // Forces, the second half kick and the state check in one pass over the floes.
+  const long first_bad = floe_pass<true, kAddedMass>();
   ++steps_;
-  check_state();
+  if (first_bad < n) throw_bad_state(first_bad);
 }
 
-void Simulation::check_state() const {
-  const std::size_t n = floes_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double speed = floes_.v[i].norm();
-    const bool bad = !std::isfinite(speed) || !floes_.x[i].allFinite();
-    if (!bad && speed <= runaway_speed_) continue;
-    std::ostringstream state;
-    state << "floe " << i << " at t = " << t_ << " s (step " << steps_ << "), x = ("
-          << floes_.x[i].x() << ", " << floes_.x[i].y() << ", " << floes_.x[i].z() << ") m, speed "
-          << speed << " m/s, dt " << derived_.dt_s << " s, "
-          << (floes_.in_contact[i] ? "in contact" : "not in contact");
-    const std::string cause = bad ? "non-finite floe state" : "runaway speed (energy blow-up)";
-    const std::string likely =
-        floes_.in_contact[i] ? ": contact forces; the time step is too large for the stiffness"
-                             : ": hydrodynamic forces";
-    throw NumericalError(cause + likely, state.str());
-  }
+bool Simulation::state_ok(long i) const {
+  const double speed = floes_.v[i].norm();
+  return std::isfinite(speed) && floes_.x[i].allFinite() && speed <= runaway_speed_;
+}
+
+void Simulation::throw_bad_state(long i) const {
+  const double speed = floes_.v[i].norm();
+  const bool bad = !std::isfinite(speed) || !floes_.x[i].allFinite();
+  std::ostringstream state;
+  state << "floe " << i << " at t = " << t_ << " s (step " << steps_ << "), x = ("
+        << floes_.x[i].x() << ", " << floes_.x[i].y() << ", " << floes_.x[i].z() << ") m, speed "
+        << speed << " m/s, dt " << derived_.dt_s << " s, "
+        << (floes_.in_contact[i] ? "in contact" : "not in contact");
+  const std::string cause = bad ? "non-finite floe state" : "runaway speed (energy blow-up)";
+  const std::string likely = floes_.in_contact[i]
+                                 ? ": contact forces; the time step is too large for the stiffness"
+                                 : ": hydrodynamic forces";
+  throw NumericalError(cause + likely, state.str());
 }
 
 double Simulation::kinetic_energy_j() const {

@@ -104,10 +104,19 @@ class Simulation {
   void deserialize(const std::string& bytes);
 
  private:
-  void contact_pass();
-  void hydro_pass();
-  void wall_pass();
-  void check_state() const;
+  // The neighbour list (rebuilt first when `rebuild`) and the force of every touching pair.
+  void contact_pass(bool rebuild);
+  // One loop over the floes, each floe's forces summed in this order: weight, hydrodynamics,
+  // its pairs' forces (pair order), walls; with kKick then the second half kick and the state
+  // check. Returns the lowest index of a floe in a bad state (non-finite or runaway), else the
+  // floe count.
+  template <bool kKick, bool kAddedMass>
+  long floe_pass();
+  // dt/2 x the acceleration of floe i (with added mass: over its effective mass).
+  template <bool kAddedMass>
+  Eigen::Vector3d half_kick(long i, double dt_s) const;
+  bool state_ok(long i) const;
+  [[noreturn]] void throw_bad_state(long i) const;
   // The step with or without added mass (the per-floe effective mass; the flag is hoisted).
   template <bool kAddedMass>
   void step_with();

@@ -3,6 +3,7 @@
 // do not depend on floe order or thread count; checkpoint + resume continues bitwise.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstdio>
@@ -69,6 +70,56 @@ TEST(Stability, CoincidentAndOverlappingSpawnsResolveGently) {
   // Overlap cap: the release energy is at most k (0.2 d)^2 per pair -> well under 1 m/s.
   EXPECT_LT(fastest, 1.0);
   EXPECT_LT(sim.last_stats().max_overlap_m, 0.05 * 0.006);  // separated into a resting pile
+}
+
+// The step's parallel loops (drift with the rebuild test, pair forces, the fused per-floe pass
+// with its dynamic schedule) run on one thread below 1000 floes: this scene has ~1100 in three
+// stacked layers between side walls, waves, bottom-layer drag and a feeder row, so every loop,
+// a rebuild on movement and one on a changed floe count take the parallel path.
+TEST(Stability, StepsAboveTheParallelThresholdAreBitwiseIndependentOfThreadCount) {
+  Scene s = small_tank();
+  s.domain.x_min_m = 0.0;
+  s.domain.barrier_x_m = 4.3;
+  s.domain.width_m = 0.3;
+  s.domain.sides = SideBoundary::kWalls;
+  s.wave.ramp_periods = 0.0;
+  s.floes.shape = ShapeKind::kDisc;
+  s.hydro.drag_on = DragOn::kBottomLayer;
+  s.supply.initial_x_from_m = 0.2;
+  s.supply.initial_x_to_m = 4.2;
+  s.supply.initial_layers = 3;
+  s.supply.feeder_x_m = 0.1;
+  constexpr int kSteps = 60;
+  auto run = [&](int threads, long& rebuilds, long& contacts, long& stacked) {
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(s);
+    sim.place_initial_cover();
+    sim.compute_forces();
+    for (int k = 0; k < kSteps; ++k) {
+      if (k == 0 || k == kSteps / 2) sim.feed();
+      sim.step();
+    }
+    omp_set_num_threads(previous);
+    rebuilds = sim.neighbour_rebuilds();
+    contacts = sim.last_stats().contacts;
+    stacked = 0;
+    for (unsigned char b : sim.floes().has_floe_below) stacked += b;
+    EXPECT_GT(sim.floes().size(), 1000u);
+    return sim.serialize();  // every floe's state and force, and the tangential history
+  };
+  long r1 = 0, c1 = 0, s1 = 0, r2 = 0, c2 = 0, s2 = 0;
+  const std::string one = run(1, r1, c1, s1);
+  const std::string two = run(2, r2, c2, s2);
+  EXPECT_TRUE(one == two) << "the 2-thread state differs from the 1-thread state";
+  EXPECT_EQ(r1, r2);
+  EXPECT_EQ(c1, c2);
+  // Not vacuous: the list was rebuilt during the steps (the first list, the feeder rows, the
+  // wave's motion: 4 here) and the stacked layers have settled onto each other (377 of the
+  // ~1100 floes rest on another and as many pairs touch).
+  EXPECT_GE(r1, 3);
+  EXPECT_GT(c1, 300);
+  EXPECT_GT(s1, 300);
 }
 
 TEST(Stability, IndependentOfThreadCountAndFloeOrder) {
