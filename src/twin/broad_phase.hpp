@@ -5,9 +5,12 @@
 // per-pair image shift. Pairs are sorted (i < j, then by j) so results do not depend on the
 // thread count, and the per-pair tangential history survives a rebuild.
 // A rebuild is linear in the floe count: floes are binned by a counting sort with their
-// positions copied in cell order (the neighbour scan reads memory in order whatever the floe
-// numbering), the pairs are bucketed by i with a second counting sort and sorted by j within
-// a bucket, and every work array is a member reused from one rebuild to the next.
+// positions copied in cell order (a neighbour cell's floes are read in order in memory), then
+// each floe i in index order collects its partners j > i from the 3 x 3 cells around it,
+// sorted by j: the list comes out sorted by (i, j) with no second sort. Above 1000 floes the
+// binning and the scan run on all threads, each over a contiguous range of floes, the ranges'
+// lists laid end to end (bitwise the same list at any thread count). Every work array is a
+// member reused from one rebuild to the next.
 
 #include <Eigen/Core>
 
@@ -63,7 +66,11 @@ class BroadPhase {
     std::uint32_t i, j;
     double shift_y_m;
   };
-  std::vector<Found> found_;
+  // The pairs (i, j > i) of floe i at xi, appended to `found` (grid of nx x ny cells).
+  void scan_floe(std::uint32_t i, const Eigen::Vector3d& xi, int nx, int ny, double cutoff2,
+                 std::vector<Found>& found) const;
+  std::vector<std::vector<Found>> chunks_;  // per thread: its range of floes' pairs
+  std::vector<std::size_t> chunk_start_;
   long rebuilds_ = 0;
 };
 

@@ -3,6 +3,7 @@
 // tangential history carried over a rebuild.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <random>
@@ -101,6 +102,52 @@ INSTANTIATE_TEST_SUITE_P(Strips, BroadPhaseVsBrute,
                          ::testing::Values(std::make_tuple(1.2, true), std::make_tuple(2.4, true),
                                            std::make_tuple(9.3, true), std::make_tuple(1.2, false),
                                            std::make_tuple(9.3, false)));
+
+// Above 1000 floes the rebuild bins and scans on all threads, each over a range of floes: the
+// list (pairs, shifts, history, CSR) must be the brute-force list and the same bit for bit on
+// one and two threads, also for a rebuild that carries history over.
+TEST(BroadPhase, ParallelRebuildIsExactAndIndependentOfThreadCount) {
+  const double width = 3.75, reach = 1.0, skin = 0.15;
+  auto x = random_strip(2400, 300.0, width, 13);  // ~2 floes per m^2, as the strips above
+  std::mt19937 rng(17);
+  std::normal_distribution<double> step(0.0, 0.2);
+  auto moved = x;
+  for (auto& p : moved) {
+    p += Eigen::Vector3d(step(rng), step(rng), 0.0);
+    p.y() -= width * std::floor(p.y() / width);
+  }
+  auto build = [&](int threads) {
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    BroadPhase broad(reach, skin, width, true);
+    broad.rebuild(x);
+    for (auto& e : broad.pairs()) e.spring = Eigen::Vector3d(e.i, e.j, 1.0);
+    broad.rebuild(moved);
+    omp_set_num_threads(previous);
+    return broad;
+  };
+  const BroadPhase one = build(1), two = build(2);
+  expect_matches_brute(one, moved, reach + skin, width, true);
+  ASSERT_EQ(one.pairs().size(), two.pairs().size());
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < one.pairs().size(); ++p) {
+    const PairEntry &a = one.pairs()[p], &b = two.pairs()[p];
+    ASSERT_TRUE(a.i == b.i && a.j == b.j && a.shift_y_m == b.shift_y_m && a.spring == b.spring)
+        << "pair " << p;
+    // A pair of the first list keeps its history; a new pair starts from none.
+    const bool was_listed = a.spring.z() == 1.0;
+    if (was_listed) {
+      ++kept;
+      EXPECT_EQ(a.spring, Eigen::Vector3d(a.i, a.j, 1.0));
+    } else {
+      EXPECT_EQ(a.spring, Eigen::Vector3d::Zero());
+    }
+  }
+  EXPECT_GT(kept, one.pairs().size() / 2);  // most pairs survive a 0.2 m shuffle
+  EXPECT_LT(kept, one.pairs().size());      // and some are new
+  EXPECT_EQ(one.offsets(), two.offsets());
+  EXPECT_EQ(one.members(), two.members());
+}
 
 TEST(BroadPhase, KeepsTheTangentialHistoryOfPairsStillListed) {
   const double width = 3.75;
