@@ -75,50 +75,78 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     cell_items_[slot] = static_cast<std::uint32_t>(i);
     cell_x_[slot] = x[i];
   }
-  // Floe by floe in index order, each thread a contiguous range of floes: the pairs (i, j > i)
-  // against the 3 x 3 cells around i's, each i's pairs sorted by j. The ranges' lists laid end
-  // to end are the list sorted by (i, j) whatever the thread count.
+  // Scan cell by cell against the 3 x 3 neighbourhood, each thread a contiguous range of home
+  // cells holding about n / threads floes; then order by (i, j): bucket by i (counting sort
+  // with per-thread counts, so each thread scatters its own finds) and sort each short bucket
+  // by j. The pairs are unique, so the list is the same whatever the thread count.
   const int most_threads = parallel ? omp_get_max_threads() : 1;
   if (chunks_.size() < static_cast<std::size_t>(most_threads)) chunks_.resize(most_threads);
-  chunk_start_.assign(most_threads + 1, 0);
+  thread_counts_.resize(static_cast<std::size_t>(most_threads) * n);
+  fill_.assign(n + 1, 0);
 #pragma omp parallel num_threads(most_threads) if (parallel)
   {
     const int threads = omp_get_num_threads();
     const int t = omp_get_thread_num();
+    auto home_begin = [&](int k) -> std::size_t {
+      if (k >= threads) return cells;
+      const std::uint32_t slot = static_cast<std::uint32_t>(n * k / threads);
+      return static_cast<std::size_t>(
+                 std::upper_bound(cell_start_.begin(), cell_start_.end(), slot) -
+                 cell_start_.begin()) -
+             1;
+    };
     std::vector<Found>& found = chunks_[t];
     found.clear();
-    const std::size_t begin = n * t / threads, end = n * (t + 1) / threads;
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t first = found.size();
-      scan_floe(static_cast<std::uint32_t>(i), x[i], nx, ny, cutoff2, found);
-      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end(),
-                [](const Found& a, const Found& b) { return a.j < b.j; });
+    for (std::size_t home = home_begin(t), end = home_begin(t + 1); home < end; ++home) {
+      scan_cell(static_cast<int>(home) / ny, static_cast<int>(home) % ny, nx, ny, cutoff2, found);
     }
-    chunk_start_[t + 1] = found.size();
+    std::uint32_t* counts = thread_counts_.data() + static_cast<std::size_t>(t) * n;
+    std::fill(counts, counts + n, 0u);
+    for (const Found& f : found) ++counts[f.i];
 #pragma omp barrier
 #pragma omp single
-    for (int c = 1; c <= threads; ++c) chunk_start_[c] += chunk_start_[c - 1];
-#pragma omp single
-    scratch_.resize(chunk_start_[threads]);
-    // Each range copied to its place (after the singles' barriers), with the tangential history
-    // of the pairs still listed (both lists sorted by (i, j)).
-    const std::size_t base = chunk_start_[t];
-    auto before = [](const PairEntry& e, const Found& f) {
-      return e.i < f.i || (e.i == f.i && e.j < f.j);
-    };
-    std::size_t k = found.empty()
-                        ? pairs_.size()
-                        : static_cast<std::size_t>(
-                              std::lower_bound(pairs_.begin(), pairs_.end(), found[0], before) -
-                              pairs_.begin());
-    for (std::size_t a = 0; a < found.size(); ++a) {
-      const Found& f = found[a];
-      PairEntry& e = scratch_[base + a];
+    {
+      // Bucket i starts at fill_[i]; thread t's finds of floe i follow thread t - 1's.
+      std::uint32_t run = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        fill_[i] = run;
+        for (int k = 0; k < threads; ++k) {
+          std::uint32_t& c = thread_counts_[static_cast<std::size_t>(k) * n + i];
+          const std::uint32_t here = c;
+          c = run;
+          run += here;
+        }
+      }
+      fill_[n] = run;
+      scratch_.resize(run);
+    }
+    for (const Found& f : found) {
+      PairEntry& e = scratch_[counts[f.i]++];
       e.i = f.i;
       e.j = f.j;
       e.shift_y_m = f.shift_y_m;
-      while (k < pairs_.size() && before(pairs_[k], f)) ++k;
-      if (k < pairs_.size() && pairs_[k].i == f.i && pairs_[k].j == f.j) {
+    }
+#pragma omp barrier
+    // Each thread a contiguous range of buckets: sort by j, then carry the tangential history
+    // of the pairs still listed over (both lists sorted by (i, j)).
+    const std::size_t i_begin = n * t / threads, i_end = n * (t + 1) / threads;
+    for (std::size_t i = i_begin; i < i_end; ++i) {
+      std::sort(scratch_.begin() + fill_[i], scratch_.begin() + fill_[i + 1],
+                [](const PairEntry& x, const PairEntry& y) { return x.j < y.j; });
+    }
+    auto before = [](const PairEntry& old, const PairEntry& e) {
+      return old.i < e.i || (old.i == e.i && old.j < e.j);
+    };
+    const std::size_t p_begin = fill_[i_begin], p_end = fill_[i_end];
+    std::size_t k = p_begin < p_end
+                        ? static_cast<std::size_t>(std::lower_bound(pairs_.begin(), pairs_.end(),
+                                                                    scratch_[p_begin], before) -
+                                                   pairs_.begin())
+                        : pairs_.size();
+    for (std::size_t q = p_begin; q < p_end; ++q) {
+      PairEntry& e = scratch_[q];
+      while (k < pairs_.size() && before(pairs_[k], e)) ++k;
+      if (k < pairs_.size() && pairs_[k].i == e.i && pairs_[k].j == e.j) {
         e.spring = pairs_[k].spring;
       } else {
         e.spring.setZero();
@@ -141,11 +169,14 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
 }
 
-void BroadPhase::scan_floe(std::uint32_t i, const Eigen::Vector3d& xi, int nx, int ny,
-                           double cutoff2, std::vector<Found>& found) const {
+void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
+                           std::vector<Found>& found) const {
+  const std::uint32_t home = static_cast<std::uint32_t>(cx * ny + cy);
+  if (cell_start_[home] == cell_start_[home + 1]) return;
   // Walls: cells beyond the ends are not neighbours; in y the grid wraps when periodic. With
   // fewer than three cells across, several offsets reach the same cell: visit each once.
-  const int cx = static_cast<int>(cell_of_[i]) / ny, cy = static_cast<int>(cell_of_[i]) % ny;
+  std::uint32_t near[9];
+  int near_count = 0;
   int seen[3] = {-1, -1, -1};
   int seen_count = 0;
   for (int dy = -1; dy <= 1; ++dy) {
@@ -161,8 +192,14 @@ void BroadPhase::scan_floe(std::uint32_t i, const Eigen::Vector3d& xi, int nx, i
     seen[seen_count++] = ky;
     for (int dx = -1; dx <= 1; ++dx) {
       const int kx = cx + dx;
-      if (kx < 0 || kx >= nx) continue;
-      const std::uint32_t cell = static_cast<std::uint32_t>(kx * ny + ky);
+      if (kx >= 0 && kx < nx) near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
+    }
+  }
+  for (std::uint32_t a = cell_start_[home]; a < cell_start_[home + 1]; ++a) {
+    const std::uint32_t i = cell_items_[a];
+    const Eigen::Vector3d xi = cell_x_[a];
+    for (int k = 0; k < near_count; ++k) {
+      const std::uint32_t cell = near[k];
       for (std::uint32_t b = cell_start_[cell]; b < cell_start_[cell + 1]; ++b) {
         const std::uint32_t j = cell_items_[b];
         if (j <= i) continue;

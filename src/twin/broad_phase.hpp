@@ -5,12 +5,12 @@
 // per-pair image shift. Pairs are sorted (i < j, then by j) so results do not depend on the
 // thread count, and the per-pair tangential history survives a rebuild.
 // A rebuild is linear in the floe count: floes are binned by a counting sort with their
-// positions copied in cell order (a neighbour cell's floes are read in order in memory), then
-// each floe i in index order collects its partners j > i from the 3 x 3 cells around it,
-// sorted by j: the list comes out sorted by (i, j) with no second sort. Above 1000 floes the
-// binning and the scan run on all threads, each over a contiguous range of floes, the ranges'
-// lists laid end to end (bitwise the same list at any thread count). Every work array is a
-// member reused from one rebuild to the next.
+// positions copied in cell order (the neighbour scan reads memory in order whatever the floe
+// numbering), the pairs are bucketed by i with a second counting sort and sorted by j within
+// a bucket, and every work array is a member reused from one rebuild to the next. Above 1000
+// floes binning, scan, bucketing and the history carry run on all threads (the scan over
+// ranges of home cells, the bucketing with per-thread counts): the same list bit for bit at
+// any thread count.
 
 #include <Eigen/Core>
 
@@ -66,11 +66,11 @@ class BroadPhase {
     std::uint32_t i, j;
     double shift_y_m;
   };
-  // The pairs (i, j > i) of floe i at xi, appended to `found` (grid of nx x ny cells).
-  void scan_floe(std::uint32_t i, const Eigen::Vector3d& xi, int nx, int ny, double cutoff2,
-                 std::vector<Found>& found) const;
-  std::vector<std::vector<Found>> chunks_;  // per thread: its range of floes' pairs
-  std::vector<std::size_t> chunk_start_;
+  // The pairs (i, j > i) of the floes i in home cell (cx, cy) against the 3 x 3 cells around
+  // it, appended to `found` in scan order (grid of nx x ny cells).
+  void scan_cell(int cx, int cy, int nx, int ny, double cutoff2, std::vector<Found>& found) const;
+  std::vector<std::vector<Found>> chunks_;    // per thread: the pairs of its home cells
+  std::vector<std::uint32_t> thread_counts_;  // per thread and floe: pairs found, then slots
   long rebuilds_ = 0;
 };
 
