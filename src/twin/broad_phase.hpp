@@ -7,10 +7,14 @@
 // A rebuild is linear in the floe count: floes are binned by a counting sort with their
 // positions copied in cell order (the neighbour scan reads memory in order whatever the floe
 // numbering), the pairs are bucketed by i with a second counting sort and sorted by j within
-// a bucket, and every work array is a member reused from one rebuild to the next.
+// a bucket, and every work array is a member reused from one rebuild to the next. Above 1000
+// floes binning, scan, bucketing and the history carry run on all threads (the scan over
+// ranges of home cells, the bucketing with per-thread counts): the same list bit for bit at
+// any thread count.
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +34,15 @@ class BroadPhase {
 
   /// True when the list must be rebuilt for the positions `x`.
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
+  /// True when floe i, now at `x`, has moved more than half the skin since the last rebuild
+  /// (i < listed_floes()); needs_rebuild is this over all floes plus a change of floe count.
+  bool moved_beyond_skin(std::size_t i, const Eigen::Vector3d& x) const {
+    Eigen::Vector3d d = x - reference_[i];
+    if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
+    return d.squaredNorm() > 0.25 * skin_ * skin_;
+  }
+  /// Floes in the last rebuild.
+  std::size_t listed_floes() const { return reference_.size(); }
   /// Rebuilds the pair list (keeping the history of pairs still listed).
   void rebuild(const std::vector<Eigen::Vector3d>& x);
 
@@ -53,7 +66,11 @@ class BroadPhase {
     std::uint32_t i, j;
     double shift_y_m;
   };
-  std::vector<Found> found_;
+  // The pairs (i, j > i) of the floes i in home cell (cx, cy) against the 3 x 3 cells around
+  // it, appended to `found` in scan order (grid of nx x ny cells).
+  void scan_cell(int cx, int cy, int nx, int ny, double cutoff2, std::vector<Found>& found) const;
+  std::vector<std::vector<Found>> chunks_;    // per thread: the pairs of its home cells
+  std::vector<std::uint32_t> thread_counts_;  // per thread and floe: pairs found, then slots
   long rebuilds_ = 0;
 };
 
