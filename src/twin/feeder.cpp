@@ -1,7 +1,11 @@
 #include "twin/feeder.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "twin/simulation.hpp"
@@ -15,9 +19,158 @@ constexpr int kSettlePeriods = 2;
 constexpr int kDriftPeriods = 20;
 // The lone floe's domain reaches this far either side of it: it never meets a wall.
 constexpr double kLoneDomainM = 1.0e4;
+// Fixed-point iterations for the mean position whose displaced position is given: the map
+// m -> X - xi(m) contracts by |d xi / dx| <= A k coth(kh) (0.24 at the steepest field wave), so
+// 12 iterations leave < 1e-7 of the step.
+constexpr int kMeanPositionIterations = 12;
+
+double wrap_phase(double phase) {
+  const double two_pi = 2.0 * waves::kPi;
+  const double w = phase - two_pi * std::floor(phase / two_pi);
+  return w < two_pi ? w : 0.0;
+}
 }  // namespace
 
-double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int periods) {
+void Simulation::add_fed_floe(double x_mean, double y) {
+  add_fed_floe(x_mean, y, wave_.stokes_drift_m_per_s());
+}
+
+void Simulation::add_fed_floe(double x_mean, double y, double drift) {
+  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
+  const double x = x_mean + wave_.surface_displacement_x_m(x_mean, t_);
+  const waves::Kinematics k = wave_.kinematics(x, 0.0, t_);
+  add_floe({x, y, z0 + k.eta_m}, {k.u_m_per_s + drift, 0.0, k.w_m_per_s},
+           Eigen::Quaterniond::Identity());
+}
+
+void Simulation::place_fed_row(double row_x, double drift) {
+  const SupplySpec& s = scene_.supply;
+  const double size = scene_.floes.size_m;
+  const double spacing = size / std::sqrt(s.feeder_concentration);
+  const double width = scene_.domain.width_m;
+  const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
+  const double dy = width / across;
+  std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
+  const bool orbit = s.feeder_follow == FeederFollow::kPile && !feed_clock_.orbit.empty();
+  for (int c = 0; c < across; ++c) {
+    const double x_mean = row_x + jitter(rng_) * (spacing - size);
+    const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
+    if (orbit) {
+      // The settled lone floe's state at this phase, about this guiding centre.
+      const LoneFloeState& o = orbit_state(x_mean);
+      add_floe({x_mean + o.dx_m, y, o.z_m}, o.v, o.q);
+      floes_.l.back() = o.l;
+    } else {
+      add_fed_floe(x_mean, y, drift);
+    }
+  }
+  ++feeder_rows_;
+}
+
+const LoneFloeState& Simulation::orbit_state(double x_mean) const {
+  const std::vector<LoneFloeState>& orbit = feed_clock_.orbit;
+  const double phase =
+      wrap_phase(derived_.wave_number_rad_per_m * x_mean - derived_.omega_rad_per_s * t_);
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < orbit.size(); ++i) {
+    const double d = std::fabs(orbit[i].phase_rad - phase);
+    const double circular = std::min(d, 2.0 * waves::kPi - d);
+    if (circular < best_d) {
+      best_d = circular;
+      best = i;
+    }
+  }
+  return orbit[best];
+}
+
+double Simulation::fed_position_x_m(double x_mean) const {
+  if (scene_.supply.feeder_follow == FeederFollow::kPile && !feed_clock_.orbit.empty())
+    return x_mean + orbit_state(x_mean).dx_m;
+  return x_mean + wave_.surface_displacement_x_m(x_mean, t_);
+}
+
+void Simulation::feed() {
+  const SupplySpec& s = scene_.supply;
+  if (!s.feeder) return;
+  if (s.feeder_follow == FeederFollow::kPile) {
+    feed_near();
+    return;
+  }
+  // The far feeder: a row on the line when every floe's mean position (displaced position
+  // minus the orbital excursion) lies at least one row spacing downwave of it.
+  const double spacing = scene_.floes.size_m / std::sqrt(s.feeder_concentration);
+  double upwave_most = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
+    upwave_most = std::min(upwave_most, mean_x);
+  }
+  if (upwave_most < feed_line_x_ + spacing) return;
+  place_fed_row(feed_line_x_, wave_.stokes_drift_m_per_s());
+}
+
+void Simulation::set_feed_clock(const NearFeederClock& clock) {
+  if (scene_.supply.feeder_follow != FeederFollow::kPile) return;
+  if (!(clock.drift_m_per_s > 0)) {
+    throw NumericalError("the near feeder's drift does not carry floes downwave",
+                         "V = " + std::to_string(clock.drift_m_per_s) + " m/s");
+  }
+  feed_clock_ = clock;
+}
+
+long Simulation::feeder_rows_due() const {
+  const SupplySpec& s = scene_.supply;
+  if (!s.feeder || s.feeder_follow != FeederFollow::kPile || !(feed_clock_.drift_m_per_s > 0))
+    return feeder_rows_;
+  // The far feeder's stream, row n at mean x = line0 + V (t - t0) - n spacing, has crossed the
+  // current line with every row whose position is at or downwave of it.
+  const double spacing = scene_.floes.size_m / std::sqrt(s.feeder_concentration);
+  const double line0 = scene_.domain.barrier_x_m - s.feeder_gap_m;
+  const double advance =
+      line0 - feed_line_x_ + feed_clock_.drift_m_per_s * (t_ - feed_clock_.start_s);
+  return advance < 0 ? 0 : static_cast<long>(std::floor(advance / spacing)) + 1;
+}
+
+void Simulation::feed_near() {
+  const SupplySpec& s = scene_.supply;
+  if (!(feed_clock_.drift_m_per_s > 0)) {
+    throw std::logic_error("Simulation::feed: the near feeder's clock is not set");
+  }
+  const long due = feeder_rows_due();
+  if (feeder_rows_ >= due) return;
+  const double size = scene_.floes.size_m;
+  const double spacing = size / std::sqrt(s.feeder_concentration);
+  const double v = feed_clock_.drift_m_per_s;
+  const double line0 = scene_.domain.barrier_x_m - s.feeder_gap_m;
+  // A row's floes lie within `reach` of its mean position (the jitter).
+  const double reach = s.position_jitter * (spacing - size);
+  double upwave_most = std::numeric_limits<double>::infinity();  // displaced positions
+  for (std::size_t i = 0; i < floes_.size(); ++i)
+    upwave_most = std::min(upwave_most, floes_.x[i].x());
+  const double patience_m = v * wave_.period_s();  // a row waits a wave period at its place
+  while (feeder_rows_ < due) {
+    // Its place in the stream (mean position). If a floe is in the way there (displaced
+    // positions less than a floe size apart: the rows close by ~A k spacing every period, so
+    // in a steep wave a row can meet the one ahead at the line), it waits; a row that has
+    // waited a wave period (the cover ahead is backed up to the line, not just closing) enters
+    // upwave of its place, touching the floe ahead, as long as that is not upwave of the line.
+    double row_x = line0 + v * (t_ - feed_clock_.start_s) - feeder_rows_ * spacing;
+    const double limit = upwave_most - size;
+    if (fed_position_x_m(row_x + reach) > limit) {
+      if (row_x - feed_line_x_ < patience_m) return;
+      double m = limit;
+      for (int it = 0; it < kMeanPositionIterations; ++it) m = limit - (fed_position_x_m(m) - m);
+      row_x = m - reach;
+    }
+    if (row_x < feed_line_x_) return;  // the line is occupied: the row waits (it stays due)
+    const std::size_t first = floes_.size();
+    place_fed_row(row_x, v);
+    for (std::size_t i = first; i < floes_.size(); ++i)
+      upwave_most = std::min(upwave_most, floes_.x[i].x());
+  }
+}
+
+LoneFloe lone_floe(const Scene& scene, int settle_periods, int periods) {
   Scene s = scene;
   const double line = scene.domain.barrier_x_m - scene.supply.feeder_gap_m;
   s.supply = SupplySpec{};
@@ -29,9 +182,9 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
   sim.start_clock(scene.wave.ramp_periods * period);
   sim.add_fed_floe(line, 0.5 * s.domain.width_m);
   sim.compute_forces();
+  const FloeArrays& f = sim.floes();
   auto mean_x = [&] {
-    const double x = sim.floes().x[0].x();
-    return x - sim.wave().surface_displacement_x_m(x, sim.time_s());
+    return f.x[0].x() - sim.wave().surface_displacement_x_m(f.x[0].x(), sim.time_s());
   };
   auto run_until = [&](double t) {
     while (sim.time_s() < t - 0.5 * dt) sim.step();
@@ -39,7 +192,40 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
   run_until(sim.time_s() + settle_periods * period);
   const double x1 = mean_x(), t1 = sim.time_s();
   run_until(t1 + periods * period);
-  return (mean_x() - x1) / (sim.time_s() - t1);
+  LoneFloe out;
+  out.drift_m_per_s = (mean_x() - x1) / (sim.time_s() - t1);
+  // The orbit: one encounter period, its guiding centre g = the cycle's mean x moving at V.
+  const double k = sim.derived().wave_number_rad_per_m, omega = sim.derived().omega_rad_per_s;
+  const double encounter = omega - k * out.drift_m_per_s;
+  if (!(out.drift_m_per_s > 0) || !(encounter > 0)) return out;
+  const long n = std::max(1L, std::lround(2.0 * waves::kPi / encounter / dt));
+  std::vector<double> t(n);
+  out.orbit.resize(n);
+  double x_sum = 0.0, t_sum = 0.0;
+  for (long i = 0; i < n; ++i) {
+    sim.step();
+    t[i] = sim.time_s();
+    LoneFloeState& o = out.orbit[i];
+    o.dx_m = f.x[0].x();  // made relative to g below
+    o.z_m = f.x[0].z();
+    o.v = f.v[0];
+    o.l = f.l[0];
+    o.q = f.q[0];
+    x_sum += o.dx_m;
+    t_sum += t[i];
+  }
+  const double x_bar = x_sum / n, t_bar = t_sum / n;
+  for (long i = 0; i < n; ++i) {
+    const double g = x_bar + out.drift_m_per_s * (t[i] - t_bar);
+    LoneFloeState& o = out.orbit[i];
+    o.dx_m -= g;
+    o.phase_rad = wrap_phase(k * g - omega * t[i]);
+  }
+  return out;
+}
+
+double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int periods) {
+  return lone_floe(scene, settle_periods, periods).drift_m_per_s;
 }
 
 NearFeederClock near_feeder_clock(const Scene& scene) {
@@ -49,7 +235,9 @@ NearFeederClock near_feeder_clock(const Scene& scene) {
   if (s.feeder_drift_m_per_s) {
     c.drift_m_per_s = *s.feeder_drift_m_per_s;
   } else {
-    c.drift_m_per_s = lone_floe_drift_m_per_s(scene, kSettlePeriods, kDriftPeriods);
+    LoneFloe lone = lone_floe(scene, kSettlePeriods, kDriftPeriods);
+    c.drift_m_per_s = lone.drift_m_per_s;
+    c.orbit = std::move(lone.orbit);
     c.drift_measured = true;
     if (!(c.drift_m_per_s > 0)) {
       std::ostringstream msg;

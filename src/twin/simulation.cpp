@@ -544,48 +544,6 @@ void Simulation::place_initial_cover() {
   }
 }
 
-void Simulation::add_fed_floe(double x_mean, double y) {
-  const double z0 = shape_.margin_m - derived_.equilibrium_draft_m;
-  const double x = x_mean + wave_.surface_displacement_x_m(x_mean, t_);
-  const waves::Kinematics k = wave_.kinematics(x, 0.0, t_);
-  add_floe({x, y, z0 + k.eta_m}, {k.u_m_per_s + wave_.stokes_drift_m_per_s(), 0.0, k.w_m_per_s},
-           Eigen::Quaterniond::Identity());
-}
-
-void Simulation::feed() {
-  const SupplySpec& s = scene_.supply;
-  if (!s.feeder) return;
-  const double size = scene_.floes.size_m;
-  const double spacing = size / std::sqrt(s.feeder_concentration);
-  // Room for a new row: every floe's mean position (displaced position minus the orbital
-  // excursion) lies at least one row spacing downwave of the feed line.
-  double upwave_most = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < floes_.size(); ++i) {
-    const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
-    upwave_most = std::min(upwave_most, mean_x);
-  }
-  if (upwave_most < feed_line_x_ + spacing) return;
-  const double width = scene_.domain.width_m;
-  const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
-  const double dy = width / across;
-  std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
-  // The fixed feeder puts its row on the line. The near feeder puts rows one spacing behind the
-  // last row (the stream the far feeder's cover would bring: C0 at the free-drift rate), filling
-  // the stretch the line jumped when the zone's front advanced.
-  const bool near = s.feeder_follow == FeederFollow::kPile;
-  const bool first = floes_.size() == 0;
-  double row_x = near && !first ? upwave_most - spacing : feed_line_x_;
-  do {
-    for (int c = 0; c < across; ++c) {
-      const double x_mean = row_x + jitter(rng_) * (spacing - size);
-      const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
-      add_fed_floe(x_mean, y);
-    }
-    ++feeder_rows_;
-    row_x -= spacing;
-  } while (near && row_x >= feed_line_x_);
-}
-
 std::string Simulation::serialize() const {
   std::ostringstream out(std::ios::binary);
   auto put = [&](const void* p, std::size_t bytes) {

@@ -17,6 +17,7 @@
 #include "twin/contact_friction.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/drag.hpp"
+#include "twin/feeder.hpp"
 #include "twin/integrator.hpp"
 #include "twin/scene.hpp"
 #include "twin/wave_field.hpp"
@@ -74,12 +75,26 @@ class Simulation {
   void compute_forces();
   /// One velocity-Verlet step of dt (derived().dt_s). Throws NumericalError on NaN/runaway.
   void step();
-  /// Places initial cover and runs the feeder check (called by simulate()).
+  /// Places initial cover (called by simulate()).
   void place_initial_cover();
+  /// The feeder check (src/twin/feeder.cpp; docs/twin.md). The far feeder (follow: none) puts a
+  /// row on its line whenever every floe's mean position is a row spacing downwave of it. The
+  /// near feeder (follow: pile) delivers the far feeder's settled stream: row n is due at
+  /// t0 + n spacing / V on the first line (earlier on a line that moved upwave) and enters at
+  /// its place in that stream, at the lone floe's drift V; a row that would overlap the
+  /// upwave-most floe moves upwave to touch it, and waits while that is upwave of the line.
+  /// Needs set_feed_clock() first.
   void feed();
+  /// The near feeder's schedule: t0 and V (near_feeder_clock); set before the first feed() and
+  /// again after a resume (it is the scene's, not in the checkpoint). No-op for a far feeder.
+  void set_feed_clock(const NearFeederClock& clock);
+  /// Near feeder: the rows of the stream due by now on the current line (fed + waiting).
+  long feeder_rows_due() const;
   /// A floe entering as the feeder places it: mean position x_mean (displaced by the orbital
-  /// excursion), at rest on the surface, orbital velocity plus the surface Stokes drift.
+  /// excursion), at rest on the surface, orbital velocity plus a drift (default the surface
+  /// Stokes drift, the far feeder's; the near feeder's is the lone floe's drift V).
   void add_fed_floe(double x_mean_m, double y_m);
+  void add_fed_floe(double x_mean_m, double y_m, double drift_m_per_s);
   /// The feed line now (supply.feeder.x_m, or with follow: pile the near feeder's line).
   double feed_line_x_m() const { return feed_line_x_; }
   /// follow: pile: the rafted zone's front is at x0; the line moves to x0 - gap if that is
@@ -108,6 +123,14 @@ class Simulation {
   void hydro_pass();
   void wall_pass();
   void check_state() const;
+  // One fed row at mean position row_x (floe x jittered about it), entering at `drift`.
+  void place_fed_row(double row_x_m, double drift_m_per_s);
+  // The near feeder's check (feed() with follow: pile).
+  void feed_near();
+  // Near feeder: the settled lone floe's state nearest the phase of mean position x_mean now.
+  const LoneFloeState& orbit_state(double x_mean_m) const;
+  // Where a fed floe with mean position x_mean enters (displaced position).
+  double fed_position_x_m(double x_mean_m) const;
   // The step with or without added mass (the per-floe effective mass; the flag is hoisted).
   template <bool kAddedMass>
   void step_with();
@@ -141,6 +164,7 @@ class Simulation {
   ColumnExtent column_extent_;
   bool skip_dry_ = true;
   long feeder_rows_ = 0;
+  NearFeederClock feed_clock_;  // the near feeder's schedule (drift 0: not set)
   StepStats stats_;
 };
 

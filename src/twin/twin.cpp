@@ -235,6 +235,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   Accumulators acc;
   // A near feeder starts the clock when the far feeder's cover would reach its line (0 else).
   const NearFeederClock clock = near_feeder_clock(scene);
+  sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's: not in the checkpoint)
   if (!options.resume_path.empty()) {
     read_checkpoint(options.resume_path, scene, sim, acc);  // forces restored, not recomputed
     // The near feeder's line is the running minimum of the fronts seen (minus the gap): replay.
@@ -426,6 +427,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       fj["drift_m_per_s"] = clock.drift_m_per_s;
       fj["drift_source"] = clock.drift_measured ? "lone_floe" : "scene";
       fj["clock_start_s"] = clock.start_s;
+      fj["rows_waiting"] = sim.feeder_rows_due() - sim.feeder_rows();  // due, the line occupied
     }
     out["feeder"] = fj;
   }

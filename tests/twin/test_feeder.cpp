@@ -20,22 +20,24 @@
 #include "twin/feeder.hpp"
 #include "twin/simulation.hpp"
 #include "twin/twin.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
 
 // A field-like stream: 1 m discs in a 40 m deep-water wave (H 3 m: surface Stokes drift
-// 0.44 m/s, a lone disc drifts at ~0.3 m/s), C0 = 0.64 so the row spacing 1.25 m divides the 2.5 m
-// width (2 floes a row, no rounding of the row). The barrier is far: within the run no floe reaches
-// it, so every floe is in the free stream and no zone forms (the line stays at barrier - gap).
-Scene stream_scene() {
+// 0.44 m/s, a lone disc drifts at 0.39 m/s), fed at C0 (default 0.64, the row spacing 1.25 m)
+// into a width of two row spacings (2 floes a row, no rounding of the row). The barrier is far:
+// within the run no floe reaches it, so every floe is in the free stream and no zone forms (the
+// line stays at barrier - gap).
+Scene stream_scene(double concentration = 0.64) {
   Scene s;
   s.name = "stream";
   s.source = "stream.scene.yaml";
   s.fidelity = Fidelity::kFull;
   s.domain.x_min_m = 0.0;
   s.domain.barrier_x_m = 400.0;
-  s.domain.width_m = 2.5;
+  s.domain.width_m = 2.0 / std::sqrt(concentration);
   s.domain.water_depth_m = std::numeric_limits<double>::infinity();
   s.wave.amplitude_m = 1.5;
   s.wave.frequency_hz =
@@ -45,7 +47,7 @@ Scene stream_scene() {
   s.floes.thickness_m = 0.167;
   s.floes.collision_time_s = 0.2;  // soft: a long step; the stream hardly touches
   s.supply.feeder = true;
-  s.supply.feeder_concentration = 0.64;
+  s.supply.feeder_concentration = concentration;
   s.supply.feeder_x_m = 1.0;
   s.supply.feeder_follow = FeederFollow::kPile;
   s.supply.feeder_gap_m = 300.0;
@@ -57,96 +59,208 @@ Scene stream_scene() {
   return s;
 }
 
-// The fed cover enters at C0: over a run the floes fed equal C0 V W / size^2 x time, with V
-// the speed of the cover at the line, measured from the floes' own motion (the mean-position
-// velocity, orbital excursion removed, of every floe within 5 rows of the line, averaged over
-// the run), not from the feeder's row count.
-// DISABLED (open, issue 7): green on the feeder branch (fed / requested 0.99), 0.95 after the
-// exact disc narrow phase was merged. "The cover speed" is not defined to 4 % here: freshly fed
-// floes start at the Stokes drift (0.44 m/s) and relax towards a lone floe's 0.3 m/s, so the
-// mean speed depends on how many rows are averaged (1 row: 0.327 m/s -> 1.07; 2 rows: 0.329 ->
-// 1.06; 5 rows: 0.368 -> 0.95, measured on main). Needs a definition of V that the feeder's
-// rule (a row whenever the newest row is one spacing past the line) and the theory share.
-TEST(NearFeeder, DISABLED_FluxIsTheRequestedConcentrationAtTheCoverSpeed) {
-  Scene s = stream_scene();
+// A stream run from the near feeder's clock start: `seconds` of feeding at C0, the feeder
+// checked `checks` times a wave period. With `window_from_s` > 0 it also counts, at every
+// check from then on, the floes whose (displaced) x lies within one wavelength downwave of
+// line + 2 m (a whole wavelength: the orbital bunching of the cover integrates out).
+struct Stream {
+  NearFeederClock clock;
+  long rows = 0;
+  double fed_s = 0.0;
+  double spacing_m = 0.0, width_m = 0.0;
+  double mean_window_floes = 0.0;
+};
+
+constexpr double kStreamWavelengthM = 40.0;
+
+Stream run_stream(double concentration, int checks, double seconds, double window_from_s = 0) {
+  Scene s = stream_scene(concentration);
   s.run.duration_s = 1e6;
+  Stream out;
+  out.clock = near_feeder_clock(s);
+  out.spacing_m = 1.0 / std::sqrt(concentration);
+  out.width_m = s.domain.width_m;
   Simulation sim(s);
+  sim.set_feed_clock(out.clock);
+  sim.start_clock(out.clock.start_s);
+  sim.compute_forces();
   const double period = sim.wave().period_s();
   const double dt = sim.derived().dt_s;
-  const long feed_every = std::lround(period / kFeedChecksPerPeriod / dt);
-  sim.start_clock(3 * period);
-  sim.compute_forces();
-  const double line = sim.feed_line_x_m(), spacing = 1.25;
-  auto mean_x = [&](std::size_t i) {
-    const double x = sim.floes().x[i].x();
-    return x - sim.wave().surface_displacement_x_m(x, sim.time_s());
-  };
-  std::vector<double> previous;
-  double speed_sum = 0.0, speed_time = 0.0;
-  auto run_for = [&](double seconds, bool measure) {
-    const double end = sim.time_s() + seconds;
-    double t_previous = sim.time_s();
-    while (sim.time_s() < end - 0.5 * dt) {
-      if (sim.steps() % feed_every == 0) {
-        if (measure && !previous.empty()) {
-          double sum = 0.0;
-          long count = 0;
-          for (std::size_t i = 0; i < previous.size(); ++i) {
-            if (previous[i] > line + 5.0 * spacing) continue;
-            sum += mean_x(i) - previous[i];
-            ++count;
-          }
-          const double elapsed = sim.time_s() - t_previous;
-          if (count > 0) {
-            speed_sum += sum / count;
-            speed_time += elapsed;
-          }
-        }
-        previous.resize(sim.floes().size());
-        for (std::size_t i = 0; i < previous.size(); ++i) previous[i] = mean_x(i);
-        t_previous = sim.time_s();
-        sim.feed();
+  const long every = std::max(1L, std::lround(period / checks / dt));
+  const double from = sim.feed_line_x_m() + 2.0, to = from + kStreamWavelengthM;
+  double window_sum = 0.0;
+  long samples = 0;
+  while (sim.time_s() < out.clock.start_s + seconds - 0.5 * dt) {
+    if (sim.steps() % every == 0) {
+      sim.feed();
+      if (window_from_s > 0 && sim.time_s() >= out.clock.start_s + window_from_s) {
+        for (const Eigen::Vector3d& x : sim.floes().x) window_sum += x.x() >= from && x.x() < to;
+        ++samples;
       }
-      sim.step();
     }
-  };
-  run_for(4 * period, false);  // a few rows in, their collisions under way
-  const long rows1 = sim.feeder_rows();
-  const double t1 = sim.time_s();
-  run_for(150.0, true);
-  const long rows2 = sim.feeder_rows();
-  const double v = speed_sum / speed_time;
-  ASSERT_GT(v, 0.2);  // the 1 m discs drift at ~0.3-0.4 m/s in this wave
-  const double fed = 2.0 * static_cast<double>(rows2 - rows1);  // 2 floes a row
-  const double requested = 0.64 * v * 2.5 / (1.0 * 1.0) * (sim.time_s() - t1);
-  ASSERT_GT(requested, 60.0);
-  // One row (2 floes) of ~35 is the quantisation at each end (3 %).
-  EXPECT_NEAR(fed / requested, 1.0, 0.04)
-      << "fed " << fed << " requested " << requested << " at the cover speed " << v << " m/s";
-  RecordProperty("fed_over_requested", std::to_string(fed / requested));
-  RecordProperty("cover_speed_m_per_s", std::to_string(v));
-  EXPECT_EQ(sim.feed_line_x_m(), 100.0);
+    sim.step();
+  }
+  out.rows = sim.feeder_rows();
+  out.fed_s = sim.time_s() - out.clock.start_s;
+  out.mean_window_floes = samples > 0 ? window_sum / samples : 0.0;
+  EXPECT_EQ(sim.feed_line_x_m(), 100.0);  // no zone: the line never moved
+  return out;
+}
+
+// The fed cover is the far feeder's settled stream: C0 moving at the lone floe's drift V (the
+// clock's). At C0 = 0.36 (spacing 1.67 m) the rows never meet (they close by A k spacing =
+// 0.39 m a period, less than the 0.67 m free gap), so the stream can carry it: (1) the rows fed
+// are V t / spacing + 1 (the row at t0), within one row; (2) independently of the feeder's
+// count, the cover downwave of the line has the concentration C0, i.e. it moves at V by its own
+// motion: the floes within one wavelength, averaged over 130 s (~30 rows pass: a row entering
+// or leaving the window is 2 of 48 floes, so ~1 % after averaging), are C0 W lambda / size^2
+// within 4 % (a cover entering at the Stokes drift 0.44 m/s, as rows did before, would
+// thin to 0.89 of it).
+TEST(NearFeeder, FluxIsTheRequestedConcentrationAtTheCoverSpeed) {
+  const double c0 = 0.36;
+  const Stream r = run_stream(c0, kFeedChecksPerPeriod, 250.0, 120.0);
+  const double v = r.clock.drift_m_per_s;
+  ASSERT_TRUE(r.clock.drift_measured);
+  ASSERT_FALSE(r.clock.orbit.empty());
+  ASSERT_GT(v, 0.3);  // the 1 m discs drift at ~0.4 m/s in this wave
+  const double requested_rows = v * r.fed_s / r.spacing_m + 1.0;
+  EXPECT_NEAR(static_cast<double>(r.rows), requested_rows, 1.0) << "at V " << v << " m/s";
+  const double expected = c0 * r.width_m * kStreamWavelengthM / (1.0 * 1.0);
+  EXPECT_NEAR(r.mean_window_floes / expected, 1.0, 0.04)
+      << r.mean_window_floes << " floes in the window, C0 W lambda / size^2 = " << expected;
+  RecordProperty("rows_over_requested", std::to_string(r.rows / requested_rows));
+  RecordProperty("window_concentration_over_c0", std::to_string(r.mean_window_floes / expected));
+  RecordProperty("drift_m_per_s", std::to_string(v));
+}
+
+// The count is the scene's, not the check cadence's: 1, 5 and 20 checks a period feed the
+// same rows within one (the last due row enters at the next check).
+TEST(NearFeeder, FedCountDoesNotDependOnTheCheckCadence) {
+  long rows[3];
+  int k = 0;
+  for (int checks : {1, 5, 20}) rows[k++] = run_stream(0.36, checks, 150.0).rows;
+  EXPECT_LE(std::abs(rows[0] - rows[2]), 1) << rows[0] << " " << rows[1] << " " << rows[2];
+  EXPECT_LE(std::abs(rows[1] - rows[2]), 1) << rows[0] << " " << rows[1] << " " << rows[2];
+}
+
+// At C0 = 0.64 the rows close by 0.29 m a period, more than the 0.25 m free gap: a new row
+// meets the one ahead at the line, the rows collide and the stream moves slower than a lone
+// floe, so rows wait (the line is occupied) and fewer than V t / spacing enter. The count is
+// still the stream's: 5 and 20 checks a period agree within one row.
+TEST(NearFeeder, CollidingStreamBacksUpTheSameAtAnyFrequentCadence) {
+  const Stream a = run_stream(0.64, 5, 150.0), b = run_stream(0.64, 20, 150.0);
+  EXPECT_LE(std::abs(a.rows - b.rows), 1) << a.rows << " " << b.rows;
+  const double requested_rows = b.clock.drift_m_per_s * b.fed_s / b.spacing_m + 1.0;
+  EXPECT_LT(b.rows, requested_rows - 2.0);  // the stream backs up
+  EXPECT_GT(b.rows, 0.7 * requested_rows);  // but it moves
+  RecordProperty("rows_over_requested", std::to_string(b.rows / requested_rows));
+}
+
+// A fed row starts on the settled lone floe's orbit at its phase, so it drifts at V from its
+// first encounter period on (x over whole encounter periods 2 pi / (omega - k V), where the
+// orbit repeats; the nearest of the orbit's samples, one a step, is within 0.3 % of a cycle,
+// <= 0.03 m of 1.7 m excursion: 0.6 % of V t over two periods). Entering at the orbital
+// velocity + V instead (the fallback when V is the scene's) it drifts at 0.91 V over the first.
+TEST(NearFeeder, FedRowEntersOnTheLoneFloesSettledOrbit) {
+  Scene s = stream_scene(0.36);
+  s.run.duration_s = 1e6;
+  const NearFeederClock clock = near_feeder_clock(s);
+  ASSERT_FALSE(clock.orbit.empty());
+  const double v = clock.drift_m_per_s;
+  for (bool orbit : {true, false}) {
+    Simulation sim(s);
+    NearFeederClock c = clock;
+    if (!orbit) c.orbit.clear();
+    sim.set_feed_clock(c);
+    sim.start_clock(c.start_s + 1.3);  // any phase
+    sim.compute_forces();
+    sim.feed();
+    ASSERT_EQ(sim.floes().size(), 2u);
+    const double te = 2.0 * waves::kPi /
+                      (sim.derived().omega_rad_per_s - sim.derived().wave_number_rad_per_m * v);
+    const double x0 = sim.floes().x[0].x(), t0 = sim.time_s(), dt = sim.derived().dt_s;
+    std::vector<double> drift;
+    for (int m = 1; m <= 2; ++m) {
+      while (sim.time_s() < t0 + m * te - 0.5 * dt) sim.step();
+      drift.push_back((sim.floes().x[0].x() - x0) / (sim.time_s() - t0));
+    }
+    if (orbit) {
+      EXPECT_NEAR(drift[1] / v, 1.0, 0.02) << "over two encounter periods";
+      EXPECT_NEAR(drift[0] / v, 1.0, 0.03) << "over the first";
+    } else {
+      EXPECT_LT(drift[0] / v, 0.95) << "orbital velocity + V: not the settled orbit";
+    }
+  }
+}
+
+// The near feeder's clock by hand: t0 = 0, V = 0.3 m/s (still water: mean positions are the
+// positions, the floes do not move unless they are moved).
+NearFeederClock still_clock() {
+  NearFeederClock c;
+  c.drift_m_per_s = 0.3;
+  return c;
 }
 
 // When the zone's front advances, the line jumps upwave and the stretch between the last row
-// and the new line is filled at once, row by row at the spacing (no hole in the supply).
+// and the new line is filled at once, row by row at the spacing (no hole in the supply): the
+// rows of the far feeder's stream that are now downwave of the new line.
 TEST(NearFeeder, LineJumpIsFilledAtTheSpacing) {
   Scene s = stream_scene();
   s.supply.position_jitter = 0.0;
   s.wave.amplitude_m = 0.0;  // still water: mean positions are the positions
   s.supply.feeder_drift_m_per_s = 0.3;
   Simulation sim(s);
+  sim.set_feed_clock(still_clock());
   sim.feed();
   ASSERT_EQ(sim.floes().size(), 2u);
   EXPECT_DOUBLE_EQ(sim.floes().x[0].x(), 100.0);
   sim.follow_front(390.0);  // line 90: room for 8 rows at 1.25 m behind the row at 100
+  EXPECT_EQ(sim.feeder_rows_due(), 9);
   sim.feed();
   ASSERT_EQ(sim.feeder_rows(), 9);
   for (std::size_t i = 0; i < sim.floes().size(); ++i) {
     EXPECT_NEAR(sim.floes().x[i].x(), 100.0 - 1.25 * static_cast<double>(i / 2), 1e-9) << i;
+    EXPECT_NEAR(sim.floes().v[i].x(), 0.3, 1e-12) << "enters at V";
   }
-  sim.feed();  // no room: the last row is at 90 = the line
+  sim.feed();  // nothing more due at t = 0
   EXPECT_EQ(sim.feeder_rows(), 9);
+}
+
+// An occupied line (a floe in the way): the due row waits, stays due, and enters once the way
+// is clear, at its place in the stream, or touching the floe ahead if it waited a wave period.
+TEST(NearFeeder, RowWaitsWhileTheLineIsOccupied) {
+  Scene s = stream_scene();
+  s.supply.position_jitter = 0.0;
+  s.wave.amplitude_m = 0.0;
+  s.supply.feeder_drift_m_per_s = 0.3;
+  PlacedFloe blocker;
+  blocker.x_m = 100.5;  // half a floe downwave of the line: the first row overlaps it
+  blocker.y_m = 0.625;
+  blocker.z_m = 0.0;
+  blocker.fixed = true;
+  s.supply.placed.push_back(blocker);
+  Simulation sim(s);
+  sim.set_feed_clock(still_clock());
+  sim.place_initial_cover();
+  sim.feed();
+  EXPECT_EQ(sim.feeder_rows(), 0);
+  EXPECT_EQ(sim.feeder_rows_due(), 1);
+  sim.floes().x[0].x() = 101.2;  // moved on: the row at 100 touches nothing
+  sim.feed();
+  ASSERT_EQ(sim.feeder_rows(), 1);
+  EXPECT_DOUBLE_EQ(sim.floes().x[1].x(), 100.0);
+  // The line jumps to 95: 4 more rows due, their places 98.75 ... 95, but a floe is at 97.9.
+  // Rows whose place is more than a wave period of drift (0.3 m/s x 5.06 s = 1.5 m) downwave of
+  // the line crossed it long ago in the far feeder's stream: they enter touching the floe
+  // ahead (96.9, 95.9); the next (place 96.25, 1.25 m from the line) would overlap: it waits.
+  sim.floes().x[0].x() = 97.9;
+  sim.follow_front(395.0);
+  EXPECT_EQ(sim.feeder_rows_due(), 5);
+  sim.feed();
+  ASSERT_EQ(sim.feeder_rows(), 3);
+  EXPECT_NEAR(sim.floes().x[3].x(), 96.9, 1e-9);
+  EXPECT_NEAR(sim.floes().x[5].x(), 95.9, 1e-9);
+  EXPECT_EQ(sim.feeder_rows_due(), 5);
 }
 
 TEST(NearFeeder, FollowsTheFrontUpwaveOnlyAndNeverPastTheFarLine) {
