@@ -151,9 +151,11 @@ void Simulation::feed_near() {
   while (feeder_rows_ < due) {
     // Its place in the stream (mean position). If a floe is in the way there (displaced
     // positions less than a floe size apart: the rows close by ~A k spacing every period, so
-    // in a steep wave a row can meet the one ahead at the line), it waits; a row that has
-    // waited a wave period (the cover ahead is backed up to the line, not just closing) enters
-    // upwave of its place, touching the floe ahead, as long as that is not upwave of the line.
+    // in a steep wave a row can meet the one ahead at the line), it waits. A row that has
+    // waited a wave period (the cover ahead is backed up to the line, not just closing in the
+    // orbit) enters upwave of its place, touching the floe ahead, upwave of the line too if
+    // need be: the far feeder's cover would back up there behind the cover ahead. Never
+    // upwave of the far line x_m (there the far feeder's cover would back up to its feeder).
     double row_x = line0 + v * (t_ - feed_clock_.start_s) - feeder_rows_ * spacing;
     const double limit = upwave_most - size;
     if (fed_position_x_m(row_x + reach) > limit) {
@@ -161,8 +163,8 @@ void Simulation::feed_near() {
       double m = limit;
       for (int it = 0; it < kMeanPositionIterations; ++it) m = limit - (fed_position_x_m(m) - m);
       row_x = m - reach;
+      if (row_x - reach < s.feeder_x_m) return;  // backed up to the far line: it waits
     }
-    if (row_x < feed_line_x_) return;  // the line is occupied: the row waits (it stays due)
     const std::size_t first = floes_.size();
     place_fed_row(row_x, v);
     for (std::size_t i = first; i < floes_.size(); ++i)

@@ -262,6 +262,23 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     };
     csv_row(far_row, 0.0);
     csv_row(near_row, relative_difference(near_row, far_row, "equilibrium_thickness_m"));
+    // The near feeder at the far feeder's own flux: V = the far run's fed cover speed (rows x
+    // spacing / time fed, i.e. its flux over C0 W / size^2) instead of a lone floe's drift, for
+    // both the clock and the stream (docs/twin.md: where rows collide the far cover outruns a
+    // lone floe, and the far feeder's flux is its rule's).
+    const double far_speed = far_row["feeder"]["fed_cover_speed_m_per_s"].get<double>();
+    if (far_speed > 0) {
+      Scene matched = near;
+      matched.name = near.name + "_far_flux";
+      matched.supply.feeder_drift_m_per_s = far_speed;
+      validate_scene(matched);
+      nlohmann::json m = feeder_row("near_far_flux", matched);
+      for (const char* key : {"equilibrium_thickness_m", "boundary_speed_m_per_s"}) {
+        m[std::string("relative_difference_to_far_") + key] = relative_difference(m, far_row, key);
+      }
+      rows.push_back(m);
+      csv_row(m, relative_difference(m, far_row, "equilibrium_thickness_m"));
+    }
     if (o.feeder_quarter_dt) {
       // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety).
       Scene quarter = near;

@@ -69,6 +69,7 @@ struct Stream {
   double fed_s = 0.0;
   double spacing_m = 0.0, width_m = 0.0;
   double mean_window_floes = 0.0;
+  double upwave_most_x_m = 0.0;  // at the end
 };
 
 constexpr double kStreamWavelengthM = 40.0;
@@ -103,6 +104,9 @@ Stream run_stream(double concentration, int checks, double seconds, double windo
   out.rows = sim.feeder_rows();
   out.fed_s = sim.time_s() - out.clock.start_s;
   out.mean_window_floes = samples > 0 ? window_sum / samples : 0.0;
+  out.upwave_most_x_m = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& x : sim.floes().x)
+    out.upwave_most_x_m = std::min(out.upwave_most_x_m, x.x());
   EXPECT_EQ(sim.feed_line_x_m(), 100.0);  // no zone: the line never moved
   return out;
 }
@@ -145,15 +149,19 @@ TEST(NearFeeder, FedCountDoesNotDependOnTheCheckCadence) {
 
 // At C0 = 0.64 the rows close by 0.29 m a period, more than the 0.25 m free gap: a new row
 // meets the one ahead at the line, the rows collide and the stream moves slower than a lone
-// floe, so rows wait (the line is occupied) and fewer than V t / spacing enter. The count is
-// still the stream's: 5 and 20 checks a period agree within one row.
-TEST(NearFeeder, CollidingStreamBacksUpTheSameAtAnyFrequentCadence) {
-  const Stream a = run_stream(0.64, 5, 150.0), b = run_stream(0.64, 20, 150.0);
+// floe. The feeder still delivers C0 V W: a row that waited a wave period enters touching the
+// floe ahead, upwave of the line if need be, so the cover backs up upwave of the line (as the
+// far feeder's would behind it). All due rows but those waiting (< one period of drift, 1.6
+// rows) are in, at 1 and 20 checks a period alike (within one row).
+TEST(NearFeeder, CollidingStreamBacksUpPastTheLineAtTheRequestedFlux) {
+  const Stream a = run_stream(0.64, 1, 150.0), b = run_stream(0.64, 20, 150.0);
   EXPECT_LE(std::abs(a.rows - b.rows), 1) << a.rows << " " << b.rows;
   const double requested_rows = b.clock.drift_m_per_s * b.fed_s / b.spacing_m + 1.0;
-  EXPECT_LT(b.rows, requested_rows - 2.0);  // the stream backs up
-  EXPECT_GT(b.rows, 0.7 * requested_rows);  // but it moves
+  EXPECT_GE(b.rows, requested_rows - 2.0);
+  EXPECT_LE(b.rows, requested_rows);
+  EXPECT_LT(b.upwave_most_x_m, 100.0 - 2.0) << "the cover backs up past the line";
   RecordProperty("rows_over_requested", std::to_string(b.rows / requested_rows));
+  RecordProperty("upwave_most_x_m", std::to_string(b.upwave_most_x_m));
 }
 
 // A fed row starts on the settled lone floe's orbit at its phase, so it drifts at V from its
@@ -261,6 +269,35 @@ TEST(NearFeeder, RowWaitsWhileTheLineIsOccupied) {
   EXPECT_NEAR(sim.floes().x[3].x(), 96.9, 1e-9);
   EXPECT_NEAR(sim.floes().x[5].x(), 95.9, 1e-9);
   EXPECT_EQ(sim.feeder_rows_due(), 5);
+}
+
+// A row that has waited a wave period (the cover ahead backed up to the line) enters touching
+// the floe ahead, upwave of the line: the far feeder's cover would back up there too.
+TEST(NearFeeder, RowThatWaitedAPeriodEntersUpwaveOfTheLine) {
+  Scene s = stream_scene();
+  s.supply.position_jitter = 0.0;
+  s.wave.amplitude_m = 0.0;
+  s.supply.feeder_drift_m_per_s = 0.3;
+  PlacedFloe blocker;
+  blocker.x_m = 100.5;
+  blocker.y_m = 0.625;
+  blocker.fixed = true;
+  s.supply.placed.push_back(blocker);
+  Simulation sim(s);
+  sim.set_feed_clock(still_clock());
+  sim.place_initial_cover();
+  sim.compute_forces();
+  const double period = sim.wave().period_s();  // 5.06 s: patience 0.3 m/s x period = 1.52 m
+  sim.feed();
+  EXPECT_EQ(sim.feeder_rows(), 0);
+  while (sim.time_s() < 0.9 * period) sim.step();
+  sim.feed();
+  EXPECT_EQ(sim.feeder_rows(), 0) << "waited less than a period: still waiting";
+  while (sim.time_s() < 1.1 * period) sim.step();
+  sim.feed();
+  ASSERT_EQ(sim.feeder_rows(), 1);
+  EXPECT_NEAR(sim.floes().x[1].x(), 99.5, 1e-9) << "touching the floe at 100.5";
+  EXPECT_NEAR(sim.floes().x[2].x(), 99.5, 1e-9);
 }
 
 TEST(NearFeeder, FollowsTheFrontUpwaveOnlyAndNeverPastTheFarLine) {
