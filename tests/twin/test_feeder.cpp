@@ -372,6 +372,41 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithAFollowedLine) {
   EXPECT_GT(whole["thickness_history"]["t_s"][0].get<double>(), 55.0);
 }
 
+// Kill and resume a near feeder whose V and orbit come from the lone-floe probe: the schedule
+// is the scene's (the probe is rerun on resume, deterministically), the rows fed so far are in
+// the checkpoint; the continuation is bitwise, with rows entering after the resume.
+TEST(NearFeeder, CheckpointResumeIsBitwiseWithTheMeasuredOrbit) {
+  Scene s = stream_scene(0.36);
+  s.name = "stream_resume";
+  const NearFeederClock clock = near_feeder_clock([&] {
+    Scene probe = s;
+    probe.run.duration_s = 1e6;
+    return probe;
+  }());
+  ASSERT_FALSE(clock.orbit.empty());
+  s.run.duration_s = clock.start_s + 30.0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("twin-orbit-ckpt-" + std::to_string(::getpid())))
+          .string();
+  const auto whole = simulate(s, SimulationOptions{});
+  SimulationOptions first;
+  first.checkpoint_path = path;
+  first.checkpoint_every_s = 1.0;
+  first.stop_after_s = clock.start_s + 12.0;
+  const auto part = simulate(s, first);
+  SimulationOptions second;
+  second.resume_path = path;
+  const auto resumed = simulate(s, second);
+  std::filesystem::remove(path);
+  EXPECT_EQ(whole["feeder"]["drift_source"], "lone_floe");
+  EXPECT_LT(part["feeder"]["rows"].get<long>(), whole["feeder"]["rows"].get<long>());
+  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
+  EXPECT_EQ(whole["floes"], resumed["floes"]);
+  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
+  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
+  EXPECT_EQ(whole["steps"], resumed["steps"]);
+}
+
 // ---- dry floes ------------------------------------------------------------------------------
 
 bool same_bits(const WetState& a, const WetState& b) {
