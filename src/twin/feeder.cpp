@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "twin/simulation.hpp"
+#include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
 namespace {
@@ -20,8 +21,9 @@ constexpr int kDriftPeriods = 20;
 // The lone floe's domain reaches this far either side of it: it never meets a wall.
 constexpr double kLoneDomainM = 1.0e4;
 // Fixed-point iterations for the mean position whose displaced position is given: the map
-// m -> X - xi(m) contracts by |d xi / dx| <= A k coth(kh) (0.24 at the steepest field wave), so
-// 12 iterations leave < 1e-7 of the step.
+// m -> X - xi(m), xi the fed floe's excursion (the lone floe's orbit, or the linear particle
+// excursion), contracts by |d xi / dx| ~ A k coth(kh) (0.24 at the steepest field wave), so 12
+// iterations leave < 1e-7 of the step (the orbit's nearest sample: within one sample).
 constexpr int kMeanPositionIterations = 12;
 
 double wrap_phase(double phase) {
