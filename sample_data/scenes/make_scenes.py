@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes the shipped twin scenes (docs/scenes.md): the 8 Table-1 tank runs and the 27
 field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
-Run from this directory: python3 make_scenes.py [--feeder near|far]
+Also writes field_reduced/: the same 27 cases at the reduced field preset (closed cover, strip
+and run sized from the theory: docs/twin.md "Field cases, reduced preset") and its
+field_cases.yaml. Run from this directory: python3 make_scenes.py [--feeder near|far]
 (field scenes: `far` = the paper's feeder at x = 1 m with the whole single-layer drift
 simulated, the default; `near` = supply.feeder.follow: pile, docs/twin.md "Field cases at
 speed"; not the default because its error study has not yet shown the near feeder's error at
@@ -28,6 +30,7 @@ FIELD_FRICTIONAL = [
 ]
 
 import math
+import os
 import sys
 
 # The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
@@ -181,6 +184,98 @@ probes:
 """
 
 
+# Reduced field preset (docs/twin.md "Field cases, reduced preset"): Table 4's physics, the
+# tank's default-fidelity closed-cover sizing (above) with the field's disc and deep water.
+FIELD_D, FIELD_SIZE, FIELD_WIDTH, FIELD_BARRIER = 0.167, 1.0, 3.75, 600.0
+FIELD_RAMP_PERIODS, FIELD_DT_SAFETY, FIELD_PROBE_SPACING = 3.0, 0.4, 0.12
+
+
+def field_reduced_sizing(height, wavelength):
+    """(k, period, h_pred, zone, length, V, t_zone, duration) of the reduced field preset:
+    deep water, so the orbital gap 2 A coth(kh) is 2 A = H and V = omega k A^2."""
+    g = 9.81
+    k = 2 * math.pi / wavelength
+    omega = math.sqrt(g * k)
+    period = 2 * math.pi / omega
+    amp = 0.5 * height
+    d = FIELD_D
+    beta = KC_OVER_KR * (amp * k) ** 2 * (k * FIELD_SIZE) ** 2
+    h_pred = max(exact_root(beta) / k, 1.5 * d)
+    zone = ZONE_TARGET_SIZES * FIELD_SIZE + 2.0 * amp
+    length = max(8 * FIELD_SIZE, zone * (1 + h_pred / d) + SPARE_COVER_SIZES * FIELD_SIZE)
+    stokes = omega * k * amp * amp
+    t_zone = zone * (h_pred - d) / (stokes * d)
+    duration = min(max(4.0 / 3.0 * (FIELD_RAMP_PERIODS * period + t_zone),
+                       4 * PLATEAU_PERIODS * period, MIN_PERIODS * period),
+                   MAX_PERIODS * period)
+    return k, period, h_pred, zone, length, stokes, t_zone, duration
+
+
+def field_reduced(index, height, wavelength, friction):
+    tag = "mu035" if friction > 0 else "mu0"
+    k, period, h_pred, zone, length, stokes, t_zone, duration = field_reduced_sizing(
+        height, wavelength)
+    length = round(length, 2)
+    x_min = round(FIELD_BARRIER - length, 2)
+    feed = round(x_min + FIELD_SIZE, 2)
+    points = int(math.ceil(length / FIELD_PROBE_SPACING))
+    return f"""# Field-scale DEM case {index}, REDUCED PRESET (docs/twin.md "Field cases, reduced preset"; not
+# paper grade): H = {height} m, wavelength {wavelength} m (deep water), floe friction {friction}.
+# Table 4's physics as in ../{f"field_{tag}_H{height}_L{wavelength}"}.scene.yaml (disc 1 m x 0.167 m, k_n 167 kN/m,
+# e 0.25, form drag 0.6, linear damping 0.4, drag on the bottom layer, periodic 3.75 m), but
+# the tank's default-fidelity reduction: a closed cover (C = 1) from the start and a
+# closed-cover feeder (the single-layer drift-in and compaction are skipped), the strip
+# and the run sized from the theory, and dt = 0.4 of the stability limit (the paper-grade
+# scenes: 0.2). Sizing (make_scenes.py field_reduced_sizing; exact root at
+# K_c/K_r' = 10^2.64, C = 1, beta = {KC_OVER_KR * (0.5 * height * k) ** 2 * (k * FIELD_SIZE) ** 2:.4f}):
+#   h_pred = max(u / k, 1.5 d) = {h_pred:.3f} m ({h_pred / FIELD_D:.1f} d)
+#   zone   = 3 D + 2 A (deep water: 2 A coth kh = H) = {zone:.2f} m
+#   strip  = max(8 D, zone (1 + h_pred / d) + 4 D) = {length:.2f} m
+#   t_zone = zone (h_pred - d) / (V d), V = omega k A^2 (surface Stokes drift {stokes:.3f} m/s) = {t_zone:.0f} s
+#   run    = clamp(max(4/3 (ramp + t_zone), 40 T), 30 T, 60 T) = {duration:.1f} s ({duration / period:.1f} periods of {period:.2f} s)
+# Probes: the paper-grade scenes' 0.12 m spacing over the strip, a sample every quarter period.
+# `fidelity: default`: the twin's default-fidelity numerics and supply (docs/twin.md), which a
+# scene file only reports.
+name: field_{tag}_H{height}_L{wavelength}
+fidelity: default
+domain:
+  x_min_m: {x_min}
+  barrier_x_m: {FIELD_BARRIER}
+  width_m: {FIELD_WIDTH}
+  sides: periodic
+  water_depth_m: deep
+wave:
+  height_m: {height}
+  wavelength_m: {wavelength}
+  ramp_periods: {FIELD_RAMP_PERIODS:g}
+floes:
+  shape: disc
+  size_m: {FIELD_SIZE}
+  thickness_m: {FIELD_D}
+  density_kg_m3: 900
+  friction: {friction}
+  restitution: 0.25
+  stiffness_n_per_m: 167000
+supply:
+  initial: {{concentration: 1.0, x_from_m: {feed}, x_to_m: {FIELD_BARRIER}}}
+  feeder: {{concentration: 1.0, x_m: {feed}}}
+hydrodynamics:
+  water_density_kg_m3: 1000
+  form_drag: 0.6
+  linear_damping: 0.4
+  drag_on: bottom_layer   # only the bottom layer felt drag in the original model
+  quadrature: 2
+run:
+  duration_s: {round(duration, 1)}
+  dt_s: auto
+  dt_safety: {FIELD_DT_SAFETY}
+probes:
+  points: {points}
+  interval_s: {round(0.25 * period, 3)}
+  smoothing_m: 2.0
+"""
+
+
 def main():
     feeder = "far"
     if len(sys.argv) == 3 and sys.argv[1] == "--feeder" and sys.argv[2] in ("near", "far"):
@@ -199,6 +294,35 @@ def main():
         i += 1
         with open(f"field_mu035_H{h}_L{wl}.scene.yaml", "w") as out:
             out.write(field(i, h, wl, 8000, 0.35, feeder))
+    write_field_reduced()
+
+
+def write_field_reduced():
+    """field_reduced/: the 27 cases at the reduced preset, same names and groups."""
+    os.makedirs("field_reduced", exist_ok=True)
+    cases = [(h, wl, 0.0) for h, wl, _ in FIELD_FRICTIONLESS]
+    cases += [(h, wl, 0.35) for h, wl in FIELD_FRICTIONAL]
+    rows = {"frictionless": [], "frictional": []}
+    for i, (h, wl, mu) in enumerate(cases, start=1):
+        tag = "mu035" if mu > 0 else "mu0"
+        name = f"field_{tag}_H{h}_L{wl}.scene.yaml"
+        with open(os.path.join("field_reduced", name), "w") as out:
+            out.write(field_reduced(i, h, wl, mu))
+        rows["frictional" if mu > 0 else "frictionless"].append(name)
+    with open(os.path.join("field_reduced", "field_cases.yaml"), "w") as out:
+        out.write("# The 27 field-scale DEM cases (PHYSICS.md section 5; Dai et al. 2004 Table 4) at the\n"
+                  "# REDUCED preset (docs/twin.md \"Field cases, reduced preset\"; written by\n"
+                  "# ../make_scenes.py; the groups interleaved), for `wavetank sweep field_cases.yaml --out DIR`;\n"
+                  "# sample_data/field_reduced/results.csv is its shipped table.\n"
+                  "cases:\n")
+        # The groups interleaved, so a sweep stopped early has cases of both.
+        free, fric = sorted(rows["frictionless"]), sorted(rows["frictional"])
+        order = []
+        for i in range(max(len(free), len(fric))):
+            order += [(n, "frictionless") for n in free[i:i + 1]]
+            order += [(n, "frictional") for n in fric[i:i + 1]]
+        for name, group in order:
+            out.write(f"  - {{scene: {name}, group: {group}}}\n")
 
 
 if __name__ == "__main__":
