@@ -28,7 +28,11 @@ void register_campaign(CLI::App& app, AppState& state) {
   sub->add_flag("!--no-twin", o.run_twin, "skip the twin");
   sub->add_flag("!--no-cache", o.use_cache, "recompute every stage (ignore OUT/cache)");
   sub->add_option("--field", o.field_table,
-                  "field-scale results table (e.g. from `wavetank sweep`) to fit by group");
+                  "field-scale results table (e.g. from `wavetank sweep`) to fit by group "
+                  "(default: DIR/field_reduced/results.csv when it exists)");
+  sub->add_option("--field-label", o.field_label,
+                  "how the report names the field data (default: 'reduced field preset' for a "
+                  "table in a field_reduced directory, else 'field table')");
   sub->add_option("--studies", o.studies_dir,
                   "directory of `wavetank study` PNGs to include (default DIR/studies)");
   sub->add_option("--runs", o.only_runs, "only these run ids")->delimiter(',');

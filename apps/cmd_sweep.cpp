@@ -21,7 +21,8 @@ nlohmann::json fit_row(const report::SweepCase& c, const nlohmann::json& result)
                         {"wavelength_m", 2.0 * waves::kPi / k},
                         {"floe_diameter_m", scene.floes.size_m},
                         {"friction", scene.floes.friction}};
-  for (const char* key : {"equilibrium_thickness_m", "steps", "floes", "wall_s"}) {
+  for (const char* key :
+       {"equilibrium_thickness_m", "steps", "floes", "wall_s", "equilibrium_reached"}) {
     if (result.contains(key))
       row[key == std::string("equilibrium_thickness_m") ? "thickness_m" : key] = result[key];
   }

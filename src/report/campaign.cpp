@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -52,6 +53,40 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
+// The field table's fits (overall and per group) with where it came from and its points
+// (x = log10 S D', y = log10 h', group) for the regression figure.
+nlohmann::json field_fit_json(const FieldTableChoice& field) {
+  const theory::FitTable table = theory::read_fit_table(field.path);
+  nlohmann::json fit = theory::fit_table_json(table);
+  std::vector<double> x, y;
+  theory::regression_variables(table.rows, x, y);
+  // A `wavetank sweep` table says per case whether the twin reached its plateau.
+  CsvOptions csv_options;
+  csv_options.text_columns = {"group", "name"};
+  csv_options.allow_nan = true;
+  const CsvTable csv = read_csv(field.path, csv_options);
+  const bool has_plateau = csv.has("equilibrium_reached") && csv.rows() == x.size();
+  nlohmann::json points = nlohmann::json::array();
+  int at_plateau = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    nlohmann::json p = {
+        {"x", x[i]}, {"y", y[i]}, {"group", table.has_groups ? table.groups[i] : ""}};
+    if (csv.has("name")) p["name"] = csv.text_column("name")[i];
+    if (has_plateau) {
+      const double v = csv.column("equilibrium_reached")[i];
+      p["equilibrium_reached"] = std::isfinite(v) ? nlohmann::json(v > 0.5) : nlohmann::json();
+      if (v > 0.5) ++at_plateau;
+    }
+    points.push_back(p);
+  }
+  fit["points"] = points;
+  if (has_plateau) fit["cases_at_plateau"] = at_plateau;
+  fit["table"] = field.path;
+  fit["source"] = field.source;
+  fit["label"] = field.label;
+  return fit;
+}
+
 twin::Fidelity parse_fidelity(const std::string& f) {
   if (f == "low") return twin::Fidelity::kLow;
   if (f == "full") return twin::Fidelity::kFull;
@@ -90,6 +125,31 @@ std::string figure_name(const std::string& id) {
 }
 
 }  // namespace
+
+FieldTableChoice choose_field_table(const CampaignOptions& o) {
+  FieldTableChoice c;
+  if (!o.field_table.empty()) {
+    c.path = o.field_table;
+    c.source = "option";
+  } else {
+    const fs::path shipped = fs::path(o.input_dir) / kDefaultFieldTable;
+    std::error_code ec;
+    if (fs::is_regular_file(shipped, ec)) {
+      c.path = shipped.string();
+      c.source = "default";
+    } else {
+      c.source = "none";
+      return c;
+    }
+  }
+  if (!o.field_label.empty()) {
+    c.label = o.field_label;
+  } else {
+    const std::string dir = fs::path(c.path).parent_path().filename().string();
+    c.label = dir == "field_reduced" ? kReducedFieldLabel : "field table";
+  }
+  return c;
+}
 
 std::vector<std::string> find_run_dirs(const std::string& dir) {
   std::error_code ec;
@@ -207,9 +267,9 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
   }
   progress.finish();
 
+  const FieldTableChoice field = choose_field_table(o);
   nlohmann::json field_fit = nullptr;
-  if (!o.field_table.empty())
-    field_fit = theory::fit_table_json(theory::read_fit_table(o.field_table));
+  if (!field.path.empty()) field_fit = field_fit_json(field);
   const nlohmann::json analysis = compare_with_theory(records, AnalysisSettings{}, field_fit);
 
   nlohmann::json runs = nlohmann::json::array();
@@ -278,10 +338,12 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
   CampaignOutcome outcome;
   outcome.broken_runs = broken_count;
   nlohmann::json& results = outcome.results;
-  results["settings"] = {
-      {"input_dir", o.input_dir}, {"out_dir", o.out_dir},         {"fidelity", o.fidelity},
-      {"waves", o.run_waves},     {"video", o.run_video},         {"twin", o.run_twin},
-      {"cache", o.use_cache},     {"field_table", o.field_table}, {"version", WAVETANK_VERSION}};
+  results["settings"] = {{"input_dir", o.input_dir},    {"out_dir", o.out_dir},
+                         {"fidelity", o.fidelity},      {"waves", o.run_waves},
+                         {"video", o.run_video},        {"twin", o.run_twin},
+                         {"cache", o.use_cache},        {"field_table", field.path},
+                         {"version", WAVETANK_VERSION}, {"field_table_source", field.source},
+                         {"field_label", field.label}};
   results["runs"] = runs;
   results["analysis"] = analysis;
   results["broken_runs"] = broken;

@@ -21,7 +21,12 @@ struct CampaignOptions {
   bool run_video = true;
   bool run_twin = true;
   bool use_cache = true;
-  std::string field_table;  // a fit table (e.g. from `wavetank sweep`) for the field regression
+  // A fit table (e.g. from `wavetank sweep`) for the field regression; empty: the shipped
+  // table DIR/field_reduced/results.csv when it exists (kDefaultFieldTable), else none.
+  std::string field_table;
+  // How the report names the field data; empty: "reduced field preset" for a table in a
+  // directory named field_reduced, else "field table".
+  std::string field_label;
   std::string studies_dir;  // PNG/CSV outputs of `wavetank study` to include; default DIR/studies
   std::vector<std::string> only_runs;  // run ids to process; empty: all
   int threads = 0;
@@ -41,6 +46,17 @@ struct CampaignOutcome {
 /// others still processed; throws InputError only when nothing can be done (no runs found,
 /// output directory unwritable).
 CampaignOutcome run_campaign(const CampaignOptions& options);
+
+/// The shipped field results table below a campaign DIR (the reduced field preset's sweep).
+inline constexpr const char* kDefaultFieldTable = "field_reduced/results.csv";
+
+struct FieldTableChoice {
+  std::string path;    // empty: no field table
+  std::string source;  // "option" (--field) | "default" (DIR/kDefaultFieldTable) | "none"
+  std::string label;   // how the report names the data
+};
+/// Which field table the campaign fits: --field, else DIR/kDefaultFieldTable if it exists.
+FieldTableChoice choose_field_table(const CampaignOptions& options);
 
 /// Directories below `dir` holding a run.yaml, sorted by run id (natural order: run2 < run10).
 std::vector<std::string> find_run_dirs(const std::string& dir);

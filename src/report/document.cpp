@@ -90,23 +90,25 @@ void regression_rows(std::ostringstream& md, const std::string& name, const nloh
 void paper_rows(std::ostringstream& md, const nlohmann::json& analysis) {
   if (!analysis.contains("paper_comparison")) return;
   md << "\n### Side by side with the paper\n\n"
-     << "| data | source | n | slope (95 % CI) | intercept (95 % CI) | F | slope CIs overlap |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "| data | source | n | slope (95 % CI) | intercept (95 % CI) | F | K_c/K_r' (slope 2) | "
+        "slope CIs overlap |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : analysis["paper_comparison"]) {
     const auto& p = r["paper"];
     md << "| " << r["data"].get<std::string>() << " | paper: " << p["source"].get<std::string>()
        << " | | " << (p["slope"].is_number() ? num(p, "slope", 3) + " " : std::string())
        << interval(p, "slope_ci95") << " | " << num(p, "intercept", 3) << " "
-       << interval(p, "intercept_ci95") << " | " << num(p, "f_statistic", 4) << " | |\n";
+       << interval(p, "intercept_ci95") << " | " << num(p, "f_statistic", 4) << " | | |\n";
     if (r.contains("ours")) {
       const auto& o = r["ours"];
       md << "| | ours | " << o.value("n", 0) << " | " << num(o, "slope", 3) << " "
          << interval(o, "slope_ci95") << " | " << num(o, "intercept", 3) << " "
          << interval(o, "intercept_ci95") << " | " << num(o, "f_statistic", 4) << " (crit "
-         << num(o, "f_critical_99", 4) << ") | "
+         << num(o, "f_critical_99", 4) << ") | " << num(o, "kc_over_kr", 3) << " "
+         << interval(o, "kc_over_kr_ci95") << " | "
          << (r.value("slope_ci_overlap", false) ? "yes" : "no") << " |\n";
     } else {
-      md << "| | ours | | " << r.value("ours_missing", std::string()) << " | | | |\n";
+      md << "| | ours | | " << r.value("ours_missing", std::string()) << " | | | | |\n";
     }
   }
   md << "\nThe paper's quoted critical value 16.26 for its tank fit is F(0.99; 1, 5); with n - 2 "
@@ -230,15 +232,37 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
   const auto& regressions = results["analysis"]["regressions"];
   for (auto it = regressions.begin(); it != regressions.end(); ++it) {
     if (it.key() == "field" && it.value().is_object()) {
-      if (it.value().contains("slope")) regression_rows(md, "field (all)", it.value());
+      const std::string label = it.value().contains("label")
+                                    ? " (" + it.value()["label"].get<std::string>() + ")"
+                                    : std::string();
+      if (it.value().contains("slope")) regression_rows(md, "field (all)" + label, it.value());
       if (it.value().contains("groups")) {
         for (auto g = it.value()["groups"].begin(); g != it.value()["groups"].end(); ++g) {
-          regression_rows(md, "field " + g.key(), g.value());
+          regression_rows(md, "field " + g.key() + label, g.value());
         }
       }
       continue;
     }
     regression_rows(md, it.key(), it.value());
+  }
+  if (regressions.contains("field") && regressions["field"].contains("table")) {
+    const auto& field = regressions["field"];
+    md << "\nField table: `" << field["table"].get<std::string>() << "` ("
+       << (field.value("source", std::string()) == "default"
+               ? std::string("the shipped table, picked up by default; `--field FILE` overrides")
+               : std::string("`--field`"))
+       << ")."
+       << (field.contains("cases_at_plateau")
+               ? " " + std::to_string(field["cases_at_plateau"].get<int>()) + " of " +
+                     std::to_string(field["points"].size()) +
+                     " cases reached the twin's plateau (all are fitted)."
+               : std::string())
+       << (field.value("label", std::string()) == kReducedFieldLabel
+               ? " **Reduced field preset**: closed-cover strips and runs sized from the theory "
+                 "(docs/twin.md \"Field cases, reduced preset\"), not the paper's 600 m x "
+                 "4800-12000 s drift-in runs; read the field rows with that in mind."
+               : std::string())
+       << "\n";
   }
   paper_rows(md, results["analysis"]);
   const auto& forms = results["analysis"]["form_fits_lab"];

@@ -14,6 +14,10 @@ struct Figure {
   std::string caption;
 };
 
+/// The label of a field table from the reduced field preset (sample_data/field_reduced/):
+/// the report marks it so nobody mistakes it for the paper's full-scale runs.
+inline constexpr const char* kReducedFieldLabel = "reduced field preset";
+
 /// Markdown report from the campaign's results JSON and its figures.
 std::string markdown_report(const nlohmann::json& results, const std::vector<Figure>& figures);
 

@@ -1,5 +1,6 @@
 #include "report/figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -71,6 +72,24 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
       }
     }
   }
+  // The field table's points (campaign field_fit_json), one block per group.
+  const auto& field = analysis["regressions"].contains("field") ? analysis["regressions"]["field"]
+                                                                : nlohmann::json();
+  std::vector<std::pair<std::string, std::string>> field_blocks;  // (group, points)
+  if (field.is_object() && field.contains("points")) {
+    for (const auto& p : field["points"]) {
+      const std::string group = p.value("group", std::string());
+      auto it = std::find_if(field_blocks.begin(), field_blocks.end(),
+                             [&](const auto& b) { return b.first == group; });
+      if (it == field_blocks.end()) it = field_blocks.insert(field_blocks.end(), {group, ""});
+      std::ostringstream line;
+      line.precision(10);
+      line << p["x"].get<double>() << " " << p["y"].get<double>() << "\n";
+      it->second += line.str();
+      xmin = std::min(xmin, p["x"].get<double>());
+      xmax = std::max(xmax, p["x"].get<double>());
+    }
+  }
   if (xmin > xmax) {
     xmin = -3;
     xmax = 0;
@@ -131,6 +150,18 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
     plots.push_back(
         "'twin_out.dat' using 1:2 with points pt 4 ps 1.2 lc rgb '#2ca02c' title 'twin, no "
         "plateau (not fitted)'");
+  }
+  const std::string field_label =
+      field.is_object() ? field.value("label", std::string("field")) : std::string();
+  static const char* kFieldStyles[] = {"pt 9 ps 1.2 lc rgb '#9467bd'",
+                                       "pt 11 ps 1.2 lc rgb '#ff7f0e'",
+                                       "pt 13 ps 1.2 lc rgb '#8c564b'"};
+  for (std::size_t i = 0; i < field_blocks.size(); ++i) {
+    const std::string file = "field_" + std::to_string(i) + ".dat";
+    files.push_back({file, field_blocks[i].second});
+    const std::string group = field_blocks[i].first.empty() ? "" : ", " + field_blocks[i].first;
+    plots.push_back("'" + file + "' using 1:2 with points " + kFieldStyles[i % 3] + " title '" +
+                    gnuplot_quote(field_label + group) + "'");
   }
   if (plots.empty()) plots.push_back("NaN notitle");
   gp << "plot ";

@@ -51,6 +51,10 @@ nlohmann::json row(const std::string& data, const PaperFit& paper, const nlohman
                {"intercept_ci95", (*ours)["intercept_ci95"]},
                {"f_statistic", (*ours)["f_statistic"]},
                {"f_critical_99", (*ours)["f_critical_99"]}};
+  // The slope-2 fit's constant (the intercept when the slope is fixed at the theory's 2).
+  for (const char* key : {"kc_over_kr", "kc_over_kr_ci95"}) {
+    if (ours->contains(key)) r["ours"][key] = (*ours)[key];
+  }
   const double lo = (*ours)["slope_ci95"][0].get<double>();
   const double hi = (*ours)["slope_ci95"][1].get<double>();
   r["slope_ci_overlap"] = lo <= paper.slope_hi && paper.slope_lo <= hi;
@@ -68,15 +72,21 @@ const nlohmann::json* find(const nlohmann::json& j, const char* key) {
 nlohmann::json paper_comparison(const nlohmann::json& regressions) {
   constexpr const char* kNoField =
       "no field results: run `wavetank sweep sample_data/scenes/field_cases.yaml --out DIR`, "
-      "then `wavetank campaign --field DIR/results.csv`";
+      "then `wavetank campaign --field DIR/results.csv` (or ship it as "
+      "CAMPAIGN_DIR/field_reduced/results.csv, picked up by default)";
   const nlohmann::json* field = find(regressions, "field");
   const nlohmann::json* groups = field ? find(*field, "groups") : nullptr;
   nlohmann::json rows = nlohmann::json::array();
   rows.push_back(row("lab (video h_eq)", kPaperTank, find(regressions, "lab"), "no lab fit"));
   rows.push_back(row("twin (tank scenes)", kPaperTank, find(regressions, "twin"), "no twin fit"));
-  rows.push_back(row("field frictionless", kPaperFrictionless,
+  // The field rows name where the table came from (e.g. "reduced field preset": not the
+  // paper's 600 m x 4000 s runs), so nobody mistakes it for paper grade.
+  const std::string label = field && field->contains("label") && (*field)["label"].is_string()
+                                ? " (" + (*field)["label"].get<std::string>() + ")"
+                                : std::string();
+  rows.push_back(row("field frictionless" + label, kPaperFrictionless,
                      groups ? find(*groups, "frictionless") : nullptr, kNoField));
-  rows.push_back(row("field frictional", kPaperFrictional,
+  rows.push_back(row("field frictional" + label, kPaperFrictional,
                      groups ? find(*groups, "frictional") : nullptr, kNoField));
   return rows;
 }

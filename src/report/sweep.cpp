@@ -127,7 +127,7 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
   std::ostringstream csv;
   csv.precision(10);
   csv << "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,"
-         "floes\n";
+         "floes,equilibrium_reached\n";
   bool complete = true;
   double total_wall = 0.0;
   for (const auto& c : cases) {
@@ -143,6 +143,7 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     total_wall += done["case_wall_s"].get<double>();
     rows.push_back(row);
     auto cell = [&](const char* key) -> std::string {
+      if (row.contains(key) && row[key].is_boolean()) return row[key].get<bool>() ? "1" : "0";
       if (!row.contains(key) || !row[key].is_number()) return "";
       std::ostringstream s;
       s.precision(10);
@@ -151,7 +152,8 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     };
     csv << c.name << "," << c.group << "," << cell("wave_height_m") << "," << cell("wavelength_m")
         << "," << cell("floe_diameter_m") << "," << cell("thickness_m") << ","
-        << cell("case_wall_s") << "," << cell("steps") << "," << cell("floes") << "\n";
+        << cell("case_wall_s") << "," << cell("steps") << "," << cell("floes") << ","
+        << cell("equilibrium_reached") << "\n";
   }
   outcome.summary = {{"cases", cases.size()},
                      {"ran", outcome.ran},

@@ -1,7 +1,8 @@
 #pragma once
 // The `wavetank fit` table: CSV columns by header name (DESIGN.md): amplitude_m or
 // wave_height_m (A = H/2), wavelength_m or wave_number_rad_per_m, floe_diameter_m,
-// thickness_m, optional group. Also the JSON form of a LineFit (contract keys).
+// thickness_m, optional group and name (text: a `wavetank sweep` table has both). Also the JSON
+// form of a LineFit (contract keys).
 
 #include <nlohmann/json.hpp>
 

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "support/cli.hpp"
 
@@ -109,4 +111,110 @@ TEST(CampaignE2E, NoRunsIsBadInput) {
   auto r = run_cli("campaign " + dir.path().string() + " --out " + dir.file("out"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no run directory"), std::string::npos) << r.err;
+}
+
+namespace {
+
+// A `wavetank sweep` results table (its columns, names included) with h chosen so that
+// log10(k h) = intercept + slope * log10(A k^2 D) + residual in each group.
+std::string sweep_table(double free_slope, double fric_slope) {
+  std::string csv =
+      "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,floes,"
+      "equilibrium_reached\n";
+  const double heights[] = {2.0, 3.0, 4.0, 5.0};
+  const double residual[] = {0.01, -0.02, 0.015, -0.005};
+  for (int g = 0; g < 2; ++g) {
+    for (int i = 0; i < 4; ++i) {
+      const double k = 2.0 * M_PI / 80.0;
+      const double x = std::log10(0.5 * heights[i] * k * k * 1.0);
+      const double y = (g == 0 ? 2.6 + free_slope * x : 3.4 + fric_slope * x) + residual[i];
+      const double h = std::pow(10.0, y) / k;
+      char row[256];
+      std::snprintf(row, sizeof row, "c%d%d,%s,%g,80,1,%.12g,1,10,5,%d\n", g, i,
+                    g == 0 ? "frictionless" : "frictional", heights[i], h, i % 2);
+      csv += row;
+    }
+  }
+  return csv;
+}
+
+// Ordinary least-squares slope of y on x: the independent check of the field fit.
+double ols_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) mx += x[i] / x.size(), my += y[i] / y.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxy / sxx;
+}
+
+}  // namespace
+
+TEST(CampaignE2E, ShippedFieldTableIsPickedUpByDefaultAndLabelled) {
+  ScratchDir dir;
+  copy_run("run5", dir);
+  fs::create_directories(dir.path() / "field_reduced");
+  write_text((dir.path() / "field_reduced" / "results.csv").string(), sweep_table(1.8, 2.1));
+  const std::string out = dir.file("out");
+  auto r =
+      run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto results = nlohmann::json::parse(read_text(out + "/results.json"));
+  EXPECT_EQ(results["settings"]["field_table_source"], "default");
+  EXPECT_EQ(results["settings"]["field_label"], "reduced field preset");
+  const auto& field = results["analysis"]["regressions"]["field"];
+  ASSERT_TRUE(field.contains("groups")) << field;
+  // The slopes against an independent least-squares fit of the same points.
+  const double heights[] = {2.0, 3.0, 4.0, 5.0};
+  const double residual[] = {0.01, -0.02, 0.015, -0.005};
+  std::vector<double> x, y_free, y_fric;
+  for (int i = 0; i < 4; ++i) {
+    const double k = 2.0 * M_PI / 80.0;
+    x.push_back(std::log10(0.5 * heights[i] * k * k));
+    y_free.push_back(2.6 + 1.8 * x.back() + residual[i]);
+    y_fric.push_back(3.4 + 2.1 * x.back() + residual[i]);
+  }
+  EXPECT_NEAR(field["groups"]["frictionless"]["slope"].get<double>(), ols_slope(x, y_free), 1e-9);
+  EXPECT_NEAR(field["groups"]["frictional"]["slope"].get<double>(), ols_slope(x, y_fric), 1e-9);
+  EXPECT_EQ(field["points"].size(), 8u);
+  EXPECT_EQ(field["cases_at_plateau"], 4);
+  // Side by side with the paper, labelled.
+  const auto& rows = results["analysis"]["paper_comparison"];
+  EXPECT_EQ(rows[2]["data"], "field frictionless (reduced field preset)");
+  EXPECT_NEAR(rows[2]["ours"]["slope"].get<double>(), ols_slope(x, y_free), 1e-9);
+  EXPECT_TRUE(rows[3]["ours"].contains("kc_over_kr"));
+  const std::string md = read_text(out + "/report.md");
+  EXPECT_NE(md.find("**Reduced field preset**"), std::string::npos);
+  EXPECT_NE(md.find("4 of 8 cases reached the twin's plateau"), std::string::npos);
+
+  // --field overrides the shipped table (here: a frictionless-only copy at slope 2.0).
+  fs::create_directories(dir.path() / "other");
+  std::string other = sweep_table(2.0, 2.0);
+  other = other.substr(0, other.find("c10,"));
+  write_text((dir.path() / "other" / "table.csv").string(), other);
+  auto o = run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video " +
+                   "--field " + (dir.path() / "other" / "table.csv").string() + " -q");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  results = nlohmann::json::parse(read_text(out + "/results.json"));
+  EXPECT_EQ(results["settings"]["field_table_source"], "option");
+  EXPECT_EQ(results["settings"]["field_label"], "field table");
+  const auto& groups = results["analysis"]["regressions"]["field"]["groups"];
+  EXPECT_FALSE(groups.contains("frictional"));
+  std::vector<double> y2;
+  for (int i = 0; i < 4; ++i) y2.push_back(2.6 + 2.0 * x[i] + residual[i]);
+  EXPECT_NEAR(groups["frictionless"]["slope"].get<double>(), ols_slope(x, y2), 1e-9);
+
+  // Without a shipped table and without --field: no field regression, nothing else changes.
+  fs::remove_all(dir.path() / "field_reduced");
+  auto n =
+      run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video -q");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  results = nlohmann::json::parse(read_text(out + "/results.json"));
+  EXPECT_EQ(results["settings"]["field_table_source"], "none");
+  EXPECT_FALSE(results["analysis"]["regressions"].contains("field"));
+  EXPECT_NE(results["analysis"]["paper_comparison"][2]["ours_missing"].get<std::string>().find(
+                "wavetank sweep"),
+            std::string::npos);
 }

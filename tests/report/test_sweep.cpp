@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
 
 #include "core/error.hpp"
 #include "report/sweep.hpp"
 #include "support/cli.hpp"
+#include "theory/fit_table.hpp"
+#include "twin/scene.hpp"
 
 namespace r = wavetank::report;
 using wavetank::testing::read_text;
@@ -123,4 +126,81 @@ TEST(Sweep, ShippedFieldCasesAreThePapers27InTheirFrictionGroups) {
   }
   EXPECT_EQ(frictionless, 16);
   EXPECT_EQ(frictional, 11);
+}
+
+TEST(Sweep, ItsTableFeedsTheFieldFitWithNamesAndPlateauFlags) {
+  // The table the sweep writes (text `name` column included) is what `campaign --field` and
+  // `fit` read: the three rows come back with their thicknesses, the plateau flag as 1 / 0.
+  ScratchDir dir;
+  auto cases = make_cases(dir);
+  auto runner = [](const r::SweepCase& c) {
+    return nlohmann::json{{"h", c.name == "c0"   ? 0.2
+                                : c.name == "c1" ? 0.4
+                                                 : 0.6},
+                          {"reached", c.name != "c1"}};
+  };
+  auto row_with_plateau = [](const r::SweepCase& c, const nlohmann::json& result) {
+    nlohmann::json out = row(c, result);
+    out["equilibrium_reached"] = result["reached"];
+    out["steps"] = 100;  // every numeric column of the table must be filled to be read
+    out["floes"] = 10;
+    return out;
+  };
+  const std::string out = dir.file("out");
+  ASSERT_TRUE(r::run_sweep(cases, out, {}, runner, row_with_plateau).table_written);
+  const auto table = wavetank::theory::read_fit_table(out + "/results.csv");
+  ASSERT_EQ(table.rows.size(), 3u);
+  EXPECT_EQ(table.rows[1].thickness_m, 0.4);
+  EXPECT_EQ(table.rows[0].amplitude_m, 1.5);  // wave_height_m 3 -> A = H / 2
+  EXPECT_EQ(table.groups[2], "friction");
+  const std::string csv = read_text(out + "/results.csv");
+  EXPECT_NE(csv.find("c0,frictionless,3,80,1,0.2,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",1\nc1,"), std::string::npos) << csv;  // c0 reached its plateau
+  EXPECT_NE(csv.find(",0\nthird,"), std::string::npos) << csv;
+}
+
+TEST(Sweep, ReducedFieldCasesKeepThePaperGradePhysics) {
+  // sample_data/scenes/field_reduced/ (make_scenes.py): the same 27 names and groups as the
+  // paper-grade cases, and per case Table 4's physics and the case's wave unchanged; only the
+  // strip, the supply (closed cover), the duration and the numerics differ.
+  const auto paper =
+      r::read_cases(wavetank::testing::source_path("sample_data/scenes/field_cases.yaml"));
+  const auto reduced = r::read_cases(
+      wavetank::testing::source_path("sample_data/scenes/field_reduced/field_cases.yaml"));
+  ASSERT_EQ(reduced.size(), paper.size());
+  std::map<std::string, r::SweepCase> by_name;
+  for (const auto& c : paper) by_name[c.name] = c;
+  for (const auto& c : reduced) {
+    ASSERT_TRUE(by_name.count(c.name)) << c.name;
+    const auto& p = by_name[c.name];
+    EXPECT_EQ(c.group, p.group) << c.name;
+    const auto a = wavetank::twin::read_scene(p.scene_path);
+    const auto b = wavetank::twin::read_scene(c.scene_path);
+    EXPECT_EQ(b.wave.amplitude_m, a.wave.amplitude_m) << c.name;
+    EXPECT_EQ(b.wave.frequency_hz, a.wave.frequency_hz) << c.name;
+    EXPECT_EQ(b.domain.water_depth_m, a.domain.water_depth_m) << c.name;
+    EXPECT_EQ(b.domain.width_m, a.domain.width_m) << c.name;
+    EXPECT_EQ(b.domain.sides, a.domain.sides) << c.name;
+    EXPECT_EQ(b.domain.barrier_x_m, a.domain.barrier_x_m) << c.name;
+    EXPECT_EQ(b.floes.shape, a.floes.shape) << c.name;
+    EXPECT_EQ(b.floes.size_m, a.floes.size_m) << c.name;
+    EXPECT_EQ(b.floes.thickness_m, a.floes.thickness_m) << c.name;
+    EXPECT_EQ(b.floes.density_kg_m3, a.floes.density_kg_m3) << c.name;
+    EXPECT_EQ(b.floes.friction, a.floes.friction) << c.name;
+    EXPECT_EQ(b.floes.restitution, a.floes.restitution) << c.name;
+    EXPECT_EQ(b.floes.stiffness_n_per_m, a.floes.stiffness_n_per_m) << c.name;
+    EXPECT_EQ(b.hydro.form_drag, a.hydro.form_drag) << c.name;
+    EXPECT_EQ(b.hydro.skin_drag, a.hydro.skin_drag) << c.name;
+    EXPECT_EQ(b.hydro.linear_damping, a.hydro.linear_damping) << c.name;
+    EXPECT_EQ(b.hydro.drag_on, a.hydro.drag_on) << c.name;
+    EXPECT_EQ(b.hydro.quadrature, a.hydro.quadrature) << c.name;
+    // The reduction: closed cover from the start and from the feeder, a shorter strip and run.
+    EXPECT_EQ(b.supply.initial_concentration, 1.0) << c.name;
+    EXPECT_EQ(b.supply.feeder_concentration, 1.0) << c.name;
+    EXPECT_TRUE(b.supply.feeder) << c.name;
+    EXPECT_LT(b.domain.barrier_x_m - b.domain.x_min_m,
+              0.2 * (a.domain.barrier_x_m - a.domain.x_min_m))
+        << c.name;
+    EXPECT_LT(b.run.duration_s, a.run.duration_s) << c.name;
+  }
 }
