@@ -57,6 +57,12 @@ std::string cell(const nlohmann::json& row, const Column& c) {
   return out.str();
 }
 
+// j[key] for a const object without the undefined behaviour of a missing key: null then.
+const nlohmann::json& member(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json kNull;
+  return j.is_object() && j.contains(key) ? j[key] : kNull;
+}
+
 std::string num(const nlohmann::json& j, const char* key, int precision = 4) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
   std::ostringstream out;
@@ -206,11 +212,12 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     md << "\n";
   }
   md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit ("
-     << num(results["analysis"]["kc_over_kr"], "lab", 4) << ", "
-     << results["analysis"]["kc_over_kr"].value("lab_source", std::string()) << "). "
+     << num(member(member(results, "analysis"), "kc_over_kr"), "lab", 4) << ", "
+     << member(member(results, "analysis"), "kc_over_kr").value("lab_source", std::string())
+     << "). "
      << "Negative boundary speeds move upwave.";
   std::string unfitted;
-  for (const auto& row : results["analysis"]["runs"]) {
+  for (const auto& row : member(member(results, "analysis"), "runs")) {
     if (row.contains("twin") && !row["twin"].value("in_regression", true))
       unfitted += (unfitted.empty() ? "" : ", ") + row["id"].get<std::string>();
   }
@@ -229,7 +236,7 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
      << "| data | n | slope (95 % CI) | intercept (95 % CI) | r2 | F vs F crit 99 % | K_c/K_r' (95 "
         "% CI) |\n"
      << "|---|---|---|---|---|---|---|\n";
-  const auto& regressions = results["analysis"]["regressions"];
+  const auto& regressions = member(member(results, "analysis"), "regressions");
   for (auto it = regressions.begin(); it != regressions.end(); ++it) {
     if (it.key() == "field" && it.value().is_object()) {
       const std::string label = it.value().contains("label")
@@ -265,7 +272,7 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
        << "\n";
   }
   paper_rows(md, results["analysis"]);
-  const auto& forms = results["analysis"]["form_fits_lab"];
+  const auto& forms = member(member(results, "analysis"), "form_fits_lab");
   if (!forms.empty()) {
     md << "## Which form of the theory fits the lab runs\n\nEach form fitted with one constant "
           "K_c/K_r' "
@@ -277,7 +284,7 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     }
     md << "\nBest: `" << results["analysis"].value("best_form_lab", std::string("-")) << "`.\n\n";
   }
-  const auto& tvl = results["analysis"]["twin_vs_lab"];
+  const auto& tvl = member(member(results, "analysis"), "twin_vs_lab");
   md << "## Twin against lab\n\nRuns with both: " << tvl.value("n", 0)
      << "; mean relative error of h_eq " << num(tvl, "mean_relative_error", 3) << ", rms "
      << num(tvl, "rms_relative_error", 3) << ".\n\n";
