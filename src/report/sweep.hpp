@@ -8,6 +8,9 @@
 // Ranks: under mpirun (OMPI_COMM_WORLD_RANK/SIZE), an MPICH/Hydra launcher (PMI_RANK/SIZE) or
 // Slurm (SLURM_PROCID/NTASKS), case i runs on rank i mod size, with no MPI library needed;
 // whichever rank finds every case done writes DIR/results.csv and DIR/results.json.
+// results.csv columns: name, group, wave_height_m, wavelength_m, floe_diameter_m, thickness_m
+// (h_eq), case_wall_s, steps, floes, equilibrium_reached (1 / 0: the twin's plateau test);
+// `wavetank fit` and `wavetank campaign --field` read it as it is.
 
 #include <nlohmann/json.hpp>
 
