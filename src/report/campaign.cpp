@@ -269,7 +269,21 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
 
   const FieldTableChoice field = choose_field_table(o);
   nlohmann::json field_fit = nullptr;
-  if (!field.path.empty()) field_fit = field_fit_json(field);
+  if (field.source == "default") {
+    // A damaged shipped table must not sink the campaign: reported, the rest goes on (an
+    // explicit --field that is bad stays an input error, exit 2).
+    try {
+      field_fit = field_fit_json(field);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string("field table not fitted: ") + e.what());
+      field_fit = {{"error", e.what()},
+                   {"table", field.path},
+                   {"source", field.source},
+                   {"label", field.label}};
+    }
+  } else if (!field.path.empty()) {
+    field_fit = field_fit_json(field);
+  }
   const nlohmann::json analysis = compare_with_theory(records, AnalysisSettings{}, field_fit);
 
   nlohmann::json runs = nlohmann::json::array();

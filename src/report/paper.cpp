@@ -79,15 +79,17 @@ nlohmann::json paper_comparison(const nlohmann::json& regressions) {
   nlohmann::json rows = nlohmann::json::array();
   rows.push_back(row("lab (video h_eq)", kPaperTank, find(regressions, "lab"), "no lab fit"));
   rows.push_back(row("twin (tank scenes)", kPaperTank, find(regressions, "twin"), "no twin fit"));
+  // A field table that could not be fitted gives its error in both rows.
+  const nlohmann::json* unfitted = field && field->contains("error") ? field : nullptr;
   // The field rows name where the table came from (e.g. "reduced field preset": not the
   // paper's 600 m x 4000 s runs), so nobody mistakes it for paper grade.
   const std::string label = field && field->contains("label") && (*field)["label"].is_string()
                                 ? " (" + (*field)["label"].get<std::string>() + ")"
                                 : std::string();
   rows.push_back(row("field frictionless" + label, kPaperFrictionless,
-                     groups ? find(*groups, "frictionless") : nullptr, kNoField));
+                     groups ? find(*groups, "frictionless") : unfitted, kNoField));
   rows.push_back(row("field frictional" + label, kPaperFrictional,
-                     groups ? find(*groups, "frictional") : nullptr, kNoField));
+                     groups ? find(*groups, "frictional") : unfitted, kNoField));
   return rows;
 }
 

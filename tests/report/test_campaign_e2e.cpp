@@ -206,6 +206,19 @@ TEST(CampaignE2E, ShippedFieldTableIsPickedUpByDefaultAndLabelled) {
   for (int i = 0; i < 4; ++i) y2.push_back(2.6 + 2.0 * x[i] + residual[i]);
   EXPECT_NEAR(groups["frictionless"]["slope"].get<double>(), ols_slope(x, y2), 1e-9);
 
+  // A damaged shipped table is reported (warning, the paper rows name the error), not fatal.
+  write_text((dir.path() / "field_reduced" / "results.csv").string(),
+             "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m\n");
+  auto d =
+      run_cli("campaign " + dir.path().string() + " --out " + out + " --no-twin --no-video -q");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  results = nlohmann::json::parse(read_text(out + "/results.json"));
+  EXPECT_NE(results["analysis"]["paper_comparison"][2]["ours_missing"].get<std::string>().find(
+                "at least 3 rows"),
+            std::string::npos)
+      << results["analysis"]["paper_comparison"][2];
+  EXPECT_NE(results["warnings"].dump().find("field table not fitted"), std::string::npos);
+
   // Without a shipped table and without --field: no field regression, nothing else changes.
   fs::remove_all(dir.path() / "field_reduced");
   auto n =
