@@ -33,6 +33,14 @@ import math
 import os
 import sys
 
+# Table 4's water for every field scene (paper grade and reduced): one copy, so both keep it.
+TABLE4_HYDRODYNAMICS = """hydrodynamics:
+  water_density_kg_m3: 1000
+  form_drag: 0.6
+  linear_damping: 0.4
+  drag_on: bottom_layer   # only the bottom layer felt drag in the original model
+  quadrature: 2"""
+
 # The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
 NEAR_FEEDER_GAP_M = 30
 
@@ -168,12 +176,7 @@ floes:
   stiffness_n_per_m: 167000
 supply:
   {supply}
-hydrodynamics:
-  water_density_kg_m3: 1000
-  form_drag: 0.6
-  linear_damping: 0.4
-  drag_on: bottom_layer   # only the bottom layer felt drag in the original model
-  quadrature: 2
+{TABLE4_HYDRODYNAMICS}
 run:
   duration_s: {duration}
   dt_s: auto
@@ -259,12 +262,7 @@ floes:
 supply:
   initial: {{concentration: 1.0, x_from_m: {feed}, x_to_m: {FIELD_BARRIER}}}
   feeder: {{concentration: 1.0, x_m: {feed}}}
-hydrodynamics:
-  water_density_kg_m3: 1000
-  form_drag: 0.6
-  linear_damping: 0.4
-  drag_on: bottom_layer   # only the bottom layer felt drag in the original model
-  quadrature: 2
+{TABLE4_HYDRODYNAMICS}
 run:
   duration_s: {round(duration, 1)}
   dt_s: auto
