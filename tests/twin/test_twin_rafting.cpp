@@ -1,5 +1,6 @@
-// End to end: a short, steep tank run rafts against the barrier. Its own executable with the
-// label `slow`: about 20 s in Release but several minutes under ASan, whose preset skips it.
+// End to end: a short, steep tank run rafts against the barrier, a sample tank run and a short
+// field case pile up to a plateau. Its own executable with the label `slow`: about a minute in
+// Release but many minutes under ASan, whose preset skips it.
 
 #include <gtest/gtest.h>
 
@@ -85,4 +86,41 @@ TEST(TwinRafting, DefaultFidelitySampleRunPilesUpToAPlateau) {
   far /= n_far;
   EXPECT_GT(near, 1.3 * far) << "no pile at the barrier";
   EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 1.2 * d);
+}
+
+TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
+  // The shipped reduced field case with friction 0.35, H 3.5 m, 120 m waves (Table 4's physics
+  // on a 20 m closed-cover strip, 351 s: docs/twin.md "Field cases, reduced preset"): the
+  // field-scale floes (d = 0.167 m) must raft against the barrier to several thicknesses and
+  // the zone thickness must reach the twin's plateau (trend within 5 % over the window).
+  ScratchDir dir;
+  auto r = run_cli("twin " +
+                   wavetank::testing::source_path(
+                       "sample_data/scenes/field_reduced/field_mu035_H3.5_L120.scene.yaml") +
+                   " --threads 1 -q --json " + dir.file("out.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
+  EXPECT_TRUE(j["equilibrium_reached"].get<bool>()) << j["plateau"].dump();
+  const double d = 0.167;
+  // Rafted: more than two floe thicknesses (a single closed layer reads about d).
+  EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 2.0 * d);
+  // The pile stands at the barrier: the profile is thicker there than at the strip's upwave end.
+  const auto& x = j["profile"]["x_m"];
+  const auto& h = j["profile"]["thickness_m"];
+  const double x_end = x.back().get<double>(), x_start = x.front().get<double>();
+  double near = 0, far = 0;
+  int n_near = 0, n_far = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double xi = x[i].get<double>();
+    if (xi > x_end - 0.25 * (x_end - x_start)) {
+      near += h[i].get<double>();
+      ++n_near;
+    } else if (xi < x_start + 0.25 * (x_end - x_start)) {
+      far += h[i].get<double>();
+      ++n_far;
+    }
+  }
+  ASSERT_GT(n_near, 0);
+  ASSERT_GT(n_far, 0);
+  EXPECT_GT(near / n_near, 1.5 * far / n_far);
 }
