@@ -48,9 +48,9 @@ void Simulation::add_fed_floe(double x_mean, double y, double drift) {
 void Simulation::place_fed_row(double row_x, double drift) {
   const SupplySpec& s = scene_.supply;
   const double size = scene_.floes.size_m;
-  const double spacing = size / std::sqrt(s.feeder_concentration);
+  const double spacing = feeder_row_spacing_m(scene_);
   const double width = scene_.domain.width_m;
-  const int across = std::max(1, static_cast<int>(std::floor(width / spacing)));
+  const int across = feeder_floes_per_row(scene_);
   const double dy = width / across;
   std::uniform_real_distribution<double> jitter(-s.position_jitter, s.position_jitter);
   const bool orbit = s.feeder_follow == FeederFollow::kPile && !feed_clock_.orbit.empty();
@@ -101,7 +101,7 @@ void Simulation::feed() {
   }
   // The far feeder: a row on the line when every floe's mean position (displaced position
   // minus the orbital excursion) lies at least one row spacing downwave of it.
-  const double spacing = scene_.floes.size_m / std::sqrt(s.feeder_concentration);
+  const double spacing = feeder_row_spacing_m(scene_);
   double upwave_most = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < floes_.size(); ++i) {
     const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
@@ -126,8 +126,8 @@ long Simulation::feeder_rows_due() const {
     return feeder_rows_;
   // The far feeder's stream, row n at mean x = line0 + V (t - t0) - n spacing, has crossed the
   // current line with every row whose position is at or downwave of it.
-  const double spacing = scene_.floes.size_m / std::sqrt(s.feeder_concentration);
-  const double line0 = scene_.domain.barrier_x_m - s.feeder_gap_m;
+  const double spacing = feeder_row_spacing_m(scene_);
+  const double line0 = near_feeder_line0_m(scene_);
   const double advance =
       line0 - feed_line_x_ + feed_clock_.drift_m_per_s * (t_ - feed_clock_.start_s);
   return advance < 0 ? 0 : static_cast<long>(std::floor(advance / spacing)) + 1;
@@ -141,9 +141,9 @@ void Simulation::feed_near() {
   const long due = feeder_rows_due();
   if (feeder_rows_ >= due) return;
   const double size = scene_.floes.size_m;
-  const double spacing = size / std::sqrt(s.feeder_concentration);
+  const double spacing = feeder_row_spacing_m(scene_);
   const double v = feed_clock_.drift_m_per_s;
-  const double line0 = scene_.domain.barrier_x_m - s.feeder_gap_m;
+  const double line0 = near_feeder_line0_m(scene_);
   // A row's floes lie within `reach` of its mean position (the jitter).
   const double reach = s.position_jitter * (spacing - size);
   double upwave_most = std::numeric_limits<double>::infinity();  // displaced positions
@@ -176,7 +176,7 @@ void Simulation::feed_near() {
 
 LoneFloe lone_floe(const Scene& scene, int settle_periods, int periods) {
   Scene s = scene;
-  const double line = scene.domain.barrier_x_m - scene.supply.feeder_gap_m;
+  const double line = near_feeder_line0_m(scene);
   s.supply = SupplySpec{};
   s.domain.x_min_m = line - kLoneDomainM;
   s.domain.barrier_x_m = line + kLoneDomainM;
@@ -249,7 +249,7 @@ NearFeederClock near_feeder_clock(const Scene& scene) {
       throw NumericalError("the near feeder's drift does not carry floes downwave", msg.str());
     }
   }
-  const double line = scene.domain.barrier_x_m - s.feeder_gap_m;
+  const double line = near_feeder_line0_m(scene);
   c.start_s = (line - s.feeder_x_m) / c.drift_m_per_s;
   if (!(c.start_s < scene.run.duration_s)) {
     std::ostringstream msg;

@@ -183,6 +183,33 @@ double trend(const std::vector<double>& t, const std::vector<double>& y) {
   return sxx > 0 ? sxy / sxx : std::numeric_limits<double>::quiet_NaN();
 }
 
+WindowStats window_stats(const std::vector<double>& t, const std::vector<double>& v,
+                         double window) {
+  WindowStats w;
+  if (t.empty()) {
+    w.mean = std::numeric_limits<double>::quiet_NaN();
+    return w;
+  }
+  auto in_window = [&](std::size_t i) { return t[i] >= t.back() - window && std::isfinite(v[i]); };
+  double sum = 0.0;
+  for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
+    if (!in_window(i)) continue;
+    sum += v[i];
+    ++w.count;
+  }
+  if (w.count == 0) {
+    w.mean = std::numeric_limits<double>::quiet_NaN();
+    return w;
+  }
+  w.mean = sum / w.count;
+  double var = 0.0;
+  for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
+    if (in_window(i)) var += (v[i] - w.mean) * (v[i] - w.mean);
+  }
+  w.sd = w.count > 1 ? std::sqrt(var / (w.count - 1)) : 0.0;
+  return w;
+}
+
 Plateau plateau(const std::vector<double>& t, const std::vector<double>& h, double window,
                 double tolerance) {
   Plateau p;
@@ -195,13 +222,10 @@ Plateau plateau(const std::vector<double>& t, const std::vector<double>& h, doub
       hw.push_back(h[i]);
     }
   }
-  double mean = 0.0;
-  for (double v : hw) mean += v;
-  mean /= hw.size();
-  double var = 0.0;
-  for (double v : hw) var += (v - mean) * (v - mean);
+  const WindowStats w = window_stats(t, h, window);
+  const double mean = w.mean;
   p.mean_m = mean;
-  p.sd_m = hw.size() > 1 ? std::sqrt(var / (hw.size() - 1)) : 0.0;
+  p.sd_m = w.sd;
   const double slope = trend(tw, hw);
   p.relative_change = mean > 0 && std::isfinite(slope) ? std::fabs(slope * window) / mean : 1.0;
   p.reached = hw.size() >= 3 && p.relative_change < tolerance;

@@ -55,6 +55,15 @@ double pile_porosity(const Simulation& sim, const Profile& profile, double x_fro
 void add_compression(const Simulation& sim, double barrier_x_m, double spacing_m,
                      std::vector<double>& sum_n);
 
+/// Mean and sample sd of the finite v[i] whose t[i] lies within the last `window_s` of t (the
+/// plateau window); mean NaN and sd 0 when there is none.
+struct WindowStats {
+  double mean = 0.0, sd = 0.0;
+  long count = 0;
+};
+WindowStats window_stats(const std::vector<double>& t_s, const std::vector<double>& v,
+                         double window_s);
+
 /// Plateau test on a history: over the last `window_s`, the least-squares trend times the
 /// window must stay below `tolerance` of the mean.
 Plateau plateau(const std::vector<double>& t_s, const std::vector<double>& h_m, double window_s,

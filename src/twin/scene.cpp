@@ -146,6 +146,19 @@ void validate_granular(const Scene& s) {
 
 }  // namespace
 
+double feeder_row_spacing_m(const Scene& scene) {
+  return scene.floes.size_m / std::sqrt(scene.supply.feeder_concentration);
+}
+
+int feeder_floes_per_row(const Scene& scene) {
+  return std::max(1,
+                  static_cast<int>(std::floor(scene.domain.width_m / feeder_row_spacing_m(scene))));
+}
+
+double near_feeder_line0_m(const Scene& scene) {
+  return scene.domain.barrier_x_m - scene.supply.feeder_gap_m;
+}
+
 const char* fidelity_name(Fidelity f) {
   switch (f) {
     case Fidelity::kLow:
@@ -202,7 +215,7 @@ void validate_scene(const Scene& s) {
   if (s.supply.feeder && s.supply.feeder_follow == FeederFollow::kPile) {
     // The near feeder's first line, barrier - gap, must lie downwave of the far feed line (the
     // difference is the free drift not simulated) and leave room for a row before the barrier.
-    const double line = s.domain.barrier_x_m - s.supply.feeder_gap_m;
+    const double line = near_feeder_line0_m(s);
     if (!(s.supply.feeder_gap_m >= 2.0 * s.floes.size_m) || !(line > s.supply.feeder_x_m)) {
       fail(s, "supply.feeder.gap_m",
            "the near feeder's line barrier_x_m - gap_m must lie between supply.feeder.x_m and two "

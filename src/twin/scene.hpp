@@ -167,6 +167,13 @@ void apply_tank_numerics(Scene& scene, Fidelity fidelity);
 /// throws InputError naming the key. read_scene and scene_from_run call it.
 void validate_scene(const Scene& scene);
 
+/// The fed rows' geometry (docs/scenes.md supply.feeder): the row spacing size / sqrt(C0), and
+/// the floes in a row, floor(width / spacing) but at least one.
+double feeder_row_spacing_m(const Scene& scene);
+int feeder_floes_per_row(const Scene& scene);
+/// The near feeder's first line (supply.feeder.follow: pile): gap_m upwave of the barrier.
+double near_feeder_line0_m(const Scene& scene);
+
 const char* fidelity_name(Fidelity f);
 Fidelity parse_fidelity(const std::string& text);  // low | default | full, else InputError
 

@@ -142,9 +142,8 @@ Simulation::Simulation(const Scene& scene)
     derived_.equilibrium_draft_m = 0.0;
   }
   column_extent_ = column_extent(columns_);
-  feed_line_x_ = scene.supply.feeder_follow == FeederFollow::kPile
-                     ? scene.domain.barrier_x_m - scene.supply.feeder_gap_m
-                     : scene.supply.feeder_x_m;
+  feed_line_x_ = scene.supply.feeder_follow == FeederFollow::kPile ? near_feeder_line0_m(scene)
+                                                                   : scene.supply.feeder_x_m;
 }
 
 void Simulation::follow_front(double x0_m) {

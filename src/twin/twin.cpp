@@ -11,7 +11,6 @@
 #include <initializer_list>
 #include <limits>
 #include <sstream>
-#include <utility>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -249,22 +248,6 @@ void write_vtp(const std::string& path, const Simulation& sim) {
   write_text_atomic(path, o.str());
 }
 
-// Mean and sample sd of the finite entries of v whose time t is within the last window_s.
-std::pair<double, double> window_mean(const std::vector<double>& t, const std::vector<double>& v,
-                                      double window_s) {
-  double sum = 0.0, sum2 = 0.0;
-  long n = 0;
-  for (std::size_t i = 0; i < t.size() && i < v.size(); ++i) {
-    if (t[i] < t.back() - window_s || !std::isfinite(v[i])) continue;
-    sum += v[i];
-    sum2 += v[i] * v[i];
-    ++n;
-  }
-  if (n == 0) return {std::numeric_limits<double>::quiet_NaN(), 0.0};
-  const double mean = sum / n;
-  return {mean, n > 1 ? std::sqrt(std::max(0.0, (sum2 - n * mean * mean) / (n - 1))) : 0.0};
-}
-
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 // The force balance of PHYSICS.md s. 2 as the twin has it over the plateau window: the barrier
@@ -275,8 +258,9 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 // coefficient 1): 0.5 (1 - n) (1 - rho_i / rho_w).
 nlohmann::json force_balance(const Scene& scene, const Derived& d, const Accumulators& acc,
                              const Plateau& pl) {
-  const auto [fb, fb_sd] = window_mean(acc.t, acc.barrier_n_per_m, pl.window_s);
-  const auto [n, n_sd] = window_mean(acc.t, acc.porosity, pl.window_s);
+  const WindowStats barrier = window_stats(acc.t, acc.barrier_n_per_m, pl.window_s);
+  const WindowStats porosity = window_stats(acc.t, acc.porosity, pl.window_s);
+  const double fb = barrier.mean, fb_sd = barrier.sd, n = porosity.mean, n_sd = porosity.sd;
   const double g = scene.run.gravity_m_per_s2;
   const double rho_i = scene.floes.density_kg_m3;
   const double h = pl.mean_m;
@@ -531,8 +515,8 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   out["floe_steps"] = {
       {"free", acc.floe_steps[0]}, {"touching", acc.floe_steps[1]}, {"dry", acc.floe_steps[2]}};
   if (scene.supply.feeder) {
-    const double spacing = scene.floes.size_m / std::sqrt(scene.supply.feeder_concentration);
-    const int across = std::max(1, static_cast<int>(std::floor(scene.domain.width_m / spacing)));
+    const double spacing = feeder_row_spacing_m(scene);
+    const int across = feeder_floes_per_row(scene);
     const bool near = scene.supply.feeder_follow == FeederFollow::kPile;
     nlohmann::json fj = {{"follow", near ? "pile" : "none"},
                          {"x_m", scene.supply.feeder_x_m},
