@@ -76,6 +76,28 @@ TEST(Contacts, ReboundRatioIsRestitutionOverStiffnessAndDt) {
   }
 }
 
+namespace {
+
+// The rebound ratio averaged over 16 first-touch times spread over 0.4 of a step (k_n 1 kN/m,
+// dt = fraction x the stability limit), for plates and discs of 5 cm x 6 mm and 5 cm spheres.
+double phase_averaged_rebound(ShapeKind kind, double e, double fraction) {
+  Scene s = basin(kind, 0.05, kind == ShapeKind::kSphere ? 0.05 : 0.006);
+  dry(s);
+  s.floes.restitution = e;
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.0e3;
+  s.run.dt_safety = fraction;
+  const double dt = Simulation(s).derived().dt_s;
+  constexpr int kPhases = 16;
+  double mean = 0.0;
+  for (int p = 0; p < kPhases; ++p) {
+    mean += rebound(kind, e, 1.0e3, fraction, 0.4 * dt * (p + 0.5) / kPhases) / kPhases;
+  }
+  return mean;
+}
+
+}  // namespace
+
 TEST(Contacts, ReboundAveragedOverTheTouchPhaseIsRestitution) {
   // The damping ratio is calibrated on the 1-D discrete collision (integrator.hpp); here the
   // full 3-D simulation (contact geometry, Verlet step) of rim-to-rim plates and spheres must
@@ -86,19 +108,7 @@ TEST(Contacts, ReboundAveragedOverTheTouchPhaseIsRestitution) {
   for (ShapeKind kind : {ShapeKind::kSphere, ShapeKind::kSquare}) {
     for (double e : {0.25, 0.7}) {
       for (double fraction : {0.2, 0.4}) {
-        Scene s = basin(kind, 0.05, kind == ShapeKind::kSphere ? 0.05 : 0.006);
-        dry(s);
-        s.floes.restitution = e;
-        s.floes.collision_time_s.reset();
-        s.floes.stiffness_n_per_m = 1.0e3;
-        s.run.dt_safety = fraction;
-        const double dt = Simulation(s).derived().dt_s;
-        constexpr int kPhases = 16;
-        double mean = 0.0;
-        for (int p = 0; p < kPhases; ++p) {
-          mean += rebound(kind, e, 1.0e3, fraction, 0.4 * dt * (p + 0.5) / kPhases) / kPhases;
-        }
-        EXPECT_NEAR(mean / e, 1.0, 0.02)
+        EXPECT_NEAR(phase_averaged_rebound(kind, e, fraction) / e, 1.0, 0.02)
             << "shape " << static_cast<int>(kind) << " e " << e << " safety " << fraction;
       }
     }
@@ -110,20 +120,8 @@ TEST(Contacts, DiscReboundAveragedOverTheTouchPhaseIsRestitution) {
   // (normal, overlap, force point) in the full 3-D step; same tolerance as above.
   for (double e : {0.25, 0.7}) {
     for (double fraction : {0.2, 0.4}) {
-      Scene s = basin(ShapeKind::kDisc, 0.05, 0.006);
-      dry(s);
-      s.floes.restitution = e;
-      s.floes.collision_time_s.reset();
-      s.floes.stiffness_n_per_m = 1.0e3;
-      s.run.dt_safety = fraction;
-      const double dt = Simulation(s).derived().dt_s;
-      constexpr int kPhases = 16;
-      double mean = 0.0;
-      for (int p = 0; p < kPhases; ++p) {
-        mean +=
-            rebound(ShapeKind::kDisc, e, 1.0e3, fraction, 0.4 * dt * (p + 0.5) / kPhases) / kPhases;
-      }
-      EXPECT_NEAR(mean / e, 1.0, 0.02) << "e " << e << " safety " << fraction;
+      EXPECT_NEAR(phase_averaged_rebound(ShapeKind::kDisc, e, fraction) / e, 1.0, 0.02)
+          << "e " << e << " safety " << fraction;
     }
   }
 }

@@ -234,20 +234,26 @@ TEST(NearFeeder, LineJumpIsFilledAtTheSpacing) {
   EXPECT_EQ(sim.feeder_rows(), 9);
 }
 
-// An occupied line (a floe in the way): the due row waits, stays due, and enters once the way
-// is clear, at its place in the stream, or touching the floe ahead if it waited a wave period.
-TEST(NearFeeder, RowWaitsWhileTheLineIsOccupied) {
+// Still water, no jitter, V = 0.3 m/s given, and a fixed floe half a floe downwave of the
+// line (x 100.5 m, y 0.625 m): the first due row overlaps it.
+Scene blocked_line_scene() {
   Scene s = stream_scene();
   s.supply.position_jitter = 0.0;
   s.wave.amplitude_m = 0.0;
   s.supply.feeder_drift_m_per_s = 0.3;
   PlacedFloe blocker;
-  blocker.x_m = 100.5;  // half a floe downwave of the line: the first row overlaps it
+  blocker.x_m = 100.5;
   blocker.y_m = 0.625;
   blocker.z_m = 0.0;
   blocker.fixed = true;
   s.supply.placed.push_back(blocker);
-  Simulation sim(s);
+  return s;
+}
+
+// An occupied line (a floe in the way): the due row waits, stays due, and enters once the way
+// is clear, at its place in the stream, or touching the floe ahead if it waited a wave period.
+TEST(NearFeeder, RowWaitsWhileTheLineIsOccupied) {
+  Simulation sim(blocked_line_scene());
   sim.set_feed_clock(still_clock());
   sim.place_initial_cover();
   sim.feed();
@@ -274,16 +280,7 @@ TEST(NearFeeder, RowWaitsWhileTheLineIsOccupied) {
 // A row that has waited a wave period (the cover ahead backed up to the line) enters touching
 // the floe ahead, upwave of the line: the far feeder's cover would back up there too.
 TEST(NearFeeder, RowThatWaitedAPeriodEntersUpwaveOfTheLine) {
-  Scene s = stream_scene();
-  s.supply.position_jitter = 0.0;
-  s.wave.amplitude_m = 0.0;
-  s.supply.feeder_drift_m_per_s = 0.3;
-  PlacedFloe blocker;
-  blocker.x_m = 100.5;
-  blocker.y_m = 0.625;
-  blocker.fixed = true;
-  s.supply.placed.push_back(blocker);
-  Simulation sim(s);
+  Simulation sim(blocked_line_scene());
   sim.set_feed_clock(still_clock());
   sim.place_initial_cover();
   sim.compute_forces();
