@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <tuple>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -24,6 +26,9 @@ constexpr double kPlateauTrimM = 0.02;
 constexpr int kMinPlateauColumns = 5;
 // The plateau's first estimate: the median of the 10 % of columns nearest the barrier.
 constexpr double kBarrierSideFraction = 0.1;
+// Plateau passes: each re-estimates the level from the previous plateau's median (the first
+// estimate may include a barrier-side dip and sit low).
+constexpr int kPlateauPasses = 3;
 // A drop below the plateau must last 1 cm (a fifth of a floe) to end it, not one noisy column.
 constexpr double kEdgeRunM = 0.01;
 // Robust "largest" thickness: the 90th percentile, so a few noisy columns do not set it.
@@ -106,11 +111,23 @@ ProfileFeatures profile_features(const std::vector<double>& x, const std::vector
   if (!std::isfinite(ref)) ref = quantile(hs, kReferenceQuantile);
   if (!std::isfinite(ref)) return f;
   const int run_needed = std::max(1, static_cast<int>(std::lround(kEdgeRunM / dx)));
+  const int trim = static_cast<int>(std::lround(kPlateauTrimM / dx));
   int edge = -1;  // first column (going upwave) of a sustained drop below the plateau
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int pass = 0; pass < kPlateauPasses; ++pass) {
+    // The pile's downwave end: the wave pulls the pile off the barrier and back every period,
+    // so the last centimetres can be a thinner, intermittent wedge (the orbital gap, 2 A coth kh
+    // wide; docs/video.md). Such a barrier-side dip is skipped, not taken for the plateau's edge:
+    // the plateau ends at the first column, from the barrier, that reaches the plateau level.
+    int last = -1;
+    for (int j = n - 1; j >= 0 && last < 0; --j) {
+      if (std::isfinite(hs[j]) && hs[j] >= kPlateauFraction * ref) last = j;
+    }
+    if (last < 0) return f;
+    const bool dip = last < n - 1 && std::any_of(hs.begin() + last + 1, hs.end(),
+                                                 [](double v) { return std::isfinite(v); });
     edge = -1;
     int run = 0, run_start = -1;
-    for (int j = n - 1; j >= 0; --j) {
+    for (int j = last; j >= 0; --j) {
       if (!std::isfinite(hs[j])) continue;
       if (hs[j] < kPlateauFraction * ref) {
         if (run == 0) run_start = j;
@@ -122,24 +139,23 @@ ProfileFeatures profile_features(const std::vector<double>& x, const std::vector
         run = 0;
       }
     }
-    const int trim = static_cast<int>(std::lround(kPlateauTrimM / dx));
-    int first = edge + 1 + trim;
-    std::vector<double> plateau;
-    for (int j = first; j < n; ++j) {
-      if (std::isfinite(h[j])) plateau.push_back(h[j]);
-    }
-    if (static_cast<int>(plateau.size()) < kMinPlateauColumns) {
-      first = edge + 1;
-      plateau.clear();
-      for (int j = first; j < n; ++j) {
-        if (std::isfinite(h[j])) plateau.push_back(h[j]);
+    // Trim the shoulders: the upwave transition's, and the dip's when there is one.
+    auto collect = [&](int from, int to) {
+      std::vector<double> v;
+      for (int j = from; j <= to; ++j) {
+        if (std::isfinite(h[j])) v.push_back(h[j]);
       }
+      return std::pair{v, std::pair{from, to}};
+    };
+    auto [plateau, range] = collect(edge + 1 + trim, dip ? last - trim : last);
+    if (static_cast<int>(plateau.size()) < kMinPlateauColumns) {
+      std::tie(plateau, range) = collect(edge + 1, last);
     }
     if (plateau.empty()) return f;
-    f.plateau_first = first;
-    f.plateau_last = n - 1;
+    f.plateau_first = range.first;
+    f.plateau_last = range.second;
     f.plateau_thickness_m = quantile(plateau, 0.5);
-    double mean = std::accumulate(plateau.begin(), plateau.end(), 0.0) / plateau.size();
+    const double mean = std::accumulate(plateau.begin(), plateau.end(), 0.0) / plateau.size();
     double ss = 0;
     for (double v : plateau) ss += (v - mean) * (v - mean);
     f.plateau_sd_m = plateau.size() > 1 ? std::sqrt(ss / (plateau.size() - 1)) : 0.0;

@@ -39,6 +39,33 @@ TEST(Analysis, ProfileFeaturesOfALinearTransitionAreExact) {
   EXPECT_LT(f.plateau_sd_m, 1e-4);
 }
 
+// The twin's piles (synth run) are pulled off the barrier and pushed back every period: the
+// last few cm (the orbital gap, 2 A coth kh) are a thinner, intermittent wedge. That dip is not
+// the plateau's edge: the plateau and x0 are those of the same profile without the dip.
+TEST(Analysis, ProfileFeaturesSkipADipAtTheBarrier) {
+  const auto x = grid();
+  std::vector<double> h;
+  constexpr double kGapM = 0.05;  // tank run 5's orbital gap is 5.7 cm
+  const double x_end = x.back();
+  for (double v : x) {
+    double hv = truth_h(v, 14.5);
+    // Linear wedge from h_eq down to one floe at the barrier.
+    if (v > x_end - kGapM) hv = kHeq + (kD - kHeq) * (v - (x_end - kGapM)) / kGapM;
+    h.push_back(hv);
+  }
+  const auto f = profile_features(x, h, kD, kC0);
+  ASSERT_GE(f.plateau_last, f.plateau_first);
+  EXPECT_NEAR(f.plateau_thickness_m, kHeq, 1e-12);
+  // The plateau stops a shoulder (2 cm) before the wedge: it holds no wedge column.
+  EXPECT_LT(x[f.plateau_last], x_end - kGapM);
+  ASSERT_TRUE(f.x0_m.has_value());
+  EXPECT_NEAR(*f.x0_m, 14.5, 1e-9);
+  // Without the wedge the plateau runs to the barrier, as before.
+  std::vector<double> flat;
+  for (double v : x) flat.push_back(truth_h(v, 14.5));
+  EXPECT_EQ(profile_features(x, flat, kD, kC0).plateau_last, static_cast<int>(x.size()) - 1);
+}
+
 TEST(Analysis, CrossingFrequencyOfANoisySine) {
   std::vector<double> t, v;
   for (int i = 0; i < 360; ++i) {
