@@ -15,6 +15,9 @@ namespace {
 // the envelope and the window, small enough for a quick figure.
 constexpr std::size_t kPlotChannels = 3;
 constexpr std::size_t kPlotPointsPerChannel = 4000;
+// An empty panel: gnuplot refuses "plot NaN" without ranges ("all points y value undefined"),
+// e.g. a run whose video and twin found no boundary in any period.
+constexpr const char* kEmptyPlot = "plot [0:1][0:1] NaN notitle\n";
 
 // The points of `source` (lab, twin) that are in its regression (`fitted`) or left out of it
 // (`!fitted`, e.g. a twin run without a plateau).
@@ -31,9 +34,19 @@ std::string points_block(const nlohmann::json& runs, const char* source, bool fi
   return out.str();
 }
 
+// True when j[object] holds at least one numeric (t, v) pair (null values are periods
+// without a measurement: a series of nulls has nothing to plot).
 bool has_series(const nlohmann::json& j, const char* object, const char* t, const char* v) {
-  return j.is_object() && j.contains(object) && j[object].is_object() && j[object].contains(t) &&
-         j[object].contains(v) && j[object][t].is_array() && !j[object][t].empty();
+  if (!(j.is_object() && j.contains(object) && j[object].is_object() && j[object].contains(t) &&
+        j[object].contains(v) && j[object][t].is_array() && j[object][v].is_array())) {
+    return false;
+  }
+  const auto& ts = j[object][t];
+  const auto& vs = j[object][v];
+  for (std::size_t i = 0; i < ts.size() && i < vs.size(); ++i) {
+    if (ts[i].is_number() && vs[i].is_number()) return true;
+  }
+  return false;
 }
 
 std::string series_block(const nlohmann::json& j, const char* object, const char* t,
@@ -214,7 +227,8 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
     }
     gp << "\n";
   } else {
-    gp << "set label 1 'no transducer record' at graph 0.4, 0.5\nplot NaN notitle\nunset label 1\n";
+    gp << "set label 1 'no transducer record' at graph 0.4, 0.5\n"
+       << kEmptyPlot << "unset label 1\n";
   }
   gp << "unset arrow 1\nunset arrow 2\n";
   // (b) thickness history, (c) boundary position.
@@ -232,7 +246,7 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
     }
     gp << "set ylabel '" << ylabel << "'\n";
     if (plots.empty()) {
-      gp << "set label 1 'no data' at graph 0.45, 0.5\nplot NaN notitle\nunset label 1\n";
+      gp << "set label 1 'no data' at graph 0.45, 0.5\n" << kEmptyPlot << "unset label 1\n";
       return;
     }
     gp << "plot ";
