@@ -33,10 +33,11 @@ namespace fs = std::filesystem;
 
 constexpr const char* kVideoName = "side_window.avi";
 constexpr const char* kCameraName = "side_camera.yaml";
-// Video length: the sample videos' 24 s (about 2.3 MB at 720x320, 10 fps, quality 60), at
-// most half the simulated run (the pile needs the first half to form).
-constexpr double kDefaultVideoS = 24.0;
-constexpr double kMaxVideoFraction = 0.5;
+// Video length by default: the twin's own plateau window (scene.probes.plateau_window_s, 0 =
+// a quarter of the run: src/twin/scene.hpp), so the video shows the window in which the twin
+// measures its equilibrium and truth.json's thickness is the twin's own h_eq of that window
+// (the tank scenes: 12-18 s, 1.0-1.6 MB at 720x320, 10 fps).
+constexpr double kTwinPlateauFraction = 0.25;
 // Transducer records: at least 120 s, as the sample runs (the imposed wave is analytic, so
 // the record may outlast the simulation; `wavetank waves` wants >= 8 steady periods).
 constexpr double kMinRecordS = 120.0;
@@ -143,6 +144,14 @@ double slope_from(const nlohmann::json& t, const nlohmann::json& y, double t_fro
   return sxx > 0 ? sxy / sxx : std::nan("");
 }
 
+// A YAML scalar holding the shortest decimal that reads back as v (yaml-cpp's own emitter
+// writes 17 digits: 0.05 as 0.050000000000000003).
+YAML::Node yaml_number(double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return YAML::Node(ec == std::errc() ? std::string(buf, end) : std::to_string(v));
+}
+
 nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -165,7 +174,9 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   const double duration = scene.run.duration_s;
   auto& s = a.spec;
   if (!(s.fps > 0 && s.fps <= 240)) throw InputError("", "--fps", "expected (0, 240]");
-  const double video_s = a.video_s.value_or(std::min(kDefaultVideoS, kMaxVideoFraction * duration));
+  const double video_s =
+      a.video_s.value_or(scene.probes.plateau_window_s > 0 ? scene.probes.plateau_window_s
+                                                           : kTwinPlateauFraction * duration);
   if (!(video_s > 0 && video_s <= duration)) {
     throw InputError(
         "", "--video-s",
@@ -291,17 +302,18 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   YAML::Node root = YAML::LoadFile(run_path.string());
   YAML::Node floes(YAML::NodeType::Map);
   floes["shape"] = run.floes.shape;
-  floes["size_m"] = run.floes.size_m;
-  floes["thickness_m"] = run.floes.thickness_m;
-  floes["density_kg_m3"] = run.floes.density_kg_m3;
-  floes["friction"] = run.floes.friction;
-  floes["concentration"] = scene.supply.feeder_concentration;  // C0 of the twin's supply
+  floes["size_m"] = yaml_number(run.floes.size_m);
+  floes["thickness_m"] = yaml_number(run.floes.thickness_m);
+  floes["density_kg_m3"] = yaml_number(run.floes.density_kg_m3);
+  floes["friction"] = yaml_number(run.floes.friction);
+  floes["concentration"] =
+      yaml_number(scene.supply.feeder_concentration);  // C0 of the twin's supply
   root["floes"] = floes;
-  root["barrier_x_m"] = scene.domain.barrier_x_m;
+  root["barrier_x_m"] = yaml_number(scene.domain.barrier_x_m);
   YAML::Node vid(YAML::NodeType::Map);
   vid["file"] = kVideoName;
   vid["camera"] = kCameraName;
-  vid["t0_s"] = t0;
+  vid["t0_s"] = yaml_number(t0);
   root["video"] = vid;
   YAML::Emitter emitter;
   emitter << root;
@@ -408,7 +420,8 @@ void register_synth_run(CLI::App& synth, AppState& /*state*/) {
                   "incident wave amplitude (default: input truth.json, else the paddle stroke)");
   sub->add_option("--seed", a.seed, "floe placement and noise seed")->capture_default_str();
   sub->add_option("--duration-s", a.duration_s, "simulated duration (default: the fidelity's)");
-  sub->add_option("--video-s", a.video_s, "video length, the end of the run (default 24 s)");
+  sub->add_option("--video-s", a.video_s,
+                  "video length, the end of the run (default: the twin's plateau window)");
   sub->add_option("--record-s", a.record_s, "transducer record length (default max(run, 120 s))");
   sub->add_option("--glass-y-m", a.glass_y_m,
                   "window plane across the strip (default: the twin's first probe line, W/8)");
