@@ -1,20 +1,26 @@
 #!/usr/bin/env bash
 # Regenerates sample_data/runs/run1..run8: the eight Table-1 runs of PHYSICS.md as the tank
-# would record them (synthetic, with truth.json). Transducers from `wavetank synth waves
-# --table1-run N`; the side-window video from `wavetank synth video --run`, with the plateau
-# thickness of the exact equilibrium root (`wavetank predict`, default K_c/K_r' = 10^2.64)
-# for the run's true incident wave. Usage: sample_data/make_samples.sh [--from-twin] [path/to/wavetank]
+# would record them (synthetic, with truth.json).
+# Usage: sample_data/make_samples.sh [--from-twin | --from-theory] [path/to/wavetank]
 #
-# --from-twin: render each run from a twin simulation instead (`wavetank synth run`, issue 6):
-# the Table-1 run.yaml and wave of `synth waves --table1-run N` (in a temporary directory) go
-# through the twin's tank scene at default fidelity; the transducer records are the twin's
-# imposed wave, the video is rendered from the twin's floe states (the last 24 s) and
-# truth.json "thickness" is the twin's own (docs/formats.md). About 25 MB for the eight runs.
+# --from-twin (the default; issue 6, how the shipped runs are made): each run is rendered from
+# a twin simulation (`wavetank synth run`): the Table-1 run.yaml and wave of `synth waves
+# --table1-run N` (in a temporary directory) go through the twin's tank scene at default
+# fidelity; the transducer records are the twin's imposed wave, the video is rendered from the
+# twin's floe states over the twin's plateau window (the last quarter of the run) and
+# truth.json "thickness" is the twin's own (docs/formats.md). About 14 MB for the eight runs.
+#
+# --from-theory: the older generator. Transducers from `wavetank synth waves --table1-run N`;
+# the side-window video from `wavetank synth video --run`, with the plateau thickness of the
+# exact equilibrium root (`wavetank predict`, default K_c/K_r' = 10^2.64) for the run's true
+# incident wave. About 24 MB.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-from_twin=0
+from_twin=1
 if [[ "${1:-}" == "--from-twin" ]]; then
-  from_twin=1
+  shift
+elif [[ "${1:-}" == "--from-theory" ]]; then
+  from_twin=0
   shift
 fi
 exe=${1:-$root/build/release/wavetank}
@@ -27,7 +33,7 @@ if [[ $from_twin == 1 ]]; then
         --calibration calib/transducers.yaml --seed "$n" -q)
     rm -rf "$out"
     "$exe" synth run "$tmp/run$n" --out "$out" --fidelity default --seed "$n" \
-        --video-s 24 --width-px 720 --height-px 320 --fps 10 --quality 60 -q
+        --width-px 720 --height-px 320 --fps 10 --quality 60 -q
     python3 -c "
 import json
 t = json.load(open('$out/truth.json'))

@@ -1,3 +1,4 @@
+# written by wavetank synth run
 id: run4
 water_depth_m: 0.515
 wave:
@@ -16,8 +17,9 @@ floes:
   thickness_m: 0.006
   density_kg_m3: 900
   friction: 0
+  concentration: 1
 barrier_x_m: 15
 video:
   file: side_window.avi
   camera: side_camera.yaml
-  t0_s: 0
+  t0_s: 37.5
