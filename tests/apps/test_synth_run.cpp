@@ -10,7 +10,9 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/profile.hpp"
 
+using wavetank::testing::profile_at;
 using wavetank::testing::read_text;
 using wavetank::testing::run_cli;
 using wavetank::testing::ScratchDir;
@@ -26,18 +28,6 @@ constexpr double kTolHAbsM = 1e-3;
 constexpr double kTolHRel = 0.05;
 
 nlohmann::json load(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
-
-// Linear interpolation of a profile with nulls (NaN where a neighbour is null or outside).
-double at(const nlohmann::json& xs, const nlohmann::json& hs, double x) {
-  for (std::size_t i = 1; i < xs.size(); ++i) {
-    if (xs[i].get<double>() >= x) {
-      if (hs[i - 1].is_null() || hs[i].is_null() || xs[i - 1].get<double>() > x) return NAN;
-      const double x0 = xs[i - 1], x1 = xs[i], h0 = hs[i - 1], h1 = hs[i];
-      return h0 + (h1 - h0) * (x - x0) / (x1 - x0);
-    }
-  }
-  return NAN;
-}
 
 struct Means {
   double video = 0, glass = 0, probe = 0;
@@ -62,7 +52,7 @@ Means pile_means(const nlohmann::json& video, const nlohmann::json& truth) {
     if (g["present_fraction"][i].get<double>() < 1.0 ||
         p["present_fraction"][i].get<double>() < 1.0)
       continue;
-    const double hv = at(video["profile"]["x_m"], video["profile"]["thickness_m"], x);
+    const double hv = profile_at(video["profile"]["x_m"], video["profile"]["thickness_m"], x);
     if (!std::isfinite(hv)) continue;
     m.video += hv;
     m.glass += hg;
