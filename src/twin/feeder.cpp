@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "twin/probes.hpp"
 #include "twin/simulation.hpp"
 #include "waves/dispersion.hpp"
 
@@ -25,6 +26,10 @@ constexpr double kLoneDomainM = 1.0e4;
 // excursion), contracts by |d xi / dx| ~ A k coth(kh) (0.24 at the steepest field wave), so 12
 // iterations leave < 1e-7 of the step (the orbit's nearest sample: within one sample).
 constexpr int kMeanPositionIterations = 12;
+// The far_flux pre-run (far_feeder_flux): periods of settling after the ramp, then periods
+// fitted (docs/scenes.md supply.feeder.drift; the choice measured in docs/twin.md).
+constexpr double kFarFluxSettlePeriods = 2;
+constexpr double kFarFluxWindowPeriods = 30;
 
 double wrap_phase(double phase) {
   const double two_pi = 2.0 * waves::kPi;
@@ -232,13 +237,93 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
   return lone_floe(scene, settle_periods, periods).drift_m_per_s;
 }
 
+long feed_check_steps(double period_s, double dt_s) {
+  return std::max(1L, static_cast<long>(std::llround(period_s / kFeedChecksPerPeriod / dt_s)));
+}
+
+FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window_periods) {
+  Scene s = scene;
+  s.name = scene.name + "_far_flux";
+  s.supply.feeder_follow = FeederFollow::kNone;
+  s.supply.feeder_drift_m_per_s.reset();
+  s.supply.initial_concentration = 0.0;
+  s.supply.placed.clear();
+  Simulation probe(s);
+  const double period = probe.wave().period_s();
+  FarFlux out;
+  out.settle_s = (s.wave.ramp_periods + settle_periods) * period;
+  out.window_s = window_periods * period;
+  out.simulated_s = out.settle_s + out.window_s;
+  // The barrier out of reach: the fed cover moves at most at the Stokes drift plus the orbital
+  // speed; twice that over the pre-run, beyond the barrier the scene has.
+  const double reach = 2.0 * (probe.wave().stokes_drift_m_per_s() +
+                              probe.derived().omega_rad_per_s * std::fabs(s.wave.amplitude_m));
+  s.domain.barrier_x_m =
+      std::max(s.domain.barrier_x_m, s.supply.feeder_x_m + reach * out.simulated_s + 10.0);
+  Simulation sim(s);
+  const double dt = sim.derived().dt_s;
+  const long feed_every = feed_check_steps(period, dt);
+  sim.start_clock(0.0);
+  sim.compute_forces();
+  std::vector<double> front_t, front_x;  // the cover's downwave-most mean position, per check
+  const FloeArrays& f = sim.floes();
+  while (sim.time_s() < out.simulated_s - 0.5 * dt) {
+    if (sim.steps() % feed_every == 0) {
+      const long before = sim.feeder_rows();
+      sim.feed();
+      if (sim.feeder_rows() > before) out.row_times_s.push_back(sim.time_s());
+      if (sim.time_s() >= out.settle_s) {
+        double front = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < f.size(); ++i)
+          front = std::max(
+              front, f.x[i].x() - sim.wave().surface_displacement_x_m(f.x[i].x(), sim.time_s()));
+        front_t.push_back(sim.time_s());
+        front_x.push_back(front);
+      }
+    }
+    sim.step();
+    out.floe_steps += static_cast<std::int64_t>(f.size());
+  }
+  // Least squares of n x spacing on t_n over the window's rows.
+  const double spacing = feeder_row_spacing_m(scene);
+  std::vector<double> row_t, row_x;
+  for (std::size_t n = 0; n < out.row_times_s.size(); ++n) {
+    if (out.row_times_s[n] < out.settle_s) continue;
+    row_t.push_back(out.row_times_s[n]);
+    row_x.push_back(static_cast<double>(n) * spacing);
+  }
+  out.rows_fitted = static_cast<long>(row_t.size());
+  // trend() is NaN with fewer than 3 points (refused by near_feeder_clock).
+  out.speed_m_per_s = trend(row_t, row_x);
+  out.front_speed_m_per_s = trend(front_t, front_x);
+  return out;
+}
+
+FarFlux far_feeder_flux(const Scene& scene) {
+  return far_feeder_flux(scene, kFarFluxSettlePeriods, kFarFluxWindowPeriods);
+}
+
 NearFeederClock near_feeder_clock(const Scene& scene) {
   NearFeederClock c;
   const SupplySpec& s = scene.supply;
   if (!s.feeder || s.feeder_follow != FeederFollow::kPile) return c;
   if (s.feeder_drift_m_per_s) {
     c.drift_m_per_s = *s.feeder_drift_m_per_s;
+  } else if (s.feeder_drift == FeederDrift::kFarFlux) {
+    // The far feeder's own flux; rows enter as with a given V (particle position, orbital
+    // velocity + V): the lone floe's orbit drifts at another speed.
+    c.far_flux = far_feeder_flux(scene);
+    c.drift_m_per_s = c.far_flux.speed_m_per_s;
+    c.drift_source = "far_flux";
+    if (!(c.drift_m_per_s > 0)) {
+      std::ostringstream msg;
+      msg << "far-feeder pre-run: " << c.far_flux.rows_fitted << " rows fed in "
+          << c.far_flux.window_s << " s after " << c.far_flux.settle_s << " s, cover speed "
+          << c.drift_m_per_s << " m/s";
+      throw NumericalError("the far feeder's cover does not drift downwave", msg.str());
+    }
   } else {
+    c.drift_source = "lone_floe";
     LoneFloe lone = lone_floe(scene, kSettlePeriods, kDriftPeriods);
     c.drift_m_per_s = lone.drift_m_per_s;
     c.orbit = std::move(lone.orbit);

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <vector>
 
 #include "twin/scene.hpp"
@@ -43,10 +44,39 @@ struct LoneFloe {
 LoneFloe lone_floe(const Scene& scene, int settle_periods, int periods);
 double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int periods);
 
+/// The far feeder's flux, measured by a short far-feeder pre-run (supply.feeder.drift:
+/// far_flux): the scene with follow: none on its own strip (x_min_m, width, sides, feeder at
+/// x_m, the wave with its ramp, dt and the feeder checks of simulate()), without the initial
+/// cover, and the barrier moved out of the cover's reach. The fed cover's speed is the
+/// least-squares slope of row n's place n x spacing against its entry time, over the rows fed
+/// in [settle_s, settle_s + window_s]: the far feeder's rows per second times the row spacing,
+/// as the far run's fed_cover_speed_m_per_s, once the rows are in steady drift.
+struct FarFlux {
+  double speed_m_per_s = 0.0;
+  // Diagnostic: the slope of the cover's downwave-most mean position over the same window (the
+  // front; it lags the fed cover's speed where the cover compresses behind it).
+  double front_speed_m_per_s = 0.0;
+  double settle_s = 0.0, window_s = 0.0;  // the fit window: [settle_s, settle_s + window_s]
+  long rows_fitted = 0;
+  double simulated_s = 0.0;  // = settle_s + window_s
+  std::int64_t floe_steps = 0;
+  std::vector<double> row_times_s;  // entry time of every row fed (row 0 at t = 0)
+};
+
+/// Whole wave periods of the far_flux pre-run: after the ramp, settle_periods of settling,
+/// then window_periods fitted.
+FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window_periods);
+FarFlux far_feeder_flux(const Scene& scene);  // the defaults (docs/scenes.md)
+
+/// Steps between feeder checks at this wave period and step (simulate()'s cadence).
+long feed_check_steps(double period_s, double dt_s);
+
 struct NearFeederClock {
   double drift_m_per_s = 0.0;   // V used for the shift
-  bool drift_measured = false;  // from lone_floe (else supply.feeder.drift_m_per_s)
-  double start_s = 0.0;         // t0: the far feeder's cover reaches the near line
+  bool drift_measured = false;  // from lone_floe (else far_flux or supply.feeder.drift_m_per_s)
+  const char* drift_source = "scene";  // "lone_floe" | "far_flux" | "scene"
+  FarFlux far_flux;                    // the pre-run, with drift_source far_flux
+  double start_s = 0.0;                // t0: the far feeder's cover reaches the near line
   /// The lone floe's settled orbit (empty when V is the scene's: rows then enter at the
   /// particle position with the orbital velocity + V).
   std::vector<LoneFloeState> orbit;

@@ -359,8 +359,15 @@ Scene parse_scene(const std::string& text, const std::string& path) {
             waves::wave_number(2.0 * waves::kPi * s.wave.frequency_hz, s.domain.water_depth_m);
         s.supply.feeder_gap_m = fe.number_or("gap_m", wavelength, {0.0, kMaxLengthM, true, false});
         s.supply.feeder_drift_m_per_s = fe.optional_number("drift_m_per_s", Range::positive());
+        s.supply.feeder_drift =
+            fe.choice_or("drift", {"lone_floe", "far_flux"}, "lone_floe") == "far_flux"
+                ? FeederDrift::kFarFlux
+                : FeederDrift::kLoneFloe;
+        if (fe.has("drift") && s.supply.feeder_drift_m_per_s) {
+          fe.fail("drift", "either drift (how V is measured) or drift_m_per_s (V given), not both");
+        }
       } else {
-        for (const char* key : {"gap_m", "drift_m_per_s"}) {
+        for (const char* key : {"gap_m", "drift_m_per_s", "drift"}) {
           if (fe.has(key)) fe.fail(key, "only with follow: pile");
         }
       }

@@ -85,6 +85,15 @@ enum class FeederFollow {
   kPile,
 };
 
+// Where the near feeder's V comes from (docs/scenes.md `supply.feeder.drift`), unless
+// supply.feeder.drift_m_per_s gives it.
+enum class FeederDrift {
+  kLoneFloe,  // the free drift of a lone floe placed as the far feeder places it
+  // The far feeder's own flux: a short far-feeder pre-run on the scene's strip measures the
+  // fed cover's speed once the fed rows are in steady drift (feeder.hpp far_feeder_flux).
+  kFarFlux,
+};
+
 struct SupplySpec {
   double initial_concentration = 0.0;  // areal cover C0 of the initial floes in [x_from, x_to]
   double initial_x_from_m = 0.0, initial_x_to_m = 0.0;
@@ -93,8 +102,9 @@ struct SupplySpec {
   double feeder_concentration = 0.8;  // C0 of the fed floes
   double feeder_x_m = 0.0;            // the feed line (with follow: where the cover enters)
   FeederFollow feeder_follow = FeederFollow::kNone;
-  double feeder_gap_m = 0.0;                   // follow: pile: line to rafted-zone front
-  std::optional<double> feeder_drift_m_per_s;  // follow: pile: V for t0 (none: lone-floe probe)
+  double feeder_gap_m = 0.0;                          // follow: pile: line to rafted-zone front
+  std::optional<double> feeder_drift_m_per_s;         // follow: pile: V for t0 (none: feeder_drift)
+  FeederDrift feeder_drift = FeederDrift::kLoneFloe;  // follow: pile: how V is measured
   double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
   unsigned seed = 1;
   std::vector<PlacedFloe> placed;

@@ -302,20 +302,18 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     }
   }
   if (o.feeder) {
-    const Scene far = o.feeder_scene.empty() ? reduced_field_scene() : read_scene(o.feeder_scene);
-    Scene near = far;
-    near.name = far.name + "_near";
-    near.supply.feeder_follow = FeederFollow::kPile;
-    near.supply.feeder_gap_m = o.feeder_gap_m;
-    validate_scene(near);
-    nlohmann::json far_row = feeder_row("far", far);
-    nlohmann::json near_row = feeder_row("near", near);
-    for (const char* key : {"equilibrium_thickness_m", "boundary_speed_m_per_s"}) {
-      near_row[std::string("relative_difference_to_far_") + key] =
-          relative_difference(near_row, far_row, key);
+    const Scene given = o.feeder_scene.empty() ? reduced_field_scene() : read_scene(o.feeder_scene);
+    // A scene that is already a near feeder is the near row itself (no far run: the dt check of
+    // a case too long to run with the far feeder, e.g. a paper-grade field scene).
+    const bool given_near =
+        given.supply.feeder && given.supply.feeder_follow == FeederFollow::kPile;
+    Scene near = given;
+    if (!given_near) {
+      near.name = given.name + "_near";
+      near.supply.feeder_follow = FeederFollow::kPile;
+      near.supply.feeder_gap_m = o.feeder_gap_m;
+      validate_scene(near);
     }
-    rows.push_back(far_row);
-    rows.push_back(near_row);
     auto csv_row = [&](const nlohmann::json& r, double error) {
       csv << "feeder," << r["setting"].get<std::string>() << ',' << r["dt_s"].get<double>() << ','
           << error << ',' << r["wall_s"].get<double>() << ','
@@ -323,24 +321,48 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
                                                        : std::nan(""))
           << '\n';
     };
-    csv_row(far_row, 0.0);
-    csv_row(near_row, relative_difference(near_row, far_row, "equilibrium_thickness_m"));
-    // The near feeder at the far feeder's own flux: V = the far run's fed cover speed (rows x
-    // spacing / time fed, i.e. its flux over C0 W / size^2) instead of a lone floe's drift, for
-    // both the clock and the stream (docs/twin.md: where rows collide the far cover outruns a
-    // lone floe, and the far feeder's flux is its rule's).
-    const double far_speed = far_row["feeder"]["fed_cover_speed_m_per_s"].get<double>();
-    if (far_speed > 0) {
-      Scene matched = near;
-      matched.name = near.name + "_far_flux";
-      matched.supply.feeder_drift_m_per_s = far_speed;
-      validate_scene(matched);
-      nlohmann::json m = feeder_row("near_far_flux", matched);
-      for (const char* key : {"equilibrium_thickness_m", "boundary_speed_m_per_s"}) {
-        m[std::string("relative_difference_to_far_") + key] = relative_difference(m, far_row, key);
+    nlohmann::json near_row = feeder_row("near", near);
+    if (!given_near) {
+      nlohmann::json far_row = feeder_row("far", given);
+      auto against_far = [&](nlohmann::json& r) {
+        for (const char* key : {"equilibrium_thickness_m", "boundary_speed_m_per_s"}) {
+          r[std::string("relative_difference_to_far_") + key] =
+              relative_difference(r, far_row, key);
+        }
+      };
+      against_far(near_row);
+      rows.push_back(far_row);
+      rows.push_back(near_row);
+      csv_row(far_row, 0.0);
+      csv_row(near_row, relative_difference(near_row, far_row, "equilibrium_thickness_m"));
+      // The near feeder at the far feeder's own flux: V = the far run's fed cover speed (rows x
+      // spacing / time fed, i.e. its flux over C0 W / size^2) instead of a lone floe's drift, for
+      // both the clock and the stream (docs/twin.md: where rows collide the far cover outruns a
+      // lone floe, and the far feeder's flux is its rule's).
+      const double far_speed = far_row["feeder"]["fed_cover_speed_m_per_s"].get<double>();
+      if (far_speed > 0) {
+        Scene matched = near;
+        matched.name = near.name + "_far_flux";
+        matched.supply.feeder_drift_m_per_s = far_speed;
+        validate_scene(matched);
+        nlohmann::json m = feeder_row("near_far_flux", matched);
+        against_far(m);
+        rows.push_back(m);
+        csv_row(m, relative_difference(m, far_row, "equilibrium_thickness_m"));
       }
-      rows.push_back(m);
-      csv_row(m, relative_difference(m, far_row, "equilibrium_thickness_m"));
+      // The same without the far run: V from the near feeder's own far-feeder pre-run
+      // (supply.feeder.drift: far_flux), what a field scene can afford.
+      Scene prerun = near;
+      prerun.name = near.name + "_far_flux_prerun";
+      prerun.supply.feeder_drift_m_per_s.reset();
+      prerun.supply.feeder_drift = FeederDrift::kFarFlux;
+      nlohmann::json p = feeder_row("near_far_flux_prerun", prerun);
+      against_far(p);
+      rows.push_back(p);
+      csv_row(p, relative_difference(p, far_row, "equilibrium_thickness_m"));
+    } else {
+      rows.push_back(near_row);
+      csv_row(near_row, std::nan(""));
     }
     if (o.feeder_quarter_dt) {
       // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety).

@@ -307,7 +307,11 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   const double dt = d.dt_s;
   Accumulators acc;
   // A near feeder starts the clock when the far feeder's cover would reach its line (0 else).
+  const auto clock_start = std::chrono::steady_clock::now();
   const NearFeederClock clock = near_feeder_clock(scene);
+  // The lone-floe probe or the far_flux pre-run (0 for a given V or a far feeder).
+  const double clock_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's: not in the checkpoint)
   if (!options.resume_path.empty()) {
     read_checkpoint(options.resume_path, scene, sim, acc);  // forces restored, not recomputed
@@ -328,7 +332,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                                              (options.stop_after_s - clock.start_s) / dt))))
           : total;
   const long probe_every = steps_for(scene.probes.interval_s, dt);
-  const long feed_every = steps_for(period / kFeedChecksPerPeriod, dt);
+  const long feed_every = feed_check_steps(period, dt);
   const long vtk_every =
       steps_for(options.vtk_every_s > 0 ? options.vtk_every_s : scene.probes.interval_s, dt);
   const long checkpoint_every =
@@ -533,7 +537,19 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     if (near) {
       fj["gap_m"] = scene.supply.feeder_gap_m;
       fj["drift_m_per_s"] = clock.drift_m_per_s;
-      fj["drift_source"] = clock.drift_measured ? "lone_floe" : "scene";
+      fj["drift_source"] = clock.drift_source;
+      fj["drift_measurement_wall_s"] = clock_wall_s;
+      if (clock.far_flux.simulated_s > 0) {
+        const FarFlux& ff = clock.far_flux;
+        fj["far_flux"] = {{"cover_speed_m_per_s", ff.speed_m_per_s},
+                          {"front_speed_m_per_s", finite_or_null(ff.front_speed_m_per_s)},
+                          {"settle_s", ff.settle_s},
+                          {"window_s", ff.window_s},
+                          {"rows_fitted", ff.rows_fitted},
+                          {"rows_fed", ff.row_times_s.size()},
+                          {"simulated_s", ff.simulated_s},
+                          {"floe_steps", ff.floe_steps}};
+      }
       fj["clock_start_s"] = clock.start_s;
       fj["rows_waiting"] = sim.feeder_rows_due() - sim.feeder_rows();  // due, the line occupied
     }

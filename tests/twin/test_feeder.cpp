@@ -5,10 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -515,6 +517,97 @@ std::string with(const std::string& from, const std::string& to) {
   return text;
 }
 
+// ---- supply.feeder.drift: far_flux (the far feeder's own flux as V) -------------------------
+
+// The stream scene of the strict-key tests as a far feeder (the paper's setup: follow none, the
+// line at x = 1 m, the barrier 400 m away, so within 400 s no floe reaches it and the whole run is
+// the free stream) at C0 in a width of two row spacings.
+std::string far_stream_yaml(double c0) {
+  std::ostringstream y;
+  y << "name: far_stream\n"
+    << "domain: {x_min_m: 0, barrier_x_m: 400, width_m: " << 2.0 / std::sqrt(c0)
+    << ", water_depth_m: deep}\n"
+    << "wave: {height_m: 3, wavelength_m: 40}\n"
+    << "floes: {shape: disc, size_m: 1.0, thickness_m: 0.167, collision_time_s: 0.2}\n"
+    << "supply:\n  feeder: {concentration: " << c0 << ", x_m: 1.0}\n"
+    << "hydrodynamics: {quadrature: 1}\n"
+    << "run: {duration_s: 400, dt_safety: 0.4}\n"
+    << "probes: {points: 50, interval_s: 5}\n";
+  return y.str();
+}
+
+// The pre-run's V is the far run's fed_cover_speed_m_per_s (its rows x spacing / time fed, over
+// the whole 400 s run, computed by simulate() independently of the pre-run's fit over 30 periods
+// after the ramp and 2 periods). Tolerance 5 %: the far feeder lets rows through in phase-locked
+// bursts (1-3 a period), so the 30 rows fitted resolve the rate to about one row in 30 (3 %),
+// and the far run's count over 400 s is within one row (1.3 % at C0 0.64, 1.7 % at 0.36) of
+// its rate. Measured: -1.2 % at C0 0.64 (0.247 against 0.250 m/s), 0.0 % at 0.36. The lone
+// floe's drift (the default V, 0.39 m/s) is not that flux: the far feeder lets 0.64-0.85 of it
+// through here, so this test tells the two apart.
+TEST(FarFlux, PreRunSpeedIsTheFarRunsFedCoverSpeed) {
+  for (double c0 : {0.64, 0.36}) {
+    const Scene far = parse_scene(far_stream_yaml(c0), "far_stream.scene.yaml");
+    SimulationOptions so;
+    so.threads = 1;
+    const double far_speed = simulate(far, so)["feeder"]["fed_cover_speed_m_per_s"].get<double>();
+    Scene near = far;
+    near.supply.feeder_follow = FeederFollow::kPile;
+    near.supply.feeder_gap_m = 50.0;
+    near.supply.feeder_drift = FeederDrift::kFarFlux;
+    near.run.duration_s = 1e4;  // only the clock: t0 ~ 349 m / V
+    const NearFeederClock c = near_feeder_clock(near);
+    EXPECT_STREQ(c.drift_source, "far_flux");
+    EXPECT_FALSE(c.drift_measured);
+    EXPECT_TRUE(c.orbit.empty());  // rows enter as with a given V
+    EXPECT_NEAR(c.drift_m_per_s / far_speed, 1.0, 0.05) << "C0 " << c0;
+    EXPECT_DOUBLE_EQ(c.start_s, (350.0 - 1.0) / c.drift_m_per_s);
+    EXPECT_EQ(c.far_flux.rows_fitted,
+              static_cast<long>(std::count_if(c.far_flux.row_times_s.begin(),
+                                              c.far_flux.row_times_s.end(),
+                                              [&](double t) { return t >= c.far_flux.settle_s; })));
+    EXPECT_GE(c.far_flux.rows_fitted, 25);
+    const double period = 1.0 / far.wave.frequency_hz;
+    EXPECT_NEAR(c.far_flux.settle_s, 5.0 * period, 1e-9);  // ramp 3 + settle 2 periods
+    EXPECT_NEAR(c.far_flux.window_s, 30.0 * period, 1e-9);
+    if (c0 == 0.64) {
+      near.supply.feeder_drift = FeederDrift::kLoneFloe;
+      const double lone = near_feeder_clock(near).drift_m_per_s;
+      EXPECT_GT(lone / far_speed, 1.3);  // the lone floe outruns what the far feeder lets in
+    }
+  }
+}
+
+// The pre-run is deterministic (the scene's seed), and simulate() reports it and drives the
+// near feeder's schedule with it: a near run with drift: far_flux is bitwise the near run with
+// drift_m_per_s set to the pre-run's V (same t0, same stream), apart from the source.
+TEST(FarFlux, PreRunIsDeterministicAndDrivesTheSchedule) {
+  Scene near = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux}"), "s.scene.yaml");
+  near.run.duration_s = 1e4;
+  const NearFeederClock a = near_feeder_clock(near), b = near_feeder_clock(near);
+  EXPECT_EQ(std::memcmp(&a.drift_m_per_s, &b.drift_m_per_s, sizeof(double)), 0);
+  EXPECT_EQ(a.far_flux.row_times_s, b.far_flux.row_times_s);
+  EXPECT_EQ(a.far_flux.floe_steps, b.far_flux.floe_steps);
+  // A run 30 s past t0.
+  near.run.duration_s = a.start_s + 30.0;
+  SimulationOptions so;
+  so.threads = 1;
+  const nlohmann::json j = simulate(near, so);
+  Scene given = near;
+  given.supply.feeder_drift = FeederDrift::kLoneFloe;
+  given.supply.feeder_drift_m_per_s = a.drift_m_per_s;
+  const nlohmann::json g = simulate(given, so);
+  EXPECT_EQ(j["feeder"]["drift_source"], "far_flux");
+  EXPECT_EQ(g["feeder"]["drift_source"], "scene");
+  EXPECT_EQ(j["feeder"]["far_flux"]["cover_speed_m_per_s"].get<double>(), a.drift_m_per_s);
+  EXPECT_EQ(j["feeder"]["far_flux"]["rows_fitted"].get<long>(), a.far_flux.rows_fitted);
+  EXPECT_EQ(j["feeder"]["clock_start_s"], g["feeder"]["clock_start_s"]);
+  EXPECT_GT(j["feeder"]["rows"].get<long>(), 5);
+  EXPECT_EQ(j["feeder"]["rows"], g["feeder"]["rows"]);
+  EXPECT_EQ(j["profile"], g["profile"]);
+  EXPECT_EQ(j["energy"], g["energy"]);
+  EXPECT_FALSE(g["feeder"].contains("far_flux"));
+}
+
 TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
   struct Case {
     std::string from, to, key;
@@ -526,8 +619,11 @@ TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
       {"gap_m: 50", "gap_m: 199.5", "supply.feeder.gap_m"},  // line upwave of x_m
       {"gap_m: 50", "gap_m: 50, drift_m_per_s: 0", "supply.feeder.drift_m_per_s"},
       {"gap_m: 50", "gap_m: 50, lag_s: 3", "supply.feeder.lag_s"},
-      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},  // without follow
-      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},    // clock past the end
+      {"gap_m: 50", "gap_m: 50, drift: sideways", "supply.feeder.drift"},
+      {"gap_m: 50", "gap_m: 50, drift: far_flux, drift_m_per_s: 0.3", "supply.feeder.drift"},
+      {"follow: pile, gap_m: 50", "drift: far_flux", "supply.feeder.drift"},  // without follow
+      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},        // without follow
+      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},          // clock past the end
   };
   for (const Case& c : cases) {
     try {
@@ -548,6 +644,12 @@ TEST(NearFeeder, BadKeyExitsTwoThroughTheCli) {
   auto r = run_cli("twin " + dir.file("bad.scene.yaml") + " -q");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("supply.feeder.gap_m"), std::string::npos) << r.err;
+  wavetank::testing::write_text(dir.file("bad_drift.scene.yaml"),
+                                with("gap_m: 50", "gap_m: 50, drift: far"));
+  r = run_cli("twin " + dir.file("bad_drift.scene.yaml") + " -q");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("supply.feeder.drift"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad_drift.scene.yaml"), std::string::npos) << r.err;
 }
 
 }  // namespace
