@@ -1,9 +1,9 @@
 # Field-scale DEM case 9 (PHYSICS.md s. 5, Table 4 common values): H = 1.0 m,
 # wavelength 100 m (deep water), floe friction 0.0, 12000 s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
-# Far feeder: the paper's setup (make_scenes.py --feeder far, the default). The near feeder
-# (--feeder near: supply.feeder.follow: pile, 5x fewer floe-steps over the 27 cases) is not the
-# default until its error at equilibrium is measured (docs/performance.md section 2a).
+# Far feeder: the paper's setup, also with make_scenes.py's default (near): at this case's far
+# flux the far feeder's cover reaches the near feeder's line only after the run has ended, so
+# the near feeder would refuse it (docs/performance.md section 2a).
 name: field_mu0_H1.0_L100
 fidelity: full
 domain:

@@ -4,10 +4,11 @@ field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
 Also writes field_reduced/: the same 27 cases at the reduced field preset (closed cover, strip
 and run sized from the theory: docs/twin.md "Field cases, reduced preset") and its
 field_cases.yaml. Run from this directory: python3 make_scenes.py [--feeder near|far]
-(field scenes: `far` = the paper's feeder at x = 1 m with the whole single-layer drift
-simulated, the default; `near` = supply.feeder.follow: pile, docs/twin.md "Field cases at
-speed"; not the default because its error study has not yet shown the near feeder's error at
-equilibrium, docs/performance.md section 2a)."""
+(field scenes: `near` = supply.feeder.follow: pile with drift: far_flux, the default: the
+cover enters 30 m upwave of the rafted zone at the far feeder's own flux, measured by a short
+far-feeder pre-run, docs/twin.md "Field cases at speed", its error against the far feeder in
+docs/performance.md section 2a; `far` = the paper's feeder at x = 1 m with the whole drift
+simulated)."""
 
 TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
     (3, 0.515, 0.78, "maximum"), (4, 0.515, 0.82, "maximum"), (1, 0.560, 0.86, "maximum"),
@@ -43,6 +44,10 @@ TABLE4_HYDRODYNAMICS = """hydrodynamics:
 
 # The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
 NEAR_FEEDER_GAP_M = 30
+# Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
+# pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
+# 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).
+FAR_ONLY_MAX_HEIGHT_M = 1.0
 
 
 # Default-fidelity closed-cover sizing (src/twin/scene.cpp, docs/twin.md "Tank scenes and
@@ -137,19 +142,28 @@ probes:
 
 def field(index, height, wavelength, duration, friction, feeder):
     tag = "mu035" if friction > 0 else "mu0"
+    if feeder == "near" and height <= FAR_ONLY_MAX_HEIGHT_M:
+        feeder = "far_only"
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
-                  f"gap_m: {NEAR_FEEDER_GAP_M}}}")
-        note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of the rafted
-# zone at C0 = 0.8 and the clock starts when the paper's feeder at x = 1 m would have brought
-# it there (docs/twin.md "Field cases at speed": the error study against the far feeder);
+                  f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
+        note = f"""# Near feeder (make_scenes.py --feeder near, the default): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
+# the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
+# pre-run of ~35 periods on this strip measures it), and the clock starts when the paper's
+# feeder at x = 1 m would have brought it there at that speed (docs/twin.md "Field cases at
+# speed"; its error against the far feeder: docs/performance.md section 2a);
 # `python3 make_scenes.py --feeder far` writes the paper's setup (feeder: {{concentration: 0.8,
-# x_m: 1.0}}, the whole single-layer drift simulated)."""
+# x_m: 1.0}}, the whole drift simulated)."""
+    elif feeder == "far_only":
+        supply = "feeder: {concentration: 0.8, x_m: 1.0}"
+        note = """# Far feeder: the paper's setup, also with make_scenes.py's default (near): at this case's far
+# flux the far feeder's cover reaches the near feeder's line only after the run has ended, so
+# the near feeder would refuse it (docs/performance.md section 2a)."""
     else:
         supply = "feeder: {concentration: 0.8, x_m: 1.0}"
-        note = """# Far feeder: the paper's setup (make_scenes.py --feeder far, the default). The near feeder
-# (--feeder near: supply.feeder.follow: pile, 5x fewer floe-steps over the 27 cases) is not the
-# default until its error at equilibrium is measured (docs/performance.md section 2a)."""
+        note = """# Far feeder: the paper's setup (make_scenes.py --feeder far). The default is the near
+# feeder (--feeder near: supply.feeder.follow: pile at the far feeder's flux, docs/performance.md
+# section 2a)."""
     return f"""# Field-scale DEM case {index} (PHYSICS.md s. 5, Table 4 common values): H = {height} m,
 # wavelength {wavelength} m (deep water), floe friction {friction}, {duration} s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
@@ -275,7 +289,7 @@ probes:
 
 
 def main():
-    feeder = "far"
+    feeder = "near"
     if len(sys.argv) == 3 and sys.argv[1] == "--feeder" and sys.argv[2] in ("near", "far"):
         feeder = sys.argv[2]
     elif len(sys.argv) != 1:
