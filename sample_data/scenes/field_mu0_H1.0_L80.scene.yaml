@@ -1,9 +1,9 @@
 # Field-scale DEM case 2 (PHYSICS.md s. 5, Table 4 common values): H = 1.0 m,
 # wavelength 80 m (deep water), floe friction 0.0, 8000 s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
-# Far feeder: the paper's setup, also with make_scenes.py's default (near): at this case's far
-# flux the far feeder's cover reaches the near feeder's line only after the run has ended, so
-# the near feeder would refuse it (docs/performance.md section 2a).
+# Far feeder: the paper's setup (make_scenes.py's default). `--feeder near` writes the near
+# feeder instead (supply.feeder.follow: pile at the far feeder's flux, docs/performance.md
+# section 2a: within 5 % on two small cases, not yet checked at field scale).
 name: field_mu0_H1.0_L80
 fidelity: full
 domain:

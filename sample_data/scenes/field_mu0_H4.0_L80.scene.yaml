@@ -1,13 +1,9 @@
 # Field-scale DEM case 6 (PHYSICS.md s. 5, Table 4 common values): H = 4.0 m,
 # wavelength 80 m (deep water), floe friction 0.0, 8000 s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
-# Near feeder (make_scenes.py --feeder near, the default): the cover enters 30 m upwave of
-# the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
-# pre-run of ~35 periods on this strip measures it), and the clock starts when the paper's
-# feeder at x = 1 m would have brought it there at that speed (docs/twin.md "Field cases at
-# speed"; its error against the far feeder: docs/performance.md section 2a);
-# `python3 make_scenes.py --feeder far` writes the paper's setup (feeder: {concentration: 0.8,
-# x_m: 1.0}, the whole drift simulated).
+# Far feeder: the paper's setup (make_scenes.py's default). `--feeder near` writes the near
+# feeder instead (supply.feeder.follow: pile at the far feeder's flux, docs/performance.md
+# section 2a: within 5 % on two small cases, not yet checked at field scale).
 name: field_mu0_H4.0_L80
 fidelity: full
 domain:
@@ -29,7 +25,7 @@ floes:
   restitution: 0.25
   stiffness_n_per_m: 167000
 supply:
-  feeder: {concentration: 0.8, x_m: 1.0, follow: pile, gap_m: 30, drift: far_flux}
+  feeder: {concentration: 0.8, x_m: 1.0}
 hydrodynamics:
   water_density_kg_m3: 1000
   form_drag: 0.6

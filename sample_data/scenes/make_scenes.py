@@ -4,11 +4,11 @@ field-scale DEM cases of PHYSICS.md section 5 with Table 4's common values.
 Also writes field_reduced/: the same 27 cases at the reduced field preset (closed cover, strip
 and run sized from the theory: docs/twin.md "Field cases, reduced preset") and its
 field_cases.yaml. Run from this directory: python3 make_scenes.py [--feeder near|far]
-(field scenes: `near` = supply.feeder.follow: pile with drift: far_flux, the default: the
-cover enters 30 m upwave of the rafted zone at the far feeder's own flux, measured by a short
+(field scenes: `far` = the paper's feeder at x = 1 m with the whole drift simulated, the
+default; `near` = supply.feeder.follow: pile with drift: far_flux: the cover enters 30 m upwave of the rafted zone at the far feeder's own flux, measured by a short
 far-feeder pre-run, docs/twin.md "Field cases at speed", its error against the far feeder in
-docs/performance.md section 2a; `far` = the paper's feeder at x = 1 m with the whole drift
-simulated)."""
+docs/performance.md section 2a: within 5 % on two small H 5 m cases, not yet checked against a
+far run at field scale, where the far cover's front lags its flux)."""
 
 TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
     (3, 0.515, 0.78, "maximum"), (4, 0.515, 0.82, "maximum"), (1, 0.560, 0.86, "maximum"),
@@ -147,23 +147,23 @@ def field(index, height, wavelength, duration, friction, feeder):
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
                   f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
-        note = f"""# Near feeder (make_scenes.py --feeder near, the default): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
+        note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
 # the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
 # pre-run of ~35 periods on this strip measures it), and the clock starts when the paper's
 # feeder at x = 1 m would have brought it there at that speed (docs/twin.md "Field cases at
 # speed"; its error against the far feeder: docs/performance.md section 2a);
-# `python3 make_scenes.py --feeder far` writes the paper's setup (feeder: {{concentration: 0.8,
+# the default, `python3 make_scenes.py`, writes the paper's setup (feeder: {{concentration: 0.8,
 # x_m: 1.0}}, the whole drift simulated)."""
     elif feeder == "far_only":
         supply = "feeder: {concentration: 0.8, x_m: 1.0}"
-        note = """# Far feeder: the paper's setup, also with make_scenes.py's default (near): at this case's far
+        note = """# Far feeder: the paper's setup, also with make_scenes.py --feeder near: at this case's far
 # flux the far feeder's cover reaches the near feeder's line only after the run has ended, so
 # the near feeder would refuse it (docs/performance.md section 2a)."""
     else:
         supply = "feeder: {concentration: 0.8, x_m: 1.0}"
-        note = """# Far feeder: the paper's setup (make_scenes.py --feeder far). The default is the near
-# feeder (--feeder near: supply.feeder.follow: pile at the far feeder's flux, docs/performance.md
-# section 2a)."""
+        note = """# Far feeder: the paper's setup (make_scenes.py's default). `--feeder near` writes the near
+# feeder instead (supply.feeder.follow: pile at the far feeder's flux, docs/performance.md
+# section 2a: within 5 % on two small cases, not yet checked at field scale)."""
     return f"""# Field-scale DEM case {index} (PHYSICS.md s. 5, Table 4 common values): H = {height} m,
 # wavelength {wavelength} m (deep water), floe friction {friction}, {duration} s simulated.
 # Paper grade (fidelity full): about 6000 floes; hours of wall time. See docs/twin.md.
@@ -289,7 +289,7 @@ probes:
 
 
 def main():
-    feeder = "near"
+    feeder = "far"
     if len(sys.argv) == 3 and sys.argv[1] == "--feeder" and sys.argv[2] in ("near", "far"):
         feeder = sys.argv[2]
     elif len(sys.argv) != 1:
