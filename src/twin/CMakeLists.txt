@@ -23,3 +23,6 @@ target_link_libraries(wavetank_twin
 # The granular kernel's sqrt needs no errno (it never sees a negative argument): without this
 # flag GCC guards every sqrt with a compare and a library call (docs/performance.md).
 set_source_files_properties(granular.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The quadrature's column loop (buoyancy.cpp) is branch-free; GCC vectorises it only when it
+# may evaluate both sides of a select (no FP traps are ever enabled: values are unchanged).
+set_source_files_properties(buoyancy.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

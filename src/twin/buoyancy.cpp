@@ -38,39 +38,116 @@ bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, do
   return lowest > highest + margin;
 }
 
+ColumnArrays::ColumnArrays(const std::vector<Column>& columns) {
+  for (const Column& c : columns) {
+    u_m.push_back(c.u_m);
+    v_m.push_back(c.v_m);
+    area_m2.push_back(c.area_m2);
+    half_height_m.push_back(0.5 * c.height_m);
+    height_m.push_back(c.height_m);
+    volume_m3.push_back(c.area_m2 * c.height_m);
+  }
+}
+
 WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const Pose& pose,
+                   const WaveField& wave, double t, const ColumnExtent* extent) {
+  return wet_state(shape, ColumnArrays(columns), pose, wave, t, extent);
+}
+
+namespace {
+
+// Columns per block of the column loop: its per-column results live on the stack.
+constexpr std::size_t kColumnBlock = 32;
+
+// One column's share of the quadrature: submerged volume (0 if dry), wetted area (0 if dry)
+// and the world point whose volume-weighted mean is the centre of buoyancy.
+struct ColumnBlock {
+  double volume[kColumnBlock], area[kColumnBlock];
+  double x[kColumnBlock], y[kColumnBlock], z[kColumnBlock];
+};
+
+// Columns [first, first + count) of a floe at (x0, r): branch-free, so the compiler can
+// vectorise it; kPlain evaluates the surface inline (LocalSurface::plain()).
+template <bool kPlain>
+void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count,
+                  const Eigen::Vector3d& x0, const Eigen::Matrix3d& r, const LocalSurface& surface,
+                  ColumnBlock& out) {
+  const double cx = x0.x(), cy = x0.y(), cz = x0.z();
+  const double r00 = r(0, 0), r10 = r(1, 0), r20 = r(2, 0);
+  const double r01 = r(0, 1), r11 = r(1, 1), r21 = r(2, 1);
+  const double ax = r(0, 2), ay = r(1, 2), az = r(2, 2);
+  const double* u = cols.u_m.data() + first;
+  const double* v = cols.v_m.data() + first;
+  const double* hh = cols.half_height_m.data() + first;
+  const double* h = cols.height_m.data() + first;
+  const double* vol = cols.volume_m3.data() + first;
+  const double* area = cols.area_m2.data() + first;
+  for (std::size_t j = 0; j < count; ++j) {
+    const double mx = cx + u[j] * r00 + v[j] * r01;
+    const double my = cy + u[j] * r10 + v[j] * r11;
+    const double mz = cz + u[j] * r20 + v[j] * r21;
+    const double hx = hh[j] * ax, hy = hh[j] * ay, hz = hh[j] * az;
+    // The column's ends, the lower one first.
+    const double bz0 = mz - hz, tz0 = mz + hz;
+    const bool flip = tz0 < bz0;
+    const double bx = flip ? mx + hx : mx - hx, tx = flip ? mx - hx : mx + hx;
+    const double by = flip ? my + hy : my - hy, ty = flip ? my - hy : my + hy;
+    const double bz = flip ? tz0 : bz0, tz = flip ? bz0 : tz0;
+    const double eta = kPlain ? surface.plain_elevation(mx) : surface.elevation(mx);
+    const double span = tz - bz;
+    // A column lying flat (vertical extent below kFlatColumnFraction of its height) is a
+    // horizontal slice: wet, whole, if its middle is under water.
+    const bool upright = span > kFlatColumnFraction * h[j];
+    const double q = (eta - bz) / span;
+    const double fraction = upright ? (q < 1.0 ? q : 1.0) : 1.0;
+    // 1 if wet, else 0 (a product, not a branch: dry columns add exact zeros to the sums).
+    const bool bottom_under = !(bz >= eta), middle_under = !(mz >= eta);
+    const double wet = bottom_under && (upright || middle_under) ? 1.0 : 0.0;
+    out.volume[j] = vol[j] * fraction * wet;
+    out.area[j] = area[j] * wet;
+    const double half_fraction = 0.5 * fraction;
+    out.x[j] = bx + half_fraction * (tx - bx);
+    out.y[j] = by + half_fraction * (ty - by);
+    out.z[j] = bz + half_fraction * (tz - bz);
+  }
+}
+
+}  // namespace
+
+WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pose,
                    const WaveField& wave, double t, const ColumnExtent* extent) {
   WetState w;
   const bool sphere = shape.kind == ShapeKind::kSphere;
   const Eigen::Matrix3d r = sphere ? Eigen::Matrix3d::Identity() : pose.r;
-  const Eigen::Vector3d axis = r.col(2);
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
   const LocalSurface surface = wave.local(pose.x.x(), t, shape.bounding_radius_m());
-  if (extent && above_surface(*extent, pose.x, axis.z(), surface)) {
+  if (extent && above_surface(*extent, pose.x, r(2, 2), surface)) {
     w.centre = pose.x;
     return w;
   }
-  for (const Column& c : columns) {
-    const Eigen::Vector3d mid = pose.x + c.u_m * r.col(0) + c.v_m * r.col(1);
-    const Eigen::Vector3d half = 0.5 * c.height_m * axis;
-    Eigen::Vector3d bottom = mid - half, top = mid + half;
-    if (top.z() < bottom.z()) std::swap(top, bottom);
-    const double eta = surface.elevation(mid.x());
-    if (bottom.z() >= eta) continue;
-    const double span = top.z() - bottom.z();
-    double fraction = 1.0;
-    if (span > kFlatColumnFraction * c.height_m) {
-      fraction = std::min(1.0, (eta - bottom.z()) / span);
-    } else if (mid.z() >= eta) {
-      continue;
+  // Per column in blocks, then the sums in column order (dry columns add exact zeros).
+  const bool plain = surface.plain();
+  double volume = 0.0, wetted = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
+  ColumnBlock block;
+  for (std::size_t first = 0; first < cols.size(); first += kColumnBlock) {
+    const std::size_t count = std::min(kColumnBlock, cols.size() - first);
+    if (plain) {
+      column_block<true>(cols, first, count, pose.x, r, surface, block);
+    } else {
+      column_block<false>(cols, first, count, pose.x, r, surface, block);
     }
-    const double v = c.area_m2 * c.height_m * fraction;
-    w.volume_m3 += v;
-    w.wetted_area_m2 += c.area_m2;
-    moment += v * (bottom + 0.5 * fraction * (top - bottom));
+    for (std::size_t j = 0; j < count; ++j) {
+      const double v = block.volume[j];
+      volume += v;
+      wetted += block.area[j];
+      mx += v * block.x[j];
+      my += v * block.y[j];
+      mz += v * block.z[j];
+    }
   }
-  if (w.volume_m3 > 0.0) {
-    w.centre = moment / w.volume_m3;
+  w.volume_m3 = volume;
+  w.wetted_area_m2 = wetted;
+  if (volume > 0.0) {
+    w.centre = Eigen::Vector3d(mx, my, mz) / volume;
     w.water = wave.kinematics(w.centre.x(), w.centre.z(), t);
   } else {
     w.centre = pose.x;

@@ -39,12 +39,24 @@ ColumnExtent column_extent(const std::vector<Column>& columns);
 bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
                    const LocalSurface& surface);
 
+/// The footprint columns as arrays, the form the quadrature's column loop reads (built once
+/// per simulation): body-frame offsets, area, half height and volume (area x height) of each.
+struct ColumnArrays {
+  std::vector<double> u_m, v_m, area_m2, half_height_m, height_m, volume_m3;
+  ColumnArrays() = default;
+  explicit ColumnArrays(const std::vector<Column>& columns);
+  std::size_t size() const { return u_m.size(); }
+};
+
 /// Submerged volume, centre of buoyancy and wetted area of a floe at `pose`; the water motion
 /// at the centre is filled in when the floe is wet. Spheres use world-vertical columns.
 /// With `extent` (of these columns), a floe whose lowest column end lies above the highest the
 /// surface reaches under it returns the dry state at once, without the quadrature: the same
 /// state (zero volume and area, centre = pose.x) the column loop would give.
 WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const Pose& pose,
+                   const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
+/// The same on the columns as arrays (the simulation's form: no conversion per call).
+WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& pose,
                    const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
 
 /// Buoyancy (+ Froude-Krylov when `froude_krylov`) from a wet state.

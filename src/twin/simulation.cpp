@@ -35,7 +35,12 @@ constexpr long kFloeChunk = 64;
 constexpr int kDraftBisections = 60;
 
 Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
-  if (periodic) d.y() -= width * std::round(d.y() / width);
+  if (!periodic) return d;
+  const double q = d.y() / width;
+  // std::round(q) for |q| < 1.5 (floes are wrapped into the strip: the usual case) without
+  // the library call; the same value, so the same bits.
+  const double n = std::fabs(q) < 1.5 ? (q >= 0.5 ? 1.0 : (q <= -0.5 ? -1.0 : 0.0)) : std::round(q);
+  d.y() -= width * n;
   return d;
 }
 
@@ -49,6 +54,7 @@ Simulation::Simulation(const Scene& scene)
       rng_(scene.supply.seed) {
   derived_.mass = mass_properties(shape_, scene.floes.density_kg_m3);
   columns_ = footprint_columns(shape_, scene.hydro.quadrature);
+  column_arrays_ = ColumnArrays(columns_);
   samples_ = core_boundary_samples(shape_, kBoundarySamples);
   const double m = derived_.mass.mass_kg;
   const double m_eff = 0.5 * m;
@@ -134,7 +140,7 @@ Simulation::Simulation(const Scene& scene)
       const double mid = 0.5 * (lo + hi);
       Pose p;
       p.x = Eigen::Vector3d(0, 0, mid);
-      const double v = wet_state(shape_, columns_, p, still, 0.0).volume_m3;
+      const double v = wet_state(shape_, column_arrays_, p, still, 0.0).volume_m3;
       (rho * v > m ? lo : hi) = mid;
     }
     derived_.equilibrium_draft_m = shape_.margin_m - 0.5 * (lo + hi);
@@ -180,10 +186,20 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   if (added_mass_.any()) inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
 }
 
+void Simulation::refresh_rotations() {
+  const std::size_t n = floes_.size();
+  rot_.resize(n);
+  omega_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    rot_[i] = floes_.q[i].toRotationMatrix();
+    omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
+  }
+}
+
 Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
   const Eigen::Vector3d& x = floes_.x[i];
   if (shape_.kind == ShapeKind::kSphere) return x;
-  const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+  const Eigen::Matrix3d& r = rot_[i];
   if (shape_.kind == ShapeKind::kDisc) {
     const Eigen::Vector3d n = r.col(2);
     const Eigen::Vector3d d = dir - dir.dot(n) * n;
@@ -213,16 +229,18 @@ void Simulation::contact_pass(bool rebuild) {
   const double m = derived_.mass.mass_kg;
   const bool friction = tangential_.friction > 0.0;
   const double dt = derived_.dt_s;
+  const double bound = shape_.bounding_radius_m();
+  const double reach2 = 4.0 * bound * bound;
   long contacts = 0;
   double max_overlap = 0.0;
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap) if (np > kMinParallelItems)
   for (long p = 0; p < np; ++p) {
     PairEntry& e = pairs[p];
-    Pose a = pose(e.i), b = pose(e.j);
+    Pose a = cached_pose(e.i), b = cached_pose(e.j);
     const Eigen::Vector3d d = min_image(b.x - a.x, width, periodic);
     b.x = a.x + d;
     pair_active_[p] = 0;
-    if (d.squaredNorm() >= 4.0 * shape_.bounding_radius_m() * shape_.bounding_radius_m()) {
+    if (d.squaredNorm() >= reach2) {
       e.spring.setZero();
       continue;
     }
@@ -234,10 +252,8 @@ void Simulation::contact_pass(bool rebuild) {
     const bool fi = floes_.fixed[e.i] != 0, fj = floes_.fixed[e.j] != 0;
     if (fi && fj) continue;
     const double m_eff = (fi || fj) ? m : 0.5 * m;
-    const Eigen::Vector3d wa =
-        angular_velocity(a.r, floes_.l[e.i], fi ? 0.0 : inv_lateral_, fi ? 0.0 : inv_axial_);
-    const Eigen::Vector3d wb =
-        angular_velocity(b.r, floes_.l[e.j], fj ? 0.0 : inv_lateral_, fj ? 0.0 : inv_axial_);
+    const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[e.i], 0.0, 0.0) : omega_[e.i];
+    const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[e.j], 0.0, 0.0) : omega_[e.j];
     const Eigen::Vector3d va = floes_.v[e.i] + wa.cross(g.point - a.x);
     const Eigen::Vector3d vb = floes_.v[e.j] + wb.cross(g.point - b.x);
     const Eigen::Vector3d v_rel = vb - va;
@@ -297,8 +313,8 @@ long Simulation::floe_pass() {
 
   // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
   auto hydro_floe = [&](long i) {
-    const Pose p = pose(i);
-    const WetState wet = wet_state(shape_, columns_, p, wave_, t_, extent);
+    const Pose p = cached_pose(i);
+    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, t_, extent);
     if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
@@ -318,8 +334,7 @@ long Simulation::floe_pass() {
       inv_m_[i] = inverse_effective_mass(m, m_a);
     }
     if (drag && !(bottom_only && floes_.has_floe_below[i])) {
-      const Eigen::Vector3d w = angular_velocity(p.r, floes_.l[i], inv_lateral_, inv_axial_);
-      const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], w, k_omega);
+      const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
       floes_.f[i] += d.force;
       floes_.tau[i] += d.torque;
     }
@@ -353,9 +368,7 @@ long Simulation::floe_pass() {
       const double overlap = pl.outward.dot(s) + r - pl.position;
       if (overlap <= 0.0) continue;
       const Eigen::Vector3d point = s + (r - 0.5 * overlap) * pl.outward;
-      const Eigen::Matrix3d rot = floes_.q[i].toRotationMatrix();
-      const Eigen::Vector3d om = angular_velocity(rot, floes_.l[i], inv_lateral_, inv_axial_);
-      const Eigen::Vector3d vp = floes_.v[i] + om.cross(point - floes_.x[i]);
+      const Eigen::Vector3d vp = floes_.v[i] + omega_[i].cross(point - floes_.x[i]);
       const double approach = vp.dot(pl.outward);
       const double f_n = k * std::min(overlap, normal_.overlap_cap_m) + c * approach;
       Eigen::Vector3d force = -f_n * pl.outward;
@@ -400,6 +413,7 @@ long Simulation::floe_pass() {
 }
 
 void Simulation::compute_forces() {
+  refresh_rotations();
   contact_pass(broad_.needs_rebuild(floes_.x));
   floe_pass<false, false>();
 }
@@ -409,7 +423,7 @@ void Simulation::update_added_mass() {
   inv_m_.assign(floes_.size(), Eigen::Vector3d::Constant(inv_mass_));
   for (std::size_t i = 0; i < floes_.size(); ++i) {
     if (floes_.fixed[i]) continue;
-    const WetState wet = wet_state(shape_, columns_, pose(i), wave_, t_);
+    const WetState wet = wet_state(shape_, column_arrays_, pose(i), wave_, t_);
     if (wet.volume_m3 <= 0.0) continue;
     inv_m_[i] = inverse_effective_mass(m, added_mass_kg(added_mass_, wet));
   }
@@ -444,6 +458,8 @@ void Simulation::step_with() {
   std::vector<Eigen::Vector3d>& lh = tau_prev_;
   const bool same_floes = broad_.listed_floes() == floes_.size();
   bool moved = false;
+  rot_.resize(floes_.size());
+  omega_.resize(floes_.size());
 #pragma omp parallel for schedule(static) reduction(|| : moved) if (n > kMinParallelItems)
   for (long i = 0; i < n; ++i) {
     if (floes_.fixed[i]) {
@@ -462,6 +478,8 @@ void Simulation::step_with() {
         floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
       }
     }
+    rot_[i] = floes_.q[i].toRotationMatrix();
+    omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
     moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
   }
   t_ += dt;

@@ -157,6 +157,10 @@ class Simulation {
   // Inverse effective masses 1 / (m + m_a) of every floe at its current wet state.
   void update_added_mass();
   Eigen::Vector3d core_support(std::size_t i, const Eigen::Vector3d& direction) const;
+  // Rotation matrix and angular velocity of every floe at the current orientation and angular
+  // momentum, the passes' per-floe cache (the drift loop fills it; compute_forces() here).
+  void refresh_rotations();
+  Pose cached_pose(std::size_t i) const { return {floes_.x[i], rot_[i]}; }
 
   Scene scene_;
   Derived derived_;
@@ -164,6 +168,7 @@ class Simulation {
   WaveField wave_;
   std::vector<Eigen::Vector3d> samples_;
   std::vector<Column> columns_;
+  ColumnArrays column_arrays_;  // the same columns as arrays (the quadrature's form)
   NormalLaw normal_;
   TangentialLaw tangential_;
   DragModel drag_;
@@ -175,6 +180,10 @@ class Simulation {
   std::vector<Eigen::Vector3d> pair_force_, pair_torque_i_, pair_torque_j_;
   std::vector<unsigned char> pair_active_, pair_below_;
   std::vector<Eigen::Vector3d> f_prev_, tau_prev_;
+  // Per floe, valid during a force pass: body -> world rotation of q, and the angular velocity
+  // from l (free floes; the passes compute a fixed floe's with zero inverse inertia).
+  std::vector<Eigen::Matrix3d> rot_;
+  std::vector<Eigen::Vector3d> omega_;
   std::vector<double> barrier_fx_;  // per floe: x force on the barrier (wall pass)
   Eigen::Vector3d body_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;

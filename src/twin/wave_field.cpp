@@ -141,9 +141,7 @@ double LocalSurface::elevation(double x) const {
   const double u = k_rad_per_m * (x - x_ref_m);
   double c, s;
   if (series) {
-    const double u2 = u * u;
-    c = 1.0 - u2 * (0.5 - u2 * (1.0 / 24.0 - u2 * (1.0 / 720.0 - u2 / 40320.0)));
-    s = u * (1.0 - u2 * (1.0 / 6.0 - u2 * (1.0 / 120.0 - u2 * (1.0 / 5040.0 - u2 / 362880.0))));
+    series_cos_sin(u, c, s);
   } else {
     c = std::cos(u);
     s = std::sin(u);
