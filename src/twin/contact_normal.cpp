@@ -248,11 +248,43 @@ void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
   }
 }
 
+// The direction (cos, sin) of the rim point nearest the other disc's plane: against the
+// height's phase; for a rim parallel to the plane (amp at round-off) and off it any point over
+// the face is that near, so take the one nearest the other disc's axis.
+void nearest_rim_direction(const RimCurve& rim, const RimHeight& height, double a, double& ec,
+                           double& es) {
+  const double side = height.tz > 0.0 ? -1.0 : 1.0;
+  ec = side * height.ux;
+  es = side * height.uy;
+  if (height.amp <= 1e-15 * a && height.min_z2() > 0.0) {
+    const double pc = -rim.t.dot(rim.mc), ps = -rim.t.dot(rim.ms);
+    const double len = std::sqrt(pc * pc + ps * ps);
+    ec = len > 0.0 ? pc / len : 1.0;
+    es = len > 0.0 ? ps / len : 0.0;
+  }
+}
+
+// Closed form: if the rim stays on one side of the other disc's plane and its point nearest
+// that plane lies over the face, that point is the exact minimum over the rim (g = z^2 there,
+// its lower bound), and more: it is the distance between the two discs. (A linear function
+// on a disc has its minimum on the rim, so every point of this rim's disc is at least |z| from
+// the other disc's plane, in which every point of the other disc lies: no pair comes closer.)
+// Sets best and returns true when it applies; the rims then need no search at all.
+bool rim_closed_form(const RimCurve& rim, int id, double a, RimBest& best) {
+  const RimHeight height(rim);
+  if (!(height.min_z2() > 0.0)) return false;
+  double ec, es;
+  nearest_rim_direction(rim, height, a, ec, es);
+  const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
+  if (q.x() * q.x() + q.y() * q.y() > a * a) return false;
+  best = {std::fabs(q.z()), ec, es, id};
+  return true;
+}
+
 // Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
+// For rims whose closed form (above) does not apply:
 // 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
-// 2. Closed form: if the rim stays on one side of the plane and its point nearest the plane
-//    lies over the face, that point is the exact minimum (g = z^2 there, its lower bound).
-// 3. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
+// 2. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
 //    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
 void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& best) {
@@ -260,24 +292,8 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
   if (lb >= beat * beat) return;
-  // The direction (cos, sin) of the rim point nearest the plane: against the height's phase;
-  // for a rim parallel to the plane (amp at round-off) any point over the face is that near,
-  // so take the one nearest the other disc's axis.
-  const double side = height.tz > 0.0 ? -1.0 : 1.0;
-  double ec = side * height.ux, es = side * height.uy;
-  if (lb > 0.0) {
-    if (height.amp <= 1e-15 * a) {
-      const double pc = -rim.t.dot(rim.mc), ps = -rim.t.dot(rim.ms);
-      const double len = std::sqrt(pc * pc + ps * ps);
-      ec = len > 0.0 ? pc / len : 1.0;
-      es = len > 0.0 ? ps / len : 0.0;
-    }
-    const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
-    if (q.x() * q.x() + q.y() * q.y() <= a * a) {
-      best = {std::fabs(q.z()), ec, es, id};
-      return;
-    }
-  }
+  double ec, es;
+  nearest_rim_direction(rim, height, a, ec, es);
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
   const double min_g = *std::min_element(g, g + kRimSamples);
@@ -319,6 +335,15 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
     const double f = std::sqrt(gi);
     if (f < best.f) best = {f, at.c, at.s, id};
   }
+}
+
+// The distance between two discs' cores from their rims (first the one that may come
+// closer, so its result prunes the other's search).
+void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
+  if (rim_closed_form(rims[first], first, a, best)) return;
+  if (rim_closed_form(rims[1 - first], 1 - first, a, best)) return;
+  search_rim(rims[first], first, a, cutoff, best);
+  search_rim(rims[1 - first], 1 - first, a, cutoff, best);
 }
 
 // Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
@@ -457,8 +482,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   RimBest best;
   // The rim that may come closer first, so its result prunes the other's search.
   const int first = RimHeight(rims[0]).min_z2() <= RimHeight(rims[1]).min_z2() ? 0 : 1;
-  search_rim(rims[first], first, r, reach, best);
-  search_rim(rims[1 - first], 1 - first, r, reach, best);
+  closest_rims(rims, first, r, reach, best);
   if (best.rim < 0 || !(best.f < reach)) return g;
   const bool on_a = best.rim == 0;
   const double dist = best.f;
@@ -496,8 +520,7 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
   const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
   RimBest best;
   const double inf = std::numeric_limits<double>::infinity();
-  search_rim(rims[0], 0, r, inf, best);
-  search_rim(rims[1], 1, r, inf, best);
+  closest_rims(rims, 0, r, inf, best);
   const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;

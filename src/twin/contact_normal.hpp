@@ -42,9 +42,9 @@ struct CorePair {
 /// Exact distance between the cores of two discs (any poses): the closest pair has a point on
 /// one rim, so it is the smaller of the two 1-D minimisations over a rim angle of the
 /// closed-form point-to-disc distance (closed form when the rim's point nearest the other
-/// plane lies over its face; else 16 samples, every candidate minimum the bounds do not rule
-/// out refined by safeguarded Newton). The same search contact_between uses for discs
-/// (docs/twin.md).
+/// plane lies over its face: that is then the discs' distance and no rim is searched; else 16
+/// samples, every candidate minimum the bounds do not rule out refined by safeguarded Newton).
+/// The same search contact_between uses for discs (docs/twin.md).
 CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 
 /// Damping ratio of a linear spring-dashpot giving restitution e:

@@ -348,6 +348,38 @@ TEST(Contacts, DiscCoreDistanceMatchesBruteForceTruth) {
   EXPECT_GT(touching, 500);
 }
 
+// A tilted disc B above a level disc A, offset so that B's rim dips lowest (the rim the
+// search takes first) outside A's face, while A's rim point nearest B's plane lies under B's
+// face: the second rim's closed form is the discs' distance (no rim is searched). Against the
+// independent truth, and by hand: that point's height under B's plane.
+TEST(Contacts, SecondRimClosedFormIsTheDiscDistance) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  for (const double tilt : {0.02, 0.1, 0.2}) {
+    for (const double up : {0.12, 0.14, 0.16}) {
+      Pose pa, pb;
+      pb.x = Eigen::Vector3d(0.6, 0.05, up);
+      pb.r = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      const Eigen::Vector3d nb = pb.r.col(2);
+      // A's rim point nearest B's plane: along the plane's downhill direction (+x here).
+      const Eigen::Vector3d d_in_plane = Eigen::Vector3d(nb.x(), nb.y(), 0.0).normalized();
+      const double by_hand = nb.dot(pb.x - a * d_in_plane);
+      const double truth = reference_distance(pa, pb, a);
+      ASSERT_NEAR(truth, by_hand, 1e-9);
+      const CorePair c = disc_core_distance(disc, pa, pb);
+      EXPECT_NEAR(c.distance_m, truth, 1e-9);
+      EXPECT_NEAR(c.on_a.z(), 0.0, 1e-15);  // the pair's point on A is on A's rim
+      EXPECT_NEAR(std::hypot(c.on_a.x(), c.on_a.y()), a, 1e-12);
+      const ContactGeometry g = contact_between(disc, {}, pa, pb);
+      ASSERT_EQ(g.touching, truth < reach) << "tilt " << tilt << " up " << up;
+      if (g.touching) {
+        EXPECT_NEAR(g.overlap_m, reach - truth, 1e-9);
+        EXPECT_GT(g.normal.dot(nb), 1.0 - 1e-12);  // along B's axis: A's point is under B's face
+      }
+    }
+  }
+}
+
 TEST(Contacts, CrossedDiscsPushApart) {
   // B perpendicular to A, its centre 0.3 m above A's plane, its core crossing A's: the cores
   // intersect, so the pair separates along A's axis with at least the capped overlap (the
