@@ -102,7 +102,7 @@ void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count
     const double fraction = upright ? (q < 1.0 ? q : 1.0) : 1.0;
     // 1 if wet, else 0 (a product, not a branch: dry columns add exact zeros to the sums).
     const bool bottom_under = !(bz >= eta), middle_under = !(mz >= eta);
-    const double wet = bottom_under && (upright || middle_under) ? 1.0 : 0.0;
+    const double wet = bottom_under & (upright | middle_under) ? 1.0 : 0.0;
     out.volume[j] = vol[j] * fraction * wet;
     out.area[j] = area[j] * wet;
     const double half_fraction = 0.5 * fraction;
