@@ -38,6 +38,20 @@ bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, do
   return lowest > highest + margin;
 }
 
+bool below_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
+                   const LocalSurface& surface) {
+  // above_surface's bound mirrored: the column ends reach at most this high, the surface within
+  // `radial` of x is at least eta(x) - radial x the slope bound.
+  const double az = std::fabs(axis_z);
+  const double highest = centre.z() + extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) +
+                         extent.half_height_m * az;
+  const double a = std::fabs(surface.amplitude_m);
+  const double lowest = surface.elevation(centre.x()) - surface.slope_bound() * extent.radial_m;
+  const double margin =
+      kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
+  return highest < lowest - margin;
+}
+
 ColumnArrays::ColumnArrays(const std::vector<Column>& columns) {
   for (const Column& c : columns) {
     u_m.push_back(c.u_m);
@@ -66,9 +80,13 @@ struct ColumnBlock {
   double x[kColumnBlock], y[kColumnBlock], z[kColumnBlock];
 };
 
+// How the column loop finds the surface over a column: inline (LocalSurface::plain()), by
+// LocalSurface::elevation, or not at all (the floe is under water: below_surface).
+enum class SurfaceAt { kPlain, kGeneral, kAbove };
+
 // Columns [first, first + count) of a floe at (x0, r): branch-free, so the compiler can
-// vectorise it; kPlain evaluates the surface inline (LocalSurface::plain()).
-template <bool kPlain>
+// vectorise it.
+template <SurfaceAt kSurface>
 void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count,
                   const Eigen::Vector3d& x0, const Eigen::Matrix3d& r, const LocalSurface& surface,
                   ColumnBlock& out) {
@@ -93,16 +111,20 @@ void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count
     const double bx = flip ? mx + hx : mx - hx, tx = flip ? mx - hx : mx + hx;
     const double by = flip ? my + hy : my - hy, ty = flip ? my - hy : my + hy;
     const double bz = flip ? tz0 : bz0, tz = flip ? bz0 : tz0;
-    const double eta = kPlain ? surface.plain_elevation(mx) : surface.elevation(mx);
-    const double span = tz - bz;
-    // A column lying flat (vertical extent below kFlatColumnFraction of its height) is a
-    // horizontal slice: wet, whole, if its middle is under water.
-    const bool upright = span > kFlatColumnFraction * h[j];
-    const double q = (eta - bz) / span;
-    const double fraction = upright ? (q < 1.0 ? q : 1.0) : 1.0;
-    // 1 if wet, else 0 (a product, not a branch: dry columns add exact zeros to the sums).
-    const bool bottom_under = !(bz >= eta), middle_under = !(mz >= eta);
-    const double wet = bottom_under & (upright | middle_under) ? 1.0 : 0.0;
+    double fraction = 1.0, wet = 1.0;  // kAbove: every column is whole under water
+    if constexpr (kSurface != SurfaceAt::kAbove) {
+      const double eta =
+          kSurface == SurfaceAt::kPlain ? surface.plain_elevation(mx) : surface.elevation(mx);
+      const double span = tz - bz;
+      // A column lying flat (vertical extent below kFlatColumnFraction of its height) is a
+      // horizontal slice: wet, whole, if its middle is under water.
+      const bool upright = span > kFlatColumnFraction * h[j];
+      const double q = (eta - bz) / span;
+      fraction = upright ? (q < 1.0 ? q : 1.0) : 1.0;
+      // 1 if wet, else 0 (a product, not a branch: dry columns add exact zeros to the sums).
+      const bool bottom_under = !(bz >= eta), middle_under = !(mz >= eta);
+      wet = bottom_under & (upright | middle_under) ? 1.0 : 0.0;
+    }
     out.volume[j] = vol[j] * fraction * wet;
     out.area[j] = area[j] * wet;
     const double half_fraction = 0.5 * fraction;
@@ -125,15 +147,19 @@ WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pos
     return w;
   }
   // Per column in blocks, then the sums in column order (dry columns add exact zeros).
-  const bool plain = surface.plain();
+  const SurfaceAt at = extent && below_surface(*extent, pose.x, r(2, 2), surface)
+                           ? SurfaceAt::kAbove
+                           : (surface.plain() ? SurfaceAt::kPlain : SurfaceAt::kGeneral);
   double volume = 0.0, wetted = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
   ColumnBlock block;
   for (std::size_t first = 0; first < cols.size(); first += kColumnBlock) {
     const std::size_t count = std::min(kColumnBlock, cols.size() - first);
-    if (plain) {
-      column_block<true>(cols, first, count, pose.x, r, surface, block);
+    if (at == SurfaceAt::kAbove) {
+      column_block<SurfaceAt::kAbove>(cols, first, count, pose.x, r, surface, block);
+    } else if (at == SurfaceAt::kPlain) {
+      column_block<SurfaceAt::kPlain>(cols, first, count, pose.x, r, surface, block);
     } else {
-      column_block<false>(cols, first, count, pose.x, r, surface, block);
+      column_block<SurfaceAt::kGeneral>(cols, first, count, pose.x, r, surface, block);
     }
     for (std::size_t j = 0; j < count; ++j) {
       const double v = block.volume[j];

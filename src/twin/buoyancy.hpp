@@ -48,11 +48,18 @@ struct ColumnArrays {
   std::size_t size() const { return u_m.size(); }
 };
 
+/// True when every column end of such a floe is below the surface: the mirror bound of
+/// above_surface (never true for a floe with a column end at or above the water).
+bool below_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
+                   const LocalSurface& surface);
+
 /// Submerged volume, centre of buoyancy and wetted area of a floe at `pose`; the water motion
 /// at the centre is filled in when the floe is wet. Spheres use world-vertical columns.
 /// With `extent` (of these columns), a floe whose lowest column end lies above the highest the
 /// surface reaches under it returns the dry state at once, without the quadrature: the same
-/// state (zero volume and area, centre = pose.x) the column loop would give.
+/// state (zero volume and area, centre = pose.x) the column loop would give; and one whose
+/// highest column end lies below the lowest the surface reaches (below_surface) skips the
+/// surface per column: every column is whole under water, bitwise the same state.
 WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const Pose& pose,
                    const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
 /// The same on the columns as arrays (the simulation's form: no conversion per call).

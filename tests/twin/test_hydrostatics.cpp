@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include "archimedes.hpp"
@@ -112,4 +115,64 @@ TEST(Hydrostatics, FloeOutOfWaterFeelsNoWater) {
   const double m = sim.derived().mass.mass_kg;
   EXPECT_DOUBLE_EQ(sim.floes().f[0].x(), 0.0);
   EXPECT_DOUBLE_EQ(sim.floes().f[0].z(), -m * 9.81);
+}
+
+namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool same_bits(const WetState& a, const WetState& b) {
+  return same_bits(a.volume_m3, b.volume_m3) && same_bits(a.wetted_area_m2, b.wetted_area_m2) &&
+         same_bits(a.centre.x(), b.centre.x()) && same_bits(a.centre.y(), b.centre.y()) &&
+         same_bits(a.centre.z(), b.centre.z()) && same_bits(a.water.u_m_per_s, b.water.u_m_per_s) &&
+         same_bits(a.water.az_m_per_s2, b.water.az_m_per_s2);
+}
+
+}  // namespace
+
+// Floes deep enough that every column end is under the surface skip the surface per column
+// (below_surface): the state is bitwise the full quadrature's, for floes level and tilted,
+// linear and second-order waves (the inline and the general surface), and the bound never
+// claims a floe with a column end above the water.
+TEST(Hydrostatics, SubmergedSkipIsBitwiseTheQuadrature) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long skipped = 0, partly = 0;
+  for (WaveTheory theory : {WaveTheory::kLinear, WaveTheory::kStokes2}) {
+    for (int quadrature = 1; quadrature <= 3; ++quadrature) {
+      Scene sc = basin(ShapeKind::kDisc, 1.0, 0.167);
+      sc.wave.amplitude_m = 1.5;
+      sc.wave.frequency_hz = 0.14;
+      sc.wave.theory = theory;
+      sc.domain.water_depth_m = std::numeric_limits<double>::infinity();
+      const Shape shape = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+      const std::vector<Column> columns = footprint_columns(shape, quadrature);
+      const ColumnArrays arrays(columns);
+      const ColumnExtent extent = column_extent(columns);
+      const WaveField wave(sc.wave, sc.domain.water_depth_m, 9.81);
+      for (int n = 0; n < 3000; ++n) {
+        const double t = 30.0 + 20.0 * u(rng);
+        const double x = 300.0 * u(rng);
+        Pose p;
+        // From a floe's size below the surface to just under it, level and tilted.
+        p.x = Eigen::Vector3d(x, 0.0, wave.elevation(x, t) - 0.6 + 0.5 * u(rng));
+        p.r = Eigen::AngleAxisd(0.5 * u(rng), Eigen::Vector3d(u(rng), u(rng), 0.0).normalized())
+                  .toRotationMatrix();
+        const WetState full = wet_state(shape, arrays, p, wave, t);
+        const WetState fast = wet_state(shape, arrays, p, wave, t, &extent);
+        ASSERT_TRUE(same_bits(full, fast)) << "n " << n;
+        const bool skip =
+            below_surface(extent, p.x, p.r(2, 2), wave.local(x, t, shape.bounding_radius_m()));
+        if (skip) {
+          // Whole under water: the columns' exact volume.
+          ASSERT_NEAR(full.volume_m3, mass_properties(shape, 1.0).volume_m3, 1e-14);
+          ++skipped;
+        } else if (full.volume_m3 < mass_properties(shape, 1.0).volume_m3 * (1.0 - 1e-12)) {
+          ++partly;
+        }
+      }
+    }
+  }
+  EXPECT_GT(skipped, 3000);
+  EXPECT_GT(partly, 1000);
 }
