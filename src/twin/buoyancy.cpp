@@ -11,6 +11,11 @@ constexpr double kFlatColumnFraction = 1e-6;
 // Dry-floe bound margin, relative to the lengths involved: covers the rounding of the column
 // ends (a few ulps of |x|) and the local surface's series error (< 3e-10 of the amplitude).
 constexpr double kDryMargin = 1e-9;
+
+// The surface at x: inline for a plain linear wave (the same value as elevation()).
+double elevation_at(const LocalSurface& surface, double x_m) {
+  return surface.plain() ? surface.plain_elevation(x_m) : surface.elevation(x_m);
+}
 }  // namespace
 
 ColumnExtent column_extent(const std::vector<Column>& columns) {
@@ -32,7 +37,8 @@ bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, do
   const double lowest = centre.z() - extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) -
                         extent.half_height_m * az;
   const double a = std::fabs(surface.amplitude_m);
-  const double highest = surface.elevation(centre.x()) + surface.slope_bound() * extent.radial_m;
+  const double highest =
+      elevation_at(surface, centre.x()) + surface.slope_bound() * extent.radial_m;
   const double margin =
       kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
   return lowest > highest + margin;
@@ -46,7 +52,7 @@ bool below_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, do
   const double highest = centre.z() + extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) +
                          extent.half_height_m * az;
   const double a = std::fabs(surface.amplitude_m);
-  const double lowest = surface.elevation(centre.x()) - surface.slope_bound() * extent.radial_m;
+  const double lowest = elevation_at(surface, centre.x()) - surface.slope_bound() * extent.radial_m;
   const double margin =
       kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
   return highest < lowest - margin;

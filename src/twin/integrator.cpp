@@ -1,4 +1,5 @@
 #include "twin/integrator.hpp"
+#include "twin/small_angle.hpp"
 #include "waves/dispersion.hpp"
 
 #include <algorithm>
@@ -15,6 +16,9 @@ constexpr int kCalibrationBisections = 40;
 // A collision that has not ended after this many contact durations is a resting contact
 // (e -> 0): the experiment stops there.
 constexpr double kMaxCollisionDurations = 20.0;
+// Half turns below this take the cos / sin series (truncation under 3e-27 relative); a step's
+// turn is ~1e-3 rad.
+constexpr double kSmallHalfAngle = 1e-2;
 }  // namespace
 
 double discrete_restitution(double k, double m_eff, double zeta, double dt, int phases) {
@@ -91,9 +95,22 @@ StabilityLimit stability_limit(const StabilityInputs& in) {
 }
 
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt) {
-  const double angle = omega.norm() * dt;
+  const double speed = omega.norm();
+  const double angle = speed * dt;
   if (angle == 0.0) return q;
-  const Eigen::Quaterniond step(Eigen::AngleAxisd(angle, omega.normalized()));
+  // The unit quaternion of the turn (Eigen's AngleAxis one): cos and sin of the half angle,
+  // by the series for a step's small turns (|h| below kSmallHalfAngle: exact to the ulp), by
+  // the library beyond.
+  const double h = 0.5 * angle;
+  double c, s;
+  if (h < kSmallHalfAngle) {
+    small_angle_cos_sin(h, c, s);
+  } else {
+    c = std::cos(h);
+    s = std::sin(h);
+  }
+  const Eigen::Vector3d axis = omega / speed;
+  const Eigen::Quaterniond step(c, s * axis.x(), s * axis.y(), s * axis.z());
   return (step * q).normalized();
 }
 

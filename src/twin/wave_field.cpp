@@ -141,7 +141,7 @@ double LocalSurface::elevation(double x) const {
   const double u = k_rad_per_m * (x - x_ref_m);
   double c, s;
   if (series) {
-    series_cos_sin(u, c, s);
+    small_angle_cos_sin(u, c, s);
   } else {
     c = std::cos(u);
     s = std::sin(u);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "twin/scene.hpp"
+#include "twin/small_angle.hpp"
 #include "waves/linear_wave.hpp"
 
 namespace wavetank::twin {
@@ -37,18 +38,8 @@ struct LocalSurface {
   bool plain() const { return series && !second_order && !attenuated; }
   double plain_elevation(double x_m) const {
     double c, s;
-    series_cos_sin(k_rad_per_m * (x_m - x_ref_m), c, s);
+    small_angle_cos_sin(k_rad_per_m * (x_m - x_ref_m), c, s);
     return amplitude_m * (cos_ref * c - sin_ref * s);
-  }
-  /// cos u and sin u by their Taylor series to u^8 and u^9 (exact to 1e-9 for |u| <= 0.1,
-  /// to round-off for |u| <= 0.05).
-  /// The last terms multiply by 1 / 8! and 1 / 9! (not divide: a division is ~15 cycles): the
-  /// difference is below 1e-31 for |u| <= 0.05, far under an ulp of the result.
-  static void series_cos_sin(double u, double& c, double& s) {
-    constexpr double kInv8 = 1.0 / 40320.0, kInv9 = 1.0 / 362880.0;
-    const double u2 = u * u;
-    c = 1.0 - u2 * (0.5 - u2 * (1.0 / 24.0 - u2 * (1.0 / 720.0 - u2 * kInv8)));
-    s = u * (1.0 - u2 * (1.0 / 6.0 - u2 * (1.0 / 120.0 - u2 * (1.0 / 5040.0 - u2 * kInv9))));
   }
   /// An upper bound of |d eta / dx| anywhere: A k, + A alpha with attenuation (the decay's
   /// slope; A(x) <= A), + 2 k A2 with the second order (a dry-floe test's slope bound).
