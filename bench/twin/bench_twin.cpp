@@ -44,7 +44,7 @@ BENCHMARK(BM_ContactRimToRim);
 
 static void BM_WetState(benchmark::State& state) {
   const Shape s = Shape::make(ShapeKind::kSquare, 0.05, 0.006);
-  const auto columns = footprint_columns(s, static_cast<int>(state.range(0)));
+  const ColumnArrays columns(footprint_columns(s, static_cast<int>(state.range(0))));
   WaveSpec w;
   w.amplitude_m = 0.02;
   w.frequency_hz = 0.86;
@@ -58,6 +58,30 @@ static void BM_WetState(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WetState)->Arg(1)->Arg(2)->Arg(3);
+
+// A field disc (quadrature 2, the field scenes') in the field wave, with the dry / submerged
+// bounds on as in the simulation: range 0 floats at the surface (the column loop with the
+// surface inline), range 1 is 0.3 m under it (the pile's lower layers: the submerged skip).
+static void BM_WetStateFieldDisc(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const std::vector<Column> cols = footprint_columns(s, 2);
+  const ColumnArrays columns(cols);
+  const ColumnExtent extent = column_extent(cols);
+  WaveSpec w;
+  w.amplitude_m = 1.5;
+  w.frequency_hz = 0.14;
+  const WaveField field(w, std::numeric_limits<double>::infinity(), 9.81);
+  Pose p;
+  p.r = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+  double t = 100.0;
+  const double depth = state.range(0) == 0 ? 0.0 : 0.3;
+  for (auto _ : state) {
+    p.x = Eigen::Vector3d(10.0, 1.0, field.elevation(10.0, t) - depth);
+    benchmark::DoNotOptimize(wet_state(s, columns, p, field, t, &extent));
+    t += 3e-3;
+  }
+}
+BENCHMARK(BM_WetStateFieldDisc)->Arg(0)->Arg(1);
 
 static void BM_TankStep(benchmark::State& state) {
   wavetank::RunSpec run;
@@ -129,6 +153,15 @@ static void BM_ContactDiscsTiltedStack(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactDiscsTiltedStack);
 
+// A rafted pair offset by more than the core radius, the upper disc tilted so that its rim
+// dips lowest outside the lower one's face: the lower rim's closed form gives the distance
+// (before: the upper rim's 16 samples and Newton first).
+static void BM_ContactDiscsOffsetStack(benchmark::State& state) {
+  contact_loop(state, Shape::make(ShapeKind::kDisc, 1.0, 0.167), Eigen::Vector3d(0.6, 0.05, 0.14),
+               Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+}
+BENCHMARK(BM_ContactDiscsOffsetStack);
+
 static void BM_ContactSquaresEdge(benchmark::State& state) {
   contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),
                Eigen::Vector3d(0.0495, 0.01, 0.001),
@@ -163,9 +196,10 @@ static void BM_BuoyancyAndDrag(benchmark::State& state) {
   scene.wave.amplitude_m = 1.25;
   scene.wave.frequency_hz = 0.125;
   const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const auto columns = footprint_columns(s, 2);
+  const auto cols = footprint_columns(s, 2);
+  const ColumnArrays columns(cols);
   const MassProperties mass = mass_properties(s, 900.0);
-  const DragModel drag = make_drag_model(scene, s, mass, columns);
+  const DragModel drag = make_drag_model(scene, s, mass, cols);
   const WaveField field(scene.wave, std::numeric_limits<double>::infinity(), 9.81);
   Pose p;
   p.x = Eigen::Vector3d(10.0, 1.0, 0.0);
