@@ -27,35 +27,46 @@ ColumnExtent column_extent(const std::vector<Column>& columns) {
   return e;
 }
 
-bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
-                   const LocalSurface& surface) {
-  // A column end is x + u r0 + v r1 +- h/2 axis: its height is at least z - radial |(r0z, r1z)|
-  // - h/2 |axis_z| (Cauchy-Schwarz; r0z^2 + r1z^2 + axis_z^2 = 1), and it lies within `radial`
-  // of x horizontally, where the surface is at most eta(x) + radial x the slope bound (A k for a
-  // linear wave, plus the attenuation's and the second order's share: LocalSurface::slope_bound).
+namespace {
+
+struct SurfaceBounds {
+  bool dry = false;        // every column end above the surface
+  bool submerged = false;  // every column end below it
+};
+
+SurfaceBounds surface_bounds(const ColumnExtent& extent, const Eigen::Vector3d& centre,
+                             double axis_z, const LocalSurface& surface) {
+  // A column end is x + u r0 + v r1 +- h/2 axis: its height is within radial |(r0z, r1z)| +
+  // h/2 |axis_z| of z (Cauchy-Schwarz; r0z^2 + r1z^2 + axis_z^2 = 1), and it lies within
+  // `radial` of x horizontally, where the surface is within radial x the slope bound of eta(x)
+  // (A k for a linear wave, plus the attenuation's and the second order's share:
+  // LocalSurface::slope_bound).
   const double az = std::fabs(axis_z);
-  const double lowest = centre.z() - extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) -
-                        extent.half_height_m * az;
+  const double tilt_reach = extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az));
+  const double half = extent.half_height_m * az;
+  const double lowest_end = centre.z() - tilt_reach - half;
+  const double highest_end = centre.z() + tilt_reach + half;
   const double a = std::fabs(surface.amplitude_m);
-  const double highest =
-      elevation_at(surface, centre.x()) + surface.slope_bound() * extent.radial_m;
+  const double eta = elevation_at(surface, centre.x());
+  const double slope_reach = surface.slope_bound() * extent.radial_m;
   const double margin =
       kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
-  return lowest > highest + margin;
+  SurfaceBounds b;
+  b.dry = lowest_end > eta + slope_reach + margin;
+  b.submerged = highest_end < eta - slope_reach - margin;
+  return b;
+}
+
+}  // namespace
+
+bool above_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
+                   const LocalSurface& surface) {
+  return surface_bounds(extent, centre, axis_z, surface).dry;
 }
 
 bool below_surface(const ColumnExtent& extent, const Eigen::Vector3d& centre, double axis_z,
                    const LocalSurface& surface) {
-  // above_surface's bound mirrored: the column ends reach at most this high, the surface within
-  // `radial` of x is at least eta(x) - radial x the slope bound.
-  const double az = std::fabs(axis_z);
-  const double highest = centre.z() + extent.radial_m * std::sqrt(std::max(0.0, 1.0 - az * az)) +
-                         extent.half_height_m * az;
-  const double a = std::fabs(surface.amplitude_m);
-  const double lowest = elevation_at(surface, centre.x()) - surface.slope_bound() * extent.radial_m;
-  const double margin =
-      kDryMargin * (std::fabs(centre.x()) + std::fabs(centre.z()) + a + extent.radial_m);
-  return highest < lowest - margin;
+  return surface_bounds(extent, centre, axis_z, surface).submerged;
 }
 
 ColumnArrays::ColumnArrays(const std::vector<Column>& columns) {
@@ -148,12 +159,14 @@ WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pos
   const bool sphere = shape.kind == ShapeKind::kSphere;
   const Eigen::Matrix3d r = sphere ? Eigen::Matrix3d::Identity() : pose.r;
   const LocalSurface surface = wave.local(pose.x.x(), t, shape.bounding_radius_m());
-  if (extent && above_surface(*extent, pose.x, r(2, 2), surface)) {
+  const SurfaceBounds bounds =
+      extent ? surface_bounds(*extent, pose.x, r(2, 2), surface) : SurfaceBounds{};
+  if (bounds.dry) {
     w.centre = pose.x;
     return w;
   }
   // Per column in blocks, then the sums in column order (dry columns add exact zeros).
-  const SurfaceAt at = extent && below_surface(*extent, pose.x, r(2, 2), surface)
+  const SurfaceAt at = bounds.submerged
                            ? SurfaceAt::kAbove
                            : (surface.plain() ? SurfaceAt::kPlain : SurfaceAt::kGeneral);
   double volume = 0.0, wetted = 0.0, mx = 0.0, my = 0.0, mz = 0.0;

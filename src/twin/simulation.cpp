@@ -236,14 +236,14 @@ void Simulation::contact_pass(bool rebuild) {
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap) if (np > kMinParallelItems)
   for (long p = 0; p < np; ++p) {
     PairEntry& e = pairs[p];
-    Pose a = cached_pose(e.i), b = cached_pose(e.j);
-    const Eigen::Vector3d d = min_image(b.x - a.x, width, periodic);
-    b.x = a.x + d;
+    const Eigen::Vector3d d = min_image(floes_.x[e.j] - floes_.x[e.i], width, periodic);
     pair_active_[p] = 0;
-    if (d.squaredNorm() >= reach2) {
+    if (d.squaredNorm() >= reach2) {  // most listed pairs (the skin): no poses built
       e.spring.setZero();
       continue;
     }
+    const Pose a = cached_pose(e.i);
+    const Pose b{a.x + d, rot_[e.j]};
     const ContactGeometry g = contact_between(shape_, samples_, a, b);
     if (!g.touching) {
       e.spring.setZero();
