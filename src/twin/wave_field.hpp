@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "twin/scene.hpp"
+#include "twin/small_angle.hpp"
 #include "waves/linear_wave.hpp"
 
 namespace wavetank::twin {
@@ -32,6 +33,14 @@ struct LocalSurface {
   bool attenuated = false;  // amplitudes x exp(-decay_per_m max(0, direction (x - from_x)))
   double decay_per_m = 0.0, decay_from_x_m = 0.0;
   double elevation(double x_m) const;
+  /// A linear wave within the series' reach (no second order, no attenuation): elevation()
+  /// is then plain_elevation(), inline for the quadrature's column loop.
+  bool plain() const { return series && !second_order && !attenuated; }
+  double plain_elevation(double x_m) const {
+    double c, s;
+    small_angle_cos_sin(k_rad_per_m * (x_m - x_ref_m), c, s);
+    return amplitude_m * (cos_ref * c - sin_ref * s);
+  }
   /// An upper bound of |d eta / dx| anywhere: A k, + A alpha with attenuation (the decay's
   /// slope; A(x) <= A), + 2 k A2 with the second order (a dry-floe test's slope bound).
   double slope_bound() const;
