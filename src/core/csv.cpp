@@ -5,6 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -210,23 +214,48 @@ constexpr int kMadvPopulateWrite = MADV_POPULATE_WRITE;
 #else
 constexpr int kMadvPopulateWrite = 23;
 #endif
+// MADV_COLLAPSE (Linux 6.1), likewise.
+#ifdef MADV_COLLAPSE
+constexpr int kMadvCollapse = MADV_COLLAPSE;
+#else
+constexpr int kMadvCollapse = 25;
+#endif
 
 }  // namespace
 
 // Maps the pages of a fresh buffer in one call (transparent huge pages where the system
 // allows them on request) instead of one page fault per 4 KB as the parse first writes them:
 // a long record's columns are tens of MB, and page faults are dear on virtual machines.
-// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before.
+// Advisory: an older kernel's EINVAL leaves the pages to be faulted in as before. The range
+// starts at the page holding `data`: a buffer that huge_page_capacity sized starts 16 bytes
+// into a huge page, which is one only if the advice covers all of it.
 void prefault_pages(void* data, std::size_t bytes) {
   constexpr std::size_t kMinBytes = std::size_t(1) << 18;  // below, a few faults cost less
   if (bytes < kMinBytes) return;
   const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const auto first = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const auto first = reinterpret_cast<std::uintptr_t>(data) & ~(page - 1);
   const auto last = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
   if (last <= first) return;
   void* at = reinterpret_cast<void*>(first);
   ::madvise(at, last - first, MADV_HUGEPAGE);
+  // Huge pages now, also where a page is mapped already (the C library's header page of a
+  // fresh allocation: with it the first huge page would otherwise be 512 faults of 4 KB).
+  ::madvise(at, last - first, kMadvCollapse);
   ::madvise(at, last - first, kMadvPopulateWrite);
+}
+
+std::size_t huge_page_capacity(std::size_t count, std::size_t element_bytes) {
+  constexpr std::size_t kHugePage = std::size_t(2) << 20;
+  constexpr std::size_t kMinBytes = std::size_t(1) << 20;
+  // glibc maps a request of r bytes as r + 16 rounded up to 16, then plus 8 rounded up to the
+  // page: r = k huge pages - 32 is mapped as exactly k huge pages, which Linux (6.7 on) places
+  // on a huge-page boundary; the data start 16 bytes in.
+  constexpr std::size_t kMallocOverhead = 32;
+  if (element_bytes == 0 || count > (std::size_t(-1) - kHugePage) / element_bytes) return count;
+  const std::size_t bytes = count * element_bytes;
+  if (bytes < kMinBytes) return count;
+  const std::size_t pages = (bytes + kMallocOverhead + kHugePage - 1) / kHugePage;
+  return (pages * kHugePage - kMallocOverhead) / element_bytes;
 }
 
 std::string read_file_text(const std::string& path) {
@@ -307,9 +336,6 @@ namespace {
 
 // Records below this size are parsed by one thread: a thread's start costs more than it saves.
 constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
-// Number columns are reserved from the length of the first data line, plus a margin (numbers
-// vary in length): one allocation each instead of ~20 doublings for a long record.
-constexpr double kRowReserveMargin = 1.1;
 
 // What the data-row loop needs besides the table: column kinds and the increasing column.
 struct RowLayout {
@@ -317,24 +343,15 @@ struct RowLayout {
   std::size_t increasing = static_cast<std::size_t>(-1);
 };
 
-void reserve_rows(CsvTable& table, const RowLayout& layout, std::size_t bytes,
-                  std::size_t first_line_bytes) {
-  if (first_line_bytes <= 1) return;
-  const auto rows = std::size_t(kRowReserveMargin * double(bytes) / double(first_line_bytes)) + 16;
-  for (std::size_t c = 0; c < layout.is_text.size(); ++c) {
-    if (layout.is_text[c]) {
-      table.text[c].reserve(rows);
-    } else {
-      table.numeric[c].reserve(rows);
-      prefault_pages(table.numeric[c].data(), rows * sizeof(double));
-    }
-  }
-}
-
-// Whether `value` may follow the increasing column's rows so far (strictly above the last one).
-bool increases(const std::vector<double>& column, double value) {
-  return column.empty() || value > column.back();
-}
+// The rows of one range of lines, written into the table's columns from row `row0` on (the
+// columns are sized beforehand to at least row0 + the range's line count).
+struct RowRange {
+  std::size_t row0 = 0;
+  std::size_t rows = 0;  // rows parsed
+  // (row relative to row0, its file line) wherever skipped lines break the progression.
+  std::vector<std::pair<std::size_t, std::size_t>> line_breaks;
+  bool skipped_at_end = false;  // whether the range's last line was skipped
+};
 
 // The line at p (without its '\n'); p moves past it.
 std::string_view next_line(const char*& p, const char* end) {
@@ -345,19 +362,98 @@ std::string_view next_line(const char*& p, const char* end) {
   return line;
 }
 
-std::size_t line_length(const char* p, const char* end) {
-  const char* eol =
-      p < end ? static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p))) : nullptr;
-  return eol ? std::size_t(eol - p) + 1 : 0;
+// Line count (a last line without '\n' counts: an upper bound on the rows) of [p, end) and
+// whether it holds a NUL byte, in one pass of 16 bytes a step (SSE2, part of x86-64).
+struct LineScan {
+  std::size_t lines = 0;
+  bool nul = false;
+};
+
+LineScan scan_lines(const char* p, const char* const end) {
+  LineScan scan;
+  if (p >= end) return scan;
+  const bool unterminated = end[-1] != '\n';
+#ifdef __SSE2__
+  const __m128i newline = _mm_set1_epi8('\n'), zero = _mm_setzero_si128();
+  __m128i nul = zero;
+  while (end - p >= 16) {
+    // Per byte lane, at most 255 steps before the lane counts are summed (one step adds 1).
+    const std::size_t steps = std::min<std::size_t>(255, std::size_t(end - p) / 16);
+    __m128i counts = zero;
+    for (std::size_t i = 0; i < steps; ++i, p += 16) {
+      const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+      counts = _mm_sub_epi8(counts, _mm_cmpeq_epi8(bytes, newline));
+      nul = _mm_or_si128(nul, _mm_cmpeq_epi8(bytes, zero));
+    }
+    const __m128i sums = _mm_sad_epu8(counts, zero);  // two 64-bit lane sums
+    scan.lines += std::size_t(_mm_cvtsi128_si64(sums)) +
+                  std::size_t(_mm_cvtsi128_si64(_mm_unpackhi_epi64(sums, sums)));
+  }
+  scan.nul = _mm_movemask_epi8(nul) != 0;
+#endif
+  for (; p < end; ++p) scan.lines += *p == '\n', scan.nul = scan.nul || *p == '\0';
+  scan.lines += unterminated ? 1 : 0;
+  return scan;
 }
 
-// The data rows of [p, end) into `table` (header, numeric and text already sized). Lines are
-// numbered from line_number + 1; `skipped` says whether the line before p was skipped (so the
-// next row starts a line break). Returns that state after the last line.
-bool parse_rows(const char* p, const char* const end, std::size_t line_number, bool skipped,
-                const RowLayout& layout, const CsvOptions& options, CsvTable& table) {
+bool has_nul(const char* p, const char* end) {
+  return p < end && std::memchr(p, '\0', std::size_t(end - p)) != nullptr;
+}
+
+// Runs `first` here and `second` on a thread of its own, both to completion; rethrows the first
+// one's exception, else the second one's.
+template <class First, class Second>
+void run_both(First&& first, Second&& second) {
+  std::exception_ptr error;
+  std::thread worker([&] {
+    try {
+      second();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  });
+  try {
+    first();
+  } catch (...) {
+    worker.join();
+    throw;
+  }
+  worker.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// Sizes the table's columns (numeric or text, by kind) [from, to) to `rows`, each in one
+// allocation mapped at once (huge pages where possible: a long record's columns are MB).
+void size_columns(CsvTable& table, const RowLayout& layout, std::size_t from, std::size_t to,
+                  std::size_t rows) {
+  for (std::size_t c = from; c < to; ++c) {
+    if (layout.is_text[c]) {
+      table.text[c].resize(rows);
+    } else {
+      reserve_mapped(table.numeric[c], rows);
+      table.numeric[c].resize(rows);
+    }
+  }
+}
+
+// The data rows of [p, end) into the table's columns from range.row0 on. Lines are numbered
+// from line_number + 1; `skipped` says whether the line before p was skipped (so the next row
+// starts a line break).
+void parse_rows(const char* p, const char* const end, std::size_t line_number, bool skipped,
+                const RowLayout& layout, const CsvOptions& options, CsvTable& table,
+                RowRange& range) {
   const std::size_t ncol = table.header.size();
   const std::string& path = table.path;
+  std::vector<double*> numeric(ncol, nullptr);
+  std::vector<std::string*> text(ncol, nullptr);
+  for (std::size_t c = 0; c < ncol; ++c)
+    numeric[c] = table.numeric[c].data(), text[c] = table.text[c].data();
+  std::size_t row = range.row0;
+  // Whether `value` may follow the increasing column's rows so far (strictly above the last
+  // one of this range; across ranges the caller checks).
+  const auto increases = [&](const double* column, double value) {
+    return row == range.row0 || value > column[row - 1];
+  };
   while (p < end) {
     const std::string_view line = next_line(p, end);
     ++line_number;
@@ -365,7 +461,7 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
       skipped = true;
       continue;
     }
-    if (skipped) table.line_breaks.emplace_back(table.row_count, line_number);
+    if (skipped) range.line_breaks.emplace_back(row - range.row0, line_number);
     skipped = false;
     std::size_t start = 0;
     for (std::size_t c = 0; c < ncol; ++c) {
@@ -380,9 +476,8 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
           double value = 0.0;
           const char* const ptr = fast_decimal(first, line_end, value);
           if (ptr != nullptr && (last ? ptr == line_end : ptr != line_end && *ptr == ',') &&
-              std::isfinite(value) &&
-              (c != layout.increasing || increases(table.numeric[c], value))) {
-            table.numeric[c].push_back(value);
+              std::isfinite(value) && (c != layout.increasing || increases(numeric[c], value))) {
+            numeric[c][row] = value;
             start = std::size_t(ptr - line.data()) + 1;
             continue;
           }
@@ -402,73 +497,78 @@ bool parse_rows(const char* p, const char* const end, std::size_t line_number, b
           line.substr(start, comma == std::string_view::npos ? comma : comma - start);
       start = comma + 1;
       if (layout.is_text[c]) {
-        table.text[c].push_back(strip_quotes(cell));
+        text[c][row] = strip_quotes(cell);
         continue;
       }
       const double value = parse_number(cell, table, options, line_number, c);
-      if (c == layout.increasing && !increases(table.numeric[c], value)) {
+      if (c == layout.increasing && !increases(numeric[c], value)) {
         throw InputError(path, line_field(line_number, table.header[c]),
                          "not increasing (" + std::string(trim(cell)) + " after previous row)");
       }
-      table.numeric[c].push_back(value);
+      numeric[c][row] = value;
     }
-    ++table.row_count;
+    ++row;
   }
-  return skipped;
+  range.rows = row - range.row0;
+  range.skipped_at_end = skipped;
 }
 
-// The second half of a long record, parsed on its own thread into its own table.
-struct Chunk {
-  CsvTable table;
-  std::size_t first_line = 0;  // the file line the chunk starts with
-  bool skipped_at_end = false;
-  std::exception_ptr error;
-};
-
-// Appends `chunk` (rows after `table`'s) to `table`; false when the join is not what one pass
-// would have given: the chunk failed, or the increasing column does not increase across the
-// join (the caller then parses serially, for the one pass's exact error).
-bool append_chunk(CsvTable& table, bool& skipped_before, Chunk& chunk, const RowLayout& layout) {
-  if (chunk.error) return false;
-  CsvTable& part = chunk.table;
-  if (part.row_count > 0 && layout.increasing < part.numeric.size() &&
-      !increases(table.numeric[layout.increasing], part.numeric[layout.increasing].front())) {
-    return false;
+// Moves the second range's rows (written from its row0 on) to follow the first range's, and
+// its line breaks after the first's; false when the join is not what one pass would have
+// given: the increasing column does not increase across it (the caller then parses serially,
+// for the one pass's exact error).
+bool join_ranges(CsvTable& table, const RowLayout& layout, RowRange& first, const RowRange& second,
+                 std::size_t second_first_line) {
+  if (second.rows > 0 && first.rows > 0 && layout.increasing < table.numeric.size()) {
+    const auto& column = table.numeric[layout.increasing];
+    if (!(column[second.row0] > column[first.rows - 1])) return false;
   }
-  // The chunk was parsed as if the line before it was skipped, so its first row starts a
-  // break; it is one in a single pass only if a skipped line precedes that row.
+  if (second.row0 != first.rows) {  // skipped lines in the first range: close the gap
+    for (std::size_t c = 0; c < table.header.size(); ++c) {
+      const auto from = std::ptrdiff_t(second.row0), to = from + std::ptrdiff_t(second.rows);
+      if (layout.is_text[c]) {
+        auto& column = table.text[c];
+        std::move(column.begin() + from, column.begin() + to,
+                  column.begin() + std::ptrdiff_t(first.rows));
+      } else {
+        auto& column = table.numeric[c];
+        std::copy(column.begin() + from, column.begin() + to,
+                  column.begin() + std::ptrdiff_t(first.rows));
+      }
+    }
+  }
+  // The second range was parsed as if the line before it was skipped, so its first row starts
+  // a break; it is one in a single pass only if a skipped line precedes that row.
   std::size_t first_break = 0;
-  if (part.row_count > 0 && !skipped_before &&
-      part.line_breaks.front().second == chunk.first_line) {
+  if (second.rows > 0 && !first.skipped_at_end &&
+      second.line_breaks.front().second == second_first_line) {
     first_break = 1;
   }
-  for (std::size_t c = 0; c < part.numeric.size(); ++c) {
-    auto& to = table.numeric[c];
-    to.insert(to.end(), part.numeric[c].begin(), part.numeric[c].end());
-    auto& text_to = table.text[c];
-    text_to.insert(text_to.end(), std::make_move_iterator(part.text[c].begin()),
-                   std::make_move_iterator(part.text[c].end()));
-  }
-  for (std::size_t b = first_break; b < part.line_breaks.size(); ++b)
-    table.line_breaks.emplace_back(table.row_count + part.line_breaks[b].first,
-                                   part.line_breaks[b].second);
-  table.row_count += part.row_count;
-  skipped_before =
-      part.row_count > 0 ? chunk.skipped_at_end : skipped_before || chunk.skipped_at_end;
+  for (std::size_t b = first_break; b < second.line_breaks.size(); ++b)
+    first.line_breaks.emplace_back(first.rows + second.line_breaks[b].first,
+                                   second.line_breaks[b].second);
+  first.skipped_at_end =
+      second.rows > 0 ? second.skipped_at_end : first.skipped_at_end || second.skipped_at_end;
+  first.rows += second.rows;
   return true;
 }
 
-}  // namespace
+// The parsed rows as the table's: row count, line breaks, columns cut to the rows.
+void finish(CsvTable& table, RowRange& rows) {
+  table.row_count = rows.rows;
+  table.line_breaks = std::move(rows.line_breaks);
+  for (auto& column : table.numeric)
+    if (!column.empty()) column.resize(rows.rows);
+  for (auto& column : table.text)
+    if (!column.empty()) column.resize(rows.rows);
+}
 
-CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
-  CsvTable table;
-  table.path = path;
-  if (std::memchr(content.data(), '\0', content.size()) != nullptr) {
-    throw InputError(path, "", "binary data (NUL byte), expected a text CSV file");
-  }
+// The header and what follows from it: the layout, the columns present. Returns the start of
+// the data lines (after the header line); line_number is the header's line.
+const char* parse_head(std::string_view content, const CsvOptions& options, CsvTable& table,
+                       RowLayout& layout, std::size_t& line_number) {
   const char* p = content.data();
   const char* const end = p + content.size();
-  std::size_t line_number = 0;
   // The header: the first line that is not skipped.
   while (p < end) {
     const std::string_view line = next_line(p, end);
@@ -478,10 +578,10 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
       break;
     }
   }
+  const std::string& path = table.path;
   if (table.header.empty()) {
     throw InputError(path, "", "empty file, expected a header line and data rows");
   }
-  RowLayout layout;
   for (const auto& name : table.header)
     layout.is_text.push_back(options.text_columns.count(name) > 0);
   table.numeric.resize(table.header.size());
@@ -499,58 +599,80 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
     }
     layout.increasing = *c;
   }
-  if (p >= end) return table;
-  const std::size_t first_line = line_length(p, end);
-  const std::size_t bytes = std::size_t(end - p);
-  reserve_rows(table, layout, bytes, first_line);
+  return std::min(p, end);
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
+  CsvTable table;
+  table.path = path;
+  const auto binary = [&] {
+    return InputError(path, "", "binary data (NUL byte), expected a text CSV file");
+  };
+  const char* const end = content.data() + content.size();
+  RowLayout layout;
+  std::size_t line_number = 0;
+  const char* p = nullptr;
+  try {
+    p = parse_head(content, options, table, layout, line_number);
+  } catch (const InputError&) {
+    if (has_nul(content.data(), end)) throw binary();  // binary data is the first complaint
+    throw;
+  }
+  if (has_nul(content.data(), p)) throw binary();
   // The first data row always starts a line break (so does every row after skipped lines).
   constexpr bool kSkippedBeforeFirstRow = true;
+  const std::size_t ncol = table.header.size();
   // A long record is parsed in two halves, split at a line break, the second on its own
-  // thread; the halves are joined in order, so the table (and every error) is the one pass's.
+  // thread, each straight into the columns: the first half's rows from row 0, the second's
+  // from the first half's line count (its rows at most); the halves are then joined in order,
+  // so the table (and every error) is the one pass's. Columns are sized to the line count
+  // first (lines counted, and NUL bytes looked for, by both threads, a half each).
   const char* split = nullptr;
+  const std::size_t bytes = std::size_t(end - p);
   if (bytes >= kParallelMinBytes && std::thread::hardware_concurrency() >= 2) {
     const char* mid = p + bytes / 2;
     const char* eol = static_cast<const char*>(std::memchr(mid, '\n', std::size_t(end - mid)));
     if (eol != nullptr && eol + 1 < end) split = eol + 1;
   }
+  RowRange all;
   if (split == nullptr) {
-    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, table);
+    const LineScan scan = scan_lines(p, end);
+    if (scan.nul) throw binary();
+    size_columns(table, layout, 0, ncol, scan.lines);
+    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, table, all);
+    finish(table, all);
     return table;
   }
-  Chunk second;
-  second.table.path = path;
-  second.table.header = table.header;
-  second.table.numeric.resize(table.header.size());
-  second.table.text.resize(table.header.size());
-  std::thread worker([&] {
-    try {
-      const std::size_t lines_before = line_number + std::size_t(std::count(p, split, '\n'));
-      second.first_line = lines_before + 1;
-      reserve_rows(second.table, layout, std::size_t(end - split), line_length(split, end));
-      second.skipped_at_end = parse_rows(split, end, lines_before, kSkippedBeforeFirstRow, layout,
-                                         options, second.table);
-    } catch (...) {
-      second.error = std::current_exception();
-    }
-  });
-  bool skipped = false;
-  try {
-    skipped = parse_rows(p, split, line_number, kSkippedBeforeFirstRow, layout, options, table);
-  } catch (...) {
-    worker.join();
-    throw;  // the first half's error is the first in the file
+  LineScan scan1, scan2;
+  run_both([&] { scan1 = scan_lines(p, split); }, [&] { scan2 = scan_lines(split, end); });
+  if (scan1.nul || scan2.nul) throw binary();
+  const std::size_t lines1 = scan1.lines, lines2 = scan2.lines;
+  run_both([&] { size_columns(table, layout, 0, ncol / 2, lines1 + lines2); },
+           [&] { size_columns(table, layout, ncol / 2, ncol, lines1 + lines2); });
+  RowRange second;
+  second.row0 = lines1;
+  std::exception_ptr second_error;
+  run_both(
+      [&] {
+        parse_rows(p, split, line_number, kSkippedBeforeFirstRow, layout, options, table, all);
+      },
+      [&] {
+        try {
+          parse_rows(split, end, line_number + lines1, kSkippedBeforeFirstRow, layout, options,
+                     table, second);
+        } catch (...) {
+          second_error = std::current_exception();
+        }
+      });
+  // The first half's error (thrown above) is the first in the file; after an error in the
+  // second half, or across the join, one pass gives its exact message.
+  if (second_error || !join_ranges(table, layout, all, second, line_number + lines1 + 1)) {
+    all = RowRange{};
+    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, table, all);
   }
-  worker.join();
-  if (!append_chunk(table, skipped, second, layout)) {
-    // An error in the second half, or across the join: one pass gives its exact message.
-    CsvTable serial;
-    serial.path = path;
-    serial.header = table.header;
-    serial.numeric.assign(table.header.size(), {});
-    serial.text.assign(table.header.size(), {});
-    parse_rows(p, end, line_number, kSkippedBeforeFirstRow, layout, options, serial);
-    return serial;
-  }
+  finish(table, all);
   return table;
 }
 

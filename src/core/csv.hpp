@@ -64,8 +64,25 @@ std::from_chars_result parse_double(const char* first, const char* last, double&
 /// Maps the pages of a fresh buffer of `bytes` in one call (transparent huge pages where the
 /// system allows them on request) instead of a page fault per 4 KB at first write: for buffers
 /// of long records (tens of MB), where page faults are dear on virtual machines. Advisory: does
-/// nothing below 256 KB or where the kernel does not know the calls.
+/// nothing below 256 KB or where the kernel does not know the calls. The page holding `data`
+/// is included (its other bytes are left as they are).
 void prefault_pages(void* data, std::size_t bytes);
+
+/// The capacity to reserve for `count` elements of `element_bytes` (a divisor of 32) so that a
+/// buffer of 1 MB or more fills whole 2 MB huge pages: the C library maps such a request
+/// (whole huge pages less its 16-byte header and rounding) on a huge-page boundary, where the
+/// kernel can back every page of it with huge pages. Smaller counts are returned as they are.
+std::size_t huge_page_capacity(std::size_t count, std::size_t element_bytes);
+
+/// Reserves room for `count` elements in `v` (empty) in huge-page-sized allocations and maps
+/// it at once (huge_page_capacity, prefault_pages): a buffer of a long record costs then a few
+/// faults instead of one per 4 KB page, which on virtual machines cost more than the data's
+/// processing. Does not change v's size.
+template <class T>
+void reserve_mapped(std::vector<T>& v, std::size_t count) {
+  v.reserve(huge_page_capacity(count, sizeof(T)));
+  prefault_pages(v.data(), v.capacity() * sizeof(T));
+}
 
 /// Reads a whole file into a string; throws InputError if it cannot be read.
 std::string read_file_text(const std::string& path);

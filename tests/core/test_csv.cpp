@@ -207,6 +207,42 @@ TEST(Csv, LongRecordErrorsNameTheExactLine) {
       {("line " + std::to_string(r.line[bad]) + ", column 'value'").c_str(), "is not a number"});
 }
 
+// A NUL byte anywhere is the first complaint, before any cell's or the header's (the two
+// halves look for it while counting lines); a text column and short rows keep their errors.
+TEST(Csv, LongRecordNulByteIsBinaryInEitherHalf) {
+  const LongRecord r = long_record(kLongRows, kLongRows, kLongRows);
+  for (const double at : {0.1, 0.5, 0.9, 1.0}) {
+    std::string text = r.text;
+    text[std::min(text.size() - 1, std::size_t(at * double(text.size())))] = '\0';
+    expect_error(text, long_record_options(), {"binary"});
+  }
+  std::string bad_header = r.text;
+  bad_header.replace(bad_header.find("label"), 5, "value");  // duplicate column name
+  expect_error(bad_header, long_record_options(), {"duplicate column"});
+  bad_header[bad_header.size() * 3 / 4] = '\0';
+  expect_error(bad_header, long_record_options(), {"binary"});
+}
+
+// Buffers of 1 MB and more are sized to whole 2 MB pages less the C library's 32 bytes (so it
+// maps them on a huge-page boundary); smaller ones as asked.
+TEST(Csv, HugePageCapacity) {
+  using wavetank::huge_page_capacity;
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  EXPECT_EQ(huge_page_capacity(1000, 8), 1000u);
+  EXPECT_EQ(huge_page_capacity((std::size_t(1) << 17) - 1, 8), (std::size_t(1) << 17) - 1);
+  EXPECT_EQ(huge_page_capacity(360000, 8), (2 * kHuge - 32) / 8);
+  EXPECT_EQ(huge_page_capacity(262140, 8), (kHuge - 32) / 8);
+  EXPECT_EQ(huge_page_capacity(262141, 8), (2 * kHuge - 32) / 8);
+  EXPECT_EQ(huge_page_capacity(180000, 16), (2 * kHuge - 32) / 16);
+  EXPECT_EQ(huge_page_capacity(std::size_t(-1) / 4, 8), std::size_t(-1) / 4);  // no overflow
+  std::vector<double> v;
+  wavetank::reserve_mapped(v, 360000);
+  EXPECT_TRUE(v.empty());
+  EXPECT_EQ(v.capacity(), huge_page_capacity(360000, 8));
+  v.assign(360000, 1.5);  // the mapped pages hold what is written
+  EXPECT_EQ(std::count(v.begin(), v.end(), 1.5), 360000);
+}
+
 namespace {
 
 // parse_double against std::from_chars on one text: the same end, error and (when parsed)
