@@ -56,16 +56,6 @@ constexpr double kAliasPowerFraction = 0.01;
 // Decimation of records for the plot: at most this many points per channel.
 constexpr std::size_t kPlotPoints = 4000;
 
-// A copy of [first, last) in pages mapped at once (a window of a long record is MB).
-std::vector<double> copy_prefaulted(std::vector<double>::const_iterator first,
-                                    std::vector<double>::const_iterator last) {
-  std::vector<double> out;
-  out.reserve(std::size_t(last - first));
-  prefault_pages(out.data(), out.capacity() * sizeof(double));
-  out.assign(first, last);
-  return out;
-}
-
 std::string fmt(double v, int precision = 4) {
   std::ostringstream s;
   s.precision(precision);
@@ -92,8 +82,7 @@ void draw_plot(const std::string& path, const Records& rec, std::size_t begin, s
   }
   std::size_t segment = 1;
   while (segment * 2 <= std::min<std::size_t>(end - begin, 16384)) segment *= 2;
-  std::vector<double> window(rec.head_m[0].begin() + long(begin),
-                             rec.head_m[0].begin() + long(end));
+  const std::span<const double> window(rec.head_m[0].data() + begin, end - begin);
   auto psd = welch_psd(window, rec.dt_s, segment);
   for (std::size_t m = 1; m < psd.size(); ++m) {
     const double f = bin_frequency_hz(m, segment, rec.dt_s);
@@ -462,23 +451,24 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   // The window's first fft_friendly_length samples: a fast FFT size, at most a few
   // samples shorter (statistics need no whole number of periods).
   const std::size_t stat_len = fft_friendly_length(window.end - window.begin);
-  std::vector<double> segment =
-      copy_prefaulted(rec.head_m[stat_c].begin() + long(window.begin),
-                      rec.head_m[stat_c].begin() + long(window.begin + stat_len));
+  const std::span<const double> segment(rec.head_m[stat_c].data() + window.begin, stat_len);
   CutoffPolicy policy;
   policy.response_floor = options.response_floor;
   policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
   double cutoff_hz = policy.max_frequency_hz;
+  WaveStatistics st;
   if (pressure) {
-    auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[stat_c], policy);
-    segment = std::move(recon.elevation_m);
+    // The statistics' spectrum is the reconstruction's: no second transform.
+    const auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[stat_c], policy);
     cutoff_hz = recon.cutoff_hz;
     if (cutoff_hz < 1.5 * f0) {
       warnings.push_back("pressure-to-surface cutoff " + fmt(cutoff_hz) +
                          " Hz keeps little beyond f0: the response floor limits the statistics");
     }
+    st = wave_statistics(recon.elevation_m, recon.spectrum, rec.dt_s, cutoff_hz);
+  } else {
+    st = wave_statistics(segment, rec.dt_s, cutoff_hz);
   }
-  WaveStatistics st = wave_statistics(segment, rec.dt_s, cutoff_hz);
   json statistics = {{"channel", rec.names[stat_c]},
                      {"x_m", spec.x_m[stat_c]},
                      {"waves", st.waves},
@@ -496,9 +486,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
 
   // Aliasing hint: power near Nyquist in the loudest channel's window spectrum.
   {
-    const std::vector<double> win =
-        copy_prefaulted(rec.head_m[loudest].begin() + long(window.begin),
-                        rec.head_m[loudest].begin() + long(window.end));
+    const std::span<const double> win(rec.head_m[loudest].data() + window.begin,
+                                      window.end - window.begin);
     std::size_t seg = 1;
     while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
     auto psd = welch_psd(win, rec.dt_s, seg);

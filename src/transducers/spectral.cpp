@@ -6,7 +6,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <new>
 #include <optional>
 #include <string>
 
@@ -125,29 +127,53 @@ void unit_phasors(double omega, const double* time_s, std::size_t n, double dt_s
   }
 }
 
+namespace {
+
+constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
+// Transform buffers from this size on are allocated in whole huge pages.
+constexpr std::size_t kHugeBufferBytes = std::size_t(1) << 20;
+
+// A transform buffer of `bytes`: SIMD-aligned (fftw_malloc), and from kHugeBufferBytes on in
+// whole huge pages on a huge-page boundary, mapped at once (a long record's buffers are MB,
+// and a fault per 4 KB page costs more than the transform on virtual machines).
+void* alloc_fft_buffer(std::size_t bytes) {
+  if (bytes < kHugeBufferBytes) return fftw_malloc(bytes);
+  const std::size_t size = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  void* p = std::aligned_alloc(kHugePageBytes, size);
+  if (p == nullptr) throw std::bad_alloc();
+  prefault_pages(p, size);
+  return p;
+}
+
+void free_fft_buffer(void* p, std::size_t bytes) {
+  if (bytes < kHugeBufferBytes) {
+    fftw_free(p);
+  } else {
+    std::free(p);
+  }
+}
+
+}  // namespace
+
 RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
-  real_ = fftw_alloc_real(n);
-  spec_ = fftw_alloc_complex(n / 2 + 1);
-  // A long record's transform buffers are MB: mapped at once, not a fault per page.
-  prefault_pages(real_, n * sizeof(double));
-  prefault_pages(spec_, (n / 2 + 1) * sizeof(fftw_complex));
+  real_ = static_cast<double*>(alloc_fft_buffer(n * sizeof(double)));
+  spec_ = static_cast<fftw_complex*>(alloc_fft_buffer((n / 2 + 1) * sizeof(fftw_complex)));
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
 }
 
 RealFft::~RealFft() {
   fftw_destroy_plan(forward_plan_);
   if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
-  fftw_free(real_);
-  fftw_free(spec_);
+  free_fft_buffer(real_, n_ * sizeof(double));
+  free_fft_buffer(spec_, (n_ / 2 + 1) * sizeof(fftw_complex));
 }
 
 std::vector<cplx> RealFft::forward(const double* x) {
   std::copy(x, x + n_, real_);
   fftw_execute(forward_plan_);
   std::vector<cplx> out;
-  out.reserve(n_ / 2 + 1);
-  prefault_pages(out.data(), out.capacity() * sizeof(cplx));
+  reserve_mapped(out, n_ / 2 + 1);
   for (std::size_t m = 0; m <= n_ / 2; ++m) out.emplace_back(spec_[m][0], spec_[m][1]);
   return out;
 }
@@ -163,8 +189,7 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   if (!inverse_plan_) inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
   fftw_execute(inverse_plan_);  // c2r destroys its input: bins were copied
   std::vector<double> out;
-  out.reserve(n_);
-  prefault_pages(out.data(), n_ * sizeof(double));
+  reserve_mapped(out, n_);
   for (std::size_t i = 0; i < n_; ++i) out.push_back(real_[i] / double(n_));
   return out;
 }
@@ -184,7 +209,7 @@ double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s) {
   return double(m) / (double(n) * dt_s);
 }
 
-std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::size_t segment) {
+std::vector<double> welch_psd(std::span<const double> x, double dt_s, std::size_t segment) {
   segment = std::min(segment, x.size());
   RealFft fft(segment);
   std::vector<double> window(segment), buffer(segment);
@@ -210,7 +235,7 @@ std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::si
   return psd;
 }
 
-double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s) {
+double coarse_peak_frequency_hz(std::span<const double> x, double dt_s) {
   std::size_t segment = 1;
   while (segment * 2 <= std::min(x.size(), kMaxWelchSegment)) segment *= 2;
   auto psd = welch_psd(x, dt_s, segment);

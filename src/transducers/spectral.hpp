@@ -49,11 +49,11 @@ double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s);
 
 /// Welch power spectral density (one-sided, units^2/Hz) with Hann segments of `segment`
 /// samples and 50 % overlap. Returns n/2+1 values on the grid bin_frequency_hz(m, segment).
-std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::size_t segment);
+std::vector<double> welch_psd(std::span<const double> x, double dt_s, std::size_t segment);
 
 /// Coarse peak frequency of x: Welch peak (excluding DC) refined by a parabola through the
 /// log-power of the peak bin and its neighbours.
-double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s);
+double coarse_peak_frequency_hz(std::span<const double> x, double dt_s);
 
 /// Samples between exact sincos seeds in unit_phasors: the rotation's rounding grows by a few
 /// ulp a step, so the phase error stays below 1e-12 rad between seeds.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <span>
 
 #include "core/error.hpp"
 #include "transducers/spectral.hpp"
@@ -14,25 +15,34 @@ namespace {
 
 using cplx = std::complex<double>;
 
-// Apply `factor(f)` to each one-sided FFT bin of x (DC dropped: records are zero mean).
-std::vector<double> filter(const std::vector<double>& x, double dt_s,
-                           const std::function<double(double)>& factor) {
+// x with each one-sided FFT bin times `factor(f)` (DC dropped: records are zero mean), and
+// those bins.
+struct Filtered {
+  std::vector<double> signal;
+  std::vector<cplx> bins;
+};
+
+Filtered filter(std::span<const double> x, double dt_s,
+                const std::function<double(double)>& factor) {
   RealFft fft(x.size());
-  auto bins = fft.forward(x.data());
-  bins[0] = 0.0;
-  for (std::size_t m = 1; m < bins.size(); ++m)
-    bins[m] *= factor(bin_frequency_hz(m, x.size(), dt_s));
-  return fft.inverse(bins);
+  Filtered out;
+  out.bins = fft.forward(x.data());
+  out.bins[0] = 0.0;
+  for (std::size_t m = 1; m < out.bins.size(); ++m)
+    out.bins[m] *= factor(bin_frequency_hz(m, x.size(), dt_s));
+  if (x.size() % 2 == 0) out.bins.back().imag(0.0);  // Nyquist is real (the inverse's view)
+  out.signal = fft.inverse(out.bins);
+  return out;
 }
 
 }  // namespace
 
-Reconstruction pressure_to_elevation(const std::vector<double>& head_m, double dt_s,
+Reconstruction pressure_to_elevation(std::span<const double> head_m, double dt_s,
                                      double water_depth_m, double sensor_depth_m,
                                      const CutoffPolicy& policy) {
   Reconstruction out;
   bool below_floor = false;  // R(f) decreases with f: once below the floor, stays below
-  out.elevation_m = filter(head_m, dt_s, [&](double f) {
+  Filtered filtered = filter(head_m, dt_s, [&](double f) {
     if (below_floor || (policy.max_frequency_hz > 0.0 && f > policy.max_frequency_hz)) return 0.0;
     const double k = waves::wave_number(2.0 * waves::kPi * f, water_depth_m);
     const double r = waves::pressure_response(k, water_depth_m, sensor_depth_m);
@@ -43,19 +53,33 @@ Reconstruction pressure_to_elevation(const std::vector<double>& head_m, double d
     out.cutoff_hz = std::max(out.cutoff_hz, f);
     return 1.0 / r;
   });
+  out.elevation_m = std::move(filtered.signal);
+  out.spectrum = std::move(filtered.bins);
   return out;
 }
 
-std::vector<double> elevation_to_pressure(const std::vector<double>& elevation_m, double dt_s,
+std::vector<double> elevation_to_pressure(std::span<const double> elevation_m, double dt_s,
                                           double water_depth_m, double sensor_depth_m) {
-  return filter(elevation_m, dt_s, [&](double f) {
-    const double k = waves::wave_number(2.0 * waves::kPi * f, water_depth_m);
-    return waves::pressure_response(k, water_depth_m, sensor_depth_m);
-  });
+  return filter(elevation_m, dt_s,
+                [&](double f) {
+                  const double k = waves::wave_number(2.0 * waves::kPi * f, water_depth_m);
+                  return waves::pressure_response(k, water_depth_m, sensor_depth_m);
+                })
+      .signal;
 }
 
-WaveStatistics wave_statistics(const std::vector<double>& eta, double dt_s,
-                               double max_frequency_hz) {
+WaveStatistics wave_statistics(std::span<const double> eta, double dt_s, double max_frequency_hz) {
+  RealFft fft(eta.size());
+  return wave_statistics(eta, fft.forward(eta.data()), dt_s, max_frequency_hz);
+}
+
+WaveStatistics wave_statistics(std::span<const double> eta, const std::vector<cplx>& bins,
+                               double dt_s, double max_frequency_hz) {
+  if (bins.size() != eta.size() / 2 + 1) {
+    throw NumericalError("wave statistics: " + std::to_string(bins.size()) + " FFT bins for " +
+                             std::to_string(eta.size()) + " samples",
+                         "expected n/2 + 1");
+  }
   WaveStatistics s;
   std::vector<double> crossings;
   std::vector<double> heights;
@@ -84,8 +108,6 @@ WaveStatistics wave_statistics(const std::vector<double>& eta, double dt_s,
     s.h_max_m = heights.front();
     s.t_z_s = (crossings.back() - crossings.front()) / s.waves;
   }
-  RealFft fft(eta.size());
-  auto bins = fft.forward(eta.data());
   const double n = double(eta.size());
   const double df = 1.0 / (n * dt_s);
   double m0 = 0.0, m1 = 0.0, m2 = 0.0, peak = 0.0, f_peak = 0.0;

@@ -2,6 +2,8 @@
 // Steps 6 and 8 of `wavetank waves`: a pressure record turned into surface elevation through
 // the linear transfer function, and the wave statistics of that surface.
 
+#include <complex>
+#include <span>
 #include <vector>
 
 namespace wavetank::transducers {
@@ -16,6 +18,9 @@ struct CutoffPolicy {
 
 struct Reconstruction {
   std::vector<double> elevation_m;
+  /// The one-sided FFT bins of elevation_m (FFTW's unnormalised convention), as filtered: for
+  /// wave_statistics without a second transform.
+  std::vector<std::complex<double>> spectrum;
   double cutoff_hz = 0.0;  // the highest frequency kept
 };
 
@@ -23,12 +28,12 @@ struct Reconstruction {
 /// `sensor_depth_m` below calm water in water of `water_depth_m`: eta(f) = p(f) / R(k(f)),
 /// bin by bin on the FFT grid (Hermitian: one-sided bins, c2r inverse), k(f) from the
 /// finite-depth dispersion relation.
-Reconstruction pressure_to_elevation(const std::vector<double>& head_m, double dt_s,
+Reconstruction pressure_to_elevation(std::span<const double> head_m, double dt_s,
                                      double water_depth_m, double sensor_depth_m,
                                      const CutoffPolicy& policy);
 
 /// The forward model of pressure_to_elevation: pressure head from surface elevation (no cutoff).
-std::vector<double> elevation_to_pressure(const std::vector<double>& elevation_m, double dt_s,
+std::vector<double> elevation_to_pressure(std::span<const double> elevation_m, double dt_s,
                                           double water_depth_m, double sensor_depth_m);
 
 struct WaveStatistics {
@@ -46,7 +51,13 @@ struct WaveStatistics {
 
 /// Zero up-crossing statistics (crossings located by linear interpolation) and spectral
 /// moments of the periodogram up to `max_frequency_hz` (0: Nyquist).
-WaveStatistics wave_statistics(const std::vector<double>& elevation_m, double dt_s,
+WaveStatistics wave_statistics(std::span<const double> elevation_m, double dt_s,
+                               double max_frequency_hz);
+
+/// The same from the record and its one-sided FFT bins (n/2 + 1 of them, unnormalised, e.g.
+/// Reconstruction::spectrum), which spares the transform.
+WaveStatistics wave_statistics(std::span<const double> elevation_m,
+                               const std::vector<std::complex<double>>& spectrum, double dt_s,
                                double max_frequency_hz);
 
 }  // namespace wavetank::transducers

@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <vector>
 
+#include "core/error.hpp"
 #include "transducers/statistics.hpp"
 #include "waves/dispersion.hpp"
 
@@ -72,4 +75,38 @@ TEST(Statistics, SinusoidHasKnownHeightsAndPeriods) {
   EXPECT_NEAR(s.tp_s, 1 / f, 1e-9);
   EXPECT_NEAR(s.tm01_s, 1 / f, 1e-9);
   EXPECT_NEAR(s.tm02_s, 1 / f, 1e-9);
+}
+
+// The reconstruction's spectrum stands for a transform of its elevation: the statistics from
+// it are those of a fresh FFT of the elevation, to rounding (odd and even lengths, a cutoff
+// inside the band); a spectrum of the wrong length is refused.
+TEST(Statistics, FromTheReconstructionSpectrumEqualTheTransformedOnes) {
+  const double dt = 0.02, h = 0.515, z = 0.175;
+  for (const std::size_t n : {std::size_t(5999), std::size_t(6000)}) {
+    std::vector<double> p(n);
+    unsigned state = 7;
+    for (std::size_t i = 0; i < n; ++i) {
+      state = state * 1664525u + 1013904223u;
+      const double t = double(i) * dt;
+      p[i] = 0.01 * std::cos(2 * kPi * 0.86 * t) + 0.002 * std::cos(2 * kPi * 1.72 * t + 1) +
+             1e-4 * (double(state) / 4294967296.0 - 0.5);
+    }
+    CutoffPolicy policy;
+    policy.max_frequency_hz = 3.0;
+    const Reconstruction rec = pressure_to_elevation(p, dt, h, z, policy);
+    ASSERT_EQ(rec.spectrum.size(), n / 2 + 1);
+    const WaveStatistics a = wave_statistics(rec.elevation_m, rec.spectrum, dt, rec.cutoff_hz);
+    const WaveStatistics b = wave_statistics(rec.elevation_m, dt, rec.cutoff_hz);
+    EXPECT_EQ(a.waves, b.waves);
+    EXPECT_EQ(a.h_max_m, b.h_max_m);  // time-domain statistics: the same samples
+    EXPECT_EQ(a.h_one_third_m, b.h_one_third_m);
+    EXPECT_NEAR(a.hm0_m, b.hm0_m, 1e-12 * b.hm0_m);  // FFT rounding, relative ~1e-15
+    EXPECT_NEAR(a.tp_s, b.tp_s, 1e-12 * b.tp_s);
+    EXPECT_NEAR(a.tm01_s, b.tm01_s, 1e-12 * b.tm01_s);
+    EXPECT_NEAR(a.tm02_s, b.tm02_s, 1e-12 * b.tm02_s);
+    EXPECT_GT(a.hm0_m, 0.0);
+  }
+  std::vector<double> eta(100, 0.0);
+  EXPECT_THROW(wave_statistics(eta, std::vector<std::complex<double>>(50), 0.01, 0.0),
+               wavetank::NumericalError);
 }
