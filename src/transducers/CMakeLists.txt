@@ -9,7 +9,8 @@ add_library(wavetank_transducers
   synth.cpp
   static_calibration.cpp
   study.cpp
+  threads.cpp
 )
 target_link_libraries(wavetank_transducers
   PUBLIC wavetank_core wavetank_waves PkgConfig::FFTW3
-  PRIVATE GSL::gsl Eigen3::Eigen wavetank_warnings)
+  PRIVATE GSL::gsl Eigen3::Eigen OpenMP::OpenMP_CXX wavetank_warnings)

@@ -6,6 +6,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/yaml_fields.hpp"
+#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -153,61 +154,68 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
   if (spec.units == "volt") calibration = read_calibration(spec.calibration);
   const double rho_g = run.water_density_kg_m3 * waves::kGravity_m_per_s2;
   const std::size_t max_gap = std::max<std::size_t>(1, std::size_t(max_gap_s / r.dt_s));
-  std::size_t col = 0;
-  for (std::size_t c = 0; c < table.header.size(); ++c) {
-    if (c == time_col) continue;
-    const std::string& name = table.header[c];
-    std::vector<double> x = std::move(table.numeric[c]);
-    // Clipping: count samples at the raw extremes before any scaling.
-    double lo = INFINITY, hi = -INFINITY;
-    std::size_t gaps = 0;
-    for (double v : x) {
-      if (std::isnan(v)) {
-        ++gaps;
-      } else {
-        lo = std::min(lo, v), hi = std::max(hi, v);
+  // The channels (columns after time) each on their own, spread over threads.
+  const std::size_t nch = table.header.size() - 1;
+  std::vector<std::size_t> clipped(nch), filled(nch);
+  std::vector<std::pair<double, double>> trend(nch);
+  r.head_m.resize(nch);
+  parallel_ranges(nch, 1, [&](std::size_t from, std::size_t to) {
+    for (std::size_t col = from; col < to; ++col) {
+      const std::size_t c = col + 1;  // the CSV column
+      const std::string& name = table.header[c];
+      std::vector<double>& x = r.head_m[col];
+      x = std::move(table.numeric[c]);
+      // Clipping: count samples at the raw extremes before any scaling.
+      double lo = INFINITY, hi = -INFINITY;
+      std::size_t gaps = 0;
+      for (double v : x) {
+        if (std::isnan(v)) {
+          ++gaps;
+        } else {
+          lo = std::min(lo, v), hi = std::max(hi, v);
+        }
       }
-    }
-    std::size_t at_extreme = 0;
-    for (double v : x) at_extreme += (v == lo || v == hi) ? 1 : 0;
-    r.clipped.push_back(hi > lo && double(at_extreme) > kClipFraction * double(n) ? at_extreme : 0);
-    double scale = 1.0, offset = 0.0;
-    if (spec.units == "volt") {
-      auto it = std::find_if(calibration.begin(), calibration.end(),
-                             [&](const ChannelCalibration& k) { return k.name == name; });
-      if (it == calibration.end()) {
-        throw InputError(spec.calibration, "channels",
-                         "no calibration for channel '" + name + "' of " + spec.file);
+      std::size_t at_extreme = 0;
+      for (double v : x) at_extreme += (v == lo || v == hi) ? 1 : 0;
+      clipped[col] = hi > lo && double(at_extreme) > kClipFraction * double(n) ? at_extreme : 0;
+      double scale = 1.0, offset = 0.0;
+      if (spec.units == "volt") {
+        auto it = std::find_if(calibration.begin(), calibration.end(),
+                               [&](const ChannelCalibration& k) { return k.name == name; });
+        if (it == calibration.end()) {
+          throw InputError(spec.calibration, "channels",
+                           "no calibration for channel '" + name + "' of " + spec.file);
+        }
+        scale = it->gain_pa_per_volt / rho_g;
+        offset = it->offset_volt;
+      } else if (spec.units == "pascal") {
+        scale = 1.0 / rho_g;
       }
-      scale = it->gain_pa_per_volt / rho_g;
-      offset = it->offset_volt;
-    } else if (spec.units == "pascal") {
-      scale = 1.0 / rho_g;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (std::isnan(x[i])) continue;
-      x[i] = scale * (x[i] - offset);
-      if (!(std::abs(x[i]) <= kMaxHeadM)) {
-        throw InputError(spec.file,
-                         "line " + std::to_string(table.line_of_row(i)) + ", column '" + name + "'",
-                         "value is " + std::to_string(x[i]) +
-                             " m of water after calibration, "
-                             "beyond " +
-                             std::to_string(kMaxHeadM) + " m: wrong units?");
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::isnan(x[i])) continue;
+        x[i] = scale * (x[i] - offset);
+        if (!(std::abs(x[i]) <= kMaxHeadM)) {
+          throw InputError(
+              spec.file, "line " + std::to_string(table.line_of_row(i)) + ", column '" + name + "'",
+              "value is " + std::to_string(x[i]) +
+                  " m of water after calibration, "
+                  "beyond " +
+                  std::to_string(kMaxHeadM) + " m: wrong units?");
+        }
       }
+      // Without gaps there is nothing to fill (and n >= 16 valid samples).
+      filled[col] = gaps > 0 ? fill_gaps(x, max_gap, spec.file, "column '" + name + "'") : 0;
+      trend[col] = remove_linear_trend(x, r.time_s);
     }
-    // Without gaps there is nothing to fill (and n >= 16 valid samples).
-    const std::size_t filled =
-        gaps > 0 ? fill_gaps(x, max_gap, spec.file, "column '" + name + "'") : 0;
-    if (filled > 0) {
-      r.warnings.push_back("channel " + name + ": " + std::to_string(filled) +
+  });
+  for (std::size_t col = 0; col < nch; ++col) {
+    if (filled[col] > 0) {
+      r.warnings.push_back("channel " + r.names[col] + ": " + std::to_string(filled[col]) +
                            " missing samples interpolated");
     }
-    auto [mean, slope] = remove_linear_trend(x, r.time_s);
-    r.mean_m.push_back(mean);
-    r.drift_m_per_s.push_back(slope);
-    r.head_m.push_back(std::move(x));
-    ++col;
+    r.mean_m.push_back(trend[col].first);
+    r.drift_m_per_s.push_back(trend[col].second);
+    r.clipped.push_back(clipped[col]);
   }
   return r;
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
@@ -14,6 +15,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -46,15 +48,23 @@ constexpr double kResolvedBins = 1e-6;
 // the resolution above): iterating further only shrinks it about the same x.
 constexpr double kBracketBins = 1e-9;
 
+// Grid points of maximise a thread takes at least (each is a pass over the channels' block
+// sums: below, a thread's start costs more than it saves).
+constexpr std::size_t kMinGridPerThread = 8;
+
 // Maximises f on [lo, hi] with GSL Brent from a grid start, to a bracket of `tolerance`
-// (absolute) or 1e-14 of x (relative); returns the arg max.
+// (absolute) or 1e-14 of x (relative); returns the arg max. The grid's points are evaluated
+// on several threads (f must allow that), the first best one in grid order taken.
 double maximise(const std::function<double(double)>& f, double lo, double hi, int grid,
                 double tolerance) {
+  std::vector<double> values(std::size_t(grid) + 1);
+  const auto grid_x = [&](std::size_t i) { return lo + (hi - lo) * int(i) / grid; };
+  parallel_ranges(values.size(), kMinGridPerThread, [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) values[i] = f(grid_x(i));
+  });
   double best_x = lo, best_f = -INFINITY;
-  for (int i = 0; i <= grid; ++i) {
-    const double x = lo + (hi - lo) * i / grid;
-    const double v = f(x);
-    if (v > best_f) best_f = v, best_x = x;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] > best_f) best_f = values[i], best_x = grid_x(i);
   }
   const double step = (hi - lo) / grid;
   double a = std::max(lo, best_x - step), b = std::min(hi, best_x + step);
@@ -90,6 +100,14 @@ constexpr double kFirstOrderPhase = 1e-8;
 // Partial sums per lane of lane_dot: one chain of additions would wait on the adder's latency
 // at every sample; four independent ones keep it busy (and vectorise).
 constexpr std::size_t kDotLanes = 4;
+
+// Blocks (about a period each) of the frequency refinement's demodulation a thread takes at
+// least.
+constexpr std::size_t kMinBlocksPerThread = 256;
+
+// Chunks (kPhasorReseed samples) of the harmonic fit a thread takes at least: below, a
+// thread's start costs more than it saves.
+constexpr std::size_t kMinChunksPerThread = 16;
 
 // sum_j u[j] v[j] in kDotLanes interleaved partial sums.
 double lane_dot(const double* u, const double* v, std::size_t n) {
@@ -304,55 +322,62 @@ std::optional<BlockAmplitudes> block_amplitudes(const ChannelViews& channels, do
   out.z.assign(out.blocks * nch, cplx(0.0, 0.0));
   out.power.assign(out.blocks, 0.0);
   std::vector<double> variance(out.blocks * nch);  // [c * blocks + b]
-  std::vector<double> cosine(block), sine(block);
-  std::vector<double> sxc(nch), sxs(nch), sxx(nch);
   const double omega = 2.0 * kPi * frequency_hz;
   const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
-  for (std::size_t b = 0; b < out.blocks; ++b) {
-    const std::size_t i0 = b * block;
-    // cos and sin of omega t: exact at the block start, then rotated sample by sample.
-    double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
-    double scc = 0.0, sss = 0.0, scs = 0.0;
-    for (std::size_t j = 0; j < block; ++j) {
-      cosine[j] = c, sine[j] = s;
-      scc += c * c, sss += s * s, scs += c * s;
-      const double cn = c * rc - s * rs;
-      s = s * rc + c * rs;
-      c = cn;
-    }
-    for (std::size_t ch = 0; ch < nch; ++ch) {
-      // Four interleaved partial sums of each: one chain of additions would wait on the
-      // adder's latency at every sample.
-      const double* x = channels[ch].data() + i0;
-      double xc[kLanes] = {}, xs[kLanes] = {}, xx[kLanes] = {};
-      std::size_t j = 0;
-      for (; j + kLanes <= block; j += kLanes) {
-        for (std::size_t l = 0; l < kLanes; ++l) {
-          xc[l] += x[j + l] * cosine[j + l];
-          xs[l] += x[j + l] * sine[j + l];
-          xx[l] += x[j + l] * x[j + l];
-        }
+  std::atomic<bool> singular{false};  // a block's fit is singular (any range may see it)
+  parallel_ranges(out.blocks, kMinBlocksPerThread, [&](std::size_t from, std::size_t to) {
+    std::vector<double> cosine(block), sine(block);
+    std::vector<double> sxc(nch), sxs(nch), sxx(nch);
+    for (std::size_t b = from; b < to && !singular; ++b) {
+      const std::size_t i0 = b * block;
+      // cos and sin of omega t: exact at the block start, then rotated sample by sample.
+      double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
+      double scc = 0.0, sss = 0.0, scs = 0.0;
+      for (std::size_t j = 0; j < block; ++j) {
+        cosine[j] = c, sine[j] = s;
+        scc += c * c, sss += s * s, scs += c * s;
+        const double cn = c * rc - s * rs;
+        s = s * rc + c * rs;
+        c = cn;
       }
-      for (; j < block; ++j)
-        xc[0] += x[j] * cosine[j], xs[0] += x[j] * sine[j], xx[0] += x[j] * x[j];
-      sxc[ch] = (xc[0] + xc[1]) + (xc[2] + xc[3]);
-      sxs[ch] = (xs[0] + xs[1]) + (xs[2] + xs[3]);
-      sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        // Four interleaved partial sums of each: one chain of additions would wait on the
+        // adder's latency at every sample.
+        const double* x = channels[ch].data() + i0;
+        double xc[kLanes] = {}, xs[kLanes] = {}, xx[kLanes] = {};
+        std::size_t j = 0;
+        for (; j + kLanes <= block; j += kLanes) {
+          for (std::size_t l = 0; l < kLanes; ++l) {
+            xc[l] += x[j + l] * cosine[j + l];
+            xs[l] += x[j + l] * sine[j + l];
+            xx[l] += x[j + l] * x[j + l];
+          }
+        }
+        for (; j < block; ++j)
+          xc[0] += x[j] * cosine[j], xs[0] += x[j] * sine[j], xx[0] += x[j] * x[j];
+        sxc[ch] = (xc[0] + xc[1]) + (xc[2] + xc[3]);
+        sxs[ch] = (xs[0] + xs[1]) + (xs[2] + xs[3]);
+        sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
+      }
+      const double det = scc * sss - scs * scs;
+      if (!(det > kSingularBlock * (scc + sss) * (scc + sss))) {
+        singular = true;
+        break;
+      }
+      const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
+        const double p = (sss * sxc[ch] - scs * sxs[ch]) / det;
+        const double q = (scc * sxs[ch] - scs * sxc[ch]) / det;
+        out.z[b * nch + ch] = {p, q};
+        out.power[b] += p * p + q * q;
+        const double residual = std::max(0.0, sxx[ch] - p * sxc[ch] - q * sxs[ch]);
+        variance[ch * out.blocks + b] =
+            residual / double(std::max<std::size_t>(1, block - 2)) * trace;
+      }
     }
-    const double det = scc * sss - scs * scs;
-    if (!(det > kSingularBlock * (scc + sss) * (scc + sss))) return std::nullopt;
-    const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
-    for (std::size_t ch = 0; ch < nch; ++ch) {
-      // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
-      const double p = (sss * sxc[ch] - scs * sxs[ch]) / det;
-      const double q = (scc * sxs[ch] - scs * sxc[ch]) / det;
-      out.z[b * nch + ch] = {p, q};
-      out.power[b] += p * p + q * q;
-      const double residual = std::max(0.0, sxx[ch] - p * sxc[ch] - q * sxs[ch]);
-      variance[ch * out.blocks + b] =
-          residual / double(std::max<std::size_t>(1, block - 2)) * trace;
-    }
-  }
+  });
+  if (singular) return std::nullopt;
   out.sd.resize(nch);
   for (std::size_t ch = 0; ch < nch; ++ch) {
     auto first = variance.begin() + long(ch * out.blocks), last = first + long(out.blocks);
@@ -593,23 +618,26 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     const std::size_t blocks = (n + block - 1) / block;
     std::vector<double> lag(blocks, 0.0);  // block centre minus the first block's
     std::vector<double> zr(nch * blocks, 0.0), zi(nch * blocks, 0.0);  // block sums [c][b]
-    std::vector<double> cosine(block), sine(block);
     const double omega = 2.0 * kPi * f;
     const double centre0 = 0.5 * (time_s[begin] + time_s[begin + std::min(n, block) - 1]);
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
-      // x e^{-i omega t} summed over the block.
-      unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
-      for (std::size_t c = 0; c < nch; ++c) {
-        const double* x = channels[c].data() + begin + i0;
-        zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
-        zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
+    parallel_ranges(blocks, kMinBlocksPerThread, [&](std::size_t from, std::size_t to) {
+      std::vector<double> cosine(block), sine(block);
+      for (std::size_t b = from; b < to; ++b) {
+        const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+        lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
+        // x e^{-i omega t} summed over the block.
+        unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
+        for (std::size_t c = 0; c < nch; ++c) {
+          const double* x = channels[c].data() + begin + i0;
+          zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
+          zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
+        }
       }
-    }
-    std::vector<double> tr(blocks), ts(blocks);
+    });
     auto power = [&](double delta) {
-      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels.
+      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels (own buffers: the grid's
+      // points are evaluated on several threads).
+      std::vector<double> tr(blocks), ts(blocks);
       unit_phasors(2.0 * kPi * delta, lag.data(), blocks, double(block) * dt, tr.data(), ts.data());
       double p = 0.0;
       for (std::size_t c = 0; c < nch; ++c) {
@@ -649,44 +677,64 @@ std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(columns, Eigen::Index(nch));
   std::vector<double> xx(nch, 0.0), xs(nch, 0.0);
   // The design matrix a chunk at a time, column by column ([a * kPhasorReseed + j]: 1, the
-  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk.
+  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk. The
+  // chunks are spread over threads, each chunk's sums kept ([chunk * sums + ...]: the normal
+  // matrix's upper triangle, then rhs [channel][column], then x.x and 1.x per channel) and
+  // added up in chunk order below, so the sums are those of one pass.
   const std::size_t cols = std::size_t(columns);
-  std::vector<double> design(cols * kPhasorReseed);
-  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
-    const std::size_t len = std::min(kPhasorReseed, n - i0);
-    const double* t = time_s.data() + begin + i0;
-    double* const one = design.data();
-    double* const tau = one + kPhasorReseed;
-    for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
-    double* const c1 = tau + kPhasorReseed;
-    double* const s1 = c1 + kPhasorReseed;
-    unit_phasors(omega, t, len, dt, c1, s1);
-    for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
-      const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
-      const double* s = c + kPhasorReseed;
-      double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
-      double* sn = cn + kPhasorReseed;
-      for (std::size_t j = 0; j < len; ++j) {
-        cn[j] = c[j] * c1[j] - s[j] * s1[j];
-        sn[j] = s[j] * c1[j] + c[j] * s1[j];
+  const std::size_t chunks = (n + kPhasorReseed - 1) / kPhasorReseed;
+  const std::size_t triangle = cols * (cols + 1) / 2;
+  const std::size_t sums = triangle + nch * cols + 2 * nch;
+  std::vector<double> partial(chunks * sums);
+  parallel_ranges(chunks, kMinChunksPerThread, [&](std::size_t from, std::size_t to) {
+    std::vector<double> design(cols * kPhasorReseed);
+    for (std::size_t k = from; k < to; ++k) {
+      const std::size_t i0 = k * kPhasorReseed;
+      const std::size_t len = std::min(kPhasorReseed, n - i0);
+      double* out = partial.data() + k * sums;
+      const double* t = time_s.data() + begin + i0;
+      double* const one = design.data();
+      double* const tau = one + kPhasorReseed;
+      for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
+      double* const c1 = tau + kPhasorReseed;
+      double* const s1 = c1 + kPhasorReseed;
+      unit_phasors(omega, t, len, dt, c1, s1);
+      for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
+        const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
+        const double* s = c + kPhasorReseed;
+        double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
+        double* sn = cn + kPhasorReseed;
+        for (std::size_t j = 0; j < len; ++j) {
+          cn[j] = c[j] * c1[j] - s[j] * s1[j];
+          sn[j] = s[j] * c1[j] + c[j] * s1[j];
+        }
+      }
+      for (std::size_t a = 0; a < cols; ++a) {
+        const double* u = design.data() + a * kPhasorReseed;
+        for (std::size_t b = a; b < cols; ++b)
+          *out++ = lane_dot(u, design.data() + b * kPhasorReseed, len);
+      }
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        const double* x = channels[ch].data() + begin + i0;
+        for (std::size_t a = 0; a < cols; ++a)
+          *out++ = lane_dot(design.data() + a * kPhasorReseed, x, len);
+      }
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        const double* x = channels[ch].data() + begin + i0;
+        *out++ = lane_dot(x, x, len);
+        *out++ = lane_dot(one, x, len);
       }
     }
+  });
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const double* in = partial.data() + k * sums;
     for (std::size_t a = 0; a < cols; ++a) {
-      const double* u = design.data() + a * kPhasorReseed;
-      for (std::size_t b = a; b < cols; ++b) {
-        normal(Eigen::Index(a), Eigen::Index(b)) +=
-            lane_dot(u, design.data() + b * kPhasorReseed, len);
-      }
+      for (std::size_t b = a; b < cols; ++b) normal(Eigen::Index(a), Eigen::Index(b)) += *in++;
     }
     for (std::size_t ch = 0; ch < nch; ++ch) {
-      const double* x = channels[ch].data() + begin + i0;
-      for (std::size_t a = 0; a < cols; ++a) {
-        rhs(Eigen::Index(a), Eigen::Index(ch)) +=
-            lane_dot(design.data() + a * kPhasorReseed, x, len);
-      }
-      xx[ch] += lane_dot(x, x, len);
-      xs[ch] += lane_dot(one, x, len);
+      for (std::size_t a = 0; a < cols; ++a) rhs(Eigen::Index(a), Eigen::Index(ch)) += *in++;
     }
+    for (std::size_t ch = 0; ch < nch; ++ch) xx[ch] += *in++, xs[ch] += *in++;
   }
   for (int a = 0; a < columns; ++a) {
     for (int b = 0; b < a; ++b) normal(a, b) = normal(b, a);

@@ -2,8 +2,8 @@
 # end-to-end tests of `wavetank waves` on runs written by `wavetank synth waves`.
 wavetank_add_test(test_transducers_steps
   SOURCES test_records.cpp test_spectral.cpp test_array_fit.cpp test_statistics.cpp test_synth.cpp
-    test_pipeline_accuracy.cpp
-  LIBS wavetank_transducers
+    test_pipeline_accuracy.cpp test_threads.cpp
+  LIBS wavetank_transducers OpenMP::OpenMP_CXX
 )
 wavetank_add_test(test_transducers_cli
   SOURCES test_waves_cli.cpp test_calibrate_cli.cpp

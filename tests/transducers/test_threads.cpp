@@ -1,0 +1,85 @@
+// Work spread over threads (transducers/threads.hpp): ranges, errors, and analyses that do not
+// depend on the number of threads.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+#include "core/run_file.hpp"
+#include "support/cli.hpp"
+#include "transducers/pipeline.hpp"
+#include "transducers/synth.hpp"
+#include "transducers/threads.hpp"
+
+using namespace wavetank::transducers;
+
+namespace {
+
+// omp_set_num_threads for one scope (worker_threads() follows it).
+struct ThreadCount {
+  int previous = omp_get_max_threads();
+  explicit ThreadCount(int n) { omp_set_num_threads(n); }
+  ~ThreadCount() { omp_set_num_threads(previous); }
+};
+
+}  // namespace
+
+TEST(Threads, RangesCoverEveryIndexOnceInOrder) {
+  for (int threads : {1, 2, 3, 8}) {
+    ThreadCount scope(threads);
+    EXPECT_EQ(worker_threads(), std::size_t(threads));
+    for (std::size_t count : {0u, 1u, 5u, 100u, 1001u}) {
+      std::vector<std::atomic<int>> seen(count);
+      std::atomic<std::size_t> ranges{0};
+      parallel_ranges(count, 10, [&](std::size_t from, std::size_t to) {
+        EXPECT_LT(from, to);
+        ++ranges;
+        for (std::size_t i = from; i < to; ++i) ++seen[i];
+      });
+      for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(seen[i], 1) << i;
+      // At most one range a thread, none shorter than 10 indices (but a single one).
+      EXPECT_LE(ranges, std::max<std::size_t>(1, std::min<std::size_t>(threads, count / 10)));
+    }
+  }
+}
+
+// The error of the first range that threw is the one rethrown (what a single pass meets
+// first), also when later ranges fail too.
+TEST(Threads, FirstRangesErrorIsRethrown) {
+  ThreadCount scope(4);
+  try {
+    parallel_ranges(400, 1, [&](std::size_t from, std::size_t to) {
+      for (std::size_t i = from; i < to; ++i) {
+        if (i == 150 || i == 250 || i == 390) throw std::runtime_error(std::to_string(i));
+      }
+    });
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "150");
+  }
+}
+
+// A record long enough for every threaded step (two-half parse, per-channel calibration,
+// steady-window blocks, refinement blocks and grid, harmonic-fit chunks) gives the same
+// analysis, bit for bit, on 1, 2 and 3 threads.
+TEST(Threads, AnalysisDoesNotDependOnTheThreadCount) {
+  wavetank::testing::ScratchDir dir;
+  SynthOptions o;
+  apply_table1_run(5, o);
+  o.duration_s = 900;  // 774 refinement blocks: three ranges of >= 256
+  o.sample_rate_hz = 100;
+  o.out_dir = dir.file("run");
+  o.calibration = wavetank::testing::source_path("calib/transducers.yaml");
+  write_synthetic_run(o);
+  const wavetank::RunSpec run = wavetank::read_run(o.out_dir);
+  std::vector<std::string> results;
+  for (int threads : {1, 2, 3}) {
+    ThreadCount scope(threads);
+    results.push_back(analyze_run(run, {}).dump());
+  }
+  EXPECT_EQ(results[0], results[1]);
+  EXPECT_EQ(results[0], results[2]);
+  EXPECT_NE(results[0].find("frequency_hz"), std::string::npos);
+}
