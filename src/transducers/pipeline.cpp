@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <future>
+#include <span>
 #include <sstream>
+#include <utility>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -12,6 +15,7 @@
 #include "transducers/records.hpp"
 #include "transducers/spectral.hpp"
 #include "transducers/statistics.hpp"
+#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -105,6 +109,58 @@ void draw_plot(const std::string& path, const Records& rec, std::size_t begin, s
      << "set xlabel 'frequency (Hz)'\nset ylabel 'PSD (m^2/Hz)'\nset logscale y\n"
      << "plot 'spectrum.dat' using 1:2 with lines title 'PSD'\nunset multiplot\n";
   render_png(gp.str(), {{"records.dat", records.str()}, {"spectrum.dat", spectrum.str()}}, path);
+}
+
+// Steps 6 and 8 at one channel: the surface elevation of the window's first
+// fft_friendly_length samples (a fast FFT size, at most a few samples shorter: statistics
+// need no whole number of periods) and its statistics.
+struct SurfaceStatistics {
+  WaveStatistics st;
+  double cutoff_hz = 0.0;
+};
+
+SurfaceStatistics surface_statistics(const Records& rec, const TransducerSpec& spec, bool pressure,
+                                     double h, std::size_t c, const SteadyWindow& window,
+                                     const CutoffPolicy& policy) {
+  const std::size_t len = fft_friendly_length(window.end - window.begin);
+  const std::span<const double> segment(rec.head_m[c].data() + window.begin, len);
+  SurfaceStatistics out;
+  out.cutoff_hz = policy.max_frequency_hz;
+  if (pressure) {
+    // The statistics' spectrum is the reconstruction's: no second transform.
+    const auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[c], policy);
+    out.cutoff_hz = recon.cutoff_hz;
+    out.st = wave_statistics(recon.elevation_m, recon.spectrum, rec.dt_s, out.cutoff_hz);
+  } else {
+    out.st = wave_statistics(segment, rec.dt_s, out.cutoff_hz);
+  }
+  return out;
+}
+
+// Aliasing hint: power near Nyquist in channel c's window spectrum.
+bool power_near_nyquist(const Records& rec, std::size_t c, const SteadyWindow& window) {
+  const std::span<const double> win(rec.head_m[c].data() + window.begin, window.end - window.begin);
+  std::size_t seg = 1;
+  while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
+  auto psd = welch_psd(win, rec.dt_s, seg);
+  const double peak = *std::max_element(psd.begin() + 1, psd.end());
+  const std::size_t top_from = std::size_t(double(psd.size()) * (1.0 - kAliasBandFraction));
+  const double top = *std::max_element(psd.begin() + long(top_from), psd.end());
+  return top > kAliasPowerFraction * peak;
+}
+
+// The channel (of `channels`, in order) whose response factor at k is largest, the first of
+// equals: the statistics' channel.
+std::size_t best_placed(const std::vector<std::size_t>& channels, const TransducerSpec& spec,
+                        bool pressure, double h, double k) {
+  const auto response = [&](std::size_t c) {
+    return pressure ? waves::pressure_response(k, h, spec.depth_m[c]) : 1.0;
+  };
+  std::size_t best = channels.front();
+  for (std::size_t c : channels) {
+    if (response(c) > response(best)) best = c;
+  }
+  return best;
 }
 
 }  // namespace
@@ -216,6 +272,26 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   if (!(f0 > 0.0 && f0 < nyquist)) {
     throw NumericalError("frequency refinement left the band", "f0 = " + fmt(f0) + " Hz");
   }
+
+  // Steps 6 and 8 (surface statistics) and the aliasing hint need only f0, the window and the
+  // best-placed channel, which depends on k through ties and underflow only (the response falls
+  // with depth at every k): started now, at the dispersion k's choice, on a thread of their
+  // own while the harmonics and the array fit run (checked against the best k's choice below).
+  // FFTW plans only there meanwhile (its planner is not thread-safe).
+  std::vector<std::size_t> live_channels;
+  for (std::size_t c = 0; c < nch; ++c) {
+    if (live[c]) live_channels.push_back(c);
+  }
+  CutoffPolicy policy;
+  policy.response_floor = options.response_floor;
+  policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
+  const std::size_t guess_c =
+      best_placed(live_channels, spec, pressure, h, waves::wave_number(2.0 * kPi * f0, h));
+  auto surface = std::async(
+      worker_threads() > 1 ? std::launch::async : std::launch::deferred, [&, guess_c, window] {
+        return std::make_pair(surface_statistics(rec, spec, pressure, h, guess_c, window, policy),
+                              power_near_nyquist(rec, loudest, window));
+      });
 
   // Step 4: complex amplitudes at f0, 2 f0, ...
   const int harmonics = std::max(1, std::min(options.harmonics, int(std::ceil(nyquist / f0)) - 1));
@@ -444,30 +520,15 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
   }
 
   // Steps 6 and 8: surface elevation at the best-placed channel and its statistics.
-  std::size_t stat_c = setup_channel.front();
-  for (std::size_t c : setup_channel) {
-    if (response[c] > response[stat_c]) stat_c = c;
-  }
-  // The window's first fft_friendly_length samples: a fast FFT size, at most a few
-  // samples shorter (statistics need no whole number of periods).
-  const std::size_t stat_len = fft_friendly_length(window.end - window.begin);
-  const std::span<const double> segment(rec.head_m[stat_c].data() + window.begin, stat_len);
-  CutoffPolicy policy;
-  policy.response_floor = options.response_floor;
-  policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
-  double cutoff_hz = policy.max_frequency_hz;
-  WaveStatistics st;
-  if (pressure) {
-    // The statistics' spectrum is the reconstruction's: no second transform.
-    const auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[stat_c], policy);
-    cutoff_hz = recon.cutoff_hz;
-    if (cutoff_hz < 1.5 * f0) {
-      warnings.push_back("pressure-to-surface cutoff " + fmt(cutoff_hz) +
-                         " Hz keeps little beyond f0: the response floor limits the statistics");
-    }
-    st = wave_statistics(recon.elevation_m, recon.spectrum, rec.dt_s, cutoff_hz);
-  } else {
-    st = wave_statistics(segment, rec.dt_s, cutoff_hz);
+  const std::size_t stat_c = best_placed(setup_channel, spec, pressure, h, k_best);
+  auto [surface_at, nyquist_power] = surface.get();
+  if (stat_c != guess_c)
+    surface_at = surface_statistics(rec, spec, pressure, h, stat_c, window, policy);
+  const WaveStatistics& st = surface_at.st;
+  const double cutoff_hz = surface_at.cutoff_hz;
+  if (pressure && cutoff_hz < 1.5 * f0) {
+    warnings.push_back("pressure-to-surface cutoff " + fmt(cutoff_hz) +
+                       " Hz keeps little beyond f0: the response floor limits the statistics");
   }
   json statistics = {{"channel", rec.names[stat_c]},
                      {"x_m", spec.x_m[stat_c]},
@@ -483,21 +544,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
                      {"tm02_s", st.tm02_s},
                      {"high_frequency_cutoff_hz", cutoff_hz},
                      {"response_floor", pressure ? json(options.response_floor) : json(nullptr)}};
-
-  // Aliasing hint: power near Nyquist in the loudest channel's window spectrum.
-  {
-    const std::span<const double> win(rec.head_m[loudest].data() + window.begin,
-                                      window.end - window.begin);
-    std::size_t seg = 1;
-    while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
-    auto psd = welch_psd(win, rec.dt_s, seg);
-    const double peak = *std::max_element(psd.begin() + 1, psd.end());
-    const std::size_t top_from = std::size_t(double(psd.size()) * (1.0 - kAliasBandFraction));
-    const double top = *std::max_element(psd.begin() + long(top_from), psd.end());
-    if (top > kAliasPowerFraction * peak) {
-      warnings.push_back("spectral power near Nyquist (" + fmt(nyquist) +
-                         " Hz): possible aliasing");
-    }
+  if (nyquist_power) {
+    warnings.push_back("spectral power near Nyquist (" + fmt(nyquist) + " Hz): possible aliasing");
   }
 
   // Step 9: quality flags on the wave itself.
