@@ -273,11 +273,10 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     throw NumericalError("frequency refinement left the band", "f0 = " + fmt(f0) + " Hz");
   }
 
-  // Steps 6 and 8 (surface statistics) and the aliasing hint need only f0, the window and the
-  // best-placed channel, which depends on k through ties and underflow only (the response falls
-  // with depth at every k): started now, at the dispersion k's choice, on a thread of their
-  // own while the harmonics and the array fit run (checked against the best k's choice below).
-  // FFTW plans only there meanwhile (its planner is not thread-safe).
+  // Steps 6 and 8 (surface statistics) need only f0, the window and the best-placed channel, which
+  // depends on k through ties and underflow only (the response falls with depth at every k):
+  // started now, at the dispersion k's choice, on a thread of their own while the harmonics and the
+  // array fit run (checked against the best k's choice below).
   std::vector<std::size_t> live_channels;
   for (std::size_t c = 0; c < nch; ++c) {
     if (live[c]) live_channels.push_back(c);
@@ -289,8 +288,7 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
       best_placed(live_channels, spec, pressure, h, waves::wave_number(2.0 * kPi * f0, h));
   auto surface = std::async(
       worker_threads() > 1 ? std::launch::async : std::launch::deferred, [&, guess_c, window] {
-        return std::make_pair(surface_statistics(rec, spec, pressure, h, guess_c, window, policy),
-                              power_near_nyquist(rec, loudest, window));
+        return surface_statistics(rec, spec, pressure, h, guess_c, window, policy);
       });
 
   // Step 4: complex amplitudes at f0, 2 f0, ...
@@ -521,7 +519,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
 
   // Steps 6 and 8: surface elevation at the best-placed channel and its statistics.
   const std::size_t stat_c = best_placed(setup_channel, spec, pressure, h, k_best);
-  auto [surface_at, nyquist_power] = surface.get();
+  const bool nyquist_power = power_near_nyquist(rec, loudest, window);  // meanwhile, here
+  auto surface_at = surface.get();
   if (stat_c != guess_c)
     surface_at = surface_statistics(rec, spec, pressure, h, stat_c, window, policy);
   const WaveStatistics& st = surface_at.st;

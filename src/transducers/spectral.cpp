@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <string>
@@ -47,6 +48,9 @@ constexpr double kResolvedBins = 1e-6;
 // Brent's bracket narrower than this, in window bins, holds no better point (50 times below
 // the resolution above): iterating further only shrinks it about the same x.
 constexpr double kBracketBins = 1e-9;
+
+// Welch segments a thread takes at least (each is an FFT of up to 2^14 samples).
+constexpr std::size_t kMinSegmentsPerThread = 4;
 
 // Grid points of maximise a thread takes at least (each is a pass over the channels' block
 // sums: below, a thread's start costs more than it saves).
@@ -163,6 +167,12 @@ void* alloc_fft_buffer(std::size_t bytes) {
   return p;
 }
 
+// FFTW's planner (plans made and destroyed) is not thread-safe; executing plans is.
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 void free_fft_buffer(void* p, std::size_t bytes) {
   if (bytes < kHugeBufferBytes) {
     fftw_free(p);
@@ -177,22 +187,32 @@ RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
   real_ = static_cast<double*>(alloc_fft_buffer(n * sizeof(double)));
   spec_ = static_cast<fftw_complex*>(alloc_fft_buffer((n / 2 + 1) * sizeof(fftw_complex)));
+  const std::lock_guard<std::mutex> lock(planner_mutex());
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
 }
 
 RealFft::~RealFft() {
-  fftw_destroy_plan(forward_plan_);
-  if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
+  {
+    const std::lock_guard<std::mutex> lock(planner_mutex());
+    fftw_destroy_plan(forward_plan_);
+    if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
+  }
   free_fft_buffer(real_, n_ * sizeof(double));
   free_fft_buffer(spec_, (n_ / 2 + 1) * sizeof(fftw_complex));
 }
 
-std::vector<cplx> RealFft::forward(const double* x) {
+std::span<const cplx> RealFft::forward_view(const double* x) {
   std::copy(x, x + n_, real_);
   fftw_execute(forward_plan_);
+  // fftw_complex is double[2], laid out as std::complex<double> (FFTW's documented use).
+  return {reinterpret_cast<const cplx*>(spec_), n_ / 2 + 1};
+}
+
+std::vector<cplx> RealFft::forward(const double* x) {
+  const auto bins = forward_view(x);
   std::vector<cplx> out;
-  reserve_mapped(out, n_ / 2 + 1);
-  for (std::size_t m = 0; m <= n_ / 2; ++m) out.emplace_back(spec_[m][0], spec_[m][1]);
+  reserve_mapped(out, bins.size());
+  out.assign(bins.begin(), bins.end());
   return out;
 }
 
@@ -204,7 +224,10 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
   // Planned on first use: most transforms of a size are forward only (planning costs as much
   // as several transforms of a long record).
-  if (!inverse_plan_) inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
+  if (!inverse_plan_) {
+    const std::lock_guard<std::mutex> lock(planner_mutex());
+    inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
+  }
   fftw_execute(inverse_plan_);  // c2r destroys its input: bins were copied
   std::vector<double> out;
   reserve_mapped(out, n_);
@@ -229,21 +252,33 @@ double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s) {
 
 std::vector<double> welch_psd(std::span<const double> x, double dt_s, std::size_t segment) {
   segment = std::min(segment, x.size());
-  RealFft fft(segment);
-  std::vector<double> window(segment), buffer(segment);
+  std::vector<double> window(segment);
   double w2 = 0.0;
   for (std::size_t i = 0; i < segment; ++i) {
     window[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * double(i) / double(segment));
     w2 += window[i] * window[i];
   }
-  std::vector<double> psd(segment / 2 + 1, 0.0);
+  const std::size_t bins = segment / 2 + 1;
   const std::size_t hop = std::max<std::size_t>(1, segment / 2);
-  std::size_t count = 0;
-  for (std::size_t start = 0; start + segment <= x.size(); start += hop) {
-    for (std::size_t i = 0; i < segment; ++i) buffer[i] = x[start + i] * window[i];
-    auto bins = fft.forward(buffer.data());
-    for (std::size_t m = 0; m < bins.size(); ++m) psd[m] += std::norm(bins[m]);
-    ++count;
+  const std::size_t count = (x.size() - segment) / hop + 1;
+  // Each segment's periodogram (segments spread over threads, each range with its own plan),
+  // then summed in segment order: the sums of one pass.
+  std::vector<double> power;  // [s * bins + m]
+  reserve_mapped(power, count * bins);
+  power.resize(count * bins);
+  parallel_ranges(count, kMinSegmentsPerThread, [&](std::size_t from, std::size_t to) {
+    RealFft fft(segment);
+    std::vector<double> buffer(segment);
+    for (std::size_t s = from; s < to; ++s) {
+      const double* xs = x.data() + s * hop;
+      for (std::size_t i = 0; i < segment; ++i) buffer[i] = xs[i] * window[i];
+      const auto b = fft.forward_view(buffer.data());
+      for (std::size_t m = 0; m < bins; ++m) power[s * bins + m] = std::norm(b[m]);
+    }
+  });
+  std::vector<double> psd(bins, 0.0);
+  for (std::size_t s = 0; s < count; ++s) {
+    for (std::size_t m = 0; m < bins; ++m) psd[m] += power[s * bins + m];
   }
   // One-sided density: 2 |X|^2 dt / sum(w^2), DC and Nyquist not doubled.
   for (std::size_t m = 0; m < psd.size(); ++m) {

@@ -28,6 +28,9 @@ class RealFft {
   std::size_t size() const { return n_; }
   /// Bins 0..n/2 of sum_j x_j e^{-2 pi i j m / n} (unnormalised, FFTW's convention).
   std::vector<std::complex<double>> forward(const double* x);
+  /// The same bins without a copy: a view of the transform's own buffer, valid until its next
+  /// transform (loops over many segments then allocate nothing a segment).
+  std::span<const std::complex<double>> forward_view(const double* x);
   /// The real signal of a one-sided spectrum of n/2 + 1 bins, divided by n (so
   /// inverse(forward(x)) == x). Imaginary parts of DC and Nyquist are ignored (Hermitian).
   std::vector<double> inverse(const std::vector<std::complex<double>>& bins);

@@ -34,6 +34,22 @@ TEST(Spectral, FftGridAndRoundTrip) {
   for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(back[i], x[i], 1e-13);
 }
 
+// The view is forward's bins without the copy; a long record's transform (buffers in huge
+// pages) round-trips as a short one does.
+TEST(Spectral, ForwardViewIsForwardAndLongTransformsRoundTrip) {
+  for (const std::size_t n : {std::size_t(1001), std::size_t(354375)}) {
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.37 * double(i)) + 1e-3 * double(i % 13);
+    RealFft fft(n);
+    const auto bins = fft.forward(x.data());
+    const auto view = fft.forward_view(x.data());
+    ASSERT_EQ(view.size(), n / 2 + 1);
+    for (std::size_t m = 0; m < view.size(); ++m) ASSERT_EQ(view[m], bins[m]) << m;
+    const auto back = fft.inverse(bins);
+    for (std::size_t i = 0; i < n; i += 97) ASSERT_NEAR(back[i], x[i], 1e-12) << i;
+  }
+}
+
 TEST(Spectral, WelchPsdIntegratesToVariance) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 0.5);
