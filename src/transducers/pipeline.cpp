@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <future>
 #include <span>
 #include <sstream>
 #include <utility>
@@ -15,7 +14,6 @@
 #include "transducers/records.hpp"
 #include "transducers/spectral.hpp"
 #include "transducers/statistics.hpp"
-#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -273,24 +271,6 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     throw NumericalError("frequency refinement left the band", "f0 = " + fmt(f0) + " Hz");
   }
 
-  // Steps 6 and 8 (surface statistics) need only f0, the window and the best-placed channel, which
-  // depends on k through ties and underflow only (the response falls with depth at every k):
-  // started now, at the dispersion k's choice, on a thread of their own while the harmonics and the
-  // array fit run (checked against the best k's choice below).
-  std::vector<std::size_t> live_channels;
-  for (std::size_t c = 0; c < nch; ++c) {
-    if (live[c]) live_channels.push_back(c);
-  }
-  CutoffPolicy policy;
-  policy.response_floor = options.response_floor;
-  policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
-  const std::size_t guess_c =
-      best_placed(live_channels, spec, pressure, h, waves::wave_number(2.0 * kPi * f0, h));
-  auto surface = std::async(
-      worker_threads() > 1 ? std::launch::async : std::launch::deferred, [&, guess_c, window] {
-        return surface_statistics(rec, spec, pressure, h, guess_c, window, policy);
-      });
-
   // Step 4: complex amplitudes at f0, 2 f0, ...
   const int harmonics = std::max(1, std::min(options.harmonics, int(std::ceil(nyquist / f0)) - 1));
   if (harmonics < options.harmonics) {
@@ -517,12 +497,15 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     }
   }
 
-  // Steps 6 and 8: surface elevation at the best-placed channel and its statistics.
+  // Steps 6 and 8: surface elevation at the best-placed channel and its statistics. (Not
+  // overlapped with the harmonic fit: run concurrently, both ran slower than one after the
+  // other, on the 2-core VM they were measured on.)
   const std::size_t stat_c = best_placed(setup_channel, spec, pressure, h, k_best);
-  const bool nyquist_power = power_near_nyquist(rec, loudest, window);  // meanwhile, here
-  auto surface_at = surface.get();
-  if (stat_c != guess_c)
-    surface_at = surface_statistics(rec, spec, pressure, h, stat_c, window, policy);
+  CutoffPolicy policy;
+  policy.response_floor = options.response_floor;
+  policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
+  const SurfaceStatistics surface_at =
+      surface_statistics(rec, spec, pressure, h, stat_c, window, policy);
   const WaveStatistics& st = surface_at.st;
   const double cutoff_hz = surface_at.cutoff_hz;
   if (pressure && cutoff_hz < 1.5 * f0) {
@@ -543,7 +526,7 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
                      {"tm02_s", st.tm02_s},
                      {"high_frequency_cutoff_hz", cutoff_hz},
                      {"response_floor", pressure ? json(options.response_floor) : json(nullptr)}};
-  if (nyquist_power) {
+  if (power_near_nyquist(rec, loudest, window)) {
     warnings.push_back("spectral power near Nyquist (" + fmt(nyquist) + " Hz): possible aliasing");
   }
 
