@@ -1,8 +1,10 @@
 #pragma once
 // Strict CSV reader: a header line, '#' comment lines, blank lines skipped, numeric cells
 // parsed with std::from_chars. Errors name the file, the line and the column. Fast enough for
-// long transducer records (tens of MB): the file is mapped, not copied, columns are reserved
-// from the first data line, and row -> line numbers are kept as a short list of breaks.
+// long transducer records (tens of MB): the file is mapped, not copied, columns are sized once
+// from a line count (in huge pages where possible), a record of 1 MB or more is parsed in two
+// halves on two threads straight into them, and row -> line numbers are kept as a short list
+// of breaks.
 
 #include <charconv>
 #include <cstddef>
