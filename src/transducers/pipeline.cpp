@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <span>
 #include <sstream>
+#include <utility>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -56,16 +58,6 @@ constexpr double kAliasPowerFraction = 0.01;
 // Decimation of records for the plot: at most this many points per channel.
 constexpr std::size_t kPlotPoints = 4000;
 
-// A copy of [first, last) in pages mapped at once (a window of a long record is MB).
-std::vector<double> copy_prefaulted(std::vector<double>::const_iterator first,
-                                    std::vector<double>::const_iterator last) {
-  std::vector<double> out;
-  out.reserve(std::size_t(last - first));
-  prefault_pages(out.data(), out.capacity() * sizeof(double));
-  out.assign(first, last);
-  return out;
-}
-
 std::string fmt(double v, int precision = 4) {
   std::ostringstream s;
   s.precision(precision);
@@ -92,8 +84,7 @@ void draw_plot(const std::string& path, const Records& rec, std::size_t begin, s
   }
   std::size_t segment = 1;
   while (segment * 2 <= std::min<std::size_t>(end - begin, 16384)) segment *= 2;
-  std::vector<double> window(rec.head_m[0].begin() + long(begin),
-                             rec.head_m[0].begin() + long(end));
+  const std::span<const double> window(rec.head_m[0].data() + begin, end - begin);
   auto psd = welch_psd(window, rec.dt_s, segment);
   for (std::size_t m = 1; m < psd.size(); ++m) {
     const double f = bin_frequency_hz(m, segment, rec.dt_s);
@@ -116,6 +107,58 @@ void draw_plot(const std::string& path, const Records& rec, std::size_t begin, s
      << "set xlabel 'frequency (Hz)'\nset ylabel 'PSD (m^2/Hz)'\nset logscale y\n"
      << "plot 'spectrum.dat' using 1:2 with lines title 'PSD'\nunset multiplot\n";
   render_png(gp.str(), {{"records.dat", records.str()}, {"spectrum.dat", spectrum.str()}}, path);
+}
+
+// Steps 6 and 8 at one channel: the surface elevation of the window's first
+// fft_friendly_length samples (a fast FFT size, at most a few samples shorter: statistics
+// need no whole number of periods) and its statistics.
+struct SurfaceStatistics {
+  WaveStatistics st;
+  double cutoff_hz = 0.0;
+};
+
+SurfaceStatistics surface_statistics(const Records& rec, const TransducerSpec& spec, bool pressure,
+                                     double h, std::size_t c, const SteadyWindow& window,
+                                     const CutoffPolicy& policy) {
+  const std::size_t len = fft_friendly_length(window.end - window.begin);
+  const std::span<const double> segment(rec.head_m[c].data() + window.begin, len);
+  SurfaceStatistics out;
+  out.cutoff_hz = policy.max_frequency_hz;
+  if (pressure) {
+    // The statistics' spectrum is the reconstruction's: no second transform.
+    const auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[c], policy);
+    out.cutoff_hz = recon.cutoff_hz;
+    out.st = wave_statistics(recon.elevation_m, recon.spectrum, rec.dt_s, out.cutoff_hz);
+  } else {
+    out.st = wave_statistics(segment, rec.dt_s, out.cutoff_hz);
+  }
+  return out;
+}
+
+// Aliasing hint: power near Nyquist in channel c's window spectrum.
+bool power_near_nyquist(const Records& rec, std::size_t c, const SteadyWindow& window) {
+  const std::span<const double> win(rec.head_m[c].data() + window.begin, window.end - window.begin);
+  std::size_t seg = 1;
+  while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
+  auto psd = welch_psd(win, rec.dt_s, seg);
+  const double peak = *std::max_element(psd.begin() + 1, psd.end());
+  const std::size_t top_from = std::size_t(double(psd.size()) * (1.0 - kAliasBandFraction));
+  const double top = *std::max_element(psd.begin() + long(top_from), psd.end());
+  return top > kAliasPowerFraction * peak;
+}
+
+// The channel (of `channels`, in order) whose response factor at k is largest, the first of
+// equals: the statistics' channel.
+std::size_t best_placed(const std::vector<std::size_t>& channels, const TransducerSpec& spec,
+                        bool pressure, double h, double k) {
+  const auto response = [&](std::size_t c) {
+    return pressure ? waves::pressure_response(k, h, spec.depth_m[c]) : 1.0;
+  };
+  std::size_t best = channels.front();
+  for (std::size_t c : channels) {
+    if (response(c) > response(best)) best = c;
+  }
+  return best;
 }
 
 }  // namespace
@@ -454,31 +497,21 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
     }
   }
 
-  // Steps 6 and 8: surface elevation at the best-placed channel and its statistics.
-  std::size_t stat_c = setup_channel.front();
-  for (std::size_t c : setup_channel) {
-    if (response[c] > response[stat_c]) stat_c = c;
-  }
-  // The window's first fft_friendly_length samples: a fast FFT size, at most a few
-  // samples shorter (statistics need no whole number of periods).
-  const std::size_t stat_len = fft_friendly_length(window.end - window.begin);
-  std::vector<double> segment =
-      copy_prefaulted(rec.head_m[stat_c].begin() + long(window.begin),
-                      rec.head_m[stat_c].begin() + long(window.begin + stat_len));
+  // Steps 6 and 8: surface elevation at the best-placed channel and its statistics. (Not
+  // overlapped with the harmonic fit: run concurrently, both ran slower than one after the
+  // other, on the 2-core VM they were measured on.)
+  const std::size_t stat_c = best_placed(setup_channel, spec, pressure, h, k_best);
   CutoffPolicy policy;
   policy.response_floor = options.response_floor;
   policy.max_frequency_hz = std::min(nyquist, options.cutoff_harmonics * f0);
-  double cutoff_hz = policy.max_frequency_hz;
-  if (pressure) {
-    auto recon = pressure_to_elevation(segment, rec.dt_s, h, spec.depth_m[stat_c], policy);
-    segment = std::move(recon.elevation_m);
-    cutoff_hz = recon.cutoff_hz;
-    if (cutoff_hz < 1.5 * f0) {
-      warnings.push_back("pressure-to-surface cutoff " + fmt(cutoff_hz) +
-                         " Hz keeps little beyond f0: the response floor limits the statistics");
-    }
+  const SurfaceStatistics surface_at =
+      surface_statistics(rec, spec, pressure, h, stat_c, window, policy);
+  const WaveStatistics& st = surface_at.st;
+  const double cutoff_hz = surface_at.cutoff_hz;
+  if (pressure && cutoff_hz < 1.5 * f0) {
+    warnings.push_back("pressure-to-surface cutoff " + fmt(cutoff_hz) +
+                       " Hz keeps little beyond f0: the response floor limits the statistics");
   }
-  WaveStatistics st = wave_statistics(segment, rec.dt_s, cutoff_hz);
   json statistics = {{"channel", rec.names[stat_c]},
                      {"x_m", spec.x_m[stat_c]},
                      {"waves", st.waves},
@@ -493,22 +526,8 @@ json analyze_run(const RunSpec& run, const WavesOptions& options) {
                      {"tm02_s", st.tm02_s},
                      {"high_frequency_cutoff_hz", cutoff_hz},
                      {"response_floor", pressure ? json(options.response_floor) : json(nullptr)}};
-
-  // Aliasing hint: power near Nyquist in the loudest channel's window spectrum.
-  {
-    const std::vector<double> win =
-        copy_prefaulted(rec.head_m[loudest].begin() + long(window.begin),
-                        rec.head_m[loudest].begin() + long(window.end));
-    std::size_t seg = 1;
-    while (seg * 2 <= std::min<std::size_t>(win.size(), 4096)) seg *= 2;
-    auto psd = welch_psd(win, rec.dt_s, seg);
-    const double peak = *std::max_element(psd.begin() + 1, psd.end());
-    const std::size_t top_from = std::size_t(double(psd.size()) * (1.0 - kAliasBandFraction));
-    const double top = *std::max_element(psd.begin() + long(top_from), psd.end());
-    if (top > kAliasPowerFraction * peak) {
-      warnings.push_back("spectral power near Nyquist (" + fmt(nyquist) +
-                         " Hz): possible aliasing");
-    }
+  if (power_near_nyquist(rec, loudest, window)) {
+    warnings.push_back("spectral power near Nyquist (" + fmt(nyquist) + " Hz): possible aliasing");
   }
 
   // Step 9: quality flags on the wave itself.

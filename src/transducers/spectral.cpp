@@ -5,13 +5,18 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <mutex>
+#include <new>
 #include <optional>
 #include <string>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -44,15 +49,26 @@ constexpr double kResolvedBins = 1e-6;
 // the resolution above): iterating further only shrinks it about the same x.
 constexpr double kBracketBins = 1e-9;
 
+// Welch segments a thread takes at least (each is an FFT of up to 2^14 samples).
+constexpr std::size_t kMinSegmentsPerThread = 4;
+
+// Grid points of maximise a thread takes at least (each is a pass over the channels' block
+// sums: below, a thread's start costs more than it saves).
+constexpr std::size_t kMinGridPerThread = 8;
+
 // Maximises f on [lo, hi] with GSL Brent from a grid start, to a bracket of `tolerance`
-// (absolute) or 1e-14 of x (relative); returns the arg max.
+// (absolute) or 1e-14 of x (relative); returns the arg max. The grid's points are evaluated
+// on several threads (f must allow that), the first best one in grid order taken.
 double maximise(const std::function<double(double)>& f, double lo, double hi, int grid,
                 double tolerance) {
+  std::vector<double> values(std::size_t(grid) + 1);
+  const auto grid_x = [&](std::size_t i) { return lo + (hi - lo) * int(i) / grid; };
+  parallel_ranges(values.size(), kMinGridPerThread, [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) values[i] = f(grid_x(i));
+  });
   double best_x = lo, best_f = -INFINITY;
-  for (int i = 0; i <= grid; ++i) {
-    const double x = lo + (hi - lo) * i / grid;
-    const double v = f(x);
-    if (v > best_f) best_f = v, best_x = x;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] > best_f) best_f = values[i], best_x = grid_x(i);
   }
   const double step = (hi - lo) / grid;
   double a = std::max(lo, best_x - step), b = std::min(hi, best_x + step);
@@ -88,6 +104,14 @@ constexpr double kFirstOrderPhase = 1e-8;
 // Partial sums per lane of lane_dot: one chain of additions would wait on the adder's latency
 // at every sample; four independent ones keep it busy (and vectorise).
 constexpr std::size_t kDotLanes = 4;
+
+// Blocks (about a period each) of the frequency refinement's demodulation a thread takes at
+// least.
+constexpr std::size_t kMinBlocksPerThread = 256;
+
+// Chunks (kPhasorReseed samples) of the harmonic fit a thread takes at least: below, a
+// thread's start costs more than it saves.
+constexpr std::size_t kMinChunksPerThread = 16;
 
 // sum_j u[j] v[j] in kDotLanes interleaved partial sums.
 double lane_dot(const double* u, const double* v, std::size_t n) {
@@ -125,30 +149,70 @@ void unit_phasors(double omega, const double* time_s, std::size_t n, double dt_s
   }
 }
 
+namespace {
+
+constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
+// Transform buffers from this size on are allocated in whole huge pages.
+constexpr std::size_t kHugeBufferBytes = std::size_t(1) << 20;
+
+// A transform buffer of `bytes`: SIMD-aligned (fftw_malloc), and from kHugeBufferBytes on in
+// whole huge pages on a huge-page boundary, mapped at once (a long record's buffers are MB,
+// and a fault per 4 KB page costs more than the transform on virtual machines).
+void* alloc_fft_buffer(std::size_t bytes) {
+  if (bytes < kHugeBufferBytes) return fftw_malloc(bytes);
+  const std::size_t size = (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+  void* p = std::aligned_alloc(kHugePageBytes, size);
+  if (p == nullptr) throw std::bad_alloc();
+  prefault_pages(p, size);
+  return p;
+}
+
+// FFTW's planner (plans made and destroyed) is not thread-safe; executing plans is.
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void free_fft_buffer(void* p, std::size_t bytes) {
+  if (bytes < kHugeBufferBytes) {
+    fftw_free(p);
+  } else {
+    std::free(p);
+  }
+}
+
+}  // namespace
+
 RealFft::RealFft(std::size_t n) : n_(n) {
   if (n < 2) throw NumericalError("FFT of fewer than 2 samples", "n = " + std::to_string(n));
-  real_ = fftw_alloc_real(n);
-  spec_ = fftw_alloc_complex(n / 2 + 1);
-  // A long record's transform buffers are MB: mapped at once, not a fault per page.
-  prefault_pages(real_, n * sizeof(double));
-  prefault_pages(spec_, (n / 2 + 1) * sizeof(fftw_complex));
+  real_ = static_cast<double*>(alloc_fft_buffer(n * sizeof(double)));
+  spec_ = static_cast<fftw_complex*>(alloc_fft_buffer((n / 2 + 1) * sizeof(fftw_complex)));
+  const std::lock_guard<std::mutex> lock(planner_mutex());
   forward_plan_ = fftw_plan_dft_r2c_1d(int(n), real_, spec_, FFTW_ESTIMATE);
 }
 
 RealFft::~RealFft() {
-  fftw_destroy_plan(forward_plan_);
-  if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
-  fftw_free(real_);
-  fftw_free(spec_);
+  {
+    const std::lock_guard<std::mutex> lock(planner_mutex());
+    fftw_destroy_plan(forward_plan_);
+    if (inverse_plan_) fftw_destroy_plan(inverse_plan_);
+  }
+  free_fft_buffer(real_, n_ * sizeof(double));
+  free_fft_buffer(spec_, (n_ / 2 + 1) * sizeof(fftw_complex));
+}
+
+std::span<const cplx> RealFft::forward_view(const double* x) {
+  std::copy(x, x + n_, real_);
+  fftw_execute(forward_plan_);
+  // fftw_complex is double[2], laid out as std::complex<double> (FFTW's documented use).
+  return {reinterpret_cast<const cplx*>(spec_), n_ / 2 + 1};
 }
 
 std::vector<cplx> RealFft::forward(const double* x) {
-  std::copy(x, x + n_, real_);
-  fftw_execute(forward_plan_);
+  const auto bins = forward_view(x);
   std::vector<cplx> out;
-  out.reserve(n_ / 2 + 1);
-  prefault_pages(out.data(), out.capacity() * sizeof(cplx));
-  for (std::size_t m = 0; m <= n_ / 2; ++m) out.emplace_back(spec_[m][0], spec_[m][1]);
+  reserve_mapped(out, bins.size());
+  out.assign(bins.begin(), bins.end());
   return out;
 }
 
@@ -160,11 +224,13 @@ std::vector<double> RealFft::inverse(const std::vector<cplx>& bins) {
   if (n_ % 2 == 0) spec_[n_ / 2][1] = 0.0;  // so is Nyquist for even n
   // Planned on first use: most transforms of a size are forward only (planning costs as much
   // as several transforms of a long record).
-  if (!inverse_plan_) inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
+  if (!inverse_plan_) {
+    const std::lock_guard<std::mutex> lock(planner_mutex());
+    inverse_plan_ = fftw_plan_dft_c2r_1d(int(n_), spec_, real_, FFTW_ESTIMATE);
+  }
   fftw_execute(inverse_plan_);  // c2r destroys its input: bins were copied
   std::vector<double> out;
-  out.reserve(n_);
-  prefault_pages(out.data(), n_ * sizeof(double));
+  reserve_mapped(out, n_);
   for (std::size_t i = 0; i < n_; ++i) out.push_back(real_[i] / double(n_));
   return out;
 }
@@ -184,23 +250,35 @@ double bin_frequency_hz(std::size_t m, std::size_t n, double dt_s) {
   return double(m) / (double(n) * dt_s);
 }
 
-std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::size_t segment) {
+std::vector<double> welch_psd(std::span<const double> x, double dt_s, std::size_t segment) {
   segment = std::min(segment, x.size());
-  RealFft fft(segment);
-  std::vector<double> window(segment), buffer(segment);
+  std::vector<double> window(segment);
   double w2 = 0.0;
   for (std::size_t i = 0; i < segment; ++i) {
     window[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * double(i) / double(segment));
     w2 += window[i] * window[i];
   }
-  std::vector<double> psd(segment / 2 + 1, 0.0);
+  const std::size_t bins = segment / 2 + 1;
   const std::size_t hop = std::max<std::size_t>(1, segment / 2);
-  std::size_t count = 0;
-  for (std::size_t start = 0; start + segment <= x.size(); start += hop) {
-    for (std::size_t i = 0; i < segment; ++i) buffer[i] = x[start + i] * window[i];
-    auto bins = fft.forward(buffer.data());
-    for (std::size_t m = 0; m < bins.size(); ++m) psd[m] += std::norm(bins[m]);
-    ++count;
+  const std::size_t count = (x.size() - segment) / hop + 1;
+  // Each segment's periodogram (segments spread over threads, each range with its own plan),
+  // then summed in segment order: the sums of one pass.
+  std::vector<double> power;  // [s * bins + m]
+  reserve_mapped(power, count * bins);
+  power.resize(count * bins);
+  parallel_ranges(count, kMinSegmentsPerThread, [&](std::size_t from, std::size_t to) {
+    RealFft fft(segment);
+    std::vector<double> buffer(segment);
+    for (std::size_t s = from; s < to; ++s) {
+      const double* xs = x.data() + s * hop;
+      for (std::size_t i = 0; i < segment; ++i) buffer[i] = xs[i] * window[i];
+      const auto b = fft.forward_view(buffer.data());
+      for (std::size_t m = 0; m < bins; ++m) power[s * bins + m] = std::norm(b[m]);
+    }
+  });
+  std::vector<double> psd(bins, 0.0);
+  for (std::size_t s = 0; s < count; ++s) {
+    for (std::size_t m = 0; m < bins; ++m) psd[m] += power[s * bins + m];
   }
   // One-sided density: 2 |X|^2 dt / sum(w^2), DC and Nyquist not doubled.
   for (std::size_t m = 0; m < psd.size(); ++m) {
@@ -210,7 +288,7 @@ std::vector<double> welch_psd(const std::vector<double>& x, double dt_s, std::si
   return psd;
 }
 
-double coarse_peak_frequency_hz(const std::vector<double>& x, double dt_s) {
+double coarse_peak_frequency_hz(std::span<const double> x, double dt_s) {
   std::size_t segment = 1;
   while (segment * 2 <= std::min(x.size(), kMaxWelchSegment)) segment *= 2;
   auto psd = welch_psd(x, dt_s, segment);
@@ -279,55 +357,62 @@ std::optional<BlockAmplitudes> block_amplitudes(const ChannelViews& channels, do
   out.z.assign(out.blocks * nch, cplx(0.0, 0.0));
   out.power.assign(out.blocks, 0.0);
   std::vector<double> variance(out.blocks * nch);  // [c * blocks + b]
-  std::vector<double> cosine(block), sine(block);
-  std::vector<double> sxc(nch), sxs(nch), sxx(nch);
   const double omega = 2.0 * kPi * frequency_hz;
   const double rc = std::cos(omega * dt_s), rs = std::sin(omega * dt_s);
-  for (std::size_t b = 0; b < out.blocks; ++b) {
-    const std::size_t i0 = b * block;
-    // cos and sin of omega t: exact at the block start, then rotated sample by sample.
-    double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
-    double scc = 0.0, sss = 0.0, scs = 0.0;
-    for (std::size_t j = 0; j < block; ++j) {
-      cosine[j] = c, sine[j] = s;
-      scc += c * c, sss += s * s, scs += c * s;
-      const double cn = c * rc - s * rs;
-      s = s * rc + c * rs;
-      c = cn;
-    }
-    for (std::size_t ch = 0; ch < nch; ++ch) {
-      // Four interleaved partial sums of each: one chain of additions would wait on the
-      // adder's latency at every sample.
-      const double* x = channels[ch].data() + i0;
-      double xc[kLanes] = {}, xs[kLanes] = {}, xx[kLanes] = {};
-      std::size_t j = 0;
-      for (; j + kLanes <= block; j += kLanes) {
-        for (std::size_t l = 0; l < kLanes; ++l) {
-          xc[l] += x[j + l] * cosine[j + l];
-          xs[l] += x[j + l] * sine[j + l];
-          xx[l] += x[j + l] * x[j + l];
-        }
+  std::atomic<bool> singular{false};  // a block's fit is singular (any range may see it)
+  parallel_ranges(out.blocks, kMinBlocksPerThread, [&](std::size_t from, std::size_t to) {
+    std::vector<double> cosine(block), sine(block);
+    std::vector<double> sxc(nch), sxs(nch), sxx(nch);
+    for (std::size_t b = from; b < to && !singular; ++b) {
+      const std::size_t i0 = b * block;
+      // cos and sin of omega t: exact at the block start, then rotated sample by sample.
+      double c = std::cos(omega * double(i0) * dt_s), s = std::sin(omega * double(i0) * dt_s);
+      double scc = 0.0, sss = 0.0, scs = 0.0;
+      for (std::size_t j = 0; j < block; ++j) {
+        cosine[j] = c, sine[j] = s;
+        scc += c * c, sss += s * s, scs += c * s;
+        const double cn = c * rc - s * rs;
+        s = s * rc + c * rs;
+        c = cn;
       }
-      for (; j < block; ++j)
-        xc[0] += x[j] * cosine[j], xs[0] += x[j] * sine[j], xx[0] += x[j] * x[j];
-      sxc[ch] = (xc[0] + xc[1]) + (xc[2] + xc[3]);
-      sxs[ch] = (xs[0] + xs[1]) + (xs[2] + xs[3]);
-      sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        // Four interleaved partial sums of each: one chain of additions would wait on the
+        // adder's latency at every sample.
+        const double* x = channels[ch].data() + i0;
+        double xc[kLanes] = {}, xs[kLanes] = {}, xx[kLanes] = {};
+        std::size_t j = 0;
+        for (; j + kLanes <= block; j += kLanes) {
+          for (std::size_t l = 0; l < kLanes; ++l) {
+            xc[l] += x[j + l] * cosine[j + l];
+            xs[l] += x[j + l] * sine[j + l];
+            xx[l] += x[j + l] * x[j + l];
+          }
+        }
+        for (; j < block; ++j)
+          xc[0] += x[j] * cosine[j], xs[0] += x[j] * sine[j], xx[0] += x[j] * x[j];
+        sxc[ch] = (xc[0] + xc[1]) + (xc[2] + xc[3]);
+        sxs[ch] = (xs[0] + xs[1]) + (xs[2] + xs[3]);
+        sxx[ch] = (xx[0] + xx[1]) + (xx[2] + xx[3]);
+      }
+      const double det = scc * sss - scs * scs;
+      if (!(det > kSingularBlock * (scc + sss) * (scc + sss))) {
+        singular = true;
+        break;
+      }
+      const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
+        const double p = (sss * sxc[ch] - scs * sxs[ch]) / det;
+        const double q = (scc * sxs[ch] - scs * sxc[ch]) / det;
+        out.z[b * nch + ch] = {p, q};
+        out.power[b] += p * p + q * q;
+        const double residual = std::max(0.0, sxx[ch] - p * sxc[ch] - q * sxs[ch]);
+        variance[ch * out.blocks + b] =
+            residual / double(std::max<std::size_t>(1, block - 2)) * trace;
+      }
     }
-    const double det = scc * sss - scs * scs;
-    if (!(det > kSingularBlock * (scc + sss) * (scc + sss))) return std::nullopt;
-    const double trace = (scc + sss) / det;  // E|delta a|^2 per unit noise variance
-    for (std::size_t ch = 0; ch < nch; ++ch) {
-      // x = p cos + q sin = Re((p + i q) e^{-i omega t}).
-      const double p = (sss * sxc[ch] - scs * sxs[ch]) / det;
-      const double q = (scc * sxs[ch] - scs * sxc[ch]) / det;
-      out.z[b * nch + ch] = {p, q};
-      out.power[b] += p * p + q * q;
-      const double residual = std::max(0.0, sxx[ch] - p * sxc[ch] - q * sxs[ch]);
-      variance[ch * out.blocks + b] =
-          residual / double(std::max<std::size_t>(1, block - 2)) * trace;
-    }
-  }
+  });
+  if (singular) return std::nullopt;
   out.sd.resize(nch);
   for (std::size_t ch = 0; ch < nch; ++ch) {
     auto first = variance.begin() + long(ch * out.blocks), last = first + long(out.blocks);
@@ -568,23 +653,26 @@ double refine_frequency_hz(const ChannelViews& channels, const std::vector<doubl
     const std::size_t blocks = (n + block - 1) / block;
     std::vector<double> lag(blocks, 0.0);  // block centre minus the first block's
     std::vector<double> zr(nch * blocks, 0.0), zi(nch * blocks, 0.0);  // block sums [c][b]
-    std::vector<double> cosine(block), sine(block);
     const double omega = 2.0 * kPi * f;
     const double centre0 = 0.5 * (time_s[begin] + time_s[begin + std::min(n, block) - 1]);
-    for (std::size_t b = 0; b < blocks; ++b) {
-      const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
-      lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
-      // x e^{-i omega t} summed over the block.
-      unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
-      for (std::size_t c = 0; c < nch; ++c) {
-        const double* x = channels[c].data() + begin + i0;
-        zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
-        zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
+    parallel_ranges(blocks, kMinBlocksPerThread, [&](std::size_t from, std::size_t to) {
+      std::vector<double> cosine(block), sine(block);
+      for (std::size_t b = from; b < to; ++b) {
+        const std::size_t i0 = b * block, i1 = std::min(n, i0 + block);
+        lag[b] = 0.5 * (time_s[begin + i0] + time_s[begin + i1 - 1]) - centre0;
+        // x e^{-i omega t} summed over the block.
+        unit_phasors(omega, time_s.data() + begin + i0, i1 - i0, dt, cosine.data(), sine.data());
+        for (std::size_t c = 0; c < nch; ++c) {
+          const double* x = channels[c].data() + begin + i0;
+          zr[c * blocks + b] = lane_dot(x, cosine.data(), i1 - i0);
+          zi[c * blocks + b] = -lane_dot(x, sine.data(), i1 - i0);
+        }
       }
-    }
-    std::vector<double> tr(blocks), ts(blocks);
+    });
     auto power = [&](double delta) {
-      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels.
+      // e^{-i 2 pi delta lag} = tr - i ts, shared by all channels (own buffers: the grid's
+      // points are evaluated on several threads).
+      std::vector<double> tr(blocks), ts(blocks);
       unit_phasors(2.0 * kPi * delta, lag.data(), blocks, double(block) * dt, tr.data(), ts.data());
       double p = 0.0;
       for (std::size_t c = 0; c < nch; ++c) {
@@ -624,44 +712,64 @@ std::vector<HarmonicFit> fit_harmonics(const ChannelViews& channels,
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(columns, Eigen::Index(nch));
   std::vector<double> xx(nch, 0.0), xs(nch, 0.0);
   // The design matrix a chunk at a time, column by column ([a * kPhasorReseed + j]: 1, the
-  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk.
+  // scaled time, cos and sin of m omega t), and its products as lane sums over the chunk. The
+  // chunks are spread over threads, each chunk's sums kept ([chunk * sums + ...]: the normal
+  // matrix's upper triangle, then rhs [channel][column], then x.x and 1.x per channel) and
+  // added up in chunk order below, so the sums are those of one pass.
   const std::size_t cols = std::size_t(columns);
-  std::vector<double> design(cols * kPhasorReseed);
-  for (std::size_t i0 = 0; i0 < n; i0 += kPhasorReseed) {
-    const std::size_t len = std::min(kPhasorReseed, n - i0);
-    const double* t = time_s.data() + begin + i0;
-    double* const one = design.data();
-    double* const tau = one + kPhasorReseed;
-    for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
-    double* const c1 = tau + kPhasorReseed;
-    double* const s1 = c1 + kPhasorReseed;
-    unit_phasors(omega, t, len, dt, c1, s1);
-    for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
-      const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
-      const double* s = c + kPhasorReseed;
-      double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
-      double* sn = cn + kPhasorReseed;
-      for (std::size_t j = 0; j < len; ++j) {
-        cn[j] = c[j] * c1[j] - s[j] * s1[j];
-        sn[j] = s[j] * c1[j] + c[j] * s1[j];
+  const std::size_t chunks = (n + kPhasorReseed - 1) / kPhasorReseed;
+  const std::size_t triangle = cols * (cols + 1) / 2;
+  const std::size_t sums = triangle + nch * cols + 2 * nch;
+  std::vector<double> partial(chunks * sums);
+  parallel_ranges(chunks, kMinChunksPerThread, [&](std::size_t from, std::size_t to) {
+    std::vector<double> design(cols * kPhasorReseed);
+    for (std::size_t k = from; k < to; ++k) {
+      const std::size_t i0 = k * kPhasorReseed;
+      const std::size_t len = std::min(kPhasorReseed, n - i0);
+      double* out = partial.data() + k * sums;
+      const double* t = time_s.data() + begin + i0;
+      double* const one = design.data();
+      double* const tau = one + kPhasorReseed;
+      for (std::size_t j = 0; j < len; ++j) one[j] = 1.0, tau[j] = (t[j] - t_mid) / half;
+      double* const c1 = tau + kPhasorReseed;
+      double* const s1 = c1 + kPhasorReseed;
+      unit_phasors(omega, t, len, dt, c1, s1);
+      for (int m = 1; m < harmonics; ++m) {  // angle addition: cos((m+1) w t), sin((m+1) w t)
+        const double* c = c1 + std::size_t(2 * (m - 1)) * kPhasorReseed;
+        const double* s = c + kPhasorReseed;
+        double* cn = c1 + std::size_t(2 * m) * kPhasorReseed;
+        double* sn = cn + kPhasorReseed;
+        for (std::size_t j = 0; j < len; ++j) {
+          cn[j] = c[j] * c1[j] - s[j] * s1[j];
+          sn[j] = s[j] * c1[j] + c[j] * s1[j];
+        }
+      }
+      for (std::size_t a = 0; a < cols; ++a) {
+        const double* u = design.data() + a * kPhasorReseed;
+        for (std::size_t b = a; b < cols; ++b)
+          *out++ = lane_dot(u, design.data() + b * kPhasorReseed, len);
+      }
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        const double* x = channels[ch].data() + begin + i0;
+        for (std::size_t a = 0; a < cols; ++a)
+          *out++ = lane_dot(design.data() + a * kPhasorReseed, x, len);
+      }
+      for (std::size_t ch = 0; ch < nch; ++ch) {
+        const double* x = channels[ch].data() + begin + i0;
+        *out++ = lane_dot(x, x, len);
+        *out++ = lane_dot(one, x, len);
       }
     }
+  });
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const double* in = partial.data() + k * sums;
     for (std::size_t a = 0; a < cols; ++a) {
-      const double* u = design.data() + a * kPhasorReseed;
-      for (std::size_t b = a; b < cols; ++b) {
-        normal(Eigen::Index(a), Eigen::Index(b)) +=
-            lane_dot(u, design.data() + b * kPhasorReseed, len);
-      }
+      for (std::size_t b = a; b < cols; ++b) normal(Eigen::Index(a), Eigen::Index(b)) += *in++;
     }
     for (std::size_t ch = 0; ch < nch; ++ch) {
-      const double* x = channels[ch].data() + begin + i0;
-      for (std::size_t a = 0; a < cols; ++a) {
-        rhs(Eigen::Index(a), Eigen::Index(ch)) +=
-            lane_dot(design.data() + a * kPhasorReseed, x, len);
-      }
-      xx[ch] += lane_dot(x, x, len);
-      xs[ch] += lane_dot(one, x, len);
+      for (std::size_t a = 0; a < cols; ++a) rhs(Eigen::Index(a), Eigen::Index(ch)) += *in++;
     }
+    for (std::size_t ch = 0; ch < nch; ++ch) xx[ch] += *in++, xs[ch] += *in++;
   }
   for (int a = 0; a < columns; ++a) {
     for (int b = 0; b < a; ++b) normal(a, b) = normal(b, a);
