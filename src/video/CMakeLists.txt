@@ -6,6 +6,7 @@ add_library(wavetank_video
   frames.cpp
   grid.cpp
   segmentation.cpp
+  meniscus.cpp
   analysis.cpp
   pipeline.cpp
   synth.cpp

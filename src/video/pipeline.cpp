@@ -17,6 +17,7 @@
 #include "video/camera.hpp"
 #include "video/frames.hpp"
 #include "video/grid.hpp"
+#include "video/meniscus.hpp"
 #include "video/segmentation.hpp"
 
 namespace wavetank::video {
@@ -48,6 +49,10 @@ constexpr double kBandQuantile = 0.005;
 constexpr double kBandEdgeShare = 0.05;
 // The largest useful stride: beyond it a wave period holds too few frames to average.
 constexpr int kMaxStride = 1000;
+// A pile's top counts as hidden in the meniscus when top - bottom exceeds the floating
+// thickness draft / ratio by more than this fraction of a sample (meniscus.hpp): the
+// waterline's scatter across the pile is below it.
+constexpr double kMeniscusMarginSamples = 0.25;
 
 std::string extension_of(const std::string& path) {
   std::string e = fs::path(path).extension().string();
@@ -93,13 +98,19 @@ struct Measurement {
   double fps = 0;
 };
 
-void to_z(const WorldGrid& g, const ColumnEdges& e, FrameColumns& out) {
+// Edges in metres; the top of a pile hidden in the meniscus is replaced by bottom + draft /
+// ratio (meniscus.hpp). Returns the number of columns so corrected.
+int to_z(const WorldGrid& g, const ColumnEdges& e, const MeniscusOptions& mo, FrameColumns& out,
+         std::vector<float>& waterline_z) {
   out.top_z_m.resize(e.top_row.size());
   out.bottom_z_m.resize(e.bottom_row.size());
+  waterline_z.resize(e.top_row.size());
   for (std::size_t j = 0; j < e.top_row.size(); ++j) {
     out.top_z_m[j] = static_cast<float>(g.z_m(e.top_row[j]));
     out.bottom_z_m[j] = static_cast<float>(g.z_m(e.bottom_row[j]));
+    waterline_z[j] = static_cast<float>(g.z_m(e.waterline_row[j]));
   }
+  return correct_meniscus(out.top_z_m, out.bottom_z_m, waterline_z, mo);
 }
 
 void draw_overlay(cv::Mat& frame, const Measurement& m, const FrameColumns& fc,
@@ -264,6 +275,13 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
       2, static_cast<int>(std::lround(kMaxGapFloeFraction * in.floe_thickness_m / g.dz_m)));
   seg.median_columns = 2 * static_cast<int>(std::lround(0.5 * kSpikeMedianWidthM / g.dx_m)) + 1;
   seg.median_columns = std::max(3, seg.median_columns);
+  MeniscusOptions meniscus;
+  meniscus.density_ratio = in.density_ratio;
+  meniscus.margin_m = kMeniscusMarginSamples * g.dz_m;
+  if (!in.meniscus_correction) meniscus.band_m = 0.0;  // no top lies within a band of 0
+  validate(meniscus);
+  long meniscus_columns = 0, ice_columns = 0;
+  std::vector<float> waterline_z;
   const double expected =
       m.frames_in_video > 0 ? std::min<double>(m.frames_in_video, last + 1.0) - first : 0.0;
   Progress progress("thickness", std::max(1.0, expected), o.verbosity);
@@ -298,7 +316,8 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
       }
       FrameColumns fc;
       fc.t_s = t;
-      to_z(g, edges, fc);
+      meniscus_columns += to_z(g, edges, meniscus, fc, waterline_z);
+      for (float z : fc.top_z_m) ice_columns += std::isfinite(z) ? 1 : 0;
       if (banded) {
         // A frame counts when a real share of its ice columns touches the band's ends (a
         // lone bubble at the band's foot does not).
@@ -421,6 +440,9 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
                {"water_homography", g.has_water_map()},
                {"banded", banded && g.rows > 0}};
   j["segmentation"] = {{"threshold", model.threshold}, {"noise_l2", model.noise_l2}};
+  j["meniscus"] = {{"density_ratio", in.density_ratio},
+                   {"corrected_column_fraction",
+                    ice_columns > 0 ? static_cast<double>(meniscus_columns) / ice_columns : 0.0}};
   j["video"] = in.video_path;
   j["camera"] = in.camera_path;
   nlohmann::json w = nlohmann::json::array();
@@ -440,6 +462,8 @@ nlohmann::json measure_run(const RunSpec& run, const ThicknessOptions& options) 
   // barrier_x_m defaults to 0 in run.yaml, which is the wave maker: treat it as "not given".
   if (run.barrier_x_m > 0) in.barrier_x_m = run.barrier_x_m;
   if (run.nominal_frequency_hz > 0) in.frequency_hz = run.nominal_frequency_hz;
+  if (run.water_density_kg_m3 > 0)
+    in.density_ratio = run.floes.density_kg_m3 / run.water_density_kg_m3;
   nlohmann::json j = measure_video(in, options);
   j["run_id"] = run.id;
   return j;

@@ -36,6 +36,10 @@ struct VideoInputs {
   double concentration = 1.0;          // C0 of the incoming floes
   std::optional<double> barrier_x_m;   // columns at and beyond are masked
   std::optional<double> frequency_hz;  // nominal wave frequency
+  // rho_i / rho_w of the floes, for the draft of a pile whose top hides in the meniscus
+  // (meniscus.hpp); run.yaml floes.density_kg_m3 / water_density_kg_m3, default 900 / 1000.
+  double density_ratio = 0.9;
+  bool meniscus_correction = true;  // false: always top - bottom (tests: the bias it removes)
 };
 
 /// Measures a run directory's video (run.video is required: InputError otherwise).

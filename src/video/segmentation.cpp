@@ -147,6 +147,53 @@ float refine_edge(const ColumnView& col, int rows, int i0, int out) {
   return static_cast<float>(i0) + 0.5f * out;
 }
 
+// Wetness of sample i: its colour's component along the chromatic part of the air -> water
+// change (that change with its grey, brightness part removed; 8-bit units). The water's tint
+// is a colour change; the meniscus, a floe's shade and the seams are mostly brightness
+// changes, so the meniscus above a thin pile and the ice in air below it read alike.
+inline float wetness(const ColumnView& col, int i) {
+  const uchar* p = col.pixels + 3 * i;
+  const float* a = col.air + 3 * i;
+  const float* v = col.seg + 3 * i;
+  const float grey = (v[0] + v[1] + v[2]) / 3.0f;
+  const float u0 = v[0] - grey, u1 = v[1] - grey, u2 = v[2] - grey;
+  const float uu = u0 * u0 + u1 * u1 + u2 * u2;
+  if (!(uu > 1e-6f)) return 0.0f;
+  return ((p[0] - a[0]) * u0 + (p[1] - a[1]) * u1 + (p[2] - a[2]) * u2) / std::sqrt(uu);
+}
+
+// The waterline across the pile between rows top_start and bottom_start: ice above the water
+// is seen in air, below it through the tinted water, whose colour change has the direction of
+// the background's own air -> water change. The largest central-difference step towards water
+// (the bottom edge's own kEdgeReach samples excluded: the water background below bright ice
+// is also "wetter"), refined to where the wetness crosses half way between the samples either
+// side. Seams and floe shades are brightness steps, mostly across that direction; a step below
+// `threshold` is not a waterline (NaN).
+float find_pile_waterline(const ColumnView& col, int rows, int top_start, int bottom_start,
+                          float threshold) {
+  if (col.inv[std::clamp(top_start, 0, rows - 1)] <= 0.0f) return kNaN;
+  int best = -1;
+  float best_step = threshold;
+  for (int k = std::max(top_start, 1); k + 1 <= bottom_start - kEdgeReach && k + 1 < rows; ++k) {
+    const float step = wetness(col, k + 1) - wetness(col, k - 1);
+    if (step > best_step) {
+      best_step = step;
+      best = k;
+    }
+  }
+  if (best < 0) return kNaN;
+  // Wet length above the end of the step, integrated from the air above the top: the sum of
+  // the samples' wet fractions is kept by blur and by the video's half-resolution chroma.
+  const int hi = std::min(best + 2, bottom_start - 1);
+  float wet_level = wetness(col, best + 1);
+  for (int i = best + 2; i <= hi; ++i) wet_level = std::max(wet_level, wetness(col, i));
+  if (!(wet_level > threshold)) return kNaN;
+  float wet_rows = 0.0f;
+  for (int i = std::max(0, top_start - kEdgeReach); i <= hi; ++i)
+    wet_rows += std::clamp(wetness(col, i) / wet_level, 0.0f, 1.0f);
+  return static_cast<float>(hi) + 0.5f - wet_rows;
+}
+
 // Running median over `width` columns of the finite values (NaN columns stay NaN).
 void median_filter(std::vector<float>& v, int width) {
   if (width < 3) return;
@@ -269,6 +316,7 @@ void find_edges(const cv::Mat& rect, const BackgroundModel& m, const Segmentatio
   const int columns = rect.rows, rows = rect.cols;
   edges.top_row.assign(columns, kNaN);
   edges.bottom_row.assign(columns, kNaN);
+  edges.waterline_row.assign(columns, kNaN);
   const float t2 = static_cast<float>(m.threshold * m.threshold);
   const bool separate = !bottom_source.empty() && bottom_model != nullptr;
   const cv::Mat& bsrc = separate ? bottom_source : rect;
@@ -305,9 +353,12 @@ void find_edges(const cv::Mat& rect, const BackgroundModel& m, const Segmentatio
     if (!(bottom > top)) continue;
     edges.top_row[j] = top;
     edges.bottom_row[j] = bottom;
+    edges.waterline_row[j] =
+        find_pile_waterline(col, rows, top_start, bottom_start, static_cast<float>(m.threshold));
   }
   median_filter(edges.top_row, o.median_columns);
   median_filter(edges.bottom_row, o.median_columns);
+  median_filter(edges.waterline_row, o.median_columns);
 }
 
 std::vector<float> find_waterline(const cv::Mat& rect, const BackgroundModel& m,

@@ -15,7 +15,8 @@
 // background samples in a row (floes in a pile touch; a bubble or a floe drifting below it
 // does not), and its last ice sample is the bottom of the bottommost floe. Each edge is refined to
 // sub-sample precision where the contrast crosses half way between its background and ice levels
-// (OpenLIF-style). Columns without ice give NaN.
+// (OpenLIF-style). Columns without ice give NaN. Inside the pile, the waterline is where the
+// ice turns from seen in air to seen through the water (meniscus.hpp uses it).
 
 #include <opencv2/core.hpp>
 
@@ -64,6 +65,10 @@ void ice_distance(const cv::Mat& rectified, const BackgroundModel& model, cv::Ma
 struct ColumnEdges {
   std::vector<float> top_row;     // sub-sample row of the top of the topmost floe, NaN: no ice
   std::vector<float> bottom_row;  // sub-sample row of the bottom of the bottommost floe
+  // Sub-sample row of the waterline across the pile: where the ice turns from seen in air to
+  // seen through the tinted water (the largest step towards the water colour inside the pile,
+  // if it exceeds the threshold); NaN where no such step is seen. See meniscus.hpp.
+  std::vector<float> waterline_row;
 };
 
 /// Finds top and bottom in every column of `rectified`. When `bottom_source` is non-empty

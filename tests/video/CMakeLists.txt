@@ -2,7 +2,7 @@
 # `wavetank synth video` + `wavetank thickness` (and the bad-input contract).
 wavetank_add_test(test_video_units
   SOURCES test_camera.cpp test_calibration.cpp test_segmentation.cpp test_analysis.cpp
-    test_synth_floes.cpp
+    test_synth_floes.cpp test_meniscus.cpp
   LIBS wavetank_video
 )
 wavetank_add_test(test_video_cli
