@@ -9,7 +9,8 @@
 // reads the top at the meniscus. The waterline across the pile is still seen (ice below it is
 // seen through the tinted water), and with it the draft z_w - z_b; a floating pile's thickness
 // is then draft / (rho_i / rho_w). The draft estimate replaces top - bottom only where the
-// measured top lies within the meniscus band above the waterline and the measured thickness
+// measured top lies within the meniscus band above the waterline (and at the line's own
+// height, the median over the frame's candidates, not clearly above it) and the measured thickness
 // exceeds the floating one by more than `margin_m` (the freeboard is too big to be ice: it is
 // the meniscus). Everywhere else (thick piles, piles resting on others, columns whose waterline
 // is not seen) top - bottom stands.
@@ -27,6 +28,10 @@ struct MeniscusOptions {
   // Excess of top - bottom over draft / ratio that counts as a hidden top (about a quarter of
   // a sample: the waterline's own scatter stays below it).
   double margin_m = 0.0004;
+  // A top hidden in the line is read at the line's top, so the hidden tops stand at one
+  // height above the waterline, the line's: the median over the frame's candidate columns.
+  // Tops more than this above it are ice (a rafted floe riding high), not the line.
+  double line_tolerance_m = 0.0008;
 };
 
 /// Validates the options (InputError naming the field).

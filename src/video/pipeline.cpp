@@ -53,6 +53,9 @@ constexpr int kMaxStride = 1000;
 // thickness draft / ratio by more than this fraction of a sample (meniscus.hpp): the
 // waterline's scatter across the pile is below it.
 constexpr double kMeniscusMarginSamples = 0.25;
+// A top more than 3/4 of a sample above the line's height (the median of the candidates) is
+// ice: the hidden tops scatter by ~1/3 sample (sd) about the line's top.
+constexpr double kMeniscusLineSamples = 0.75;
 
 std::string extension_of(const std::string& path) {
   std::string e = fs::path(path).extension().string();
@@ -278,6 +281,7 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
   MeniscusOptions meniscus;
   meniscus.density_ratio = in.density_ratio;
   meniscus.margin_m = kMeniscusMarginSamples * g.dz_m;
+  meniscus.line_tolerance_m = kMeniscusLineSamples * g.dz_m;
   if (!in.meniscus_correction) meniscus.band_m = 0.0;  // no top lies within a band of 0
   validate(meniscus);
   long meniscus_columns = 0, ice_columns = 0;

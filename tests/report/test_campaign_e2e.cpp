@@ -37,10 +37,8 @@ void copy_run(const std::string& id, const ScratchDir& dir) {
   write_text((to / "run.yaml").string(), yaml);
 }
 
-// The video budget's physical terms (TwoRunsLowFidelityRecoverTheTruth).
-constexpr double kMeniscusM = 0.002;        // the renderer's meniscus line on the glass
-constexpr double kFreeboardFraction = 0.1;  // 1 - rho_ice / rho_water = 1 - 900 / 1000
-constexpr double kWindowVsProbes = 0.1;     // one plane of the strip against the 4-line mean
+// The video budget's physical term (TwoRunsLowFidelityRecoverTheTruth).
+constexpr double kWindowVsProbes = 0.1;  // one plane of the strip against the 4-line mean
 
 nlohmann::json run_entry(const nlohmann::json& results, const std::string& id) {
   for (const auto& r : results["runs"]) {
@@ -78,22 +76,20 @@ TEST(CampaignE2E, TwoRunsLowFidelityRecoverTheTruth) {
     // Video, against the twin's truth (the shipped runs are rendered from the twin, synth run).
     // The budget, each part from an independent bound, not from this output:
     //  - issue 4's pipeline accuracy on what the camera sees: max(1 mm, 5 %);
-    //  - the meniscus: the renderer's 2 mm bright line on the glass above the waterline
-    //    (kMeniscusM, src/video/synth_appearance.cpp) hides the top of any pile whose freeboard
-    //    (1 - 900/1000 = 0.1 of its thickness) is below it, so the video reads the top at the
-    //    meniscus: + (2 mm - 0.1 h), one-sided (docs/video.md "Thin piles");
+    //    (the renderer's 2 mm meniscus line hides the top of these thin piles; the pipeline
+    //    reads their thickness from the draft there, docs/video.md "Thin piles", so no
+    //    one-sided meniscus term is left in the budget);
     //  - the camera sees one plane of the strip (y = W/8), the truth is the twin's 4-line probe
     //    mean: the two differed by ~10 % on the twin's piles (docs/video.md): +-0.1 h.
     const auto& tt = truth["thickness"];
     const double h = tt["equilibrium_thickness_m"], d = tt["floe_thickness_m"];
     const double accuracy = std::max(1e-3, 0.05 * h);
-    const double meniscus = std::max(0.0, kMeniscusM - kFreeboardFraction * h);
     const double hv = run["thickness"]["equilibrium_thickness_m"];
     EXPECT_GE(hv, h - accuracy - kWindowVsProbes * h) << id;
-    EXPECT_LE(hv, h + accuracy + meniscus + kWindowVsProbes * h) << id;
+    EXPECT_LE(hv, h + accuracy + kWindowVsProbes * h) << id;
     // Against the window's own truth (the pile's cut by the window plane, truth.json
     // glass_profile, same frames): the video's reported profile over the standing pile (ice in
-    // every frame, >= 1.5 floes) within accuracy + meniscus, with no window-vs-probe term.
+    // every frame, >= 1.5 floes) within the accuracy, with no window-vs-probe term.
     const auto& g = tt["glass_profile"];
     const auto& vp = run["thickness"]["profile"];
     double sum_video = 0, sum_glass = 0;
@@ -111,9 +107,7 @@ TEST(CampaignE2E, TwoRunsLowFidelityRecoverTheTruth) {
     ASSERT_GT(n, 20) << id << ": no standing pile in the window's truth";  // > 5 cm of pile
     const double mean_glass = sum_glass / n, mean_video = sum_video / n;
     EXPECT_GE(mean_video, mean_glass - std::max(1e-3, 0.05 * mean_glass)) << id;
-    EXPECT_LE(mean_video, mean_glass + std::max(1e-3, 0.05 * mean_glass) +
-                              std::max(0.0, kMeniscusM - kFreeboardFraction * mean_glass))
-        << id;
+    EXPECT_LE(mean_video, mean_glass + std::max(1e-3, 0.05 * mean_glass)) << id;
     // Waves: no reflection in the twin's wave; issue 3's reflection accuracy (0.02).
     EXPECT_NEAR(run["waves"]["reflection_coefficient"].get<double>(),
                 truth["waves"]["reflection_coefficient"].get<double>(), 0.02)

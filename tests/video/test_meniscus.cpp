@@ -23,21 +23,28 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kD = 0.006;  // floe thickness
 
 TEST(Meniscus, DraftReplacesATopHiddenInTheBand) {
-  MeniscusOptions o;  // ratio 0.9, band 3.8 mm, margin 0.4 mm
-  // Column 0: 6 mm pile, waterline at 0, bottom -5.4 mm, top read at the meniscus (+2 mm):
-  // the top becomes bottom + 5.4 / 0.9 = +0.6 mm.
-  // Column 1: 30 mm pile floating true (top 3 mm above the waterline, draft 27 mm): kept.
-  // Column 2: top 5 mm above the waterline (beyond any meniscus): kept.
-  // Column 3: no waterline seen: kept. Column 4: no ice.
-  std::vector<float> top{0.002f, 0.003f, 0.005f, 0.002f, kNaN};
-  const std::vector<float> bottom{-0.0054f, -0.027f, -0.0054f, -0.0054f, kNaN};
-  const std::vector<float> water{0.0f, 0.0f, 0.0f, kNaN, kNaN};
-  EXPECT_EQ(correct_meniscus(top, bottom, water, o), 1);
-  EXPECT_NEAR(top[0], -0.0054 + 0.0054 / 0.9, 1e-7);
-  EXPECT_FLOAT_EQ(top[1], 0.003f);
-  EXPECT_FLOAT_EQ(top[2], 0.005f);
-  EXPECT_FLOAT_EQ(top[3], 0.002f);
-  EXPECT_TRUE(std::isnan(top[4]));
+  MeniscusOptions o;  // ratio 0.9, band 3.8 mm, margin 0.4 mm, line tolerance 0.8 mm
+  // Columns 0-5: 6 mm piles, waterline at 0, bottom -5.4 mm, top read at the line (+2 mm):
+  // the line's height is 2 mm, the top becomes bottom + 5.4 / 0.9 = +0.6 mm.
+  // Column 6: 30 mm pile floating true (top 3 mm above the waterline, draft 27 mm): kept.
+  // Column 7: a floe riding high, top 3 mm above the waterline, over 1 mm above the line: ice.
+  // Column 8: top 5 mm above the waterline (beyond any meniscus). Column 9: no waterline
+  // seen. Column 10: no ice.
+  std::vector<float> top{0.002f, 0.002f, 0.002f, 0.002f, 0.002f, 0.002f,
+                         0.003f, 0.003f, 0.005f, 0.002f, kNaN};
+  const std::vector<float> bottom{-0.0054f, -0.0054f, -0.0054f, -0.0054f, -0.0054f, -0.0054f,
+                                  -0.027f,  -0.0054f, -0.0054f, -0.0054f, kNaN};
+  const std::vector<float> water{0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, kNaN, kNaN};
+  std::vector<float> corrected = top;
+  EXPECT_EQ(correct_meniscus(corrected, bottom, water, o), 6);
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(corrected[j], -0.0054 + 0.0054 / 0.9, 1e-7) << j;
+  for (int j = 6; j < 10; ++j) EXPECT_FLOAT_EQ(corrected[j], top[j]) << j;
+  EXPECT_TRUE(std::isnan(corrected[10]));
+  // Too few candidate columns cannot tell the line's height: nothing is replaced.
+  std::vector<float> few(top.begin() + 5, top.end());
+  const std::vector<float> few_bottom(bottom.begin() + 5, bottom.end());
+  const std::vector<float> few_water(water.begin() + 5, water.end());
+  EXPECT_EQ(correct_meniscus(few, few_bottom, few_water, o), 0);
   o.density_ratio = 1.0;  // a pile as dense as water does not float
   EXPECT_THROW(validate(o), InputError);
 }
