@@ -248,16 +248,17 @@ FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window
   s.supply.feeder_drift_m_per_s.reset();
   s.supply.initial_concentration = 0.0;
   s.supply.placed.clear();
-  Simulation probe(s);
-  const double period = probe.wave().period_s();
+  const WaveField wave(s.wave, s.domain.water_depth_m, s.run.gravity_m_per_s2);
+  const double period = wave.period_s();
   FarFlux out;
   out.settle_s = (s.wave.ramp_periods + settle_periods) * period;
   out.window_s = window_periods * period;
   out.simulated_s = out.settle_s + out.window_s;
   // The barrier out of reach: the fed cover moves at most at the Stokes drift plus the orbital
   // speed; twice that over the pre-run, beyond the barrier the scene has.
-  const double reach = 2.0 * (probe.wave().stokes_drift_m_per_s() +
-                              probe.derived().omega_rad_per_s * std::fabs(s.wave.amplitude_m));
+  const double reach =
+      2.0 * (wave.stokes_drift_m_per_s() +
+             wave.wave().parameters().omega_rad_per_s * std::fabs(s.wave.amplitude_m));
   s.domain.barrier_x_m =
       std::max(s.domain.barrier_x_m, s.supply.feeder_x_m + reach * out.simulated_s + 10.0);
   Simulation sim(s);

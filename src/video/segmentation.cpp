@@ -166,9 +166,9 @@ inline float wetness(const ColumnView& col, int i) {
 // is seen in air, below it through the tinted water, whose colour change has the direction of
 // the background's own air -> water change. The largest central-difference step towards water
 // (the bottom edge's own kEdgeReach samples excluded: the water background below bright ice
-// is also "wetter"), refined to where the wetness crosses half way between the samples either
-// side. Seams and floe shades are brightness steps, mostly across that direction; a step below
-// `threshold` is not a waterline (NaN).
+// is also "wetter"), placed by the wet length integrated from the air down to two samples past
+// the step (below). Seams and floe shades are brightness steps, mostly across that direction; a
+// step below `threshold` is not a waterline (NaN).
 float find_pile_waterline(const ColumnView& col, int rows, int top_start, int bottom_start,
                           float threshold) {
   if (col.inv[std::clamp(top_start, 0, rows - 1)] <= 0.0f) return kNaN;
