@@ -10,6 +10,7 @@
 #endif
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -337,6 +338,9 @@ namespace {
 // Records below this size are parsed by one thread: a thread's start costs more than it saves.
 constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
 
+// Threads started by run_both (csv_threads_started).
+std::atomic<std::size_t> threads_started{0};
+
 // What the data-row loop needs besides the table: column kinds and the increasing column.
 struct RowLayout {
   std::vector<bool> is_text;
@@ -406,6 +410,7 @@ template <class First, class Second>
 void run_both(First&& first, Second&& second) {
   std::exception_ptr error;
   std::thread worker([&] {
+    ++threads_started;
     try {
       second();
     } catch (...) {
@@ -604,6 +609,8 @@ const char* parse_head(std::string_view content, const CsvOptions& options, CsvT
 
 }  // namespace
 
+std::size_t csv_threads_started() { return threads_started.load(); }
+
 CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
   CsvTable table;
   table.path = path;
@@ -631,7 +638,9 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
   // first (lines counted, and NUL bytes looked for, by both threads, a half each).
   const char* split = nullptr;
   const std::size_t bytes = std::size_t(end - p);
-  if (bytes >= kParallelMinBytes && std::thread::hardware_concurrency() >= 2) {
+  const std::size_t threads =
+      options.threads > 0 ? options.threads : std::size_t(std::thread::hardware_concurrency());
+  if (bytes >= kParallelMinBytes && threads >= 2) {
     const char* mid = p + bytes / 2;
     const char* eol = static_cast<const char*>(std::memchr(mid, '\n', std::size_t(end - mid)));
     if (eol != nullptr && eol + 1 < end) split = eol + 1;

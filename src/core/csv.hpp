@@ -3,8 +3,8 @@
 // parsed with std::from_chars. Errors name the file, the line and the column. Fast enough for
 // long transducer records (tens of MB): the file is mapped, not copied, columns are sized once
 // from a line count (in huge pages where possible), a record of 1 MB or more is parsed in two
-// halves on two threads straight into them, and row -> line numbers are kept as a short list
-// of breaks.
+// halves on two threads straight into them (when the caller allows two threads), and row ->
+// line numbers are kept as a short list of breaks.
 
 #include <charconv>
 #include <cstddef>
@@ -26,6 +26,10 @@ struct CsvOptions {
   std::string increasing_column;
   /// Columns that must be present.
   std::vector<std::string> required_columns;
+  /// Threads the parse may use: a record of 1 MB or more is parsed in two halves on two threads
+  /// when this is 2 or more, on the calling thread alone when it is 1 (the table is the same
+  /// either way). 0: the caller does not say, two where the machine has two cores or more.
+  std::size_t threads = 0;
 };
 
 struct CsvTable {
@@ -55,6 +59,10 @@ CsvTable read_csv(const std::string& path, const CsvOptions& options = {});
 /// Parses CSV held in memory; `path` is used in messages only.
 CsvTable parse_csv(std::string_view content, const std::string& path,
                    const CsvOptions& options = {});
+
+/// Threads the CSV parse has started in this process so far (none for a parse on one thread):
+/// for tests that check a thread count is obeyed.
+std::size_t csv_threads_started();
 
 /// std::from_chars(first, last, value) for a double (chars_format::general): the same value, bit
 /// for bit, and the same end and error. Faster on the short decimals of transducer records: at

@@ -116,6 +116,7 @@ Records load_records(const wavetank::RunSpec& run, double max_gap_s) {
   CsvOptions csv;
   csv.allow_nan = true;
   csv.increasing_column = "time_s";
+  csv.threads = worker_threads();  // `--threads`, as for the channels below
   CsvTable table = read_csv(spec.file, csv);
   const std::size_t time_col = 0;
   if (table.header[time_col] != "time_s") {

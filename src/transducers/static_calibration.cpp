@@ -7,6 +7,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "transducers/threads.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::transducers {
@@ -57,6 +58,7 @@ StaticCalibration calibrate_static(const std::string& csv_path,
   CsvOptions options;
   options.increasing_column = "time_s";
   options.required_columns = {"time_s"};
+  options.threads = worker_threads();  // `--threads`
   const CsvTable table = read_csv(csv_path, options);
   const auto& t = table.column("time_s");
   const double rho_g = water_density_kg_m3 * waves::kGravity_m_per_s2;

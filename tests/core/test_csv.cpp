@@ -147,6 +147,7 @@ CsvOptions long_record_options() {
   CsvOptions o;
   o.text_columns = {"label"};
   o.increasing_column = "time_s";
+  o.threads = 2;  // two halves on any machine (0 would ask for two only on two cores)
   return o;
 }
 
@@ -182,6 +183,37 @@ TEST(Csv, LongRecordParsedInHalvesIsTheOnePassTable) {
     for (std::size_t i = kLongRows / 2 - 40; i < kLongRows / 2 + 40; ++i)
       ASSERT_EQ(t.line_of_row(i), r.line[i]) << i;
   }
+}
+
+// The caller's thread count is obeyed (`--threads 1` parses on the calling thread alone, no
+// thread started; 2 in two halves, a thread started) and does not change the table: the
+// columns are the same bit for bit, and so are the text, the breaks and the row count.
+TEST(Csv, LongRecordThreadCountIsObeyedAndLeavesTheTableBitwise) {
+  const LongRecord r =
+      long_record(kLongRows, split_row(long_record(kLongRows, kLongRows, kLongRows)), kLongRows);
+  CsvOptions one = long_record_options(), two = long_record_options();
+  one.threads = 1;
+  two.threads = 2;
+  const std::size_t before = wavetank::csv_threads_started();
+  const auto t1 = parse_csv(r.text, "t.csv", one);
+  EXPECT_EQ(wavetank::csv_threads_started(), before) << "a thread was started at --threads 1";
+  const auto t2 = parse_csv(r.text, "t.csv", two);
+  EXPECT_GT(wavetank::csv_threads_started(), before) << "no thread was started at 2 threads";
+  EXPECT_EQ(t1.column("time_s"), r.time);  // the one-thread table is the truth
+  EXPECT_EQ(t1.column("value"), r.value);
+  ASSERT_EQ(t1.rows(), t2.rows());
+  ASSERT_EQ(t1.numeric.size(), t2.numeric.size());
+  for (std::size_t c = 0; c < t1.numeric.size(); ++c) {
+    ASSERT_EQ(t1.numeric[c].size(), t2.numeric[c].size()) << c;
+    if (t1.numeric[c].empty()) continue;  // the text column
+    EXPECT_EQ(std::memcmp(t1.numeric[c].data(), t2.numeric[c].data(),
+                          t1.numeric[c].size() * sizeof(double)),
+              0)
+        << "column " << c;
+  }
+  EXPECT_EQ(t1.text, t2.text);
+  EXPECT_EQ(t1.line_breaks, t2.line_breaks);
+  EXPECT_EQ(t1.line_breaks, r.breaks);
 }
 
 // Errors anywhere (also in the second half, and where the time stops increasing across the

@@ -4,12 +4,15 @@
 #include <omp.h>
 
 #include <atomic>
+#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
+#include "core/csv.hpp"
 #include "core/run_file.hpp"
 #include "support/cli.hpp"
 #include "transducers/pipeline.hpp"
+#include "transducers/records.hpp"
 #include "transducers/synth.hpp"
 #include "transducers/threads.hpp"
 
@@ -59,6 +62,36 @@ TEST(Threads, FirstRangesErrorIsRethrown) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "150");
   }
+}
+
+// The record's parse follows `--threads` (omp_set_num_threads, as the channel loop does): at
+// one thread load_records starts no thread in the CSV parse, at two it does (the record is
+// over the 1 MB of a two-half parse), and the records are the same.
+TEST(Threads, RecordParseFollowsTheThreadCount) {
+  wavetank::testing::ScratchDir dir;
+  SynthOptions o;
+  apply_table1_run(5, o);
+  o.duration_s = 300;  // 30000 samples, over 1 MB (asserted below)
+  o.sample_rate_hz = 100;
+  o.out_dir = dir.file("run");
+  o.calibration = wavetank::testing::source_path("calib/transducers.yaml");
+  write_synthetic_run(o);
+  const wavetank::RunSpec run = wavetank::read_run(o.out_dir);
+  ASSERT_GE(std::filesystem::file_size(run.transducers->file), std::size_t(1) << 20);
+  const std::size_t before = wavetank::csv_threads_started();
+  Records one, two;
+  {
+    ThreadCount scope(1);
+    one = load_records(run, 0.0);
+  }
+  EXPECT_EQ(wavetank::csv_threads_started(), before) << "the parse started a thread";
+  {
+    ThreadCount scope(2);
+    two = load_records(run, 0.0);
+  }
+  EXPECT_GT(wavetank::csv_threads_started(), before) << "the parse ran on one thread";
+  EXPECT_EQ(one.time_s, two.time_s);
+  EXPECT_EQ(one.head_m, two.head_m);
 }
 
 // A record long enough for every threaded step (two-half parse, per-channel calibration,
