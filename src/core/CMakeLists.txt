@@ -1,6 +1,7 @@
 add_library(wavetank_core
   error.cpp
   csv.cpp
+  parallel.cpp
   yaml_fields.cpp
   output.cpp
   progress.cpp
@@ -10,7 +11,7 @@ add_library(wavetank_core
 target_include_directories(wavetank_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wavetank_core
   PUBLIC yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE Threads::Threads wavetank_warnings)  # read_csv parses a long record in two halves
+  PRIVATE Threads::Threads wavetank_warnings)  # parallel_ranges (read_csv's two halves, the transducers)
 # Position independent: the video plugin (a shared module) carries its own copy of core.
 # -fno-semantic-interposition keeps -fPIC's code as fast as the executable's (no interposable
 # calls between core's own functions).

@@ -10,7 +10,6 @@
 #endif
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -23,6 +22,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 namespace wavetank {
 namespace {
@@ -338,9 +338,6 @@ namespace {
 // Records below this size are parsed by one thread: a thread's start costs more than it saves.
 constexpr std::size_t kParallelMinBytes = std::size_t(1) << 20;
 
-// Threads started by run_both (csv_threads_started).
-std::atomic<std::size_t> threads_started{0};
-
 // What the data-row loop needs besides the table: column kinds and the increasing column.
 struct RowLayout {
   std::vector<bool> is_text;
@@ -402,29 +399,6 @@ LineScan scan_lines(const char* p, const char* const end) {
 
 bool has_nul(const char* p, const char* end) {
   return p < end && std::memchr(p, '\0', std::size_t(end - p)) != nullptr;
-}
-
-// Runs `first` here and `second` on a thread of its own, both to completion; rethrows the first
-// one's exception, else the second one's.
-template <class First, class Second>
-void run_both(First&& first, Second&& second) {
-  std::exception_ptr error;
-  std::thread worker([&] {
-    ++threads_started;
-    try {
-      second();
-    } catch (...) {
-      error = std::current_exception();
-    }
-  });
-  try {
-    first();
-  } catch (...) {
-    worker.join();
-    throw;
-  }
-  worker.join();
-  if (error) std::rethrow_exception(error);
 }
 
 // Sizes the table's columns (numeric or text, by kind) [from, to) to `rows`, each in one
@@ -609,8 +583,6 @@ const char* parse_head(std::string_view content, const CsvOptions& options, CsvT
 
 }  // namespace
 
-std::size_t csv_threads_started() { return threads_started.load(); }
-
 CsvTable parse_csv(std::string_view content, const std::string& path, const CsvOptions& options) {
   CsvTable table;
   table.path = path;
@@ -655,15 +627,18 @@ CsvTable parse_csv(std::string_view content, const std::string& path, const CsvO
     return table;
   }
   LineScan scan1, scan2;
-  run_both([&] { scan1 = scan_lines(p, split); }, [&] { scan2 = scan_lines(split, end); });
+  run_both(
+      threads, [&] { scan1 = scan_lines(p, split); }, [&] { scan2 = scan_lines(split, end); });
   if (scan1.nul || scan2.nul) throw binary();
   const std::size_t lines1 = scan1.lines, lines2 = scan2.lines;
-  run_both([&] { size_columns(table, layout, 0, ncol / 2, lines1 + lines2); },
-           [&] { size_columns(table, layout, ncol / 2, ncol, lines1 + lines2); });
+  run_both(
+      threads, [&] { size_columns(table, layout, 0, ncol / 2, lines1 + lines2); },
+      [&] { size_columns(table, layout, ncol / 2, ncol, lines1 + lines2); });
   RowRange second;
   second.row0 = lines1;
   std::exception_ptr second_error;
   run_both(
+      threads,
       [&] {
         parse_rows(p, split, line_number, kSkippedBeforeFirstRow, layout, options, table, all);
       },

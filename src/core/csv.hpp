@@ -60,10 +60,6 @@ CsvTable read_csv(const std::string& path, const CsvOptions& options = {});
 CsvTable parse_csv(std::string_view content, const std::string& path,
                    const CsvOptions& options = {});
 
-/// Threads the CSV parse has started in this process so far (none for a parse on one thread):
-/// for tests that check a thread count is obeyed.
-std::size_t csv_threads_started();
-
 /// std::from_chars(first, last, value) for a double (chars_format::general): the same value, bit
 /// for bit, and the same end and error. Faster on the short decimals of transducer records: at
 /// most 19 digits and a power of ten within 1e+-22 are converted with one exact product or

@@ -1,23 +1,23 @@
 #pragma once
-// The channels, blocks or chunks of a long record spread over threads: contiguous ranges of
-// indices, one range a thread. Each index's work is done the same way whichever thread runs
-// it, and sums over indices stay with the caller (in index order), so results do not depend on
-// the number of threads.
+// The number of threads the transducer pipeline spreads its work over (`--threads`), and
+// core's parallel_ranges on that many: contiguous ranges of indices, one a thread, whose
+// results do not depend on the number (core/parallel.hpp).
 
 #include <cstddef>
 #include <functional>
 
+#include "core/parallel.hpp"
+
 namespace wavetank::transducers {
 
 /// The threads work may be spread over: omp_get_max_threads() (`--threads N`, OMP_NUM_THREADS;
-/// by default one a core).
+/// by default one a core). The CSV parse of the records is given it too.
 std::size_t worker_threads();
 
-/// Runs work(begin, end) on contiguous ranges covering [0, count) in order, one a thread (at
-/// most worker_threads() of them, none shorter than min_per_range; the calling thread takes the
-/// first), and returns when all are done. Rethrows the exception of the first range that threw,
-/// so a loop that throws at its first bad index throws what a single pass would.
-void parallel_ranges(std::size_t count, std::size_t min_per_range,
-                     const std::function<void(std::size_t, std::size_t)>& work);
+/// wavetank::parallel_ranges(count, min_per_range, worker_threads(), work).
+inline void parallel_ranges(std::size_t count, std::size_t min_per_range,
+                            const std::function<void(std::size_t, std::size_t)>& work) {
+  wavetank::parallel_ranges(count, min_per_range, worker_threads(), work);
+}
 
 }  // namespace wavetank::transducers

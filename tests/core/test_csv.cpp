@@ -13,6 +13,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 
 using wavetank::CsvOptions;
 using wavetank::InputError;
@@ -194,11 +195,11 @@ TEST(Csv, LongRecordThreadCountIsObeyedAndLeavesTheTableBitwise) {
   CsvOptions one = long_record_options(), two = long_record_options();
   one.threads = 1;
   two.threads = 2;
-  const std::size_t before = wavetank::csv_threads_started();
+  const std::size_t before = wavetank::threads_started();
   const auto t1 = parse_csv(r.text, "t.csv", one);
-  EXPECT_EQ(wavetank::csv_threads_started(), before) << "a thread was started at --threads 1";
+  EXPECT_EQ(wavetank::threads_started(), before) << "a thread was started at --threads 1";
   const auto t2 = parse_csv(r.text, "t.csv", two);
-  EXPECT_GT(wavetank::csv_threads_started(), before) << "no thread was started at 2 threads";
+  EXPECT_GT(wavetank::threads_started(), before) << "no thread was started at 2 threads";
   EXPECT_EQ(t1.column("time_s"), r.time);  // the one-thread table is the truth
   EXPECT_EQ(t1.column("value"), r.value);
   ASSERT_EQ(t1.rows(), t2.rows());

@@ -1,14 +1,13 @@
-// Work spread over threads (transducers/threads.hpp): ranges, errors, and analyses that do not
-// depend on the number of threads.
+// Work spread over threads in the transducer pipeline (transducers/threads.hpp): the thread
+// count `--threads` sets, the parse following it, and analyses that do not depend on it.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <atomic>
 #include <filesystem>
-#include <stdexcept>
 #include <vector>
 
-#include "core/csv.hpp"
+#include "core/parallel.hpp"
 #include "core/run_file.hpp"
 #include "support/cli.hpp"
 #include "transducers/pipeline.hpp"
@@ -29,38 +28,18 @@ struct ThreadCount {
 
 }  // namespace
 
-TEST(Threads, RangesCoverEveryIndexOnceInOrder) {
+// worker_threads() is the count `--threads` sets (omp_set_num_threads), and the pipeline's
+// parallel_ranges runs on that many threads: the calling one and threads - 1 started
+// (core's parallel_ranges itself: tests/core/test_parallel.cpp).
+TEST(Threads, WorkerThreadsFollowTheThreadsOption) {
   for (int threads : {1, 2, 3, 8}) {
     ThreadCount scope(threads);
     EXPECT_EQ(worker_threads(), std::size_t(threads));
-    for (std::size_t count : {0u, 1u, 5u, 100u, 1001u}) {
-      std::vector<std::atomic<int>> seen(count);
-      std::atomic<std::size_t> ranges{0};
-      parallel_ranges(count, 10, [&](std::size_t from, std::size_t to) {
-        EXPECT_LT(from, to);
-        ++ranges;
-        for (std::size_t i = from; i < to; ++i) ++seen[i];
-      });
-      for (std::size_t i = 0; i < count; ++i) ASSERT_EQ(seen[i], 1) << i;
-      // At most one range a thread, none shorter than 10 indices (but a single one).
-      EXPECT_LE(ranges, std::max<std::size_t>(1, std::min<std::size_t>(threads, count / 10)));
-    }
-  }
-}
-
-// The error of the first range that threw is the one rethrown (what a single pass meets
-// first), also when later ranges fail too.
-TEST(Threads, FirstRangesErrorIsRethrown) {
-  ThreadCount scope(4);
-  try {
-    parallel_ranges(400, 1, [&](std::size_t from, std::size_t to) {
-      for (std::size_t i = from; i < to; ++i) {
-        if (i == 150 || i == 250 || i == 390) throw std::runtime_error(std::to_string(i));
-      }
-    });
-    FAIL() << "expected an exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "150");
+    const std::size_t before = wavetank::threads_started();
+    std::atomic<std::size_t> ranges{0};
+    parallel_ranges(100, 1, [&](std::size_t, std::size_t) { ++ranges; });
+    EXPECT_EQ(ranges, std::size_t(threads));
+    EXPECT_EQ(wavetank::threads_started() - before, std::size_t(threads - 1));
   }
 }
 
@@ -78,18 +57,18 @@ TEST(Threads, RecordParseFollowsTheThreadCount) {
   write_synthetic_run(o);
   const wavetank::RunSpec run = wavetank::read_run(o.out_dir);
   ASSERT_GE(std::filesystem::file_size(run.transducers->file), std::size_t(1) << 20);
-  const std::size_t before = wavetank::csv_threads_started();
+  const std::size_t before = wavetank::threads_started();
   Records one, two;
   {
     ThreadCount scope(1);
     one = load_records(run, 0.0);
   }
-  EXPECT_EQ(wavetank::csv_threads_started(), before) << "the parse started a thread";
+  EXPECT_EQ(wavetank::threads_started(), before) << "the parse started a thread";
   {
     ThreadCount scope(2);
     two = load_records(run, 0.0);
   }
-  EXPECT_GT(wavetank::csv_threads_started(), before) << "the parse ran on one thread";
+  EXPECT_GT(wavetank::threads_started(), before) << "the parse ran on one thread";
   EXPECT_EQ(one.time_s, two.time_s);
   EXPECT_EQ(one.head_m, two.head_m);
 }
