@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -124,6 +125,12 @@ void write_json_atomic(const std::string& path, const nlohmann::json& value) {
   // U+FFFD rather than fail, so the file is always valid JSON.
   write_text_atomic(
       path, sanitized(value).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+double number_or_nan(const nlohmann::json& object, std::string_view key) {
+  if (!object.is_object()) return std::nan("");
+  const auto it = object.find(key);
+  return it != object.end() && it->is_number() ? it->get<double>() : std::nan("");
 }
 
 void ensure_directory(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
 
 namespace wavetank {
 
@@ -14,6 +15,10 @@ void write_text_atomic(const std::string& path, const std::string& content);
 
 /// Writes `value` as indented JSON atomically. NaN/Inf numbers are written as null.
 void write_json_atomic(const std::string& path, const nlohmann::json& value);
+
+/// The number at `key` of `object`, NaN where it is null (a NaN written by write_json_atomic),
+/// missing, not a number, or `object` is not an object: for reading results back.
+double number_or_nan(const nlohmann::json& object, std::string_view key);
 
 /// Creates a directory (and parents); throws InputError naming it if that fails.
 void ensure_directory(const std::string& path);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/output.hpp"
 #include "report/paper.hpp"
 #include "theory/equilibrium.hpp"
 #include "theory/fit_table.hpp"
@@ -17,11 +18,6 @@ constexpr const char* kForms[] = {"small_amplitude", "truncated", "exact", "as_p
 // (the paper's are 1e-2.1 to 1e3.4) and 100 iterations shrink it below 1e-15.
 constexpr double kLogKMin = -8.0, kLogKMax = 4.0;
 constexpr int kGoldenIterations = 100;
-
-double number_or_nan(const nlohmann::json& j, const char* key) {
-  if (j.is_object() && j.contains(key) && j[key].is_number()) return j[key].get<double>();
-  return std::nan("");
-}
 
 bool usable(double v) { return std::isfinite(v) && v > 0.0; }
 

@@ -129,10 +129,6 @@ double relative_difference(const nlohmann::json& a, const nlohmann::json& b, con
 // The tank row run at the full preset's numerics on the default's strip (StudyOptions).
 constexpr const char* kFullNumericsRow = "default_full_numerics";
 
-double number_or_nan(const nlohmann::json& v) {
-  return v.is_number() ? v.get<double>() : std::nan("");
-}
-
 // h_eq (with the plateau's sd) of each tank row against its wall time; the full-numerics row's
 // h_eq as the reference line when it was run.
 void draw_tank_rows(const std::string& data, double reference_mm, double amplitude_m,
@@ -285,19 +281,20 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
         r["relative_difference_to_full_numerics_equilibrium_thickness"] =
             relative_difference(r, *reference, "equilibrium_thickness_m");
       }
-      const double h = number_or_nan(r["equilibrium_thickness_m"]);
+      const double h = number_or_nan(r, "equilibrium_thickness_m");
       csv << "tank_fidelity," << r["setting"].get<std::string>() << ',' << r["dt_s"].get<double>()
-          << ',' << (reference ? std::to_string(err) : std::string()) << ','
-          << r["wall_s"].get<double>() << ',' << h << '\n';
+          << ',';
+      if (reference) csv << err;  // as the other columns: the stream's 6 significant digits
+      csv << ',' << r["wall_s"].get<double>() << ',' << h << '\n';
       tank_dat << r["wall_s"].get<double>() << ' ' << 1e3 * h << ' '
-               << 1e3 * number_or_nan(r["equilibrium_thickness_sd_m"]) << ' '
+               << 1e3 * number_or_nan(r, "equilibrium_thickness_sd_m") << ' '
                << r["setting"].get<std::string>() << '\n';
       rows.push_back(r);
     }
     if (gnuplot_available()) {
       draw_tank_rows(
           tank_dat.str(),
-          reference ? 1e3 * number_or_nan((*reference)["equilibrium_thickness_m"]) : std::nan(""),
+          reference ? 1e3 * number_or_nan(*reference, "equilibrium_thickness_m") : std::nan(""),
           o.tank_amplitude_m, (std::filesystem::path(o.out_dir) / "study_twin_tank.png").string());
     }
   }

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -24,6 +25,26 @@ TEST(Output, WritesAtomicallyAndReplaces) {
   int files = 0;
   for (auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+// number_or_nan: the number where there is one (an integer too), NaN for null (how a NaN is
+// written), a missing key, a string, or a value that is not an object.
+TEST(Output, NumberOrNan) {
+  const nlohmann::json j = {
+      {"x_m", 0.25}, {"n", 3}, {"null", nullptr}, {"s", "0.5"}, {"nested", {{"x_m", 1.0}}}};
+  EXPECT_EQ(wavetank::number_or_nan(j, "x_m"), 0.25);
+  EXPECT_EQ(wavetank::number_or_nan(j, "n"), 3.0);
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(j, "null")));
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(j, "missing")));
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(j, "s")));
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(j, "nested")));
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(nlohmann::json(nullptr), "x_m")));
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(nlohmann::json::array({0.25}), "x_m")));
+  // What write_json_atomic writes for a NaN reads back as NaN.
+  ScratchDir dir;
+  const std::string path = dir.file("nan.json");
+  wavetank::write_json_atomic(path, {{"h_m", std::nan("")}});
+  EXPECT_TRUE(std::isnan(wavetank::number_or_nan(nlohmann::json::parse(read_text(path)), "h_m")));
 }
 
 TEST(Output, FailureLeavesExistingFileUntouched) {
