@@ -12,6 +12,7 @@
 #include "twin/buoyancy.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/drag.hpp"
+#include "twin/floe_order.hpp"
 #include "twin/granular.hpp"
 #include "twin/hooke_history.hpp"
 #include "twin/integrator.hpp"
@@ -226,20 +227,60 @@ static void BM_IntegratorRotate(benchmark::State& state) {
 }
 BENCHMARK(BM_IntegratorRotate);
 
-// Floes in a 600 m x 3.75 m strip at concentration 0.8: one rebuild of the Verlet list.
-static void BM_BroadPhaseRebuild(benchmark::State& state) {
-  const long n = state.range(0);
-  const double width = 3.75, length = static_cast<double>(n) / (0.8 * width);
+// Width of the field strip of the broad-phase and sort kernels.
+constexpr double kStripWidthM = 3.75;
+
+// n floe centres at random in a 3.75 m wide strip at concentration 0.8 (1 m floes).
+static std::vector<Eigen::Vector3d> random_strip(long n) {
+  const double width = kStripWidthM, length = static_cast<double>(n) / (0.8 * width);
   std::vector<Eigen::Vector3d> x(static_cast<std::size_t>(n));
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(0.0, length), uy(0.0, width), uz(-0.1, 0.1);
   for (auto& p : x) p = Eigen::Vector3d(ux(rng), uy(rng), uz(rng));
+  return x;
+}
+
+// Floes in a 600 m x 3.75 m strip at concentration 0.8: one rebuild of the Verlet list.
+static void BM_BroadPhaseRebuild(benchmark::State& state) {
+  const long n = state.range(0);
+  const double width = kStripWidthM;
+  const std::vector<Eigen::Vector3d> x = random_strip(n);
   BroadPhase broad(1.0, 0.15, width, true);
   for (auto _ : state) broad.rebuild(x);
   state.counters["pairs"] = static_cast<double>(broad.pairs().size());
   state.SetItemsProcessed(state.iterations() * n);
 }
 BENCHMARK(BM_BroadPhaseRebuild)->Arg(6000)->Arg(60000)->Unit(benchmark::kMicrosecond);
+
+// The spatial sort of the floes (floe_order.hpp) as the simulation does it every
+// kSortEverySteps steps: the order of random floes in a field strip and the permutation of the
+// per-floe arrays (positions, velocities, angular momenta, forces, torques, half-step scratch,
+// angular velocities: 8 vectors; the quaternions, rotations, flags and ids), from creation order.
+static void BM_FloeSort(benchmark::State& state) {
+  const long n = state.range(0);
+  const double width = kStripWidthM;
+  const std::vector<Eigen::Vector3d> x = random_strip(n);
+  std::vector<std::vector<Eigen::Vector3d>> vectors(8, x);
+  std::vector<Eigen::Quaterniond> q(x.size(), Eigen::Quaterniond::Identity());
+  std::vector<Eigen::Matrix3d> r(x.size(), Eigen::Matrix3d::Identity());
+  std::vector<unsigned char> flags(x.size(), 0);
+  std::vector<std::uint32_t> id(x.size()), order;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::vector<Eigen::Vector3d> pos = x;  // unsorted again
+    state.ResumeTiming();
+    spatial_order(pos, 1.15, width, true, order);
+    apply_order(pos, order);
+    for (auto& v : vectors) apply_order(v, order);
+    apply_order(q, order);
+    apply_order(r, order);
+    for (int k = 0; k < 3; ++k) apply_order(flags, order);
+    apply_order(id, order);
+    benchmark::DoNotOptimize(pos.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_FloeSort)->Arg(6000)->Arg(60000)->Unit(benchmark::kMicrosecond);
 
 // One Hooke/history pair in contact (the peer benchmark's law, hooke_history.hpp).
 static void BM_HookeHistoryPair(benchmark::State& state) {

@@ -9,6 +9,7 @@ add_library(wavetank_twin
   drag.cpp
   added_mass.cpp
   broad_phase.cpp
+  floe_order.cpp
   integrator.cpp
   simulation.cpp
   feeder.cpp

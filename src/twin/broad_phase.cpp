@@ -169,6 +169,32 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
 }
 
+void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
+  std::vector<std::uint32_t> new_of_old(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+  std::size_t kept = 0;
+  for (const PairEntry& e : pairs_) {
+    if (e.spring.squaredNorm() == 0.0) continue;  // no history: the rebuild lists it afresh
+    PairEntry r = e;
+    r.i = new_of_old[e.i];
+    r.j = new_of_old[e.j];
+    if (r.i > r.j) {
+      std::swap(r.i, r.j);
+      r.spring = -r.spring;
+      r.shift_y_m = -r.shift_y_m;
+    }
+    pairs_[kept++] = r;
+  }
+  pairs_.resize(kept);
+  std::sort(pairs_.begin(), pairs_.end(), [](const PairEntry& a, const PairEntry& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
+  reference_.clear();
+  offsets_.assign(1, 0);
+  members_.clear();
+}
+
 void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
                            std::vector<Found>& found) const {
   const std::uint32_t home = static_cast<std::uint32_t>(cx * ny + cy);

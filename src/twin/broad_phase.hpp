@@ -46,6 +46,12 @@ class BroadPhase {
   /// Rebuilds the pair list (keeping the history of pairs still listed).
   void rebuild(const std::vector<Eigen::Vector3d>& x);
 
+  /// The floes were renumbered: new index k is old index order[k] (floe_order.hpp). Keeps the
+  /// tangential history under the new numbers (a pair whose numbers swap order gets its spring
+  /// negated: it is j's displacement relative to i) and drops the rest of the list, which must
+  /// be rebuilt before the next use (listed_floes() is 0 until then).
+  void renumber(const std::vector<std::uint32_t>& order);
+
   std::vector<PairEntry>& pairs() { return pairs_; }
   const std::vector<PairEntry>& pairs() const { return pairs_; }
   /// CSR lists of the pairs each floe is in: entries [offset[i], offset[i+1]) of `members`,

@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <sstream>
+
+#include <omp.h>
 
 #include "core/error.hpp"
 #include "twin/added_mass.hpp"
+#include "twin/floe_order.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
@@ -27,10 +31,11 @@ constexpr double kWallSlipSpeedM = 1e-4;
 // Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
 // saves, and on a shared 2-core machine idle spinning threads slow everyone down.
 constexpr long kMinParallelItems = 1000;
-// Floes per chunk of the dynamic schedule of the per-floe force loop: a floe's cost varies
-// (wet or dry, with or without drag, contacts, walls) and the cover is placed layer by layer, so
-// a static split by index gives one thread most of the wet bottom layer; 64 floes are ~0.15 ms.
-constexpr long kFloeChunk = 64;
+// A floe's work in the step's loops (drift, hydrodynamics, gather, walls) in units of one listed
+// pair's (distance test, and the narrow phase for the touching ones), for balancing the owners'
+// ranges: in threads.sh's field case (cachegrind, one thread) the per-floe functions take 60 %
+// of the instructions and the pair functions 29 %, with about 5-6 listed pairs per floe.
+constexpr double kFloeWorkInPairs = 10.0;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 
@@ -181,6 +186,7 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   floes_.fixed.push_back(fixed ? 1 : 0);
   floes_.has_floe_below.push_back(0);
   floes_.in_contact.push_back(0);
+  floes_.id.push_back(static_cast<std::uint32_t>(floes_.id.size()));
   f_prev_.push_back(Eigen::Vector3d::Zero());
   tau_prev_.push_back(Eigen::Vector3d::Zero());
   if (added_mass_.any()) inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
@@ -224,6 +230,9 @@ void Simulation::contact_pass(bool rebuild) {
   }
   auto& pairs = broad_.pairs();
   const long np = static_cast<long>(pairs.size());
+  const long n = static_cast<long>(floes_.size());
+  update_ownership(owner_count(n), rebuild || pair_bounds_.empty() || pair_bounds_.back() != np);
+  const int owners = static_cast<int>(pair_bounds_.size()) - 1;
   const double width = scene_.domain.width_m;
   const bool periodic = scene_.domain.sides == SideBoundary::kPeriodic;
   const double m = derived_.mass.mass_kg;
@@ -233,40 +242,44 @@ void Simulation::contact_pass(bool rebuild) {
   const double reach2 = 4.0 * bound * bound;
   long contacts = 0;
   double max_overlap = 0.0;
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : contacts) reduction(max : max_overlap) if (np > kMinParallelItems)
-  for (long p = 0; p < np; ++p) {
-    PairEntry& e = pairs[p];
-    const Eigen::Vector3d d = min_image(floes_.x[e.j] - floes_.x[e.i], width, periodic);
-    pair_active_[p] = 0;
-    if (d.squaredNorm() >= reach2) {  // most listed pairs (the skin): no poses built
-      e.spring.setZero();
-      continue;
+  // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
+#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts) reduction(max : max_overlap) if (owners > 1)
+  for (int c = 0; c < owners; ++c) {
+    for (long p = pair_bounds_[c]; p < pair_bounds_[c + 1]; ++p) {
+      PairEntry& e = pairs[p];
+      const Eigen::Vector3d d = min_image(floes_.x[e.j] - floes_.x[e.i], width, periodic);
+      pair_active_[p] = 0;
+      if (d.squaredNorm() >= reach2) {  // most listed pairs (the skin): no poses built
+        e.spring.setZero();
+        continue;
+      }
+      const Pose a = cached_pose(e.i);
+      const Pose b{a.x + d, rot_[e.j]};
+      const ContactGeometry g = contact_between(shape_, samples_, a, b);
+      if (!g.touching) {
+        e.spring.setZero();
+        continue;
+      }
+      const bool fi = floes_.fixed[e.i] != 0, fj = floes_.fixed[e.j] != 0;
+      if (fi && fj) continue;
+      const double m_eff = (fi || fj) ? m : 0.5 * m;
+      const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[e.i], 0.0, 0.0) : omega_[e.i];
+      const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[e.j], 0.0, 0.0) : omega_[e.j];
+      const Eigen::Vector3d va = floes_.v[e.i] + wa.cross(g.point - a.x);
+      const Eigen::Vector3d vb = floes_.v[e.j] + wb.cross(g.point - b.x);
+      const Eigen::Vector3d v_rel = vb - va;
+      const double f_n = normal_.force(g.overlap_m, -v_rel.dot(g.normal), m_eff);
+      Eigen::Vector3d force = f_n * g.normal;  // on B
+      if (friction) force += tangential_.force(e.spring, g.normal, v_rel, f_n, m_eff, dt);
+      pair_force_[p] = force;
+      pair_torque_i_[p] = (g.point - a.x).cross(-force);
+      pair_torque_j_[p] = (g.point - b.x).cross(force);
+      pair_active_[p] = 1;
+      pair_below_[p] =
+          g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
+      ++contacts;
+      max_overlap = std::max(max_overlap, g.overlap_m);
     }
-    const Pose a = cached_pose(e.i);
-    const Pose b{a.x + d, rot_[e.j]};
-    const ContactGeometry g = contact_between(shape_, samples_, a, b);
-    if (!g.touching) {
-      e.spring.setZero();
-      continue;
-    }
-    const bool fi = floes_.fixed[e.i] != 0, fj = floes_.fixed[e.j] != 0;
-    if (fi && fj) continue;
-    const double m_eff = (fi || fj) ? m : 0.5 * m;
-    const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[e.i], 0.0, 0.0) : omega_[e.i];
-    const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[e.j], 0.0, 0.0) : omega_[e.j];
-    const Eigen::Vector3d va = floes_.v[e.i] + wa.cross(g.point - a.x);
-    const Eigen::Vector3d vb = floes_.v[e.j] + wb.cross(g.point - b.x);
-    const Eigen::Vector3d v_rel = vb - va;
-    const double f_n = normal_.force(g.overlap_m, -v_rel.dot(g.normal), m_eff);
-    Eigen::Vector3d force = f_n * g.normal;  // on B
-    if (friction) force += tangential_.force(e.spring, g.normal, v_rel, f_n, m_eff, dt);
-    pair_force_[p] = force;
-    pair_torque_i_[p] = (g.point - a.x).cross(-force);
-    pair_torque_j_[p] = (g.point - b.x).cross(force);
-    pair_active_[p] = 1;
-    pair_below_[p] = g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
-    ++contacts;
-    max_overlap = std::max(max_overlap, g.overlap_m);
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
@@ -384,24 +397,28 @@ long Simulation::floe_pass() {
 
   long dry = 0;
   long first_bad = n;
-#pragma omp parallel for schedule(dynamic, kFloeChunk) reduction(+ : dry) reduction(min : first_bad) if (n > kMinParallelItems)
-  for (long i = 0; i < n; ++i) {
-    const bool fixed = floes_.fixed[i] != 0;
-    floes_.f[i] = fixed ? Eigen::Vector3d::Zero()
-                        : Eigen::Vector3d(Eigen::Vector3d(0, 0, -weight) + body_force_);
-    floes_.tau[i].setZero();
-    barrier_fx_[i] = 0.0;
-    if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
-    // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
-    if (hydro && !fixed && !hydro_floe(i)) ++dry;
-    gather_floe(i);
-    if (!fixed) wall_floe(i);
-    if constexpr (kKick) {
-      if (!fixed) {
-        floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
-        floes_.l[i] = tau_prev_[i] + 0.5 * dt * floes_.tau[i];
+  update_ownership(owner_count(n), false);
+  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
+#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) if (owners > 1)
+  for (int o = 0; o < owners; ++o) {
+    for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
+      const bool fixed = floes_.fixed[i] != 0;
+      floes_.f[i] = fixed ? Eigen::Vector3d::Zero()
+                          : Eigen::Vector3d(Eigen::Vector3d(0, 0, -weight) + body_force_);
+      floes_.tau[i].setZero();
+      barrier_fx_[i] = 0.0;
+      if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
+      // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
+      if (hydro && !fixed && !hydro_floe(i)) ++dry;
+      gather_floe(i);
+      if (!fixed) wall_floe(i);
+      if constexpr (kKick) {
+        if (!fixed) {
+          floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
+          floes_.l[i] = tau_prev_[i] + 0.5 * dt * floes_.tau[i];
+        }
+        if (!state_ok(i)) first_bad = std::min(first_bad, i);
       }
-      if (!state_ok(i)) first_bad = std::min(first_bad, i);
     }
   }
   if (hydro) stats_.dry_floes = dry;
@@ -410,6 +427,57 @@ long Simulation::floe_pass() {
   for (long i = 0; i < n; ++i) barrier += barrier_fx_[i];
   stats_.barrier_force_n = barrier;
   return first_bad;
+}
+
+int Simulation::owner_count(long n) { return n > kMinParallelItems ? omp_get_max_threads() : 1; }
+
+void Simulation::update_ownership(int owners, bool force) {
+  if (!force && floe_bounds_.size() == static_cast<std::size_t>(owners) + 1) return;
+  ownership_ranges(static_cast<long>(floes_.size()), owners, kFloeWorkInPairs, broad_.pairs(),
+                   floe_bounds_, pair_bounds_);
+}
+
+void Simulation::sort_floes() {
+  const std::size_t n = floes_.size();
+  if (spatial_sort_) {
+    const double cutoff = 2.0 * shape_.bounding_radius_m() * (1.0 + kSkinFraction);
+    spatial_order(floes_.x, cutoff, scene_.domain.width_m,
+                  scene_.domain.sides == SideBoundary::kPeriodic, order_);
+  } else {
+    order_.resize(n);
+    std::iota(order_.begin(), order_.end(), 0u);
+  }
+  // Every per-floe array; the passes' caches and scratch too (sort_now in step_with comes
+  // between the drift loop, which fills rot_, omega_ and the half-step velocities in f_prev_ /
+  // tau_prev_, and the force pass that reads them). Shorter ones are refilled before use.
+  auto carry = [&](auto& v) {
+    if (v.size() == n) apply_order(v, order_);
+  };
+  carry(floes_.x);
+  carry(floes_.v);
+  carry(floes_.l);
+  carry(floes_.q);
+  carry(floes_.f);
+  carry(floes_.tau);
+  carry(floes_.fixed);
+  carry(floes_.has_floe_below);
+  carry(floes_.in_contact);
+  carry(floes_.id);
+  carry(f_prev_);
+  carry(tau_prev_);
+  carry(inv_m_);
+  carry(rot_);
+  carry(omega_);
+  carry(barrier_fx_);
+  broad_.renumber(order_);
+  floe_bounds_.clear();
+  pair_bounds_.clear();
+}
+
+std::vector<std::size_t> Simulation::index_by_id() const {
+  std::vector<std::size_t> index(floes_.size());
+  for (std::size_t i = 0; i < floes_.size(); ++i) index[floes_.id[i]] = i;
+  return index;
 }
 
 void Simulation::compute_forces() {
@@ -460,30 +528,40 @@ void Simulation::step_with() {
   bool moved = false;
   rot_.resize(floes_.size());
   omega_.resize(floes_.size());
-#pragma omp parallel for schedule(static) reduction(|| : moved) if (n > kMinParallelItems)
-  for (long i = 0; i < n; ++i) {
-    if (floes_.fixed[i]) {
-      vh[i].setZero();
-      lh[i].setZero();
-    } else {
-      vh[i] = floes_.v[i] + half_kick<kAddedMass>(i, dt);
-      lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
-      const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
-      floes_.x[i] += dt * vh[i];
-      floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
-      floes_.v[i] = vh[i] + half_kick<kAddedMass>(i, dt);
-      floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
-      if (scene_.domain.sides == SideBoundary::kPeriodic) {
-        const double w = scene_.domain.width_m;
-        floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
+  update_ownership(owner_count(n), false);
+  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
+  // The floe ranges of the last force pass (fed floes, appended, go to the last owner).
+#pragma omp parallel for schedule(static, 1) num_threads(owners) \
+    reduction(||                                                 \
+              : moved) if (owners > 1)
+  for (int o = 0; o < owners; ++o) {
+    for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
+      if (floes_.fixed[i]) {
+        vh[i].setZero();
+        lh[i].setZero();
+      } else {
+        vh[i] = floes_.v[i] + half_kick<kAddedMass>(i, dt);
+        lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
+        const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
+        floes_.x[i] += dt * vh[i];
+        floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
+        floes_.v[i] = vh[i] + half_kick<kAddedMass>(i, dt);
+        floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
+        if (scene_.domain.sides == SideBoundary::kPeriodic) {
+          const double w = scene_.domain.width_m;
+          floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
+        }
       }
+      rot_[i] = floes_.q[i].toRotationMatrix();
+      omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
+      moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
     }
-    rot_[i] = floes_.q[i].toRotationMatrix();
-    omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
-    moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
   }
   t_ += dt;
-  contact_pass(!same_floes || moved);
+  // At a step count (not at a rebuild): a resumed run sorts at the same steps as the whole run.
+  const bool sort_now = n > kMinParallelItems && steps_ % sort_every_ == 0;
+  if (sort_now) sort_floes();
+  contact_pass(sort_now || !same_floes || moved);
   // Forces, the second half kick and the state check in one pass over the floes.
   const long first_bad = floe_pass<true, kAddedMass>();
   ++steps_;
@@ -608,6 +686,7 @@ std::string Simulation::serialize() const {
     put(&floes_.fixed[i], 1);
     put(&floes_.has_floe_below[i], 1);
     put(&floes_.in_contact[i], 1);
+    put(&floes_.id[i], sizeof floes_.id[i]);
   }
   std::uint64_t springs = 0;
   for (const PairEntry& e : broad_.pairs()) springs += e.spring.squaredNorm() > 0 ? 1 : 0;
@@ -654,10 +733,18 @@ void Simulation::deserialize(const std::string& bytes) {
     get(&floes_.fixed[i], 1);
     get(&floes_.has_floe_below[i], 1);
     get(&floes_.in_contact[i], 1);
+    get(&floes_.id[i], sizeof floes_.id[i]);
+  }
+  std::vector<unsigned char> seen(n, 0);
+  for (std::uint32_t id : floes_.id) {
+    if (id >= n || seen[id]) throw InputError("", "checkpoint", "floe ids are not 0..n-1");
+    seen[id] = 1;
   }
   std::uint64_t springs = 0;
   get(&springs, sizeof springs);
   broad_.rebuild(floes_.x);
+  floe_bounds_.clear();
+  pair_bounds_.clear();
   auto& pairs = broad_.pairs();
   for (std::uint64_t s = 0; s < springs; ++s) {
     std::uint32_t i = 0, j = 0;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -43,6 +44,10 @@ struct FloeArrays {
   std::vector<Eigen::Quaterniond> q;
   std::vector<Eigen::Vector3d> f, tau;  // force, torque (current)
   std::vector<unsigned char> fixed, has_floe_below, in_contact;
+  // Stable identity: the floe's creation number (0, 1, ... in the order add_floe saw them). The
+  // index of a floe in these arrays changes when the simulation sorts the floes in space
+  // (Simulation::sort_floes); the id does not.
+  std::vector<std::uint32_t> id;
   std::size_t size() const { return x.size(); }
 };
 
@@ -51,12 +56,19 @@ struct StepStats {
   double max_overlap_m = 0.0;
   long dry_floes = 0;  // floes out of the water (no quadrature, no drag) in the last force pass
   // x force the floes exert on the barrier plane in the last force pass (N; positive = pushed
-  // downwave; the dashpot may make it negative), summed over the floes in index order.
+  // downwave; the dashpot may make it negative), summed over the floes in index order (the
+  // current, spatially sorted order: the same at every thread count).
   double barrier_force_n = 0.0;
 };
 
 class Simulation {
  public:
+  /// Steps between spatial sorts of the floes (above the parallel threshold): the cover moves
+  /// by the Stokes drift (cm/s) and floes near each other stay near each other for many wave
+  /// periods, so a sort every 200 steps (~0.5 s in a field case) keeps the order fresh; a sort
+  /// and its forced rebuild cost about two rebuilds, against tens of rebuilds in 200 steps.
+  static constexpr long kSortEverySteps = 200;
+
   explicit Simulation(const Scene& scene);
 
   const Scene& scene() const { return scene_; }
@@ -125,6 +137,20 @@ class Simulation {
   bool vertical_extent(std::size_t i, double x_m, double y_m, double& bottom_m,
                        double& top_m) const;
 
+  /// Renumbers the floes in space (floe_order.hpp: by broad-phase cell, x-major), carrying
+  /// every per-floe array, the ids and the tangential history; the neighbour list is rebuilt
+  /// at the next force pass. step() does this itself every kSortEverySteps steps (at a step
+  /// count, so that a resumed run sorts at the same steps) when above the parallel threshold.
+  void sort_floes();
+  /// Off: sort_floes() keeps the order (the identity permutation, with everything else as
+  /// when on: tests compare the two). On by default.
+  void set_spatial_sort(bool on) { spatial_sort_ = on; }
+  /// Steps between step()'s sorts (default kSortEverySteps; tests shorten it). Not in the
+  /// checkpoint: set it again after a resume, like skip_dry_floes.
+  void set_sort_interval_steps(long steps) { sort_every_ = std::max(1L, steps); }
+  /// index_by_id()[id] is the current index of the floe with that id.
+  std::vector<std::size_t> index_by_id() const;
+
   /// Binary state for checkpoints (bitwise continuation).
   std::string serialize() const;
   void deserialize(const std::string& bytes);
@@ -142,6 +168,12 @@ class Simulation {
   template <bool kAddedMass>
   Eigen::Vector3d half_kick(long i, double dt_s) const;
   bool state_ok(long i) const;
+  // The floe ranges [floe_bounds_[c], floe_bounds_[c + 1]) and pair ranges of the `owners`
+  // threads of the step's three loops (each loop gives range c to thread c; floe_order.hpp),
+  // recomputed from the current pair list when `force` or the owner count changed.
+  void update_ownership(int owners, bool force);
+  // Threads for loops over n floes (1 below the parallel threshold).
+  static int owner_count(long n);
   [[noreturn]] void throw_bad_state(long i) const;
   // One fed row at mean position row_x (floe x jittered about it), entering at `drift`.
   void place_fed_row(double row_x_m, double drift_m_per_s);
@@ -184,7 +216,11 @@ class Simulation {
   // from l (free floes; the passes compute a fixed floe's with zero inverse inertia).
   std::vector<Eigen::Matrix3d> rot_;
   std::vector<Eigen::Vector3d> omega_;
-  std::vector<double> barrier_fx_;  // per floe: x force on the barrier (wall pass)
+  std::vector<double> barrier_fx_;    // per floe: x force on the barrier (wall pass)
+  std::vector<std::uint32_t> order_;  // the last sort's permutation (new k was old order_[k])
+  std::vector<long> floe_bounds_, pair_bounds_;  // ownership ranges (update_ownership)
+  bool spatial_sort_ = true;
+  long sort_every_ = kSortEverySteps;
   Eigen::Vector3d body_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   double t_ = 0.0;

@@ -26,7 +26,7 @@ namespace {
 
 // Version 2 added the checksum; a file of another version is refused, never guessed at.
 constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
-constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-2";
+constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-3";  // 3: floe ids
 // Thickness lines across the width (strip average, probes.hpp).
 constexpr int kProfileLines = 4;
 // Without a rafted zone the pile's porosity is measured over the zone probe's seed (floe sizes
@@ -206,8 +206,11 @@ void read_checkpoint(const std::string& path, const Scene& scene, Simulation& si
   }
 }
 
+// Points in floe id order (creation order), the same numbering in every frame whatever the
+// engine's spatial sort did in between.
 void write_vtp(const std::string& path, const Simulation& sim) {
   const auto& f = sim.floes();
+  const std::vector<std::size_t> by_id = sim.index_by_id();
   std::ostringstream o;
   o.precision(9);
   const std::size_t n = f.size();
@@ -218,7 +221,7 @@ void write_vtp(const std::string& path, const Simulation& sim) {
   auto vec_array = [&](const char* name, auto get) {
     o << "<DataArray type=\"Float64\" Name=\"" << name
       << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i : by_id) {
       const Eigen::Vector3d v = get(i);
       o << v.x() << ' ' << v.y() << ' ' << v.z() << '\n';
     }
@@ -237,8 +240,7 @@ void write_vtp(const std::string& path, const Simulation& sim) {
   for (std::size_t i = 0; i < n; ++i) o << static_cast<int>(sim.shape().kind) << '\n';
   o << "</DataArray>\n</PointData>\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
        "format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i)
-    o << f.x[i].x() << ' ' << f.x[i].y() << ' ' << f.x[i].z() << '\n';
+  for (std::size_t i : by_id) o << f.x[i].x() << ' ' << f.x[i].y() << ' ' << f.x[i].z() << '\n';
   o << "</DataArray></Points>\n<Verts><DataArray type=\"Int64\" Name=\"connectivity\" "
        "format=\"ascii\">\n";
   for (std::size_t i = 0; i < n; ++i) o << i << '\n';
@@ -364,17 +366,29 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     frame_index = static_cast<long>(
         std::ceil((sim.time_s() - options.frame_from_s) / options.frame_every_s - 1e-9));
   }
+  std::vector<Eigen::Vector3d> frame_x;  // the floes in id order (the engine sorts them in space)
+  std::vector<Eigen::Quaterniond> frame_q;
   auto emit_frames = [&] {
     if (!options.on_frame) return;
     const auto& f = sim.floes();
+    bool ordered = false;
     while (true) {
       const double frame_t = options.frame_from_s + frame_index * options.frame_every_s;
       if (sim.time_s() < frame_t - 0.5 * dt) return;
       FrameState state;
       state.time_s = sim.time_s();
       state.wave_ramp = sim.wave().ramp(sim.time_s());
-      state.x = f.x;
-      state.q = f.q;
+      if (!ordered) {
+        frame_x.resize(f.size());
+        frame_q.resize(f.size());
+        for (std::size_t i = 0; i < f.size(); ++i) {
+          frame_x[f.id[i]] = f.x[i];
+          frame_q[f.id[i]] = f.q[i];
+        }
+        ordered = true;
+      }
+      state.x = frame_x;
+      state.q = frame_q;
       state.shape = sim.shape().kind;
       state.size_m = scene.floes.size_m;
       state.thickness_m = sim.shape().thickness_m();

@@ -1,0 +1,254 @@
+// The spatial sort of the floes (floe_order.hpp, Simulation::sort_floes): a stable permutation
+// by cell that carries every floe's state, its id and its tangential history; a run with the
+// sort agrees with one whose sort is the identity to rounding; a checkpoint taken after a sort
+// continues bitwise; the ownership ranges cover the floes and pairs and balance the work.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+#include <utility>
+
+#include "scene_helpers.hpp"
+#include "twin/floe_order.hpp"
+#include "twin/simulation.hpp"
+
+using namespace wavetank::twin;
+using namespace wavetank::twin::testing;
+
+namespace {
+
+// The 1100-disc strip of Stability.StepsAboveTheParallelThreshold...: three layers between side
+// walls, waves from the start, bottom-layer drag, and friction (so pairs carry a tangential
+// history), above the 1000-floe threshold where step() sorts.
+Scene layered_strip() {
+  Scene s = small_tank();
+  s.domain.x_min_m = 0.0;
+  s.domain.barrier_x_m = 4.3;
+  s.domain.width_m = 0.3;
+  s.domain.sides = SideBoundary::kWalls;
+  s.wave.ramp_periods = 0.0;
+  s.floes.shape = ShapeKind::kDisc;
+  s.floes.friction = 0.3;
+  s.hydro.drag_on = DragOn::kBottomLayer;
+  s.supply.initial_x_from_m = 0.2;
+  s.supply.initial_x_to_m = 4.2;
+  s.supply.initial_layers = 3;
+  s.supply.feeder_x_m = 0.1;
+  return s;
+}
+
+// Runs `steps` steps (feeding at the first and at the middle one) with a sort every
+// `sort_every` steps.
+void run(Simulation& sim, int steps, long sort_every) {
+  sim.set_sort_interval_steps(sort_every);
+  for (int k = 0; k < steps; ++k) {
+    if (k == 0 || k == steps / 2) sim.feed();
+    sim.step();
+  }
+}
+
+// Tangential springs by floe ids (id of the pair's i, id of its j): j's displacement against i.
+std::map<std::pair<std::uint32_t, std::uint32_t>, Eigen::Vector3d> springs_by_id(
+    const Simulation& sim) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, Eigen::Vector3d> out;
+  for (const PairEntry& e : sim.pairs()) {
+    if (e.spring.squaredNorm() == 0.0) continue;
+    const std::uint32_t a = sim.floes().id[e.i], b = sim.floes().id[e.j];
+    if (a < b) {
+      out[{a, b}] = e.spring;
+    } else {
+      out[{b, a}] = -e.spring;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(FloeOrder, SpatialOrderIsAStablePermutationByCell) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(-3.0, 40.0), uy(-1.0, 5.0);  // y wraps (periodic)
+  std::vector<Eigen::Vector3d> x(3000);
+  for (auto& p : x) p = {ux(rng), uy(rng), 0.0};
+  x[5] = x[6] = x[7] = {10.0, 1.0, 0.0};  // coincident floes keep their order
+  const double cell = 1.15, width = 4.0;
+  std::vector<std::uint32_t> order;
+  spatial_order(x, cell, width, true, order);
+  ASSERT_EQ(order.size(), x.size());
+  std::vector<std::uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], k);  // a permutation
+  EXPECT_FALSE(is_identity(order));
+  // The key by hand: x cell from the lowest x, then the wrapped y cell (3 across 4 m).
+  double x_lo = x[0].x();
+  for (const auto& p : x) x_lo = std::min(x_lo, p.x());
+  auto key = [&](const Eigen::Vector3d& p) {
+    const double y = p.y() - width * std::floor(p.y() / width);
+    return static_cast<long>((p.x() - x_lo) / cell) * 3 +
+           std::min(2L, static_cast<long>(y / (width / 3)));
+  };
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const long a = key(x[order[k - 1]]), b = key(x[order[k]]);
+    ASSERT_LE(a, b) << k;
+    if (a == b) {
+      ASSERT_LT(order[k - 1], order[k]) << "stable within a cell";
+    }
+  }
+  // Sorting the sorted set is the identity.
+  std::vector<Eigen::Vector3d> y = x;
+  apply_order(y, order);
+  for (std::size_t k = 0; k < y.size(); ++k) ASSERT_EQ(y[k], x[order[k]]);
+  std::vector<std::uint32_t> again;
+  spatial_order(y, cell, width, true, again);
+  EXPECT_TRUE(is_identity(again));
+}
+
+TEST(FloeOrder, OwnershipRangesCoverTheFloesAndPairsAndBalanceTheWork) {
+  // 1000 floes, floe k first in k % 7 pairs (sorted by i as the list is).
+  const long n = 1000;
+  std::vector<PairEntry> pairs;
+  for (long k = 0; k < n; ++k) {
+    for (long m = 0; m < k % 7; ++m) {
+      PairEntry e;
+      e.i = static_cast<std::uint32_t>(k);
+      e.j = static_cast<std::uint32_t>(k + 1 + m);
+      pairs.push_back(e);
+    }
+  }
+  const double floe_weight = 4.0;
+  for (int parts : {1, 2, 3, 8}) {
+    std::vector<long> fb, pb;
+    ownership_ranges(n, parts, floe_weight, pairs, fb, pb);
+    ASSERT_EQ(fb.size(), static_cast<std::size_t>(parts) + 1);
+    EXPECT_EQ(fb.front(), 0);
+    EXPECT_EQ(fb.back(), n);
+    EXPECT_EQ(pb.front(), 0);
+    EXPECT_EQ(pb.back(), static_cast<long>(pairs.size()));
+    const double total = n * floe_weight + static_cast<double>(pairs.size());
+    for (int c = 0; c < parts; ++c) {
+      ASSERT_LE(fb[c], fb[c + 1]);
+      // Owner c's pairs are exactly those whose first floe it owns.
+      for (long p = pb[c]; p < pb[c + 1]; ++p) {
+        ASSERT_GE(pairs[p].i, fb[c]);
+        ASSERT_LT(pairs[p].i, fb[c + 1]);
+      }
+      // Balanced to within one floe's work (at most floe_weight + 6 pairs).
+      const double work =
+          (fb[c + 1] - fb[c]) * floe_weight + static_cast<double>(pb[c + 1] - pb[c]);
+      EXPECT_NEAR(work, total / parts, floe_weight + 6.0) << parts << " parts, owner " << c;
+    }
+  }
+}
+
+TEST(FloeOrder, SortCarriesEveryFloeStateIdAndTangentialHistory) {
+  Simulation sim(layered_strip());
+  sim.set_spatial_sort(false);  // step()'s sorts keep the order: ids are indices
+  sim.place_initial_cover();
+  sim.compute_forces();
+  run(sim, 40, 20);
+  const FloeArrays before = sim.floes();
+  for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(before.id[i], i);
+  const auto springs = springs_by_id(sim);
+  ASSERT_GT(springs.size(), 100u) << "friction: touching pairs carry a spring";
+  sim.set_spatial_sort(true);
+  sim.sort_floes();
+  const FloeArrays& after = sim.floes();
+  ASSERT_EQ(after.size(), before.size());
+  const std::vector<std::size_t> at = sim.index_by_id();
+  long moved = 0;
+  for (std::size_t id = 0; id < before.size(); ++id) {
+    const std::size_t i = at[id];
+    ASSERT_EQ(after.id[i], id);
+    moved += i != id;
+    EXPECT_EQ(after.x[i], before.x[id]);
+    EXPECT_EQ(after.v[i], before.v[id]);
+    EXPECT_EQ(after.l[i], before.l[id]);
+    EXPECT_EQ(after.q[i].coeffs(), before.q[id].coeffs());
+    EXPECT_EQ(after.f[i], before.f[id]);
+    EXPECT_EQ(after.tau[i], before.tau[id]);
+    EXPECT_EQ(after.fixed[i], before.fixed[id]);
+    EXPECT_EQ(after.has_floe_below[i], before.has_floe_below[id]);
+    EXPECT_EQ(after.in_contact[i], before.in_contact[id]);
+  }
+  // Layer by layer became cell by cell: most floes moved, and x now rises along the index
+  // (within a cell of 1.15 floe sizes).
+  EXPECT_GT(moved, static_cast<long>(before.size()) / 2);
+  const double cell = 2.0 * sim.shape().bounding_radius_m() * 1.15;
+  for (std::size_t i = 1; i < after.size(); ++i)
+    ASSERT_GT(after.x[i].x(), after.x[i - 1].x() - cell);
+  // The springs under the new numbers, each equal (negated when the pair's order swapped).
+  EXPECT_EQ(springs_by_id(sim), springs);
+}
+
+TEST(FloeOrder, SortedRunAgreesWithTheIdentityOrderToRounding) {
+  // Sorted every 20 steps against the same run whose sort is the identity (the same forced
+  // rebuilds): only the order of the per-floe force sums (pairs in pair order) and of the pair's
+  // two floes differ. 60 steps, 6 sorts, two fed rows.
+  auto final_state = [](bool sort) {
+    Simulation sim(layered_strip());
+    sim.set_spatial_sort(sort);
+    sim.place_initial_cover();
+    sim.compute_forces();
+    run(sim, 60, 10);
+    return sim;
+  };
+  const Simulation a = final_state(true);
+  const Simulation b = final_state(false);
+  ASSERT_EQ(a.floes().size(), b.floes().size());
+  EXPECT_GT(a.last_stats().contacts, 300);
+  const std::vector<std::size_t> ia = a.index_by_id(), ib = b.index_by_id();
+  long reordered = 0;
+  double dx = 0.0, dv = 0.0;
+  for (std::size_t id = 0; id < ia.size(); ++id) {
+    reordered += ia[id] != ib[id];
+    dx = std::max(dx, (a.floes().x[ia[id]] - b.floes().x[ib[id]]).norm());
+    dv = std::max(dv, (a.floes().v[ia[id]] - b.floes().v[ib[id]]).norm());
+  }
+  EXPECT_GT(reordered, static_cast<long>(ia.size()) / 2) << "the sort did reorder";
+  // Rounding: positions are ~4 m (one ulp 8.9e-16 m), measured 1.3e-15 m and 5.8e-14 m/s
+  // after the 60 steps; allowed 1000 times that. A physics slip (a lost spring, a flag on the
+  // wrong floe) moves a floe by its force x dt^2 / m, above 1e-6 m here.
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(dv, 1e-10);
+  const double ke_a = a.kinetic_energy_j(), ke_b = b.kinetic_energy_j();
+  EXPECT_NEAR(ke_a, ke_b, 1e-12 * ke_b);  // measured 1.1e-15 relative
+}
+
+TEST(FloeOrder, CheckpointAfterASortContinuesBitwiseAtAnyThreadCount) {
+  // A sort every 20 steps; checkpoint at 30 (after the sorts at 0 and 20: ids are not indices),
+  // restore into a fresh simulation, and both continue past the sort at 40 to step 60: the same
+  // bytes. The continuation on 1 and on 2 threads is bitwise the same too.
+  const Scene s = layered_strip();
+  auto continued = [&](int threads) {
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation whole(s);
+    whole.place_initial_cover();
+    whole.compute_forces();
+    run(whole, 30, 20);
+    const std::string checkpoint = whole.serialize();
+    Simulation resumed(s);
+    resumed.deserialize(checkpoint);
+    resumed.set_sort_interval_steps(20);
+    EXPECT_EQ(resumed.serialize(), checkpoint);
+    const std::vector<std::size_t> at = resumed.index_by_id();
+    long moved = 0;
+    for (std::size_t id = 0; id < at.size(); ++id) moved += at[id] != id;
+    EXPECT_GT(moved, static_cast<long>(at.size()) / 2);
+    for (int k = 0; k < 30; ++k) {
+      whole.step();
+      resumed.step();
+    }
+    omp_set_num_threads(previous);
+    EXPECT_TRUE(whole.serialize() == resumed.serialize()) << threads << " threads";
+    return whole.serialize();
+  };
+  const std::string one = continued(1);
+  const std::string two = continued(2);
+  EXPECT_TRUE(one == two) << "the 2-thread state differs from the 1-thread state";
+}
