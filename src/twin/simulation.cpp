@@ -33,9 +33,9 @@ constexpr double kWallSlipSpeedM = 1e-4;
 constexpr long kMinParallelItems = 1000;
 // A floe's work in the step's loops (drift, hydrodynamics, gather, walls) in units of one listed
 // pair's (distance test, and the narrow phase for the touching ones), for balancing the owners'
-// ranges: in threads.sh's field case (cachegrind, one thread) the per-floe functions take 60 %
-// of the instructions and the pair functions 29 %, with about 5-6 listed pairs per floe.
-constexpr double kFloeWorkInPairs = 10.0;
+// ranges: in threads.sh's field case (cachegrind, one thread, 0.3 s) the per-floe functions take
+// 60 % of the instructions and the pair functions 29 %, with 3.3 listed pairs per floe.
+constexpr double kFloeWorkInPairs = 7.0;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 

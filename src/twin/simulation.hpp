@@ -65,8 +65,9 @@ class Simulation {
  public:
   /// Steps between spatial sorts of the floes (above the parallel threshold): the cover moves
   /// by the Stokes drift (cm/s) and floes near each other stay near each other for many wave
-  /// periods, so a sort every 200 steps (~0.5 s in a field case) keeps the order fresh; a sort
-  /// and its forced rebuild cost about two rebuilds, against tens of rebuilds in 200 steps.
+  /// periods, so a sort every 200 steps (~0.5 s in a field case) keeps the order fresh. A sort
+  /// (0.16 ms for 6000 floes from random order, BM_FloeSort) and its forced rebuild (1.6 ms,
+  /// BM_BroadPhaseRebuild) every 200 steps of ~3 ms each cost 0.3 % of the run.
   static constexpr long kSortEverySteps = 200;
 
   explicit Simulation(const Scene& scene);
