@@ -40,7 +40,8 @@ bool is_identity(const std::vector<std::uint32_t>& order) {
 }
 
 void ownership_ranges(long n, int parts, double floe_weight, const std::vector<PairEntry>& pairs,
-                      std::vector<long>& floe_bounds, std::vector<long>& pair_bounds) {
+                      const std::vector<double>& shares, std::vector<long>& floe_bounds,
+                      std::vector<long>& pair_bounds) {
   parts = std::max(1, parts);
   floe_bounds.assign(parts + 1, 0);
   pair_bounds.assign(parts + 1, 0);
@@ -54,9 +55,12 @@ void ownership_ranges(long n, int parts, double floe_weight, const std::vector<P
   };
   auto work_below = [&](long k) { return k * floe_weight + static_cast<double>(pairs_below(k)); };
   const double total = work_below(n);
+  const bool given = shares.size() == static_cast<std::size_t>(parts);
+  double below = 0.0;  // the shares of owners 0..c-1
   for (int c = 1; c < parts; ++c) {
-    // The lowest k at or after the previous bound with work_below(k) >= c / parts of the total.
-    const double target = total * c / parts;
+    below += given ? shares[c - 1] : 1.0 / parts;
+    // The lowest k at or after the previous bound with work_below(k) >= that part of the total.
+    const double target = total * below;
     long lo = floe_bounds[c - 1], hi = n;
     while (lo < hi) {
       const long mid = lo + (hi - lo) / 2;
@@ -71,6 +75,26 @@ void ownership_ranges(long n, int parts, double floe_weight, const std::vector<P
   }
   floe_bounds[parts] = n;
   pair_bounds[parts] = static_cast<long>(pairs.size());
+}
+
+void rebalance_shares(const std::vector<double>& work, const std::vector<double>& seconds,
+                      std::vector<double>& shares) {
+  const std::size_t parts = work.size();
+  if (parts < 2 || seconds.size() != parts) return;
+  for (std::size_t c = 0; c < parts; ++c) {
+    if (!(seconds[c] > 0.0) || !(work[c] > 0.0)) return;
+  }
+  if (shares.size() != parts) shares.assign(parts, 1.0 / parts);
+  double speed_sum = 0.0;
+  for (std::size_t c = 0; c < parts; ++c) speed_sum += work[c] / seconds[c];
+  const double equal = 1.0 / parts;
+  double sum = 0.0;
+  for (std::size_t c = 0; c < parts; ++c) {
+    const double measured = work[c] / seconds[c] / speed_sum;
+    shares[c] = std::clamp(0.5 * shares[c] + 0.5 * measured, 0.5 * equal, 1.5 * equal);
+    sum += shares[c];
+  }
+  for (double& s : shares) s /= sum;
 }
 
 }  // namespace wavetank::twin

@@ -33,12 +33,21 @@ void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
   v.swap(moved);
 }
 
-/// Contiguous ranges of the floes 0..n-1 for `parts` owners with about equal work: owner c
-/// has the floes [floe_bounds[c], floe_bounds[c + 1]) and the pairs [pair_bounds[c],
-/// pair_bounds[c + 1]) of `pairs` (sorted by their first floe i), those whose first floe it
-/// owns. The work of the floes below k is k floe_weight + (pairs whose i is below k). Both
-/// bounds get parts + 1 entries from 0 to n (to pairs.size()).
+/// Contiguous ranges of the floes 0..n-1 for `parts` owners, owner c getting about shares[c] of
+/// the work (shares sum to 1; empty: equal shares): owner c has the floes [floe_bounds[c],
+/// floe_bounds[c + 1]) and the pairs [pair_bounds[c], pair_bounds[c + 1]) of `pairs` (sorted by
+/// their first floe i), those whose first floe it owns. The work of the floes below k is
+/// k floe_weight + (pairs whose i is below k). Both bounds get parts + 1 entries from 0 to n
+/// (to pairs.size()).
 void ownership_ranges(long n, int parts, double floe_weight, const std::vector<PairEntry>& pairs,
-                      std::vector<long>& floe_bounds, std::vector<long>& pair_bounds);
+                      const std::vector<double>& shares, std::vector<long>& floe_bounds,
+                      std::vector<long>& pair_bounds);
+
+/// New work shares of `owners.size()` owners from the work each did and the seconds it took
+/// (its own loop time, not the wait at the barrier): each owner's speed work / seconds, the
+/// shares made proportional to the speeds, averaged half and half with `shares` (noise of one
+/// window damped) and kept within [0.5, 1.5] of an equal share. Unchanged where a time is 0.
+void rebalance_shares(const std::vector<double>& work, const std::vector<double>& seconds,
+                      std::vector<double>& shares);
 
 }  // namespace wavetank::twin

@@ -36,6 +36,10 @@ constexpr long kMinParallelItems = 1000;
 // ranges: in threads.sh's field case (cachegrind, one thread, 0.3 s) the per-floe functions take
 // 60 % of the instructions and the pair functions 29 %, with 3.3 listed pairs per floe.
 constexpr double kFloeWorkInPairs = 7.0;
+// Steps between rebalancings of the owners' ranges by their measured speed: 50 steps are 0.1-0.2
+// s of loop time, long against the timer (omp_get_wtime, ~30 ns) and the scheduler's slices,
+// short against the minutes over which the two cores' speeds drift.
+constexpr long kBalanceEverySteps = 50;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
 
@@ -245,6 +249,7 @@ void Simulation::contact_pass(bool rebuild) {
   // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
 #pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts) reduction(max : max_overlap) if (owners > 1)
   for (int c = 0; c < owners; ++c) {
+    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     for (long p = pair_bounds_[c]; p < pair_bounds_[c + 1]; ++p) {
       PairEntry& e = pairs[p];
       const Eigen::Vector3d d = min_image(floes_.x[e.j] - floes_.x[e.i], width, periodic);
@@ -280,6 +285,7 @@ void Simulation::contact_pass(bool rebuild) {
       ++contacts;
       max_overlap = std::max(max_overlap, g.overlap_m);
     }
+    if (owners > 1) owner_s_[c] += omp_get_wtime() - t0;
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
@@ -401,6 +407,7 @@ long Simulation::floe_pass() {
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
 #pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) if (owners > 1)
   for (int o = 0; o < owners; ++o) {
+    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
       const bool fixed = floes_.fixed[i] != 0;
       floes_.f[i] = fixed ? Eigen::Vector3d::Zero()
@@ -420,6 +427,7 @@ long Simulation::floe_pass() {
         if (!state_ok(i)) first_bad = std::min(first_bad, i);
       }
     }
+    if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
   }
   if (hydro) stats_.dry_floes = dry;
   // Summed in floe order: the same at every thread count.
@@ -432,9 +440,33 @@ long Simulation::floe_pass() {
 int Simulation::owner_count(long n) { return n > kMinParallelItems ? omp_get_max_threads() : 1; }
 
 void Simulation::update_ownership(int owners, bool force) {
-  if (!force && floe_bounds_.size() == static_cast<std::size_t>(owners) + 1) return;
+  const std::size_t parts = static_cast<std::size_t>(owners);
+  if (owner_s_.size() != parts) {  // a new owner count: equal shares, a fresh window
+    owner_shares_.assign(parts, 1.0 / parts);
+    owner_work_.assign(parts, 0.0);
+    owner_s_.assign(parts, 0.0);
+    balance_steps_ = 0;
+    force = true;
+  }
+  if (!force && floe_bounds_.size() == parts + 1) return;
   ownership_ranges(static_cast<long>(floes_.size()), owners, kFloeWorkInPairs, broad_.pairs(),
-                   floe_bounds_, pair_bounds_);
+                   owner_shares_, floe_bounds_, pair_bounds_);
+}
+
+void Simulation::account_owners() {
+  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
+  if (owners < 2 || pair_bounds_.size() != floe_bounds_.size()) return;
+  const long n = static_cast<long>(floes_.size());
+  for (int c = 0; c < owners; ++c) {
+    const long floes = (c + 1 == owners ? n : floe_bounds_[c + 1]) - floe_bounds_[c];
+    owner_work_[c] += kFloeWorkInPairs * floes + (pair_bounds_[c + 1] - pair_bounds_[c]);
+  }
+  if (++balance_steps_ < kBalanceEverySteps) return;
+  rebalance_shares(owner_work_, owner_s_, owner_shares_);
+  std::fill(owner_work_.begin(), owner_work_.end(), 0.0);
+  std::fill(owner_s_.begin(), owner_s_.end(), 0.0);
+  balance_steps_ = 0;
+  update_ownership(owners, true);
 }
 
 void Simulation::sort_floes() {
@@ -535,6 +567,7 @@ void Simulation::step_with() {
     reduction(||                                                 \
               : moved) if (owners > 1)
   for (int o = 0; o < owners; ++o) {
+    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
       if (floes_.fixed[i]) {
         vh[i].setZero();
@@ -556,6 +589,7 @@ void Simulation::step_with() {
       omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
       moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
     }
+    if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
   }
   t_ += dt;
   // At a step count (not at a rebuild): a resumed run sorts at the same steps as the whole run.
@@ -564,6 +598,7 @@ void Simulation::step_with() {
   contact_pass(sort_now || !same_floes || moved);
   // Forces, the second half kick and the state check in one pass over the floes.
   const long first_bad = floe_pass<true, kAddedMass>();
+  account_owners();
   ++steps_;
   if (first_bad < n) throw_bad_state(first_bad);
 }

@@ -173,6 +173,9 @@ class Simulation {
   // threads of the step's three loops (each loop gives range c to thread c; floe_order.hpp),
   // recomputed from the current pair list when `force` or the owner count changed.
   void update_ownership(int owners, bool force);
+  // After a step on several owners: adds each owner's work and, every kBalanceEverySteps steps,
+  // moves the shares towards the measured speeds (rebalance_shares) and the ranges with them.
+  void account_owners();
   // Threads for loops over n floes (1 below the parallel threshold).
   static int owner_count(long n);
   [[noreturn]] void throw_bad_state(long i) const;
@@ -220,6 +223,10 @@ class Simulation {
   std::vector<double> barrier_fx_;    // per floe: x force on the barrier (wall pass)
   std::vector<std::uint32_t> order_;  // the last sort's permutation (new k was old order_[k])
   std::vector<long> floe_bounds_, pair_bounds_;  // ownership ranges (update_ownership)
+  // Per owner: its work share, and since the last rebalance its work (floe-weighted) and its
+  // seconds inside the step's loops (the cores differ in speed: the shares follow).
+  std::vector<double> owner_shares_, owner_work_, owner_s_;
+  long balance_steps_ = 0;
   bool spatial_sort_ = true;
   long sort_every_ = kSortEverySteps;
   Eigen::Vector3d body_force_ = Eigen::Vector3d::Zero();

@@ -123,7 +123,7 @@ TEST(FloeOrder, OwnershipRangesCoverTheFloesAndPairsAndBalanceTheWork) {
   const double floe_weight = 4.0;
   for (int parts : {1, 2, 3, 8}) {
     std::vector<long> fb, pb;
-    ownership_ranges(n, parts, floe_weight, pairs, fb, pb);
+    ownership_ranges(n, parts, floe_weight, pairs, {}, fb, pb);
     ASSERT_EQ(fb.size(), static_cast<std::size_t>(parts) + 1);
     EXPECT_EQ(fb.front(), 0);
     EXPECT_EQ(fb.back(), n);
@@ -143,6 +143,30 @@ TEST(FloeOrder, OwnershipRangesCoverTheFloesAndPairsAndBalanceTheWork) {
       EXPECT_NEAR(work, total / parts, floe_weight + 6.0) << parts << " parts, owner " << c;
     }
   }
+}
+
+TEST(FloeOrder, OwnershipSharesFollowTheMeasuredSpeeds) {
+  // Equal work, owner 1 took twice as long: speeds 2 : 1, shares (2/3, 1/3) averaged half and
+  // half with the equal ones: 7/12 and 5/12.
+  std::vector<double> shares;
+  rebalance_shares({100.0, 100.0}, {1.0, 2.0}, shares);
+  ASSERT_EQ(shares.size(), 2u);
+  EXPECT_NEAR(shares[0], 7.0 / 12.0, 1e-15);
+  EXPECT_NEAR(shares[1], 5.0 / 12.0, 1e-15);
+  // A lopsided window is capped at 1.5 x / 0.5 x an equal share.
+  std::vector<double> capped = {0.7, 0.3};
+  rebalance_shares({100.0, 100.0}, {1.0, 100.0}, capped);  // 0.845 and 0.155 before the cap
+  EXPECT_NEAR(capped[0], 0.75, 1e-12);
+  EXPECT_NEAR(capped[1], 0.25, 1e-12);
+  // No time measured: unchanged.
+  std::vector<double> kept = {0.6, 0.4};
+  rebalance_shares({100.0, 100.0}, {0.0, 1.0}, kept);
+  EXPECT_EQ(kept, (std::vector<double>{0.6, 0.4}));
+  // Ranges at shares 0.25 / 0.75 of 1000 equal floes (no pairs): 250 and 750 floes.
+  std::vector<long> fb, pb;
+  ownership_ranges(1000, 2, 1.0, {}, {0.25, 0.75}, fb, pb);
+  EXPECT_EQ(fb, (std::vector<long>{0, 250, 1000}));
+  EXPECT_EQ(pb, (std::vector<long>{0, 0, 0}));
 }
 
 TEST(FloeOrder, SortCarriesEveryFloeStateIdAndTangentialHistory) {
