@@ -214,6 +214,7 @@ TEST_F(KillResume, DamagedCheckpointsAreRefusedNamingTheFile) {
   const std::string bytes = read_text(good);
   ASSERT_GT(bytes.size(), 1000u);
   const auto header_end = bytes.find('\n', bytes.find('\n') + 1) + 1;
+  const std::string magic_line = bytes.substr(0, bytes.find('\n') + 1);  // this format's
 
   struct Case {
     std::string name, content, expect;
@@ -221,13 +222,12 @@ TEST_F(KillResume, DamagedCheckpointsAreRefusedNamingTheFile) {
   std::vector<Case> cases = {
       {"empty", "", "not a twin checkpoint"},
       {"garbage", std::string(4096, '\x9c'), "not a twin checkpoint"},
-      {"magic only", "WAVETANK-TWIN-CHECKPOINT-2\n", "truncated"},
+      {"magic only", magic_line, "truncated"},
       {"old version", "WAVETANK-TWIN-CHECKPOINT-1" + bytes.substr(bytes.find('\n')),
        "CHECKPOINT-1"},
       {"future version", "WAVETANK-TWIN-CHECKPOINT-9" + bytes.substr(bytes.find('\n')),
        "CHECKPOINT-9"},
-      {"other scene", "WAVETANK-TWIN-CHECKPOINT-2\nother" + bytes.substr(header_end - 1),
-       "scene 'other'"},
+      {"other scene", magic_line + "other" + bytes.substr(header_end - 1), "scene 'other'"},
       {"cut in the header", bytes.substr(0, header_end + 10), "truncated"},
       {"cut in the data", bytes.substr(0, bytes.size() / 2), "truncated"},
       {"last byte lost", bytes.substr(0, bytes.size() - 1), "truncated"},
