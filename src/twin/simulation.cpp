@@ -612,7 +612,7 @@ void Simulation::throw_bad_state(long i) const {
   const double speed = floes_.v[i].norm();
   const bool bad = !std::isfinite(speed) || !floes_.x[i].allFinite();
   std::ostringstream state;
-  state << "floe " << i << " at t = " << t_ << " s (step " << steps_ << "), x = ("
+  state << "floe " << floes_.id[i] << " at t = " << t_ << " s (step " << steps_ << "), x = ("
         << floes_.x[i].x() << ", " << floes_.x[i].y() << ", " << floes_.x[i].z() << ") m, speed "
         << speed << " m/s, dt " << derived_.dt_s << " s, "
         << (floes_.in_contact[i] ? "in contact" : "not in contact");

@@ -178,6 +178,7 @@ class Simulation {
   void account_owners();
   // Threads for loops over n floes (1 below the parallel threshold).
   static int owner_count(long n);
+  // The NumericalError for floe index i (the message names its id, the stable number).
   [[noreturn]] void throw_bad_state(long i) const;
   // One fed row at mean position row_x (floe x jittered about it), entering at `drift`.
   void place_fed_row(double row_x_m, double drift_m_per_s);
