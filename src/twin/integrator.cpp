@@ -95,32 +95,27 @@ StabilityLimit stability_limit(const StabilityInputs& in) {
 }
 
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt) {
-  const double speed = omega.norm();
-  const double angle = speed * dt;
-  if (angle == 0.0) return q;
-  // The unit quaternion of the turn (Eigen's AngleAxis one): cos and sin of the half angle,
-  // by the series for a step's small turns (|h| below kSmallHalfAngle: exact to the ulp), by
-  // the library beyond.
-  const double h = 0.5 * angle;
-  double c, s;
-  if (h < kSmallHalfAngle) {
-    small_angle_cos_sin(h, c, s);
+  // The unit quaternion of the turn by the half angle h = |omega| dt / 2 about omega / |omega|:
+  // (cos h, sin h omega / |omega|) = (cos h, (dt / 2) (sin h / h) omega). A step's small turns
+  // (h below kSmallHalfAngle: exact to the ulp) take both from the series in h^2 (no square
+  // root, no division); larger ones cos / sin of the library.
+  const double w2 = omega.squaredNorm();
+  const double h2 = 0.25 * dt * dt * w2;
+  if (h2 == 0.0) return q;
+  double c, scale;
+  if (h2 < kSmallHalfAngle * kSmallHalfAngle) {
+    double sinc;
+    small_angle_cos_sinc(h2, c, sinc);
+    scale = 0.5 * dt * sinc;
   } else {
+    const double speed = std::sqrt(w2);
+    const double h = 0.5 * speed * dt;
     c = std::cos(h);
-    s = std::sin(h);
+    scale = std::sin(h) / speed;
   }
-  const Eigen::Vector3d axis = omega / speed;
-  const Eigen::Quaterniond step(c, s * axis.x(), s * axis.y(), s * axis.z());
-  return (step * q).normalized();
-}
-
-Eigen::Vector3d angular_velocity(const Eigen::Matrix3d& r, const Eigen::Vector3d& l,
-                                 double inv_lateral, double inv_axial) {
-  Eigen::Vector3d body = r.transpose() * l;
-  body.x() *= inv_lateral;
-  body.y() *= inv_lateral;
-  body.z() *= inv_axial;
-  return r * body;
+  const Eigen::Quaterniond step(c, scale * omega.x(), scale * omega.y(), scale * omega.z());
+  const Eigen::Quaterniond turned = step * q;
+  return Eigen::Quaterniond(turned.coeffs() * (1.0 / turned.norm()));
 }
 
 }  // namespace wavetank::twin

@@ -45,8 +45,15 @@ double calibrated_damping_ratio(double restitution, double stiffness_n_per_m,
 /// Advances orientation q by the rotation with angular velocity omega (world) over dt.
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt_s);
 
-/// World angular velocity from world angular momentum for an axisymmetric body.
-Eigen::Vector3d angular_velocity(const Eigen::Matrix3d& r, const Eigen::Vector3d& l,
-                                 double inverse_lateral, double inverse_axial);
+/// World angular velocity from world angular momentum for an axisymmetric body (inline: the
+/// drift and pair loops call it per floe and pair).
+inline Eigen::Vector3d angular_velocity(const Eigen::Matrix3d& r, const Eigen::Vector3d& l,
+                                        double inverse_lateral, double inverse_axial) {
+  Eigen::Vector3d body = r.transpose() * l;
+  body.x() *= inverse_lateral;
+  body.y() *= inverse_lateral;
+  body.z() *= inverse_axial;
+  return r * body;
+}
 
 }  // namespace wavetank::twin

@@ -44,6 +44,7 @@ WaveField::WaveField(const WaveSpec& spec, double depth_m, double g)
                                      : 6.0 * a * a * p.omega_rad_per_s * k /
                                            (one_minus * one_minus * one_minus * one_minus);
   }
+  if (std::isfinite(depth_m)) bed_denominator_ = -std::expm1(-2.0 * k * depth_m);
   if (spec.attenuation_per_m > 0.0) {
     attenuated_ = true;
     decay_per_m_ = spec.attenuation_per_m;
@@ -96,6 +97,18 @@ double WaveField::ramp(double t) const {
   return 0.5 * (1.0 - std::cos(waves::kPi * t / ramp_s_));
 }
 
+WaveInstant WaveField::instant(double t) const {
+  WaveInstant now;
+  now.t_s = t;
+  now.ramp = ramp(t);
+  // The acceleration is the time derivative of the ramped velocity (r a + r' u): with r a
+  // alone a floe would leave the ramp with a spurious mean velocity of order A omega r'.
+  if (ramp_s_ > 0.0 && t > 0.0 && t < ramp_s_) {
+    now.ramp_rate_per_s = 0.5 * waves::kPi / ramp_s_ * std::sin(waves::kPi * t / ramp_s_);
+  }
+  return now;
+}
+
 double WaveField::elevation(double x, double t) const {
   if (!second_order_ && !attenuated_) return ramp(t) * wave_.elevation(x, t);
   const double f = attenuation_factor(x);
@@ -112,12 +125,21 @@ double WaveField::elevation(double x, double t) const {
 namespace {
 // Above this |k dx| the Taylor series of the local surface loses accuracy: use std::cos.
 constexpr double kSeriesLimit = 0.5;
+// The kinematics near a local surface's reference take the series up to this |k dx| and the
+// deep-water profile e^{kz} up to this |kz|: their truncation, u^10 / 10!, is 3e-17 there
+// (below half an ulp), so the values are the library's to rounding.
+constexpr double kKinematicsSeriesLimit = 0.1;
 }  // namespace
 
 LocalSurface WaveField::local(double x_ref, double t, double reach) const {
+  return local(x_ref, instant(t), reach);
+}
+
+LocalSurface WaveField::local(double x_ref, const WaveInstant& now, double reach) const {
   const auto& p = wave_.parameters();
+  const double t = now.t_s;
   LocalSurface s;
-  s.amplitude_m = ramp(t) * p.amplitude_m;
+  s.amplitude_m = now.ramp * p.amplitude_m;
   s.k_rad_per_m = p.direction * p.wave_number_rad_per_m;
   s.x_ref_m = x_ref;
   const double theta = s.k_rad_per_m * x_ref - p.omega_rad_per_s * t + p.phase_rad;
@@ -127,7 +149,7 @@ LocalSurface WaveField::local(double x_ref, double t, double reach) const {
   s.direction = p.direction;
   if (second_order_) {
     s.second_order = true;
-    s.amplitude2_m = ramp(t) * amplitude2_;
+    s.amplitude2_m = now.ramp * amplitude2_;
   }
   if (attenuated_) {
     s.attenuated = true;
@@ -163,7 +185,60 @@ double LocalSurface::slope_bound() const {
 }
 
 waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
-  waves::Kinematics k = wave_.at(x, z, t);
+  return kinematics(x, z, instant(t));
+}
+
+waves::Kinematics WaveField::kinematics(double x, double z, const WaveInstant& now) const {
+  return finish(wave_.at(x, z, now.t_s), x, z, now);
+}
+
+waves::Kinematics WaveField::kinematics_near(const LocalSurface& surface, double x, double z,
+                                             const WaveInstant& now) const {
+  const double u = surface.k_rad_per_m * (x - surface.x_ref_m);
+  double c, s;
+  if (std::fabs(u) <= kKinematicsSeriesLimit) {
+    double cu, su;
+    small_angle_cos_sin(u, cu, su);
+    c = surface.cos_ref * cu - surface.sin_ref * su;
+    s = surface.sin_ref * cu + surface.cos_ref * su;
+  } else {  // LinearWave's phase
+    const auto& p = wave_.parameters();
+    const double theta =
+        p.direction * p.wave_number_rad_per_m * x - p.omega_rad_per_s * now.t_s + p.phase_rad;
+    c = std::cos(theta);
+    s = std::sin(theta);
+  }
+  return finish(linear_at(c, s, z, true), x, z, now);
+}
+
+waves::Kinematics WaveField::linear_at(double c, double s, double z, bool series_exp) const {
+  // LinearWave::at, operation for operation, from the phase's cos and sin (the profiles
+  // cosh k(z+h) / sinh kh and sinh k(z+h) / sinh kh in their overflow-safe form).
+  const auto& p = wave_.parameters();
+  const double k = p.wave_number_rad_per_m, w = p.omega_rad_per_s;
+  const double zc = std::fmin(z, 0.0);
+  const double h = p.depth_m;
+  const double zb = std::isinf(h) ? zc : std::fmax(zc, -h);
+  const double kz = k * zb;
+  const double decay = series_exp && kz >= -kKinematicsSeriesLimit ? small_exp(kz) : std::exp(kz);
+  double horizontal = decay, vertical = decay;
+  if (!std::isinf(h)) {
+    const double bed = std::exp(-2.0 * k * (zb + h));
+    horizontal = decay * (1.0 + bed) / bed_denominator_;
+    vertical = decay * (-std::expm1(-2.0 * k * (zb + h))) / bed_denominator_;
+  }
+  const double a = p.amplitude_m;
+  waves::Kinematics out;
+  out.eta_m = a * c;
+  out.u_m_per_s = p.direction * a * w * horizontal * c;
+  out.w_m_per_s = a * w * vertical * s;
+  out.ax_m_per_s2 = p.direction * a * w * w * horizontal * s;
+  out.az_m_per_s2 = -a * w * w * vertical * c;
+  return out;
+}
+
+waves::Kinematics WaveField::finish(waves::Kinematics k, double x, double z,
+                                    const WaveInstant& now) const {
   if (z > 0.0) {
     // Above calm water: first-order Taylor extrapolation of the profiles (d/dz ln u = k tanh kh,
     // d/dz ln w = k coth kh). LinearWave's constant extrapolation would lose a quarter of the
@@ -186,7 +261,7 @@ waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
     k.ax_m_per_s2 *= f;
     k.az_m_per_s2 *= f;
     if (second_order_) {
-      const waves::Kinematics k2 = second_order(x, z, t);
+      const waves::Kinematics k2 = second_order(x, z, now.t_s);
       const double f2 = f * f;
       k.eta_m += f2 * k2.eta_m;
       k.u_m_per_s += f2 * k2.u_m_per_s;
@@ -195,13 +270,7 @@ waves::Kinematics WaveField::kinematics(double x, double z, double t) const {
       k.az_m_per_s2 += f2 * k2.az_m_per_s2;
     }
   }
-  const double r = ramp(t);
-  // The acceleration is the time derivative of the ramped velocity (r a + r' u): with r a
-  // alone a floe would leave the ramp with a spurious mean velocity of order A omega r'.
-  double rate = 0.0;
-  if (ramp_s_ > 0.0 && t > 0.0 && t < ramp_s_) {
-    rate = 0.5 * waves::kPi / ramp_s_ * std::sin(waves::kPi * t / ramp_s_);
-  }
+  const double r = now.ramp, rate = now.ramp_rate_per_s;
   k.ax_m_per_s2 = r * k.ax_m_per_s2 + rate * k.u_m_per_s;
   k.az_m_per_s2 = r * k.az_m_per_s2 + rate * k.w_m_per_s;
   k.eta_m *= r;

@@ -46,17 +46,36 @@ struct LocalSurface {
   double slope_bound() const;
 };
 
+/// The wave's factors that depend on time alone (the start-up ramp and its rate), for the
+/// many floes evaluated at one instant: WaveField::instant once, then local / kinematics.
+struct WaveInstant {
+  double t_s = 0.0;
+  double ramp = 1.0;             // WaveField::ramp(t)
+  double ramp_rate_per_s = 0.0;  // d ramp / dt (0 outside the ramp)
+};
+
 class WaveField {
  public:
   WaveField(const WaveSpec& spec, double depth_m, double gravity_m_per_s2);
 
   /// Ramp factor in [0, 1] at time t.
   double ramp(double t_s) const;
+  /// The ramp and its rate at t (one cos and one sin inside the ramp, none after it).
+  WaveInstant instant(double t_s) const;
   double elevation(double x_m, double t_s) const;
   /// Local expansion of the surface about x_ref for points within `reach_m` of it.
   LocalSurface local(double x_ref_m, double t_s, double reach_m) const;
+  LocalSurface local(double x_ref_m, const WaveInstant& now, double reach_m) const;
   /// Water velocity and acceleration at (x, z) (z clamped to calm water as LinearWave does).
   waves::Kinematics kinematics(double x_m, double z_m, double t_s) const;
+  waves::Kinematics kinematics(double x_m, double z_m, const WaveInstant& now) const;
+  /// The same at a point near the reference of `surface` (made by local() at the same
+  /// instant): the phase by angle addition from the reference's cos / sin with the small-angle
+  /// series when |k (x - x_ref)| <= 0.1 (truncation below 3e-17: rounding level), by the library
+  /// beyond; and the deep-water profile e^{kz} by its series when |kz| <= 0.1 (the centre of
+  /// buoyancy of a floating floe). Agrees with kinematics() to a few ulps.
+  waves::Kinematics kinematics_near(const LocalSurface& surface, double x_m, double z_m,
+                                    const WaveInstant& now) const;
   /// Surface Stokes drift (added to the horizontal velocity when the option is on); the
   /// upwave value (x A(x)^2 / A0^2 in the water velocity under an attenuating cover).
   double stokes_drift_m_per_s() const { return stokes_; }
@@ -74,12 +93,20 @@ class WaveField {
  private:
   // The second-order terms alone (before attenuation and ramp).
   waves::Kinematics second_order(double x_m, double z_m, double t_s) const;
+  // LinearWave::at's arithmetic from cos / sin of the phase and the depth profiles at z.
+  waves::Kinematics linear_at(double cos_theta, double sin_theta, double z_m,
+                              bool series_exp) const;
+  // Everything kinematics() adds to the linear part: above-calm-water extrapolation,
+  // attenuation, second order, ramp, Stokes drift.
+  waves::Kinematics finish(waves::Kinematics k, double x_m, double z_m,
+                           const WaveInstant& now) const;
 
   waves::LinearWave wave_;
   double ramp_s_;
   double stokes_;
   bool add_stokes_;
   double depth_m_;
+  double bed_denominator_ = 1.0;  // -expm1(-2 k h): the profiles' 1 - e^{-2kh} (finite depth)
   // stokes2: A2 and the velocity amplitude B of u2 = B (e^{2k(z-h)} + e^{-2k(z+3h)}) cos 2theta
   bool second_order_ = false;
   double amplitude2_ = 0.0, velocity2_ = 0.0;

@@ -3,16 +3,19 @@
 // continuity at the edge, a floe under the cover heaving with the decayed amplitude) and
 // second-order Stokes kinematics (wave.theory: stokes2: the Dean & Dalrymple surface and the
 // finite differences of a separately coded potential, the second-order kinematic surface
-// condition, the deep-water limit, zero mean level); strict scene keys.
+// condition, the deep-water limit, zero mean level); strict scene keys; the kinematics near a
+// local surface's reference (the centre of buoyancy's fast path) against LinearWave's.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.hpp"
 #include "floe_experiments.hpp"
 #include "twin/simulation.hpp"
+#include "twin/small_angle.hpp"
 #include "twin/twin.hpp"
 #include "twin/wave_field.hpp"
 
@@ -36,6 +39,78 @@ template <class F>
 double quadrature_amplitude(F signal, double t, double period) {
   const double a = signal(t), b = signal(t + 0.25 * period);
   return std::hypot(a, b);
+}
+
+// ---------- the kinematics near a local surface's reference ----------
+
+TEST(WaveKinematicsNear, AgreesWithTheLibraryKinematicsToRounding) {
+  // kinematics_near (phase by angle addition from the reference, e^{kz} by its series) against
+  // kinematics (LinearWave::at: std::cos / sin / exp of the phase computed at x): a field wave
+  // (deep, A = 1.5 m, 80 m), a tank wave (0.515 m deep) and one with both switchable models,
+  // inside the ramp and after it, at floe centres up to 600 m out, offsets within a floe's
+  // reach, depths from under the floe to above calm water. Tolerance: the two phases are
+  // rounded differently, by up to an ulp of |theta| each (theta ~ k x ~ 50 rad at 600 m), and
+  // the angle addition and series add a few ulps: 4 eps (|theta| + 1) of each component's scale.
+  struct Case {
+    WaveSpec w;
+    double depth, reach;
+  };
+  WaveSpec field = spec(1.5, std::sqrt(kG * 2.0 * kPi / 80.0) / (2.0 * kPi));
+  field.ramp_periods = 3.0;
+  WaveSpec tank = spec(0.02, 0.86);
+  tank.ramp_periods = 3.0;
+  WaveSpec models = tank;
+  models.theory = WaveTheory::kStokes2;
+  models.attenuation_per_m = 0.2;
+  models.attenuation_from_x_m = 0.1;
+  models.stokes_drift = true;
+  const double inf = std::numeric_limits<double>::infinity();
+  const Case cases[] = {{field, inf, 0.58}, {tank, 0.515, 0.036}, {models, 0.515, 0.036}};
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  long checked = 0, series = 0;
+  for (const Case& c : cases) {
+    const WaveField f(c.w, c.depth, kG);
+    const auto& p = f.wave().parameters();
+    const double a = p.amplitude_m, omega = p.omega_rad_per_s, k = p.wave_number_rad_per_m;
+    for (double t : {0.7, 5.3, 40.1}) {
+      const WaveInstant now = f.instant(t);
+      EXPECT_EQ(now.ramp, f.ramp(t));
+      for (double x_ref : {0.3, 17.9, 301.4, 599.2}) {
+        const LocalSurface s = f.local(x_ref, now, c.reach);
+        for (double dx : {-1.0, -0.6, 0.0, 0.37, 1.0}) {
+          const double x = x_ref + dx * c.reach;
+          const double theta = std::fabs(k * x) + omega * t + 1.0;
+          series += std::fabs(k * dx * c.reach) <= 0.1;
+          for (double z : {-0.3 * c.reach, -0.1 * c.reach, 0.0, 0.02 * c.reach}) {
+            const waves::Kinematics want = f.kinematics(x, z, t);
+            const waves::Kinematics got = f.kinematics_near(s, x, z, now);
+            const double tol = 4.0 * kEps * theta;
+            EXPECT_NEAR(got.eta_m, want.eta_m, tol * a);
+            EXPECT_NEAR(got.u_m_per_s, want.u_m_per_s, tol * a * omega);
+            EXPECT_NEAR(got.w_m_per_s, want.w_m_per_s, tol * a * omega);
+            EXPECT_NEAR(got.ax_m_per_s2, want.ax_m_per_s2, tol * a * omega * omega);
+            EXPECT_NEAR(got.az_m_per_s2, want.az_m_per_s2, tol * a * omega * omega);
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 3 * 4 * 5 * 4);
+  EXPECT_GT(series, 0);  // the fast path was taken
+}
+
+TEST(WaveKinematicsNear, SmallExpIsTheLibraryExpWithinAnUlp) {
+  // The series of e^u on |u| <= 0.1 (the deep-water profile near the surface): truncation
+  // 3e-17, Horner's rounding about an ulp; checked on 20001 points against std::exp.
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  double worst = 0.0;
+  for (int i = -10000; i <= 10000; ++i) {
+    const double u = 1e-5 * i;
+    const double e = std::exp(u);
+    worst = std::max(worst, std::fabs(small_exp(u) - e) / e);
+  }
+  EXPECT_LE(worst, 2.0 * kEps);
 }
 
 // ---------- wave.attenuation ----------
