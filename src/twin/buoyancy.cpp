@@ -104,9 +104,10 @@ enum class SurfaceAt { kPlain, kGeneral, kAbove };
 // Columns [first, first + count) of a floe at (x0, r): branch-free, so the compiler can
 // vectorise it.
 template <SurfaceAt kSurface>
-void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count,
-                  const Eigen::Vector3d& x0, const Eigen::Matrix3d& r, const LocalSurface& surface,
-                  ColumnBlock& out) {
+[[gnu::always_inline]] inline void column_block(const ColumnArrays& cols, std::size_t first,
+                                                std::size_t count, const Eigen::Vector3d& x0,
+                                                const Eigen::Matrix3d& r,
+                                                const LocalSurface& surface, ColumnBlock& out) {
   const double cx = x0.x(), cy = x0.y(), cz = x0.z();
   const double r00 = r(0, 0), r10 = r(1, 0), r20 = r(2, 0);
   const double r01 = r(0, 1), r11 = r(1, 1), r21 = r(2, 1);
@@ -151,49 +152,122 @@ void column_block(const ColumnArrays& cols, std::size_t first, std::size_t count
   }
 }
 
+// The quadrature's sums: submerged volume, wetted area, volume moments.
+struct ColumnSums {
+  double volume = 0.0, wetted = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
+};
+
+// Per column in blocks, then the sums in column order (dry columns add exact zeros).
+template <SurfaceAt kSurface>
+[[gnu::always_inline]] inline ColumnSums column_sums(const ColumnArrays& cols,
+                                                     const Eigen::Vector3d& x0,
+                                                     const Eigen::Matrix3d& r,
+                                                     const LocalSurface& surface) {
+  ColumnSums sum;
+  ColumnBlock block;
+  for (std::size_t first = 0; first < cols.size(); first += kColumnBlock) {
+    const std::size_t count = std::min(kColumnBlock, cols.size() - first);
+    column_block<kSurface>(cols, first, count, x0, r, surface, block);
+    for (std::size_t j = 0; j < count; ++j) {
+      const double v = block.volume[j];
+      sum.volume += v;
+      sum.wetted += block.area[j];
+      sum.mx += v * block.x[j];
+      sum.my += v * block.y[j];
+      sum.mz += v * block.z[j];
+    }
+  }
+  return sum;
+}
+
+[[gnu::always_inline]] inline ColumnSums column_sums(const ColumnArrays& cols,
+                                                     const Eigen::Vector3d& x0,
+                                                     const Eigen::Matrix3d& r,
+                                                     const LocalSurface& surface, SurfaceAt at) {
+  switch (at) {
+    case SurfaceAt::kAbove:
+      return column_sums<SurfaceAt::kAbove>(cols, x0, r, surface);
+    case SurfaceAt::kPlain:
+      return column_sums<SurfaceAt::kPlain>(cols, x0, r, surface);
+    case SurfaceAt::kGeneral:
+      break;
+  }
+  return column_sums<SurfaceAt::kGeneral>(cols, x0, r, surface);
+}
+
+// The same code compiled twice: for the baseline x86-64 (SSE2: two columns per instruction)
+// and for AVX (four), chosen once at run time. The column loop has only element-wise IEEE
+// operations (+, -, x, /, compares, selects; no FMA: ISO C++ mode does not contract), so both
+// give the same bits (tested: Hydrostatics.AvxColumnLoopIsBitwiseTheBaseline).
+ColumnSums column_sums_baseline(const ColumnArrays& cols, const Eigen::Vector3d& x0,
+                                const Eigen::Matrix3d& r, const LocalSurface& surface,
+                                SurfaceAt at) {
+  return column_sums(cols, x0, r, surface, at);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx")]] ColumnSums column_sums_avx(const ColumnArrays& cols,
+                                                  const Eigen::Vector3d& x0,
+                                                  const Eigen::Matrix3d& r,
+                                                  const LocalSurface& surface, SurfaceAt at) {
+  return column_sums(cols, x0, r, surface, at);
+}
+bool cpu_has_avx() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx");
+}
+#else
+ColumnSums column_sums_avx(const ColumnArrays& cols, const Eigen::Vector3d& x0,
+                           const Eigen::Matrix3d& r, const LocalSurface& surface, SurfaceAt at) {
+  return column_sums(cols, x0, r, surface, at);
+}
+bool cpu_has_avx() { return false; }
+#endif
+
 }  // namespace
+
+bool column_loop_has_avx() {
+  static const bool has = cpu_has_avx();
+  return has;
+}
 
 WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pose,
                    const WaveField& wave, double t, const ColumnExtent* extent) {
+  return wet_state(shape, cols, pose, wave, wave.instant(t), extent);
+}
+
+WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pose,
+                   const WaveField& wave, const WaveInstant& now, const ColumnExtent* extent) {
+  return wet_state(ColumnIsa::kAuto, shape, cols, pose, wave, now, extent);
+}
+
+WetState wet_state(ColumnIsa isa, const Shape& shape, const ColumnArrays& cols, const Pose& pose,
+                   const WaveField& wave, const WaveInstant& now, const ColumnExtent* extent) {
   WetState w;
   const bool sphere = shape.kind == ShapeKind::kSphere;
   const Eigen::Matrix3d r = sphere ? Eigen::Matrix3d::Identity() : pose.r;
-  const LocalSurface surface = wave.local(pose.x.x(), t, shape.bounding_radius_m());
+  const LocalSurface surface = wave.local(pose.x.x(), now, shape.bounding_radius_m());
   const SurfaceBounds bounds =
       extent ? surface_bounds(*extent, pose.x, r(2, 2), surface) : SurfaceBounds{};
   if (bounds.dry) {
     w.centre = pose.x;
     return w;
   }
-  // Per column in blocks, then the sums in column order (dry columns add exact zeros).
   const SurfaceAt at = bounds.submerged
                            ? SurfaceAt::kAbove
                            : (surface.plain() ? SurfaceAt::kPlain : SurfaceAt::kGeneral);
-  double volume = 0.0, wetted = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
-  ColumnBlock block;
-  for (std::size_t first = 0; first < cols.size(); first += kColumnBlock) {
-    const std::size_t count = std::min(kColumnBlock, cols.size() - first);
-    if (at == SurfaceAt::kAbove) {
-      column_block<SurfaceAt::kAbove>(cols, first, count, pose.x, r, surface, block);
-    } else if (at == SurfaceAt::kPlain) {
-      column_block<SurfaceAt::kPlain>(cols, first, count, pose.x, r, surface, block);
-    } else {
-      column_block<SurfaceAt::kGeneral>(cols, first, count, pose.x, r, surface, block);
-    }
-    for (std::size_t j = 0; j < count; ++j) {
-      const double v = block.volume[j];
-      volume += v;
-      wetted += block.area[j];
-      mx += v * block.x[j];
-      my += v * block.y[j];
-      mz += v * block.z[j];
-    }
-  }
+  const bool avx = isa != ColumnIsa::kBaseline && column_loop_has_avx();
+  const ColumnSums sums = avx ? column_sums_avx(cols, pose.x, r, surface, at)
+                              : column_sums_baseline(cols, pose.x, r, surface, at);
+  const double volume = sums.volume, wetted = sums.wetted;
+  const double mx = sums.mx, my = sums.my, mz = sums.mz;
   w.volume_m3 = volume;
   w.wetted_area_m2 = wetted;
   if (volume > 0.0) {
     w.centre = Eigen::Vector3d(mx, my, mz) / volume;
-    w.water = wave.kinematics(w.centre.x(), w.centre.z(), t);
+    // The centre lies within the floe's reach of the surface's reference: its phase by angle
+    // addition (no libm call).
+    w.water = wave.kinematics_near(surface, w.centre.x(), w.centre.z(), now);
   } else {
     w.centre = pose.x;
   }

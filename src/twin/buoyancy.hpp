@@ -65,6 +65,20 @@ WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const
 /// The same on the columns as arrays (the simulation's form: no conversion per call).
 WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& pose,
                    const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
+/// The same at an instant made once for all floes (WaveField::instant: the ramp's cos / sin
+/// once per step instead of per floe); bitwise the `t_s` form.
+WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& pose,
+                   const WaveField& wave, const WaveInstant& now,
+                   const ColumnExtent* extent = nullptr);
+
+/// Which build of the quadrature's column loop wet_state runs: kAuto the AVX one when the CPU
+/// has AVX (column_loop_has_avx), kBaseline always the x86-64 baseline (SSE2) one. Both give the
+/// same bits; the choice exists for the test that shows it.
+enum class ColumnIsa { kAuto, kBaseline };
+bool column_loop_has_avx();
+WetState wet_state(ColumnIsa isa, const Shape& shape, const ColumnArrays& columns, const Pose& pose,
+                   const WaveField& wave, const WaveInstant& now,
+                   const ColumnExtent* extent = nullptr);
 
 /// Buoyancy (+ Froude-Krylov when `froude_krylov`) from a wet state.
 HydroLoad buoyancy_load(const WetState& wet, const Pose& pose, double water_density_kg_m3,

@@ -176,3 +176,52 @@ TEST(Hydrostatics, SubmergedSkipIsBitwiseTheQuadrature) {
   EXPECT_GT(skipped, 3000);
   EXPECT_GT(partly, 1000);
 }
+
+// The quadrature's column loop built for AVX (four columns per instruction, chosen at run time)
+// gives the same bits as the x86-64 baseline build: every shape, quadrature 1-3, the inline and
+// the general surface (linear, second order), floes partly wet, whole under water, level,
+// tilted and on edge (flat columns).
+TEST(Hydrostatics, AvxColumnLoopIsBitwiseTheBaseline) {
+  if (!column_loop_has_avx()) GTEST_SKIP() << "this CPU has no AVX: only the baseline loop runs";
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long partly = 0, compared = 0;
+  for (ShapeKind kind : {ShapeKind::kDisc, ShapeKind::kSquare, ShapeKind::kSphere}) {
+    for (WaveTheory theory : {WaveTheory::kLinear, WaveTheory::kStokes2}) {
+      for (int quadrature = 1; quadrature <= 3; ++quadrature) {
+        Scene sc = basin(kind, 1.0, 0.167);
+        sc.wave.amplitude_m = 1.5;
+        sc.wave.frequency_hz = 0.14;
+        sc.wave.theory = theory;
+        sc.domain.water_depth_m = std::numeric_limits<double>::infinity();
+        const Shape shape = Shape::make(kind, 1.0, 0.167);
+        const std::vector<Column> columns = footprint_columns(shape, quadrature);
+        const ColumnArrays arrays(columns);
+        const ColumnExtent extent = column_extent(columns);
+        const WaveField wave(sc.wave, sc.domain.water_depth_m, 9.81);
+        for (int n = 0; n < 1000; ++n) {
+          const double t = 30.0 + 20.0 * u(rng);
+          const double x = 300.0 * u(rng);
+          Pose p;
+          p.x = Eigen::Vector3d(x, 0.0, wave.elevation(x, t) - 0.1 + 0.4 * u(rng));
+          // Level to 1.2 rad, and every tenth on its edge (the body axis horizontal).
+          const double tilt = n % 10 == 0 ? 0.5 * 3.141592653589793 : 1.2 * u(rng);
+          p.r = Eigen::AngleAxisd(tilt, Eigen::Vector3d(u(rng), u(rng), 0.0).normalized())
+                    .toRotationMatrix();
+          const WaveInstant now = wave.instant(t);
+          for (const ColumnExtent* e : {static_cast<const ColumnExtent*>(nullptr), &extent}) {
+            const WetState fast = wet_state(ColumnIsa::kAuto, shape, arrays, p, wave, now, e);
+            const WetState base = wet_state(ColumnIsa::kBaseline, shape, arrays, p, wave, now, e);
+            ASSERT_TRUE(same_bits(fast, base)) << "n " << n << " quadrature " << quadrature;
+            ++compared;
+          }
+          const WetState w = wet_state(shape, arrays, p, wave, t);
+          partly +=
+              w.volume_m3 > 0.0 && w.volume_m3 < mass_properties(shape, 1.0).volume_m3 * 0.999;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 36000);
+  EXPECT_GT(partly, 5000);
+}
