@@ -83,6 +83,31 @@ static void BM_WetStateFieldDisc(benchmark::State& state) {
 }
 BENCHMARK(BM_WetStateFieldDisc)->Arg(0)->Arg(1);
 
+// The same floe at the surface with the ramp made once (the WaveInstant form the step can use)
+// and the column loop's two builds: range 0 the run-time choice (AVX where the CPU has it), 1
+// the x86-64 baseline (SSE2) build; the same bits (docs/performance.md section 4).
+static void BM_WetStateFieldDiscIsa(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const std::vector<Column> cols = footprint_columns(s, 2);
+  const ColumnArrays columns(cols);
+  const ColumnExtent extent = column_extent(cols);
+  WaveSpec w;
+  w.amplitude_m = 1.5;
+  w.frequency_hz = 0.14;
+  const WaveField field(w, std::numeric_limits<double>::infinity(), 9.81);
+  Pose p;
+  p.r = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+  const ColumnIsa isa = state.range(0) == 0 ? ColumnIsa::kAuto : ColumnIsa::kBaseline;
+  double t = 100.0;
+  for (auto _ : state) {
+    const WaveInstant now = field.instant(t);
+    p.x = Eigen::Vector3d(10.0, 1.0, field.elevation(10.0, t));
+    benchmark::DoNotOptimize(wet_state(isa, s, columns, p, field, now, &extent));
+    t += 3e-3;
+  }
+}
+BENCHMARK(BM_WetStateFieldDiscIsa)->Arg(0)->Arg(1);
+
 static void BM_TankStep(benchmark::State& state) {
   wavetank::RunSpec run;
   run.id = "bench";

@@ -19,6 +19,9 @@ constexpr double kMaxCollisionDurations = 20.0;
 // Half turns below this take the cos / sin series (truncation under 3e-27 relative); a step's
 // turn is ~1e-3 rad.
 constexpr double kSmallHalfAngle = 1e-2;
+// A turned orientation whose squared norm is within this of 1 is renormalised by the first-order
+// 1 - e / 2 (error 3 e^2 / 8 < 4e-17); one further off (never from a unit start) by 1 / sqrt.
+constexpr double kUnitNormSlack = 1e-8;
 }  // namespace
 
 double discrete_restitution(double k, double m_eff, double zeta, double dt, int phases) {
@@ -115,7 +118,12 @@ Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& om
   }
   const Eigen::Quaterniond step(c, scale * omega.x(), scale * omega.y(), scale * omega.z());
   const Eigen::Quaterniond turned = step * q;
-  return Eigen::Quaterniond(turned.coeffs() * (1.0 / turned.norm()));
+  // Back to unit length: both factors are unit to rounding, so |turned|^2 = 1 + e with e a few
+  // ulps, and 1 / sqrt(1 + e) = 1 - e / 2 to e^2 (far below an ulp): one Newton step from 1.
+  const double n2 = turned.squaredNorm();
+  const double e = n2 - 1.0;
+  const double inv_norm = std::fabs(e) < kUnitNormSlack ? 1.0 - 0.5 * e : 1.0 / std::sqrt(n2);
+  return Eigen::Quaterniond(turned.coeffs() * inv_norm);
 }
 
 }  // namespace wavetank::twin
