@@ -45,6 +45,12 @@ WaveField::WaveField(const WaveSpec& spec, double depth_m, double g)
                                            (one_minus * one_minus * one_minus * one_minus);
   }
   if (std::isfinite(depth_m)) bed_denominator_ = -std::expm1(-2.0 * k * depth_m);
+  {
+    const double kh = k * depth_m;
+    const double th = std::isinf(depth_m) || kh > kDeepKh ? 1.0 : std::tanh(kh);
+    rise_u_per_m_ = k * th;
+    rise_w_per_m_ = k / th;
+  }
   if (spec.attenuation_per_m > 0.0) {
     attenuated_ = true;
     decay_per_m_ = spec.attenuation_per_m;
@@ -243,11 +249,7 @@ waves::Kinematics WaveField::finish(waves::Kinematics k, double x, double z,
     // Above calm water: first-order Taylor extrapolation of the profiles (d/dz ln u = k tanh kh,
     // d/dz ln w = k coth kh). LinearWave's constant extrapolation would lose a quarter of the
     // Stokes drift of a surface-following floe in deep water (docs/twin.md).
-    const auto& p = wave_.parameters();
-    const double kk = p.wave_number_rad_per_m;
-    const double kh = kk * depth_m_;
-    const double th = std::isinf(depth_m_) || kh > 20.0 ? 1.0 : std::tanh(kh);
-    const double fu = 1.0 + kk * th * z, fw = 1.0 + kk / th * z;
+    const double fu = 1.0 + rise_u_per_m_ * z, fw = 1.0 + rise_w_per_m_ * z;
     k.u_m_per_s *= fu;
     k.ax_m_per_s2 *= fu;
     k.w_m_per_s *= fw;

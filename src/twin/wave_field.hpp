@@ -107,6 +107,8 @@ class WaveField {
   bool add_stokes_;
   double depth_m_;
   double bed_denominator_ = 1.0;  // -expm1(-2 k h): the profiles' 1 - e^{-2kh} (finite depth)
+  // Above calm water the profiles rise as 1 + k tanh(kh) z (horizontal), 1 + k coth(kh) z.
+  double rise_u_per_m_ = 0.0, rise_w_per_m_ = 0.0;
   // stokes2: A2 and the velocity amplitude B of u2 = B (e^{2k(z-h)} + e^{-2k(z+3h)}) cos 2theta
   bool second_order_ = false;
   double amplitude2_ = 0.0, velocity2_ = 0.0;
