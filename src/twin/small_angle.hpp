@@ -15,14 +15,6 @@ inline void small_angle_cos_sin(double u, double& c, double& s) {
   s = u * (1.0 - u2 * (1.0 / 6.0 - u2 * (1.0 / 120.0 - u2 * (1.0 / 5040.0 - u2 * kInv9))));
 }
 
-/// cos u and sin(u) / u from u^2 alone, the same series as small_angle_cos_sin (sin u = u x
-/// the second): for a turn whose angle is a norm, no square root is needed.
-inline void small_angle_cos_sinc(double u2, double& c, double& sinc) {
-  constexpr double kInv8 = 1.0 / 40320.0, kInv9 = 1.0 / 362880.0;
-  c = 1.0 - u2 * (0.5 - u2 * (1.0 / 24.0 - u2 * (1.0 / 720.0 - u2 * kInv8)));
-  sinc = 1.0 - u2 * (1.0 / 6.0 - u2 * (1.0 / 120.0 - u2 * (1.0 / 5040.0 - u2 * kInv9)));
-}
-
 /// e^u to the u^9 term, for |u| <= 0.1 (the deep-water profile e^{kz} near the surface): the
 /// truncation is below u^10 / 10! = 3e-17 relative there, i.e. within an ulp of std::exp.
 inline double small_exp(double u) {
