@@ -59,25 +59,36 @@ static void BM_WetState(benchmark::State& state) {
 }
 BENCHMARK(BM_WetState)->Arg(1)->Arg(2)->Arg(3);
 
-// A field disc (quadrature 2, the field scenes') in the field wave, with the dry / submerged
-// bounds on as in the simulation: range 0 floats at the surface (the column loop with the
-// surface inline), range 1 is 0.3 m under it (the pile's lower layers: the submerged skip).
+// A field disc (quadrature 2, the field scenes') in the field wave, slightly tilted.
+struct FieldDisc {
+  Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  std::vector<Column> cols = footprint_columns(s, 2);
+  ColumnArrays columns{cols};
+  ColumnExtent extent = column_extent(cols);
+  WaveField field{[] {
+                    WaveSpec w;
+                    w.amplitude_m = 1.5;
+                    w.frequency_hz = 0.14;
+                    return w;
+                  }(),
+                  std::numeric_limits<double>::infinity(), 9.81};
+  Pose p = [] {
+    Pose pose;
+    pose.r = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+    return pose;
+  }();
+};
+
+// The field disc with the dry / submerged bounds on as in the simulation: range 0 floats at
+// the surface (the column loop with the surface inline), range 1 is 0.3 m under it (the pile's
+// lower layers: the submerged skip).
 static void BM_WetStateFieldDisc(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const std::vector<Column> cols = footprint_columns(s, 2);
-  const ColumnArrays columns(cols);
-  const ColumnExtent extent = column_extent(cols);
-  WaveSpec w;
-  w.amplitude_m = 1.5;
-  w.frequency_hz = 0.14;
-  const WaveField field(w, std::numeric_limits<double>::infinity(), 9.81);
-  Pose p;
-  p.r = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+  FieldDisc f;
   double t = 100.0;
   const double depth = state.range(0) == 0 ? 0.0 : 0.3;
   for (auto _ : state) {
-    p.x = Eigen::Vector3d(10.0, 1.0, field.elevation(10.0, t) - depth);
-    benchmark::DoNotOptimize(wet_state(s, columns, p, field, t, &extent));
+    f.p.x = Eigen::Vector3d(10.0, 1.0, f.field.elevation(10.0, t) - depth);
+    benchmark::DoNotOptimize(wet_state(f.s, f.columns, f.p, f.field, t, &f.extent));
     t += 3e-3;
   }
 }
@@ -87,22 +98,13 @@ BENCHMARK(BM_WetStateFieldDisc)->Arg(0)->Arg(1);
 // and the column loop's two builds: range 0 the run-time choice (AVX where the CPU has it), 1
 // the x86-64 baseline (SSE2) build; the same bits (docs/performance.md section 4).
 static void BM_WetStateFieldDiscIsa(benchmark::State& state) {
-  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const std::vector<Column> cols = footprint_columns(s, 2);
-  const ColumnArrays columns(cols);
-  const ColumnExtent extent = column_extent(cols);
-  WaveSpec w;
-  w.amplitude_m = 1.5;
-  w.frequency_hz = 0.14;
-  const WaveField field(w, std::numeric_limits<double>::infinity(), 9.81);
-  Pose p;
-  p.r = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+  FieldDisc f;
   const ColumnIsa isa = state.range(0) == 0 ? ColumnIsa::kAuto : ColumnIsa::kBaseline;
   double t = 100.0;
   for (auto _ : state) {
-    const WaveInstant now = field.instant(t);
-    p.x = Eigen::Vector3d(10.0, 1.0, field.elevation(10.0, t));
-    benchmark::DoNotOptimize(wet_state(isa, s, columns, p, field, now, &extent));
+    const WaveInstant now = f.field.instant(t);
+    f.p.x = Eigen::Vector3d(10.0, 1.0, f.field.elevation(10.0, t));
+    benchmark::DoNotOptimize(wet_state(isa, f.s, f.columns, f.p, f.field, now, &f.extent));
     t += 3e-3;
   }
 }

@@ -1,7 +1,7 @@
 // The orientation update against independent truth: rotate(q, omega, dt) is the exact turn
 // exp(omega dt) (Eigen's AngleAxis of angle |omega| dt about omega / |omega|, through libm),
-// for a step's small turns (the series in |omega|^2 dt^2) and for large ones (libm), and it
-// keeps the quaternion unit over many steps (the first-order renormalisation).
+// for a step's small turns (the cos / sin series of the half angle) and for large ones (libm),
+// and it keeps the quaternion unit over many steps.
 
 #include <gtest/gtest.h>
 
@@ -47,7 +47,7 @@ TEST(Integrator, RotateIsTheExactTurnToRounding) {
 
 TEST(Integrator, RotateStaysUnitOverAMillionSteps) {
   // A steady spin for 1e6 steps: the norm's rounding does not random-walk away (each step
-  // renormalises), and the accumulated angle is the spin's to the accumulated rounding.
+  // normalises), and the accumulated angle is the spin's to the accumulated rounding.
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   const Eigen::Vector3d omega(0.0, 0.0, 0.4);  // rad/s about z
   const double dt = 2.4e-3;
