@@ -114,13 +114,4 @@ Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& om
   return (step * q).normalized();
 }
 
-Eigen::Vector3d angular_velocity(const Eigen::Matrix3d& r, const Eigen::Vector3d& l,
-                                 double inv_lateral, double inv_axial) {
-  Eigen::Vector3d body = r.transpose() * l;
-  body.x() *= inv_lateral;
-  body.y() *= inv_lateral;
-  body.z() *= inv_axial;
-  return r * body;
-}
-
 }  // namespace wavetank::twin
