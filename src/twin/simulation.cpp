@@ -305,6 +305,7 @@ long Simulation::floe_pass() {
   const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
   const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
+  const WaveInstant wave_now = wave_.instant(t_);  // the ramp once for all floes
   // Contacts: the pair forces of the pair pass, gathered per floe in pair order (CSR lists).
   const auto& pairs = broad_.pairs();
   const auto& offsets = broad_.offsets();
@@ -333,7 +334,7 @@ long Simulation::floe_pass() {
   // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
   auto hydro_floe = [&](long i) {
     const Pose p = cached_pose(i);
-    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, t_, extent);
+    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
     if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
