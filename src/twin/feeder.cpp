@@ -237,8 +237,12 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
   return lone_floe(scene, settle_periods, periods).drift_m_per_s;
 }
 
-long feed_check_steps(double period_s, double dt_s) {
-  return std::max(1L, static_cast<long>(std::llround(period_s / kFeedChecksPerPeriod / dt_s)));
+bool feed_check_due(double t_s, double dt_s, double start_s, double period_s) {
+  const double interval = period_s / kFeedChecksPerPeriod;
+  // Check k is at start + k interval; a step whose start is within 1e-9 of an interval past a
+  // check time counts as at it (t accumulates dt: rounding must not skip a check).
+  auto checks_passed = [&](double t) { return std::floor((t - start_s) / interval + 1e-9); };
+  return checks_passed(t_s) > checks_passed(t_s - dt_s);
 }
 
 FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window_periods) {
@@ -263,13 +267,12 @@ FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window
       std::max(s.domain.barrier_x_m, s.supply.feeder_x_m + reach * out.simulated_s + 10.0);
   Simulation sim(s);
   const double dt = sim.derived().dt_s;
-  const long feed_every = feed_check_steps(period, dt);
   sim.start_clock(0.0);
   sim.compute_forces();
   std::vector<double> front_t, front_x;  // the cover's downwave-most mean position, per check
   const FloeArrays& f = sim.floes();
   while (sim.time_s() < out.simulated_s - 0.5 * dt) {
-    if (sim.steps() % feed_every == 0) {
+    if (feed_check_due(sim.time_s(), dt, 0.0, period)) {
       const long before = sim.feeder_rows();
       sim.feed();
       if (sim.feeder_rows() > before) out.row_times_s.push_back(sim.time_s());

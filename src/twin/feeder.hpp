@@ -19,6 +19,13 @@ namespace wavetank::twin {
 /// (a due row enters at the next check); the far feeder's does (docs/twin.md).
 constexpr int kFeedChecksPerPeriod = 20;
 
+/// Whether the step that starts at t_s is the feeder's check: the first step at or after one
+/// of the check times start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one
+/// lies in (t_s - dt_s, t_s]. The checks are at fixed simulated times, so which wave phases
+/// the feeder sees does not depend on the step (to within one step); a step longer than the
+/// check interval checks once.
+bool feed_check_due(double t_s, double dt_s, double start_s, double period_s);
+
 /// A settled lone floe's state at one phase of the wave it meets: the phase k g - omega t of its
 /// guiding centre g (its mean position, moving at its drift), and its state relative to g.
 struct LoneFloeState {
@@ -67,9 +74,6 @@ struct FarFlux {
 /// then window_periods fitted.
 FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window_periods);
 FarFlux far_feeder_flux(const Scene& scene);  // the defaults (docs/scenes.md)
-
-/// Steps between feeder checks at this wave period and step (simulate()'s cadence).
-long feed_check_steps(double period_s, double dt_s);
 
 struct NearFeederClock {
   double drift_m_per_s = 0.0;   // V used for the shift

@@ -406,6 +406,51 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithTheMeasuredOrbit) {
   EXPECT_EQ(whole["steps"], resumed["steps"]);
 }
 
+// ---- feeder check times ----------------------------------------------------------------------
+
+// The step times at which simulate() checks the feeder, stepping t += dt from start_s as the
+// Simulation does.
+std::vector<double> check_times(double start_s, double dt_s, double period_s, double seconds) {
+  std::vector<double> out;
+  double t = start_s;
+  for (long n = 0; t < start_s + seconds; ++n) {
+    if (feed_check_due(t, dt_s, start_s, period_s)) out.push_back(t);
+    t += dt_s;
+  }
+  return out;
+}
+
+// The checks are at fixed simulated times start + k P / 20, the first step at or after each:
+// at a field step (4.82 ms, a 7.16 s period: 0.358 s between checks, 74.2 steps) and at half of
+// it, over 8000 s (1.7 M steps), check k is within [k P / 20, k P / 20 + dt) of the clock start
+// (the truth: the definition), so the two steps' check times agree to a step and the counts are
+// equal. The previous cadence (every round(P / 20 / dt) steps: 74 and 148 steps) drifted
+// against the wave by (74.2 - 74) dt per check: 0.5 period over 8000 s between the two steps.
+TEST(FeedChecks, AtFixedSimulatedTimesWhateverTheStep) {
+  const double period = 7.1614, start = 1584.3, seconds = 8000.0;
+  const double interval = period / kFeedChecksPerPeriod;
+  for (double dt : {4.82e-3, 2.41e-3, 0.3}) {  // 0.3 s: steps without a check in between
+    const std::vector<double> t = check_times(start, dt, period, seconds);
+    // Every check time whose step falls within the run, none twice (the last may fall beyond).
+    ASSERT_GE(static_cast<double>(t.size()), std::ceil((seconds - dt) / interval)) << "dt " << dt;
+    ASSERT_LE(static_cast<double>(t.size()), std::ceil(seconds / interval)) << "dt " << dt;
+    // t accumulates dt as Simulation::step() does: rounding ~1e-9 s after 1.7 M steps; 1e-6.
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double due = start + static_cast<double>(k) * interval;
+      ASSERT_GE(t[k], due - 1e-6) << "check " << k << " before its time, dt " << dt;
+      ASSERT_LT(t[k], due + dt + 1e-6) << "check " << k << " over a step late, dt " << dt;
+    }
+  }
+  const std::vector<double> a = check_times(start, 4.82e-3, period, seconds),
+                            b = check_times(start, 2.41e-3, period, seconds);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::fabs(a[k] - b[k]));
+  EXPECT_LT(worst, 4.82e-3 + 1e-6) << "check times at dt and dt / 2 agree to a step";
+  // A step longer than the interval checks once per step (every step here).
+  EXPECT_EQ(check_times(0.0, 1.0, period, 10.0).size(), 10u);
+}
+
 // ---- dry floes ------------------------------------------------------------------------------
 
 bool same_bits(const WetState& a, const WetState& b) {
