@@ -451,6 +451,40 @@ TEST(FeedChecks, AtFixedSimulatedTimesWhateverTheStep) {
   EXPECT_EQ(check_times(0.0, 1.0, period, 10.0).size(), 10u);
 }
 
+// The far feeder's rows at dt and dt / 2 on a tiny strip: the tiny case's wave (H 5 m, lambda
+// 80 m, ak 0.20) and feed (C0 0.8, 2 floes a row in 2.5 m), soft contacts (a long step), the
+// far_flux pre-run (35 periods, 40-50 rows). Its rule is sensitive to the wave phase it is
+// checked at (docs/twin.md), so with checks every round(P / 20 / dt) steps it fed 49 rows at
+// dt_safety 0.4 and 47 at 0.2 (V 0.206 / 0.191 m/s); with checks at fixed times the same rows
+// enter at the same checks: the count within one row and each row's entry within one step.
+TEST(FeedChecks, FarFeederFeedsTheSameRowsAtHalfTheStep) {
+  const std::string yaml =
+      "name: far_tiny\n"
+      "domain: {x_min_m: 0, barrier_x_m: 400, width_m: 2.5, water_depth_m: deep}\n"
+      "wave: {height_m: 5, wavelength_m: 80}\n"
+      "floes: {shape: disc, size_m: 1.0, thickness_m: 0.167, collision_time_s: 0.2}\n"
+      "supply:\n  feeder: {concentration: 0.8, x_m: 1.0}\n"
+      "hydrodynamics: {quadrature: 1}\n"
+      "run: {duration_s: 400, dt_safety: 0.4}\n"
+      "probes: {points: 50, interval_s: 5}\n";
+  Scene a = parse_scene(yaml, "far_tiny.scene.yaml"), b = a;
+  b.run.dt_safety = 0.2;
+  const FarFlux fa = far_feeder_flux(a), fb = far_feeder_flux(b);
+  const double dt = Simulation(a).derived().dt_s;
+  ASSERT_NEAR(Simulation(b).derived().dt_s, 0.5 * dt, 1e-12);
+  ASSERT_GE(fa.row_times_s.size(), 30u);
+  EXPECT_LE(
+      std::abs(static_cast<long>(fa.row_times_s.size()) - static_cast<long>(fb.row_times_s.size())),
+      1)
+      << fa.row_times_s.size() << " rows at dt, " << fb.row_times_s.size() << " at dt / 2";
+  const std::size_t n = std::min(fa.row_times_s.size(), fb.row_times_s.size());
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_NEAR(fa.row_times_s[i], fb.row_times_s[i], dt + 1e-9) << "row " << i;
+  RecordProperty("rows_dt", std::to_string(fa.row_times_s.size()));
+  RecordProperty("v_dt_m_per_s", std::to_string(fa.speed_m_per_s));
+  RecordProperty("v_half_dt_m_per_s", std::to_string(fb.speed_m_per_s));
+}
+
 // ---- dry floes ------------------------------------------------------------------------------
 
 bool same_bits(const WetState& a, const WetState& b) {
