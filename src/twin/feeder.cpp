@@ -265,8 +265,16 @@ FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window
              wave.wave().parameters().omega_rad_per_s * std::fabs(s.wave.amplitude_m));
   s.domain.barrier_x_m =
       std::max(s.domain.barrier_x_m, s.supply.feeder_x_m + reach * out.simulated_s + 10.0);
+  {
+    // Its own step: the far feeder's flux converges at a finer step than the near run needs
+    // (docs/performance.md 2a "dt at field scale"). The scene's step where that is finer.
+    const Simulation probe(s);
+    s.run.dt_s = std::min(probe.derived().dt_s,
+                          s.supply.feeder_far_flux_dt_safety * probe.derived().limit.dt_limit_s);
+  }
   Simulation sim(s);
   const double dt = sim.derived().dt_s;
+  out.dt_s = dt;
   sim.start_clock(0.0);
   sim.compute_forces();
   std::vector<double> front_t, front_x;  // the cover's downwave-most mean position, per check

@@ -53,7 +53,8 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
 
 /// The far feeder's flux, measured by a short far-feeder pre-run (supply.feeder.drift:
 /// far_flux): the scene with follow: none on its own strip (x_min_m, width, sides, feeder at
-/// x_m, the wave with its ramp, dt and the feeder checks of simulate()), without the initial
+/// x_m, the wave with its ramp, the feeder checks of simulate(), and its own step: auto at
+/// supply.feeder.far_flux_dt_safety, or the scene's if finer), without the initial
 /// cover, and the barrier moved out of the cover's reach. The fed cover's speed is the
 /// least-squares slope of row n's place n x spacing against its entry time, over the rows fed
 /// in [settle_s, settle_s + window_s]: the far feeder's rows per second times the row spacing,
@@ -66,6 +67,7 @@ struct FarFlux {
   double settle_s = 0.0, window_s = 0.0;  // the fit window: [settle_s, settle_s + window_s]
   long rows_fitted = 0;
   double simulated_s = 0.0;  // = settle_s + window_s
+  double dt_s = 0.0;         // the pre-run's step (supply.feeder.far_flux_dt_safety)
   std::int64_t floe_steps = 0;
   std::vector<double> row_times_s;  // entry time of every row fed (row 0 at t = 0)
 };

@@ -366,8 +366,13 @@ Scene parse_scene(const std::string& text, const std::string& path) {
         if (fe.has("drift") && s.supply.feeder_drift_m_per_s) {
           fe.fail("drift", "either drift (how V is measured) or drift_m_per_s (V given), not both");
         }
+        s.supply.feeder_far_flux_dt_safety =
+            fe.number_or("far_flux_dt_safety", 0.1, {0.0, 1.0, true, false});
+        if (fe.has("far_flux_dt_safety") && s.supply.feeder_drift != FeederDrift::kFarFlux) {
+          fe.fail("far_flux_dt_safety", "only with drift: far_flux (the pre-run's step)");
+        }
       } else {
-        for (const char* key : {"gap_m", "drift_m_per_s", "drift"}) {
+        for (const char* key : {"gap_m", "drift_m_per_s", "drift", "far_flux_dt_safety"}) {
           if (fe.has(key)) fe.fail(key, "only with follow: pile");
         }
       }

@@ -105,6 +105,8 @@ struct SupplySpec {
   double feeder_gap_m = 0.0;                          // follow: pile: line to rafted-zone front
   std::optional<double> feeder_drift_m_per_s;         // follow: pile: V for t0 (none: feeder_drift)
   FeederDrift feeder_drift = FeederDrift::kLoneFloe;  // follow: pile: how V is measured
+  // drift: far_flux: the pre-run's own auto step, x the stability limit (or the scene's, finer)
+  double feeder_far_flux_dt_safety = 0.1;
   double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
   unsigned seed = 1;
   std::vector<PlacedFloe> placed;

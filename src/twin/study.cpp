@@ -365,7 +365,8 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
       csv_row(near_row, std::nan(""));
     }
     if (o.feeder_quarter_dt) {
-      // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety).
+      // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety), of the
+      // whole chain: the far_flux pre-run's own step too.
       Scene quarter = near;
       quarter.name = near.name + "_dt_quarter";
       if (quarter.run.dt_s) {
@@ -373,6 +374,7 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
       } else {
         quarter.run.dt_safety *= 0.25;
       }
+      quarter.supply.feeder_far_flux_dt_safety *= 0.25;
       nlohmann::json q = feeder_row("near_dt_quarter", quarter);
       const double dh = relative_difference(near_row, q, "equilibrium_thickness_m");
       q["relative_difference_of_near_to_this_equilibrium_thickness_m"] = dh;

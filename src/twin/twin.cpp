@@ -547,6 +547,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                           {"rows_fitted", ff.rows_fitted},
                           {"rows_fed", ff.row_times_s.size()},
                           {"simulated_s", ff.simulated_s},
+                          {"dt_s", ff.dt_s},
                           {"floe_steps", ff.floe_steps}};
       }
       fj["clock_start_s"] = clock.start_s;

@@ -467,11 +467,14 @@ TEST(FeedChecks, FarFeederFeedsTheSameRowsAtHalfTheStep) {
       "hydrodynamics: {quadrature: 1}\n"
       "run: {duration_s: 400, dt_safety: 0.4}\n"
       "probes: {points: 50, interval_s: 5}\n";
-  Scene a = parse_scene(yaml, "far_tiny.scene.yaml"), b = a;
+  Scene a = parse_scene(yaml, "far_tiny.scene.yaml");
+  a.supply.feeder_far_flux_dt_safety = 1.0;  // the pre-run at the scene's step
+  Scene b = a;
   b.run.dt_safety = 0.2;
   const FarFlux fa = far_feeder_flux(a), fb = far_feeder_flux(b);
   const double dt = Simulation(a).derived().dt_s;
-  ASSERT_NEAR(Simulation(b).derived().dt_s, 0.5 * dt, 1e-12);
+  ASSERT_EQ(fa.dt_s, dt);
+  ASSERT_NEAR(fb.dt_s, 0.5 * dt, 1e-12);
   ASSERT_GE(fa.row_times_s.size(), 30u);
   EXPECT_LE(
       std::abs(static_cast<long>(fa.row_times_s.size()) - static_cast<long>(fb.row_times_s.size())),
@@ -679,12 +682,37 @@ TEST(FarFlux, PreRunIsDeterministicAndDrivesTheSchedule) {
   EXPECT_EQ(g["feeder"]["drift_source"], "scene");
   EXPECT_EQ(j["feeder"]["far_flux"]["cover_speed_m_per_s"].get<double>(), a.drift_m_per_s);
   EXPECT_EQ(j["feeder"]["far_flux"]["rows_fitted"].get<long>(), a.far_flux.rows_fitted);
+  EXPECT_EQ(j["feeder"]["far_flux"]["dt_s"].get<double>(), a.far_flux.dt_s);
+  EXPECT_LT(a.far_flux.dt_s, j["dt_s"].get<double>());  // its own step (0.1), the run's 0.4
   EXPECT_EQ(j["feeder"]["clock_start_s"], g["feeder"]["clock_start_s"]);
   EXPECT_GT(j["feeder"]["rows"].get<long>(), 5);
   EXPECT_EQ(j["feeder"]["rows"], g["feeder"]["rows"]);
   EXPECT_EQ(j["profile"], g["profile"]);
   EXPECT_EQ(j["energy"], g["energy"]);
   EXPECT_FALSE(g["feeder"].contains("far_flux"));
+}
+
+// The pre-run runs at its own step, supply.feeder.far_flux_dt_safety x the stability limit (0.1
+// by default), not at the near run's (here dt_safety 0.4), unless the scene's is finer: the
+// V it measures is bitwise that of a far_flux pre-run on the scene stepped at that dt_safety.
+TEST(FarFlux, PreRunRunsAtItsOwnStep) {
+  Scene near = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux}"), "s.scene.yaml");
+  near.run.duration_s = 1e4;
+  const double dt = Simulation(near).derived().dt_s;  // auto at 0.4
+  EXPECT_DOUBLE_EQ(near.supply.feeder_far_flux_dt_safety, 0.1);
+  near.supply.feeder_far_flux_dt_safety = 0.2;  // half the run's step: cheaper to test
+  const NearFeederClock c = near_feeder_clock(near);
+  EXPECT_NEAR(c.far_flux.dt_s, 0.5 * dt, 1e-12 * dt);
+  Scene at_its_step = near;
+  at_its_step.run.dt_safety = 0.2;
+  at_its_step.supply.feeder_far_flux_dt_safety = 1.0;  // the scene's step is the finer
+  const FarFlux direct = far_feeder_flux(at_its_step);
+  EXPECT_EQ(direct.dt_s, Simulation(at_its_step).derived().dt_s);
+  EXPECT_EQ(direct.row_times_s, c.far_flux.row_times_s);
+  EXPECT_EQ(direct.speed_m_per_s, c.drift_m_per_s);
+  const Scene keyed = parse_scene(
+      with("gap_m: 50}", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 0.05}"), "k.scene.yaml");
+  EXPECT_DOUBLE_EQ(keyed.supply.feeder_far_flux_dt_safety, 0.05);
 }
 
 TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
@@ -701,8 +729,15 @@ TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
       {"gap_m: 50", "gap_m: 50, drift: sideways", "supply.feeder.drift"},
       {"gap_m: 50", "gap_m: 50, drift: far_flux, drift_m_per_s: 0.3", "supply.feeder.drift"},
       {"follow: pile, gap_m: 50", "drift: far_flux", "supply.feeder.drift"},  // without follow
-      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},        // without follow
-      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},          // clock past the end
+      {"gap_m: 50", "gap_m: 50, far_flux_dt_safety: 0.1", "supply.feeder.far_flux_dt_safety"},
+      {"gap_m: 50", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 0",
+       "supply.feeder.far_flux_dt_safety"},
+      {"gap_m: 50", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 1.5",
+       "supply.feeder.far_flux_dt_safety"},
+      {"follow: pile, gap_m: 50", "far_flux_dt_safety: 0.1",
+       "supply.feeder.far_flux_dt_safety"},                             // without follow
+      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},  // without follow
+      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},    // clock past the end
   };
   for (const Case& c : cases) {
     try {
