@@ -192,6 +192,19 @@ Scene reduced_field_scene() {
   return s;
 }
 
+Scene quarter_step_scene(const Scene& scene) {
+  Scene quarter = scene;
+  quarter.name = scene.name + "_dt_quarter";
+  if (quarter.run.dt_s) {
+    quarter.run.dt_s = 0.25 * *quarter.run.dt_s;
+  } else {
+    quarter.run.dt_safety *= 0.25;  // auto dt scales with dt_safety
+  }
+  // The whole chain: the far_flux pre-run at a quarter of its own step too.
+  quarter.supply.feeder_far_flux_dt_safety *= 0.25;
+  return quarter;
+}
+
 nlohmann::json run_twin_study(const StudyOptions& o) {
   ensure_directory(o.out_dir);
   nlohmann::json rows = nlohmann::json::array();
@@ -365,16 +378,8 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
       csv_row(near_row, std::nan(""));
     }
     if (o.feeder_quarter_dt) {
-      // The dt check: h_eq at a quarter of the step (auto dt scales with dt_safety), of the
-      // whole chain: the far_flux pre-run's own step too.
-      Scene quarter = near;
-      quarter.name = near.name + "_dt_quarter";
-      if (quarter.run.dt_s) {
-        quarter.run.dt_s = 0.25 * *quarter.run.dt_s;
-      } else {
-        quarter.run.dt_safety *= 0.25;
-      }
-      quarter.supply.feeder_far_flux_dt_safety *= 0.25;
+      // The dt check: h_eq at a quarter of the step.
+      const Scene quarter = quarter_step_scene(near);
       nlohmann::json q = feeder_row("near_dt_quarter", quarter);
       const double dh = relative_difference(near_row, q, "equilibrium_thickness_m");
       q["relative_difference_of_near_to_this_equilibrium_thickness_m"] = dh;

@@ -35,6 +35,10 @@ struct StudyOptions {
 /// 80 m waves (deep), 150 m x 2.5 m periodic, feeder at x = 1 m at C0 = 0.8, 1000 s.
 Scene reduced_field_scene();
 
+/// The feeder study's dt check scene (row near_dt_quarter): the whole chain at a quarter of the
+/// step: run.dt_s (or run.dt_safety, auto dt) and the far_flux pre-run's far_flux_dt_safety.
+Scene quarter_step_scene(const Scene& scene);
+
 /// Runs the study; returns its rows as JSON (also written as CSV, plus a PNG when gnuplot
 /// is available).
 nlohmann::json run_twin_study(const StudyOptions& options);

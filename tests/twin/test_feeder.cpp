@@ -21,6 +21,7 @@
 #include "twin/buoyancy.hpp"
 #include "twin/feeder.hpp"
 #include "twin/simulation.hpp"
+#include "twin/study.hpp"
 #include "twin/twin.hpp"
 #include "waves/dispersion.hpp"
 
@@ -713,6 +714,18 @@ TEST(FarFlux, PreRunRunsAtItsOwnStep) {
   const Scene keyed = parse_scene(
       with("gap_m: 50}", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 0.05}"), "k.scene.yaml");
   EXPECT_DOUBLE_EQ(keyed.supply.feeder_far_flux_dt_safety, 0.05);
+}
+
+// The feeder study's dt check quarters the whole chain: the near run's step and the far_flux
+// pre-run's own step (so the check covers the V the clock and stream are built on).
+TEST(FarFlux, StudyQuarterStepQuartersThePreRunToo) {
+  Scene near = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux}"), "s.scene.yaml");
+  const Scene q = quarter_step_scene(near);
+  EXPECT_DOUBLE_EQ(q.run.dt_safety, 0.25 * near.run.dt_safety);
+  EXPECT_DOUBLE_EQ(q.supply.feeder_far_flux_dt_safety, 0.025);
+  EXPECT_NEAR(Simulation(q).derived().dt_s, 0.25 * Simulation(near).derived().dt_s, 1e-15);
+  near.run.dt_s = 0.01;
+  EXPECT_DOUBLE_EQ(*quarter_step_scene(near).run.dt_s, 0.0025);
 }
 
 TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
