@@ -624,9 +624,10 @@ std::string far_stream_yaml(double c0) {
 // after the ramp and 2 periods). Tolerance 5 %: the far feeder lets rows through in phase-locked
 // bursts (1-3 a period), so the 30 rows fitted resolve the rate to about one row in 30 (3 %),
 // and the far run's count over 400 s is within one row (1.3 % at C0 0.64, 1.7 % at 0.36) of
-// its rate. Measured: -1.2 % at C0 0.64 (0.247 against 0.250 m/s), 0.0 % at 0.36. The lone
-// floe's drift (the default V, 0.39 m/s) is not that flux: the far feeder lets 0.64-0.85 of it
-// through here, so this test tells the two apart.
+// its rate. Measured (step-counted checks, pre-run at the run's step): -1.2 % at C0 0.64
+// (0.247 against 0.250 m/s), 0.0 % at 0.36. The lone floe's drift (the default V, 0.39 m/s)
+// is not that flux: the far feeder lets 0.64-0.85 of it through here, so this test tells the
+// two apart.
 TEST(FarFlux, PreRunSpeedIsTheFarRunsFedCoverSpeed) {
   for (double c0 : {0.64, 0.36}) {
     const Scene far = parse_scene(far_stream_yaml(c0), "far_stream.scene.yaml");
