@@ -26,6 +26,10 @@ constexpr int kFeedChecksPerPeriod = 20;
 /// check interval checks once.
 bool feed_check_due(double t_s, double dt_s, double start_s, double period_s);
 
+/// Steps between feeder checks at this wave period and step: simulate()'s cadence (kept
+/// step-counted there: the fixed-time checks move the shipped scenes' runs, docs/twin.md).
+long feed_check_steps(double period_s, double dt_s);
+
 /// A settled lone floe's state at one phase of the wave it meets: the phase k g - omega t of its
 /// guiding centre g (its mean position, moving at its drift), and its state relative to g.
 struct LoneFloeState {
