@@ -19,11 +19,11 @@ namespace wavetank::twin {
 /// (a due row enters at the next check); the far feeder's does (docs/twin.md).
 constexpr int kFeedChecksPerPeriod = 20;
 
-/// Whether the step that starts at t_s is the feeder's check: the first step at or after one
-/// of the check times start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one
-/// lies in (t_s - dt_s, t_s]. The checks are at fixed simulated times, so which wave phases
-/// the feeder sees does not depend on the step (to within one step); a step longer than the
-/// check interval checks once.
+/// The far_flux pre-run's checks (far_feeder_flux). Whether the step that starts at t_s is the
+/// feeder's check: the first step at or after one of the check times
+/// start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one lies in (t_s - dt_s, t_s].
+/// The checks are at fixed simulated times, so which wave phases the feeder sees does not depend on
+/// the step (to within one step); a step longer than the check interval checks once.
 bool feed_check_due(double t_s, double dt_s, double start_s, double period_s);
 
 /// Steps between feeder checks at this wave period and step: simulate()'s cadence (kept
@@ -57,7 +57,7 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
 
 /// The far feeder's flux, measured by a short far-feeder pre-run (supply.feeder.drift:
 /// far_flux): the scene with follow: none on its own strip (x_min_m, width, sides, feeder at
-/// x_m, the wave with its ramp, the feeder checks of simulate(), and its own step: auto at
+/// x_m, the wave and ramp, 20 feeder checks a period at fixed times, its own step: auto at
 /// supply.feeder.far_flux_dt_safety, or the scene's if finer), without the initial
 /// cover, and the barrier moved out of the cover's reach. The fed cover's speed is the
 /// least-squares slope of row n's place n x spacing against its entry time, over the rows fed

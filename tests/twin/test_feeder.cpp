@@ -409,8 +409,8 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithTheMeasuredOrbit) {
 
 // ---- feeder check times ----------------------------------------------------------------------
 
-// The step times at which simulate() checks the feeder, stepping t += dt from start_s as the
-// Simulation does.
+// The step times at which feed_check_due() checks the feeder (the far_flux pre-run), stepping
+// t += dt from start_s as the Simulation does.
 std::vector<double> check_times(double start_s, double dt_s, double period_s, double seconds) {
   std::vector<double> out;
   double t = start_s;
