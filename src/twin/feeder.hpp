@@ -19,6 +19,17 @@ namespace wavetank::twin {
 /// (a due row enters at the next check); the far feeder's does (docs/twin.md).
 constexpr int kFeedChecksPerPeriod = 20;
 
+/// The far_flux pre-run's checks (far_feeder_flux). Whether the step that starts at t_s is the
+/// feeder's check: the first step at or after one of the check times
+/// start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one lies in (t_s - dt_s, t_s].
+/// The checks are at fixed simulated times, so which wave phases the feeder sees does not depend on
+/// the step (to within one step); a step longer than the check interval checks once.
+bool feed_check_due(double t_s, double dt_s, double start_s, double period_s);
+
+/// Steps between feeder checks at this wave period and step: simulate()'s cadence (kept
+/// step-counted there: the fixed-time checks move the shipped scenes' runs, docs/twin.md).
+long feed_check_steps(double period_s, double dt_s);
+
 /// A settled lone floe's state at one phase of the wave it meets: the phase k g - omega t of its
 /// guiding centre g (its mean position, moving at its drift), and its state relative to g.
 struct LoneFloeState {
@@ -46,7 +57,8 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
 
 /// The far feeder's flux, measured by a short far-feeder pre-run (supply.feeder.drift:
 /// far_flux): the scene with follow: none on its own strip (x_min_m, width, sides, feeder at
-/// x_m, the wave with its ramp, dt and the feeder checks of simulate()), without the initial
+/// x_m, the wave and ramp, 20 feeder checks a period at fixed times, its own step: auto at
+/// supply.feeder.far_flux_dt_safety, or the scene's if finer), without the initial
 /// cover, and the barrier moved out of the cover's reach. The fed cover's speed is the
 /// least-squares slope of row n's place n x spacing against its entry time, over the rows fed
 /// in [settle_s, settle_s + window_s]: the far feeder's rows per second times the row spacing,
@@ -59,6 +71,7 @@ struct FarFlux {
   double settle_s = 0.0, window_s = 0.0;  // the fit window: [settle_s, settle_s + window_s]
   long rows_fitted = 0;
   double simulated_s = 0.0;  // = settle_s + window_s
+  double dt_s = 0.0;         // the pre-run's step (supply.feeder.far_flux_dt_safety)
   std::int64_t floe_steps = 0;
   std::vector<double> row_times_s;  // entry time of every row fed (row 0 at t = 0)
 };
@@ -67,9 +80,6 @@ struct FarFlux {
 /// then window_periods fitted.
 FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window_periods);
 FarFlux far_feeder_flux(const Scene& scene);  // the defaults (docs/scenes.md)
-
-/// Steps between feeder checks at this wave period and step (simulate()'s cadence).
-long feed_check_steps(double period_s, double dt_s);
 
 struct NearFeederClock {
   double drift_m_per_s = 0.0;   // V used for the shift

@@ -21,6 +21,7 @@
 #include "twin/buoyancy.hpp"
 #include "twin/feeder.hpp"
 #include "twin/simulation.hpp"
+#include "twin/study.hpp"
 #include "twin/twin.hpp"
 #include "waves/dispersion.hpp"
 
@@ -406,6 +407,88 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithTheMeasuredOrbit) {
   EXPECT_EQ(whole["steps"], resumed["steps"]);
 }
 
+// ---- feeder check times ----------------------------------------------------------------------
+
+// The step times at which feed_check_due() checks the feeder (the far_flux pre-run), stepping
+// t += dt from start_s as the Simulation does.
+std::vector<double> check_times(double start_s, double dt_s, double period_s, double seconds) {
+  std::vector<double> out;
+  double t = start_s;
+  for (long n = 0; t < start_s + seconds; ++n) {
+    if (feed_check_due(t, dt_s, start_s, period_s)) out.push_back(t);
+    t += dt_s;
+  }
+  return out;
+}
+
+// The checks are at fixed simulated times start + k P / 20, the first step at or after each:
+// at a field step (4.82 ms, a 7.16 s period: 0.358 s between checks, 74.2 steps) and at half of
+// it, over 8000 s (1.7 M steps), check k is within [k P / 20, k P / 20 + dt) of the clock start
+// (the truth: the definition), so the two steps' check times agree to a step and the counts are
+// equal. The previous cadence (every round(P / 20 / dt) steps: 74 and 148 steps) drifted
+// against the wave by (74.2 - 74) dt per check: 0.5 period over 8000 s between the two steps.
+TEST(FeedChecks, AtFixedSimulatedTimesWhateverTheStep) {
+  const double period = 7.1614, start = 1584.3, seconds = 8000.0;
+  const double interval = period / kFeedChecksPerPeriod;
+  for (double dt : {4.82e-3, 2.41e-3, 0.3}) {  // 0.3 s: steps without a check in between
+    const std::vector<double> t = check_times(start, dt, period, seconds);
+    // Every check time whose step falls within the run, none twice (the last may fall beyond).
+    ASSERT_GE(static_cast<double>(t.size()), std::ceil((seconds - dt) / interval)) << "dt " << dt;
+    ASSERT_LE(static_cast<double>(t.size()), std::ceil(seconds / interval)) << "dt " << dt;
+    // t accumulates dt as Simulation::step() does: rounding ~1e-9 s after 1.7 M steps; 1e-6.
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double due = start + static_cast<double>(k) * interval;
+      ASSERT_GE(t[k], due - 1e-6) << "check " << k << " before its time, dt " << dt;
+      ASSERT_LT(t[k], due + dt + 1e-6) << "check " << k << " over a step late, dt " << dt;
+    }
+  }
+  const std::vector<double> a = check_times(start, 4.82e-3, period, seconds),
+                            b = check_times(start, 2.41e-3, period, seconds);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::fabs(a[k] - b[k]));
+  EXPECT_LT(worst, 4.82e-3 + 1e-6) << "check times at dt and dt / 2 agree to a step";
+  // A step longer than the interval checks once per step (every step here).
+  EXPECT_EQ(check_times(0.0, 1.0, period, 10.0).size(), 10u);
+}
+
+// The far feeder's rows at dt and dt / 2 on a tiny strip: the tiny case's wave (H 5 m, lambda
+// 80 m, ak 0.20) and feed (C0 0.8, 2 floes a row in 2.5 m), soft contacts (a long step), the
+// far_flux pre-run (35 periods, 40-50 rows). Its rule is sensitive to the wave phase it is
+// checked at (docs/twin.md), so with checks every round(P / 20 / dt) steps it fed 49 rows at
+// dt_safety 0.4 and 47 at 0.2 (V 0.206 / 0.191 m/s); with checks at fixed times the same rows
+// enter at the same checks: the count within one row and each row's entry within one step.
+TEST(FeedChecks, FarFeederFeedsTheSameRowsAtHalfTheStep) {
+  const std::string yaml =
+      "name: far_tiny\n"
+      "domain: {x_min_m: 0, barrier_x_m: 400, width_m: 2.5, water_depth_m: deep}\n"
+      "wave: {height_m: 5, wavelength_m: 80}\n"
+      "floes: {shape: disc, size_m: 1.0, thickness_m: 0.167, collision_time_s: 0.2}\n"
+      "supply:\n  feeder: {concentration: 0.8, x_m: 1.0}\n"
+      "hydrodynamics: {quadrature: 1}\n"
+      "run: {duration_s: 400, dt_safety: 0.4}\n"
+      "probes: {points: 50, interval_s: 5}\n";
+  Scene a = parse_scene(yaml, "far_tiny.scene.yaml");
+  a.supply.feeder_far_flux_dt_safety = 1.0;  // the pre-run at the scene's step
+  Scene b = a;
+  b.run.dt_safety = 0.2;
+  const FarFlux fa = far_feeder_flux(a), fb = far_feeder_flux(b);
+  const double dt = Simulation(a).derived().dt_s;
+  ASSERT_EQ(fa.dt_s, dt);
+  ASSERT_NEAR(fb.dt_s, 0.5 * dt, 1e-12);
+  ASSERT_GE(fa.row_times_s.size(), 30u);
+  EXPECT_LE(
+      std::abs(static_cast<long>(fa.row_times_s.size()) - static_cast<long>(fb.row_times_s.size())),
+      1)
+      << fa.row_times_s.size() << " rows at dt, " << fb.row_times_s.size() << " at dt / 2";
+  const std::size_t n = std::min(fa.row_times_s.size(), fb.row_times_s.size());
+  for (std::size_t i = 0; i < n; ++i)
+    EXPECT_NEAR(fa.row_times_s[i], fb.row_times_s[i], dt + 1e-9) << "row " << i;
+  RecordProperty("rows_dt", std::to_string(fa.row_times_s.size()));
+  RecordProperty("v_dt_m_per_s", std::to_string(fa.speed_m_per_s));
+  RecordProperty("v_half_dt_m_per_s", std::to_string(fb.speed_m_per_s));
+}
+
 // ---- dry floes ------------------------------------------------------------------------------
 
 bool same_bits(const WetState& a, const WetState& b) {
@@ -541,9 +624,10 @@ std::string far_stream_yaml(double c0) {
 // after the ramp and 2 periods). Tolerance 5 %: the far feeder lets rows through in phase-locked
 // bursts (1-3 a period), so the 30 rows fitted resolve the rate to about one row in 30 (3 %),
 // and the far run's count over 400 s is within one row (1.3 % at C0 0.64, 1.7 % at 0.36) of
-// its rate. Measured: -1.2 % at C0 0.64 (0.247 against 0.250 m/s), 0.0 % at 0.36. The lone
-// floe's drift (the default V, 0.39 m/s) is not that flux: the far feeder lets 0.64-0.85 of it
-// through here, so this test tells the two apart.
+// its rate. Measured (step-counted checks, pre-run at the run's step): -1.2 % at C0 0.64
+// (0.247 against 0.250 m/s), 0.0 % at 0.36. The lone floe's drift (the default V, 0.39 m/s)
+// is not that flux: the far feeder lets 0.64-0.85 of it through here, so this test tells the
+// two apart.
 TEST(FarFlux, PreRunSpeedIsTheFarRunsFedCoverSpeed) {
   for (double c0 : {0.64, 0.36}) {
     const Scene far = parse_scene(far_stream_yaml(c0), "far_stream.scene.yaml");
@@ -600,12 +684,49 @@ TEST(FarFlux, PreRunIsDeterministicAndDrivesTheSchedule) {
   EXPECT_EQ(g["feeder"]["drift_source"], "scene");
   EXPECT_EQ(j["feeder"]["far_flux"]["cover_speed_m_per_s"].get<double>(), a.drift_m_per_s);
   EXPECT_EQ(j["feeder"]["far_flux"]["rows_fitted"].get<long>(), a.far_flux.rows_fitted);
+  EXPECT_EQ(j["feeder"]["far_flux"]["dt_s"].get<double>(), a.far_flux.dt_s);
+  EXPECT_LT(a.far_flux.dt_s, j["dt_s"].get<double>());  // its own step (0.1), the run's 0.4
   EXPECT_EQ(j["feeder"]["clock_start_s"], g["feeder"]["clock_start_s"]);
   EXPECT_GT(j["feeder"]["rows"].get<long>(), 5);
   EXPECT_EQ(j["feeder"]["rows"], g["feeder"]["rows"]);
   EXPECT_EQ(j["profile"], g["profile"]);
   EXPECT_EQ(j["energy"], g["energy"]);
   EXPECT_FALSE(g["feeder"].contains("far_flux"));
+}
+
+// The pre-run runs at its own step, supply.feeder.far_flux_dt_safety x the stability limit (0.1
+// by default), not at the near run's (here dt_safety 0.4), unless the scene's is finer: the
+// V it measures is bitwise that of a far_flux pre-run on the scene stepped at that dt_safety.
+TEST(FarFlux, PreRunRunsAtItsOwnStep) {
+  Scene near = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux}"), "s.scene.yaml");
+  near.run.duration_s = 1e4;
+  const double dt = Simulation(near).derived().dt_s;  // auto at 0.4
+  EXPECT_DOUBLE_EQ(near.supply.feeder_far_flux_dt_safety, 0.1);
+  near.supply.feeder_far_flux_dt_safety = 0.2;  // half the run's step: cheaper to test
+  const NearFeederClock c = near_feeder_clock(near);
+  EXPECT_NEAR(c.far_flux.dt_s, 0.5 * dt, 1e-12 * dt);
+  Scene at_its_step = near;
+  at_its_step.run.dt_safety = 0.2;
+  at_its_step.supply.feeder_far_flux_dt_safety = 1.0;  // the scene's step is the finer
+  const FarFlux direct = far_feeder_flux(at_its_step);
+  EXPECT_EQ(direct.dt_s, Simulation(at_its_step).derived().dt_s);
+  EXPECT_EQ(direct.row_times_s, c.far_flux.row_times_s);
+  EXPECT_EQ(direct.speed_m_per_s, c.drift_m_per_s);
+  const Scene keyed = parse_scene(
+      with("gap_m: 50}", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 0.05}"), "k.scene.yaml");
+  EXPECT_DOUBLE_EQ(keyed.supply.feeder_far_flux_dt_safety, 0.05);
+}
+
+// The feeder study's dt check quarters the whole chain: the near run's step and the far_flux
+// pre-run's own step (so the check covers the V the clock and stream are built on).
+TEST(FarFlux, StudyQuarterStepQuartersThePreRunToo) {
+  Scene near = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux}"), "s.scene.yaml");
+  const Scene q = quarter_step_scene(near);
+  EXPECT_DOUBLE_EQ(q.run.dt_safety, 0.25 * near.run.dt_safety);
+  EXPECT_DOUBLE_EQ(q.supply.feeder_far_flux_dt_safety, 0.025);
+  EXPECT_NEAR(Simulation(q).derived().dt_s, 0.25 * Simulation(near).derived().dt_s, 1e-15);
+  near.run.dt_s = 0.01;
+  EXPECT_DOUBLE_EQ(*quarter_step_scene(near).run.dt_s, 0.0025);
 }
 
 TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
@@ -622,8 +743,15 @@ TEST(NearFeeder, BadKeysAreRefusedNamingTheKey) {
       {"gap_m: 50", "gap_m: 50, drift: sideways", "supply.feeder.drift"},
       {"gap_m: 50", "gap_m: 50, drift: far_flux, drift_m_per_s: 0.3", "supply.feeder.drift"},
       {"follow: pile, gap_m: 50", "drift: far_flux", "supply.feeder.drift"},  // without follow
-      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},        // without follow
-      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},          // clock past the end
+      {"gap_m: 50", "gap_m: 50, far_flux_dt_safety: 0.1", "supply.feeder.far_flux_dt_safety"},
+      {"gap_m: 50", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 0",
+       "supply.feeder.far_flux_dt_safety"},
+      {"gap_m: 50", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 1.5",
+       "supply.feeder.far_flux_dt_safety"},
+      {"follow: pile, gap_m: 50", "far_flux_dt_safety: 0.1",
+       "supply.feeder.far_flux_dt_safety"},                             // without follow
+      {"follow: pile, gap_m: 50", "gap_m: 50", "supply.feeder.gap_m"},  // without follow
+      {"duration_s: 400", "duration_s: 100", "supply.feeder.gap_m"},    // clock past the end
   };
   for (const Case& c : cases) {
     try {
