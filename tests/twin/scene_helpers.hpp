@@ -55,6 +55,25 @@ inline Scene small_tank() {
   return s;
 }
 
+/// About 1100 discs of small_tank's wave in three stacked layers between side walls on a 4.3 m
+/// strip, waves from the start, bottom-layer drag and a feeder row: above the 1000-floe
+/// threshold where the step's loops run in parallel and step() sorts the floes in space.
+inline Scene layered_disc_strip() {
+  Scene s = small_tank();
+  s.domain.x_min_m = 0.0;
+  s.domain.barrier_x_m = 4.3;
+  s.domain.width_m = 0.3;
+  s.domain.sides = SideBoundary::kWalls;
+  s.wave.ramp_periods = 0.0;
+  s.floes.shape = ShapeKind::kDisc;
+  s.hydro.drag_on = DragOn::kBottomLayer;
+  s.supply.initial_x_from_m = 0.2;
+  s.supply.initial_x_to_m = 4.2;
+  s.supply.initial_layers = 3;
+  s.supply.feeder_x_m = 0.1;
+  return s;
+}
+
 /// Hydrodynamics switched off entirely (contact experiments in air).
 inline void dry(Scene& s) {
   s.hydro.buoyancy = false;

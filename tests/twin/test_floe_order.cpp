@@ -22,23 +22,11 @@ using namespace wavetank::twin::testing;
 
 namespace {
 
-// The 1100-disc strip of Stability.StepsAboveTheParallelThreshold...: three layers between side
-// walls, waves from the start, bottom-layer drag, and friction (so pairs carry a tangential
-// history), above the 1000-floe threshold where step() sorts.
+// scene_helpers' layered disc strip (Stability.StepsAboveTheParallelThreshold...'s scene) with
+// friction, so pairs carry a tangential history.
 Scene layered_strip() {
-  Scene s = small_tank();
-  s.domain.x_min_m = 0.0;
-  s.domain.barrier_x_m = 4.3;
-  s.domain.width_m = 0.3;
-  s.domain.sides = SideBoundary::kWalls;
-  s.wave.ramp_periods = 0.0;
-  s.floes.shape = ShapeKind::kDisc;
+  Scene s = layered_disc_strip();
   s.floes.friction = 0.3;
-  s.hydro.drag_on = DragOn::kBottomLayer;
-  s.supply.initial_x_from_m = 0.2;
-  s.supply.initial_x_to_m = 4.2;
-  s.supply.initial_layers = 3;
-  s.supply.feeder_x_m = 0.1;
   return s;
 }
 

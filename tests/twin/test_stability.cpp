@@ -77,18 +77,7 @@ TEST(Stability, CoincidentAndOverlappingSpawnsResolveGently) {
 // stacked layers between side walls, waves, bottom-layer drag and a feeder row, so every loop,
 // a rebuild on movement and one on a changed floe count take the parallel path.
 TEST(Stability, StepsAboveTheParallelThresholdAreBitwiseIndependentOfThreadCount) {
-  Scene s = small_tank();
-  s.domain.x_min_m = 0.0;
-  s.domain.barrier_x_m = 4.3;
-  s.domain.width_m = 0.3;
-  s.domain.sides = SideBoundary::kWalls;
-  s.wave.ramp_periods = 0.0;
-  s.floes.shape = ShapeKind::kDisc;
-  s.hydro.drag_on = DragOn::kBottomLayer;
-  s.supply.initial_x_from_m = 0.2;
-  s.supply.initial_x_to_m = 4.2;
-  s.supply.initial_layers = 3;
-  s.supply.feeder_x_m = 0.1;
+  const Scene s = layered_disc_strip();
   constexpr int kSteps = 60;
   auto run = [&](int threads, long& rebuilds, long& contacts, long& stacked) {
     const int previous = omp_get_max_threads();
