@@ -22,6 +22,29 @@ void run_until(Simulation& sim, double t_s) {
   while (sim.time_s() < t_s) sim.step();
 }
 
+// A 1 m, 0.167 m field floe of `kind` with its quadrature's columns, and the field wave it
+// floats in (A 1.5 m, 0.14 Hz, deep water) in `theory`: the set-up of the column-loop tests.
+struct FieldFloeInWave {
+  FieldFloeInWave(ShapeKind kind, WaveTheory theory, int quadrature)
+      : shape(Shape::make(kind, 1.0, 0.167)),
+        columns(footprint_columns(shape, quadrature)),
+        arrays(columns),
+        extent(column_extent(columns)),
+        wave(spec(kind, theory), std::numeric_limits<double>::infinity(), 9.81) {}
+  static WaveSpec spec(ShapeKind kind, WaveTheory theory) {
+    Scene sc = basin(kind, 1.0, 0.167);
+    sc.wave.amplitude_m = 1.5;
+    sc.wave.frequency_hz = 0.14;
+    sc.wave.theory = theory;
+    return sc.wave;
+  }
+  Shape shape;
+  std::vector<Column> columns;
+  ColumnArrays arrays;
+  ColumnExtent extent;
+  WaveField wave;
+};
+
 }  // namespace
 
 TEST(Hydrostatics, SettledDraftOfEachShapeIsArchimedes) {
@@ -140,16 +163,11 @@ TEST(Hydrostatics, SubmergedSkipIsBitwiseTheQuadrature) {
   long skipped = 0, partly = 0;
   for (WaveTheory theory : {WaveTheory::kLinear, WaveTheory::kStokes2}) {
     for (int quadrature = 1; quadrature <= 3; ++quadrature) {
-      Scene sc = basin(ShapeKind::kDisc, 1.0, 0.167);
-      sc.wave.amplitude_m = 1.5;
-      sc.wave.frequency_hz = 0.14;
-      sc.wave.theory = theory;
-      sc.domain.water_depth_m = std::numeric_limits<double>::infinity();
-      const Shape shape = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-      const std::vector<Column> columns = footprint_columns(shape, quadrature);
-      const ColumnArrays arrays(columns);
-      const ColumnExtent extent = column_extent(columns);
-      const WaveField wave(sc.wave, sc.domain.water_depth_m, 9.81);
+      const FieldFloeInWave w(ShapeKind::kDisc, theory, quadrature);
+      const Shape& shape = w.shape;
+      const ColumnArrays& arrays = w.arrays;
+      const ColumnExtent& extent = w.extent;
+      const WaveField& wave = w.wave;
       for (int n = 0; n < 3000; ++n) {
         const double t = 30.0 + 20.0 * u(rng);
         const double x = 300.0 * u(rng);
@@ -189,16 +207,11 @@ TEST(Hydrostatics, AvxColumnLoopIsBitwiseTheBaseline) {
   for (ShapeKind kind : {ShapeKind::kDisc, ShapeKind::kSquare, ShapeKind::kSphere}) {
     for (WaveTheory theory : {WaveTheory::kLinear, WaveTheory::kStokes2}) {
       for (int quadrature = 1; quadrature <= 3; ++quadrature) {
-        Scene sc = basin(kind, 1.0, 0.167);
-        sc.wave.amplitude_m = 1.5;
-        sc.wave.frequency_hz = 0.14;
-        sc.wave.theory = theory;
-        sc.domain.water_depth_m = std::numeric_limits<double>::infinity();
-        const Shape shape = Shape::make(kind, 1.0, 0.167);
-        const std::vector<Column> columns = footprint_columns(shape, quadrature);
-        const ColumnArrays arrays(columns);
-        const ColumnExtent extent = column_extent(columns);
-        const WaveField wave(sc.wave, sc.domain.water_depth_m, 9.81);
+        const FieldFloeInWave w(kind, theory, quadrature);
+        const Shape& shape = w.shape;
+        const ColumnArrays& arrays = w.arrays;
+        const ColumnExtent& extent = w.extent;
+        const WaveField& wave = w.wave;
         for (int n = 0; n < 1000; ++n) {
           const double t = 30.0 + 20.0 * u(rng);
           const double x = 300.0 * u(rng);
