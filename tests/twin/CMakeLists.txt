@@ -13,7 +13,7 @@ wavetank_add_test(test_twin_models
   LIBS wavetank_twin)
 wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS wavetank_twin nlohmann_json::nlohmann_json
   LABELS slow e2e)
 wavetank_add_test(test_twin_granular
   SOURCES test_granular.cpp

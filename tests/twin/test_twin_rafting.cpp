@@ -1,12 +1,18 @@
 // End to end: a short, steep tank run rafts against the barrier, a sample tank run and a short
-// field case pile up to a plateau. Its own executable with the label `slow`: about a minute in
-// Release but many minutes under ASan, whose preset skips it.
+// field case (3 realizations) pile up to a plateau. Its own executable with the label `slow`: about
+// two minutes in Release but many minutes under ASan, whose preset skips it.
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "support/cli.hpp"
+#include "twin/probes.hpp"
 
 using wavetank::testing::read_text;
 using wavetank::testing::run_cli;
@@ -88,23 +94,11 @@ TEST(TwinRafting, DefaultFidelitySampleRunPilesUpToAPlateau) {
   EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 1.2 * d);
 }
 
-TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
-  // The shipped reduced field case with friction 0.35, H 3.5 m, 120 m waves (Table 4's physics
-  // on a 20 m closed-cover strip, 351 s: docs/twin.md "Field cases, reduced preset"): the
-  // field-scale floes (d = 0.167 m) must raft against the barrier to several thicknesses and
-  // the zone thickness must reach the twin's plateau (trend within 5 % over the window).
-  ScratchDir dir;
-  auto r = run_cli("twin " +
-                   wavetank::testing::source_path(
-                       "sample_data/scenes/field_reduced/field_mu035_H3.5_L120.scene.yaml") +
-                   " --threads 1 -q --json " + dir.file("out.json"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
-  EXPECT_TRUE(j["equilibrium_reached"].get<bool>()) << j["plateau"].dump();
-  const double d = 0.167;
-  // Rafted: more than two floe thicknesses (a single closed layer reads about d).
-  EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 2.0 * d);
-  // The pile stands at the barrier: the profile is thicker there than at the strip's upwave end.
+namespace {
+
+// The near / far ratio of a field run's profile: mean thickness over the strip's downwave
+// quarter (the barrier's) against its upwave quarter.
+double barrier_to_upwave_ratio(const nlohmann::json& j) {
   const auto& x = j["profile"]["x_m"];
   const auto& h = j["profile"]["thickness_m"];
   const double x_end = x.back().get<double>(), x_start = x.front().get<double>();
@@ -120,7 +114,107 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
       ++n_far;
     }
   }
-  ASSERT_GT(n_near, 0);
-  ASSERT_GT(n_far, 0);
-  EXPECT_GT(near / n_near, 1.5 * far / n_far);
+  EXPECT_GT(n_near, 0);
+  EXPECT_GT(n_far, 0);
+  return (near / n_near) / (far / n_far);
+}
+
+// A record's trend over its last window_s, times the window, over its mean there: twin::plateau's
+// relative change before its absolute value (the sign tells growth from decay).
+double signed_relative_trend(const std::vector<double>& t, const std::vector<double>& h,
+                             double window_s) {
+  std::vector<double> tw, hw;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= t.back() - window_s) {
+      tw.push_back(t[i]);
+      hw.push_back(h[i]);
+    }
+  }
+  return wavetank::twin::trend(tw, hw) * window_s /
+         wavetank::twin::window_stats(t, h, window_s).mean;
+}
+
+}  // namespace
+
+TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
+  // The shipped reduced field case with friction 0.35, H 3.5 m, 120 m waves (Table 4's physics
+  // on a 20 m closed-cover strip, 351 s = 40 periods: docs/twin.md "Field cases, reduced
+  // preset"): the field-scale floes (d = 0.167 m) must raft against the barrier to several
+  // thicknesses and the zone thickness must level off at the twin's plateau.
+  //
+  // Judged on an ensemble, not on one run: the pile is chaotic, so one realization moves with
+  // any rounding-level change of the step, and a single-run test pins one draw, not the physics.
+  // Measured on this scene (docs/twin.md "One run is one draw": seeds 1-5 on main and with the
+  // series quaternion turn): one run's plateau trend over the last quarter scatters with sd
+  // 0.09 about a mean of 0.06 (-0.04 to +0.28; 6 of 10 runs within the 5 % tolerance), its
+  // barrier / upwave ratio from 1.15 to 2.47, its h_eq from 2.6 to 3.4 d. The realizations
+  // differ only in what must not matter: `supply.seed`, the jitter of the closed cover's and the
+  // feeder's floe positions (a tenth of the free spacing; docs/scenes.md).
+  //
+  // Asserted on the ensemble means: h_eq > 2 d and barrier / upwave > 1.5 (the pile; both fail
+  // by hand with H 0.35 m: 0.35 d and 0.94), and the plateau: the ensemble-mean record's trend
+  // over the window not significantly above the run's own 5 % tolerance, i.e. below it plus
+  // two standard errors of the mean of the runs' signed trends. At 40 periods the pile is at
+  // the edge of its plateau (the 10 runs' mean trend 0.06; seeds 1-3: 0.093 on main, 0.013 with
+  // the series turn), so a plain 5 % on a 3-run mean would pass or fail by the draw; the run at
+  // half the length (20 periods, still rafting: trends +0.13, +0.14, +0.16) fails the test by
+  // hand (0.142 against a bound of 0.066).
+  constexpr int kRealizations = 3;
+  const std::string scene_text = read_text(wavetank::testing::source_path(
+      "sample_data/scenes/field_reduced/field_mu035_H3.5_L120.scene.yaml"));
+  const std::string supply_key = "\nsupply:\n";
+  const std::size_t at = scene_text.find(supply_key);
+  ASSERT_NE(at, std::string::npos);
+  ScratchDir dir;
+  std::vector<nlohmann::json> runs;
+  for (int seed = 1; seed <= kRealizations; ++seed) {
+    std::string text = scene_text;
+    text.insert(at + supply_key.size(), "  seed: " + std::to_string(seed) + "\n");
+    const std::string scene = dir.file("seed" + std::to_string(seed) + ".scene.yaml");
+    const std::string out = dir.file("seed" + std::to_string(seed) + ".json");
+    write_text(scene, text);
+    auto r = run_cli("twin " + scene + " --threads 1 -q --json " + out);
+    ASSERT_EQ(r.exit_code, 0) << "seed " << seed << ": " << r.err;
+    runs.push_back(nlohmann::json::parse(read_text(out)));
+  }
+  const double d = 0.167;
+  const double window = runs[0]["plateau"]["window_s"].get<double>();
+  const double tolerance = runs[0]["plateau"]["tolerance"].get<double>();
+  // The ensemble-mean record: the runs sample at the same times (same scene, same step).
+  const auto t = runs[0]["thickness_history"]["t_s"].get<std::vector<double>>();
+  std::vector<double> h_mean(t.size(), 0.0), trends;
+  double h_eq = 0.0, ratio = 0.0;
+  std::ostringstream each;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const nlohmann::json& j = runs[k];
+    ASSERT_EQ(j["thickness_history"]["t_s"].get<std::vector<double>>(), t) << "seed " << k + 1;
+    const auto h = j["thickness_history"]["h_m"].get<std::vector<double>>();
+    for (std::size_t i = 0; i < t.size(); ++i) h_mean[i] += h[i] / kRealizations;
+    trends.push_back(signed_relative_trend(t, h, window));
+    // The run's own plateau statistic is this trend's absolute value.
+    EXPECT_NEAR(std::fabs(trends.back()), j["plateau"]["relative_change"].get<double>(), 1e-12);
+    h_eq += j["equilibrium_thickness_m"].get<double>() / kRealizations;
+    ratio += barrier_to_upwave_ratio(j) / kRealizations;
+    each << " seed " << k + 1 << ": trend " << trends.back() << ", h_eq "
+         << j["equilibrium_thickness_m"].get<double>() << " m, ratio " << barrier_to_upwave_ratio(j)
+         << ";";
+    if (k > 0) {  // the seed must make a different realization, or the ensemble is one run
+      EXPECT_NE(j["thickness_history"]["h_m"], runs[0]["thickness_history"]["h_m"])
+          << "seed " << k + 1 << " repeats seed 1";
+    }
+  }
+  RecordProperty("realizations", each.str());
+  double mean_trend = 0.0, var = 0.0;
+  for (double r : trends) mean_trend += r / kRealizations;
+  for (double r : trends) var += (r - mean_trend) * (r - mean_trend) / (kRealizations - 1);
+  const double standard_error = std::sqrt(var / kRealizations);
+  const double ensemble_trend =
+      wavetank::twin::plateau(t, h_mean, window, tolerance).relative_change;
+  EXPECT_LT(ensemble_trend, tolerance + 2.0 * standard_error)
+      << "ensemble-mean trend over " << window << " s; standard error " << standard_error << ";"
+      << each.str();
+  // Rafted: more than two floe thicknesses (a single closed layer reads about d).
+  EXPECT_GT(h_eq, 2.0 * d) << each.str();
+  // The pile stands at the barrier: the profile is thicker there than at the strip's upwave end.
+  EXPECT_GT(ratio, 1.5) << each.str();
 }
