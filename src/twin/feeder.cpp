@@ -237,10 +237,6 @@ double lone_floe_drift_m_per_s(const Scene& scene, int settle_periods, int perio
   return lone_floe(scene, settle_periods, periods).drift_m_per_s;
 }
 
-long feed_check_steps(double period_s, double dt_s) {
-  return std::max(1L, static_cast<long>(std::llround(period_s / kFeedChecksPerPeriod / dt_s)));
-}
-
 bool feed_check_due(double t_s, double dt_s, double start_s, double period_s) {
   const double interval = period_s / kFeedChecksPerPeriod;
   // Check k is at start + k interval; a step whose start is within 1e-9 of an interval past a

@@ -15,20 +15,18 @@
 
 namespace wavetank::twin {
 
-/// Feeder checks per wave period (simulate()). The near feeder's count does not depend on it
-/// (a due row enters at the next check); the far feeder's does (docs/twin.md).
+/// Feeder checks per wave period (simulate() and the far_flux pre-run). The near feeder's count
+/// does not depend on it (a due row enters at the next check); the far feeder's does
+/// (docs/twin.md).
 constexpr int kFeedChecksPerPeriod = 20;
 
-/// The far_flux pre-run's checks (far_feeder_flux). Whether the step that starts at t_s is the
-/// feeder's check: the first step at or after one of the check times
-/// start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one lies in (t_s - dt_s, t_s].
-/// The checks are at fixed simulated times, so which wave phases the feeder sees does not depend on
-/// the step (to within one step); a step longer than the check interval checks once.
+/// The feeder's checks (simulate() from its clock start, far_feeder_flux from 0). Whether the
+/// step that starts at t_s is the feeder's check: the first step at or after one of the check
+/// times start_s + k period_s / kFeedChecksPerPeriod (k = 0, 1, ...), i.e. one lies in
+/// (t_s - dt_s, t_s]. The checks are at fixed simulated times, so which wave phases the feeder
+/// sees does not depend on the step (to within one step) nor on the step count since a resume;
+/// a step longer than the check interval checks once.
 bool feed_check_due(double t_s, double dt_s, double start_s, double period_s);
-
-/// Steps between feeder checks at this wave period and step: simulate()'s cadence (kept
-/// step-counted there: the fixed-time checks move the shipped scenes' runs, docs/twin.md).
-long feed_check_steps(double period_s, double dt_s);
 
 /// A settled lone floe's state at one phase of the wave it meets: the phase k g - omega t of its
 /// guiding centre g (its mean position, moving at its drift), and its state relative to g.

@@ -334,7 +334,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                                              (options.stop_after_s - clock.start_s) / dt))))
           : total;
   const long probe_every = steps_for(scene.probes.interval_s, dt);
-  const long feed_every = feed_check_steps(period, dt);
   const long vtk_every =
       steps_for(options.vtk_every_s > 0 ? options.vtk_every_s : scene.probes.interval_s, dt);
   const long checkpoint_every =
@@ -411,8 +410,11 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   }
   Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
   while (sim.steps() < stop) {
-    if (scene.supply.feeder && sim.steps() % feed_every == 0) {
-      sim.feed();  // new floes start with zero force: their first half kick is a free drift
+    // The feeder's checks at the fixed times clock.start_s + k P / 20 (a resumed run's clock is
+    // the checkpoint's: the same checks); new floes start with zero force: their first half kick
+    // is a free drift.
+    if (scene.supply.feeder && feed_check_due(sim.time_s(), dt, clock.start_s, period)) {
+      sim.feed();
     }
     sim.step();
     emit_frames();

@@ -717,6 +717,38 @@ TEST(FarFlux, PreRunRunsAtItsOwnStep) {
   EXPECT_DOUBLE_EQ(keyed.supply.feeder_far_flux_dt_safety, 0.05);
 }
 
+// simulate() checks the feeder at the fixed times k P / 20 from its clock start: a far-feeder
+// stream (far_stream_yaml: P = 5.06 s, checks 0.253 s apart) killed between two checks (at
+// 25.03 s, 0.9 of an interval past check 98) and resumed from its checkpoint checks at the same
+// times, whatever step count the resumed run starts from; the continuation is bitwise, with
+// rows fed after the resume.
+TEST(FeedChecks, ResumeBetweenChecksIsBitwise) {
+  Scene s = parse_scene(far_stream_yaml(0.64), "far_stream.scene.yaml");
+  s.run.duration_s = 60.0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("twin-feed-ckpt-" + std::to_string(::getpid())))
+          .string();
+  SimulationOptions so;
+  so.threads = 1;
+  const auto whole = simulate(s, so);
+  SimulationOptions first = so;
+  first.checkpoint_path = path;
+  first.checkpoint_every_s = 25.03;
+  first.stop_after_s = 25.03;
+  const auto part = simulate(s, first);
+  SimulationOptions second = so;
+  second.resume_path = path;
+  const auto resumed = simulate(s, second);
+  std::filesystem::remove(path);
+  EXPECT_GT(part["feeder"]["rows"].get<long>(), 2);
+  EXPECT_GT(whole["feeder"]["rows"].get<long>(), part["feeder"]["rows"].get<long>() + 4);
+  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
+  EXPECT_EQ(whole["floes"], resumed["floes"]);
+  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
+  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
+  EXPECT_EQ(whole["steps"], resumed["steps"]);
+}
+
 // The feeder study's dt check quarters the whole chain: the near run's step and the far_flux
 // pre-run's own step (so the check covers the V the clock and stream are built on).
 TEST(FarFlux, StudyQuarterStepQuartersThePreRunToo) {

@@ -145,7 +145,8 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
   // Judged on an ensemble, not on one run: the pile is chaotic, so one realization moves with
   // any rounding-level change of the step, and a single-run test pins one draw, not the physics.
   // Measured on this scene (docs/twin.md "One run is one draw": seeds 1-5 on main and with the
-  // series quaternion turn): one run's plateau trend over the last quarter scatters with sd
+  // series quaternion turn; the feeder's fixed-time checks: 1 of 5 runs within 5 %, the 3-run
+  // ensemble's trend 0.016): one run's plateau trend over the last quarter scatters with sd
   // 0.09 about a mean of 0.06 (-0.04 to +0.28; 6 of 10 runs within the 5 % tolerance), its
   // barrier / upwave ratio from 1.15 to 2.47, its h_eq from 2.6 to 3.4 d. The realizations
   // differ only in what must not matter: `supply.seed`, the jitter of the closed cover's and the
