@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -265,14 +266,21 @@ FarFlux far_feeder_flux(const Scene& scene, double settle_periods, double window
              wave.wave().parameters().omega_rad_per_s * std::fabs(s.wave.amplitude_m));
   s.domain.barrier_x_m =
       std::max(s.domain.barrier_x_m, s.supply.feeder_x_m + reach * out.simulated_s + 10.0);
-  {
-    // Its own step: the far feeder's flux converges at a finer step than the near run needs
-    // (docs/performance.md 2a "dt at field scale"). The scene's step where that is finer.
-    const Simulation probe(s);
-    s.run.dt_s = std::min(probe.derived().dt_s,
-                          s.supply.feeder_far_flux_dt_safety * probe.derived().limit.dt_limit_s);
+  // Its own step: the far feeder's flux converges at a finer step than the near run needs
+  // (docs/performance.md 2a "dt at field scale"); the scene's step where that is finer. With an
+  // auto step, at min(dt_safety, far_flux_dt_safety) of the limit: bitwise min(dt_safety x limit,
+  // far_flux_dt_safety x limit) (rounding is monotone). A given step replaces the auto one
+  // where it is finer (which needs the limit: a second Simulation, then).
+  const std::optional<double> given_dt = s.run.dt_s;
+  s.run.dt_s.reset();
+  s.run.dt_safety = given_dt ? s.supply.feeder_far_flux_dt_safety
+                             : std::min(s.run.dt_safety, s.supply.feeder_far_flux_dt_safety);
+  std::optional<Simulation> built(std::in_place, s);
+  if (given_dt && *given_dt < built->derived().dt_s) {
+    s.run.dt_s = given_dt;
+    built.emplace(s);
   }
-  Simulation sim(s);
+  Simulation& sim = *built;
   const double dt = sim.derived().dt_s;
   out.dt_s = dt;
   sim.start_clock(0.0);

@@ -749,6 +749,26 @@ TEST(FeedChecks, ResumeBetweenChecksIsBitwise) {
   EXPECT_EQ(whole["steps"], resumed["steps"]);
 }
 
+// The pre-run's step, chosen without a probe Simulation: an auto step at min(dt_safety,
+// far_flux_dt_safety) of the limit, bitwise the probe's min(scene dt, far_flux_dt_safety x
+// limit) it replaced (the truth here: that formula on a Simulation of the scene); a given step
+// where it is finer, else the pre-run's own. One period after the ramp is enough to read it.
+TEST(FarFlux, PreRunStepIsTheFinerOfTheScenesAndItsOwn) {
+  Scene s = parse_scene(far_stream_yaml(0.64), "far_stream.scene.yaml");
+  s.wave.ramp_periods = 1.0;
+  const double limit = Simulation(s).derived().limit.dt_limit_s;
+  const double own = s.supply.feeder_far_flux_dt_safety * limit;
+  for (double safety : {0.4, 0.1, 0.05}) {
+    s.run.dt_safety = safety;
+    const double probe = std::min(Simulation(s).derived().dt_s, own);
+    EXPECT_EQ(far_feeder_flux(s, 0.0, 1.0).dt_s, probe) << "dt_safety " << safety;
+  }
+  s.run.dt_s = 0.5 * own;  // a given step finer than the pre-run's
+  EXPECT_EQ(far_feeder_flux(s, 0.0, 1.0).dt_s, 0.5 * own);
+  s.run.dt_s = 0.9 * limit;  // coarser: the pre-run's own
+  EXPECT_EQ(far_feeder_flux(s, 0.0, 1.0).dt_s, own);
+}
+
 // The feeder study's dt check quarters the whole chain: the near run's step and the far_flux
 // pre-run's own step (so the check covers the V the clock and stream are built on).
 TEST(FarFlux, StudyQuarterStepQuartersThePreRunToo) {
