@@ -1,4 +1,5 @@
 #include "twin/integrator.hpp"
+#include "twin/small_angle.hpp"
 #include "waves/dispersion.hpp"
 
 #include <algorithm>
@@ -18,17 +19,6 @@ constexpr double kMaxCollisionDurations = 20.0;
 // Half turns below this take the cos / sin series (truncation under 3e-27 relative); a step's
 // turn is ~1e-3 rad.
 constexpr double kSmallHalfAngle = 1e-2;
-// A turned orientation whose squared norm is within this of 1 is renormalised by the first-order
-// 1 - e / 2 (error 3 e^2 / 8 < 4e-17); one further off (never from a unit start) by 1 / sqrt.
-constexpr double kUnitNormSlack = 1e-8;
-
-// cos u and sin(u) / u from u^2 alone, the series of small_angle_cos_sin (small_angle.hpp) to
-// the same order: for a turn whose angle is a norm, no square root is needed.
-inline void small_angle_cos_sinc(double u2, double& c, double& sinc) {
-  constexpr double kInv8 = 1.0 / 40320.0, kInv9 = 1.0 / 362880.0;
-  c = 1.0 - u2 * (0.5 - u2 * (1.0 / 24.0 - u2 * (1.0 / 720.0 - u2 * kInv8)));
-  sinc = 1.0 - u2 * (1.0 / 6.0 - u2 * (1.0 / 120.0 - u2 * (1.0 / 5040.0 - u2 * kInv9)));
-}
 }  // namespace
 
 double discrete_restitution(double k, double m_eff, double zeta, double dt, int phases) {
@@ -105,32 +95,23 @@ StabilityLimit stability_limit(const StabilityInputs& in) {
 }
 
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt) {
-  // The unit quaternion of the turn by the half angle h = |omega| dt / 2 about omega / |omega|:
-  // (cos h, sin h omega / |omega|) = (cos h, (dt / 2) (sin h / h) omega). A step's small turns
-  // (h below kSmallHalfAngle: exact to the ulp) take both from the series in h^2 (no square
-  // root, no division); larger ones cos / sin of the library.
-  const double w2 = omega.squaredNorm();
-  const double h2 = 0.25 * dt * dt * w2;
-  if (h2 == 0.0) return q;
-  double c, scale;
-  if (h2 < kSmallHalfAngle * kSmallHalfAngle) {
-    double sinc;
-    small_angle_cos_sinc(h2, c, sinc);
-    scale = 0.5 * dt * sinc;
+  const double speed = omega.norm();
+  const double angle = speed * dt;
+  if (angle == 0.0) return q;
+  // The unit quaternion of the turn (Eigen's AngleAxis one): cos and sin of the half angle,
+  // by the series for a step's small turns (|h| below kSmallHalfAngle: exact to the ulp), by
+  // the library beyond.
+  const double h = 0.5 * angle;
+  double c, s;
+  if (h < kSmallHalfAngle) {
+    small_angle_cos_sin(h, c, s);
   } else {
-    const double speed = std::sqrt(w2);
-    const double h = 0.5 * speed * dt;
     c = std::cos(h);
-    scale = std::sin(h) / speed;
+    s = std::sin(h);
   }
-  const Eigen::Quaterniond step(c, scale * omega.x(), scale * omega.y(), scale * omega.z());
-  const Eigen::Quaterniond turned = step * q;
-  // Back to unit length: both factors are unit to rounding, so |turned|^2 = 1 + e with e a few
-  // ulps, and 1 / sqrt(1 + e) = 1 - e / 2 to e^2 (far below an ulp): one Newton step from 1.
-  const double n2 = turned.squaredNorm();
-  const double e = n2 - 1.0;
-  const double inv_norm = std::fabs(e) < kUnitNormSlack ? 1.0 - 0.5 * e : 1.0 / std::sqrt(n2);
-  return Eigen::Quaterniond(turned.coeffs() * inv_norm);
+  const Eigen::Vector3d axis = omega / speed;
+  const Eigen::Quaterniond step(c, s * axis.x(), s * axis.y(), s * axis.z());
+  return (step * q).normalized();
 }
 
 }  // namespace wavetank::twin

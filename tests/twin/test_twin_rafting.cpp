@@ -156,11 +156,11 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
   // by hand with H 0.35 m: 0.35 d and 0.94), and the plateau: the ensemble-mean record's trend
   // over the window not significantly above the run's own 5 % tolerance, i.e. below it plus
   // two standard errors of the mean of the runs' signed trends. At 40 periods the pile is at
-  // the edge of its plateau (the 10 runs' mean trend 0.06; seeds 1-3: 0.093 on main, 0.013 with
-  // the series turn; 0.11 against a bound of 0.13 with the series turn and the fixed-time
-  // checks, as shipped: a narrow pass, docs/twin.md), so a plain 5 % on a 3-run mean would pass
-  // or fail by the draw; the run at half the length (20 periods, still rafting: trends +0.13,
-  // +0.14, +0.16) fails the test by hand (0.142 against a bound of 0.066).
+  // the edge of its plateau (the 10 runs' mean trend 0.06; seeds 1-3: 0.093 with the old
+  // step-counted feeder checks, 0.016 with the fixed-time ones as shipped, docs/twin.md), so a
+  // plain 5 % on a 3-run mean would pass or fail by the draw; the run at half the length (20
+  // periods, still rafting: trends +0.13, +0.14, +0.16) fails the test by hand (0.142 against a
+  // bound of 0.066).
   constexpr int kRealizations = 3;
   const std::string scene_text = read_text(wavetank::testing::source_path(
       "sample_data/scenes/field_reduced/field_mu035_H3.5_L120.scene.yaml"));
