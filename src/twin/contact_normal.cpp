@@ -90,18 +90,18 @@ double face_weight(double cos_ab) {
   return std::clamp((std::fabs(cos_ab) - kPointCos) / (kFaceCos - kPointCos), 0.0, 1.0);
 }
 
-Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
-                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
-                           double reach, double overlap, const Eigen::Vector3d& exact);
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
+                           const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
+                           double a, double reach, double overlap, const Eigen::Vector3d& exact);
 
 // The force point: the lens pressure centroid (below) blended with the closest pair's
-// midpoint `exact` by face_weight.
-Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
-                            const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
-                            double reach, double overlap, const Eigen::Vector3d& exact) {
-  const double w = face_weight(na.dot(nb));
+// midpoint `exact` by face_weight. B's centre is ca + d, cos_ab = na . nb (the slab test's).
+Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
+                            const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
+                            double a, double reach, double overlap, const Eigen::Vector3d& exact) {
+  const double w = face_weight(cos_ab);
   if (w <= 0.0) return exact;
-  const Eigen::Vector3d lens = lens_point(ca, na, cb, nb, a, reach, overlap, exact);
+  const Eigen::Vector3d lens = lens_point(ca, d, na, nb, cos_ab, a, reach, overlap, exact);
   return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
 }
 
@@ -371,32 +371,38 @@ bool discs_intersect(const Eigen::Vector3d& d, const Eigen::Vector3d& na, const 
 // on the mid-plane), pressure = reach - local gap between the two planes (linear across the
 // lens, clipped at zero), by Gauss quadrature on the lens' two circular segments; blended with
 // the exact closest pair's midpoint `exact` so the point moves continuously as the touching
-// region shrinks onto it.
-Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
-                           const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
-                           double reach, double overlap, const Eigen::Vector3d& exact) {
-  Eigen::Vector3d n = (na.dot(nb) >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb));
-  n.normalize();
-  const Eigen::Vector3d d = cb - ca;
-  if (d.dot(n) < 0.0) n = -n;
+// region shrinks onto it. Closed forms throughout: one reciprocal per quantity (the bisector's
+// length, the centre distance, the two planes' slopes, the pressure slope, the total), the
+// reach test on the squared distance, the strip lengths of the symmetric nodes once (the
+// middle one is a - dist / 2 exactly) and each strip's two half-lines branch-free.
+Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
+                           const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
+                           double a, double reach, double overlap, const Eigen::Vector3d& exact) {
+  // The unit bisector of the axes, oriented from A towards B: one square root, one division.
+  Eigen::Vector3d n = cos_ab >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb);
+  const double orient = d.dot(n) < 0.0 ? -1.0 : 1.0;
+  n *= orient / std::sqrt(n.squaredNorm());
   const Eigen::Vector3d in_plane = d - d.dot(n) * n;
-  const double dist = in_plane.norm();
-  if (dist >= 2.0 * a) return exact;
+  const double dist2 = in_plane.squaredNorm();
+  if (dist2 >= 4.0 * a * a) return exact;
+  const double dist = std::sqrt(dist2);
   Eigen::Vector3d u;
   if (dist > 1e-12 * a) {
-    u = in_plane / dist;
+    u = in_plane * (1.0 / dist);
   } else {  // concentric: any in-plane direction
     u = n.cross(std::fabs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
     u.normalize();
   }
   const Eigen::Vector3d v = n.cross(u);
-  const Eigen::Vector3d m0 = 0.5 * (ca + cb);
-  // Position of plane P along n above the mid-plane point m0 + s u + t v:
-  // lambda_P = ((c_P - m0) . n_P - s u . n_P - t v . n_P) / (n . n_P).
-  const double ina = 1.0 / n.dot(na), inb = 1.0 / n.dot(nb);
-  const double g0 = (cb - m0).dot(nb) * inb - (ca - m0).dot(na) * ina;
-  const double gs = -u.dot(nb) * inb + u.dot(na) * ina;
-  const double gt = -v.dot(nb) * inb + v.dot(na) * ina;
+  // Position of plane P along n above the mid-plane point m0 + s u + t v (m0 = ca + d / 2):
+  // lambda_P = ((c_P - m0) . n_P - s u . n_P - t v . n_P) / (n . n_P), c_B - m0 = d / 2 =
+  // -(c_A - m0); both reciprocals from one division.
+  const double n_a = n.dot(na), n_b = n.dot(nb);
+  const double inv_ab = 1.0 / (n_a * n_b);
+  const double ina = n_b * inv_ab, inb = n_a * inv_ab;
+  const double g0 = 0.5 * (d.dot(nb) * inb + d.dot(na) * ina);
+  const double gs = u.dot(na) * ina - u.dot(nb) * inb;
+  const double gt = v.dot(na) * ina - v.dot(nb) * inb;
   // The lens is two circular segments back to back (s > 0 cut from A's circle, s < 0 from
   // B's). Strips at fixed t in [-T, T], T = sqrt(a^2 - dist^2 / 4) the lens' half width; on
   // each, s runs over [0, sqrt(a^2 - t^2) - dist / 2] and the clipped linear pressure is
@@ -409,52 +415,55 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
                                         0.7485188432979580, 0.9891603345918137};
   static constexpr double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0,
                                         0.6631135206191221, 0.1468394785819229};
-  const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist * dist));
+  const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist2));
+  const double half_dist = 0.5 * dist;
+  // Strip lengths at the nodes, symmetric about t = 0; at t = 0 it is a - dist / 2 (> 0).
+  double lens_len[3];
+  for (int i = 0; i < 2; ++i) {
+    const double t = half_width * kSinPsi[i];
+    lens_len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - half_dist);
+  }
+  lens_len[2] = a - half_dist;
+  // Along a strip the pressure is p_t -+ g sigma, sigma = |s|, g = |gs|: on the half-line where
+  // it falls it is positive on [0, min(len, p_t / g)] (p_t > 0), on the other where it rises
+  // on [max(0, -p_t / g), len]; g = 0 takes both half-lines whole when p_t > 0.
+  const double g = std::fabs(gs);
+  const double inv_g = g > 0.0 ? 1.0 / g : std::numeric_limits<double>::infinity();
+  const double falls_on = gs >= 0.0 ? 1.0 : -1.0;  // the sign of s where the pressure falls
+  constexpr double kHalfPi = 0.5 * kPi, kThird = 1.0 / 3.0;
   double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
   double p_max = 0.0;  // deepest point the strips reach
-  const double inv_gs = gs != 0.0 ? 1.0 / gs : 0.0;
-  constexpr double kThird = 1.0 / 3.0;
-  double lens_len[3];
-  for (int i = 0; i < 3; ++i) {  // nodes symmetric about t = 0
-    const double t = half_width * kSinPsi[i];
-    lens_len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - 0.5 * dist);
-  }
   for (int i = 0; i < 5; ++i) {
     const double t = half_width * kSinPsi[i];
-    const double w = 0.5 * kPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi
+    const double w = kHalfPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi
     const double len = lens_len[i < 3 ? i : 4 - i];
     const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
-    // Where the pressure on this strip crosses zero, |s| = p_t / gs (same on both sides).
-    const double zero = gs != 0.0 ? std::fabs(p_t * inv_gs) : 0.0;
     sum_w += 2.0 * w * len;
-    for (double side : {1.0, -1.0}) {
-      // p(sigma) = p_t - slope sigma for sigma = |s| in [0, len]: its positive part.
-      const double slope = gs * side;
-      double lo = 0.0, hi = len;
-      if (slope > 0.0) {
-        hi = p_t > 0.0 ? std::min(len, zero) : 0.0;
-      } else if (slope < 0.0) {
-        lo = p_t > 0.0 ? 0.0 : zero;
-      } else if (p_t <= 0.0) {
-        hi = 0.0;
-      }
-      if (hi <= lo) continue;
-      p_max = std::max(p_max, p_t - slope * (slope > 0.0 ? lo : hi));
-      const double lo2 = lo * lo, hi2 = hi * hi;
-      const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi2 - lo2);
-      const double i1 = 0.5 * p_t * (hi2 - lo2) - kThird * slope * (hi2 * hi - lo2 * lo);
-      sum_wp += w * i0;
-      sum_wps += w * side * i1;
-      sum_wpt += w * t * i0;
-    }
+    const bool positive = p_t > 0.0;
+    // Falling half-line: [0, hf].
+    const double hf = positive ? std::min(len, p_t * inv_g) : 0.0;
+    const double hf2 = hf * hf;
+    const double i0_f = p_t * hf - 0.5 * g * hf2;
+    const double i1_f = 0.5 * p_t * hf2 - kThird * g * (hf2 * hf);
+    // Rising half-line: [lr, len] (empty when lr = len).
+    const double lr = positive ? 0.0 : std::min(len, -p_t * inv_g);
+    const double lr2 = lr * lr, len2 = len * len;
+    const double i0_r = p_t * (len - lr) + 0.5 * g * (len2 - lr2);
+    const double i1_r = 0.5 * p_t * (len2 - lr2) + kThird * g * (len2 * len - lr2 * lr);
+    p_max = std::max(p_max, std::max(hf > 0.0 ? p_t : 0.0, len > lr ? p_t + g * len : 0.0));
+    const double i0 = i0_f + i0_r;
+    sum_wp += w * i0;
+    sum_wps += w * falls_on * (i1_f - i1_r);
+    sum_wpt += w * t * i0;
   }
   // The exact closest pair as one more strip's worth of area, weighted by how much deeper it
   // is than the deepest point the strips reach: zero when they resolve it (parallel discs:
   // uniform pressure), dominant when the touching region falls between strips; continuous.
-  const double w_exact = sum_w / 10.0 * std::max(0.0, overlap - p_max);
+  const double w_exact = sum_w * 0.1 * std::max(0.0, overlap - p_max);
   const double total = sum_wp + w_exact;
   if (!(total > 0.0)) return exact;
-  return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) / total;
+  const Eigen::Vector3d m0 = ca + 0.5 * d;
+  return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) * (1.0 / total);
 }
 
 ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
@@ -475,7 +484,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
     g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
     const Eigen::Vector3d mid = a.x + 0.5 * d;
-    g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, mid);
+    g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid);
     return g;
   }
   const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
@@ -501,7 +510,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
   }
   const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
-  g.point = force_point(a.x, na, b.x, nb, r, reach, g.overlap_m, exact);
+  g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, exact);
   return g;
 }
 
@@ -530,6 +539,12 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
   out.on_a = on_a ? on_p : on_q;
   out.on_b = on_a ? on_q : on_p;
   return out;
+}
+
+Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
+                                 const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
+                                 double reach, double overlap, const Eigen::Vector3d& exact) {
+  return force_point(ca, d, na, nb, na.dot(nb), a, reach, overlap, exact);
 }
 
 double damping_ratio_from_restitution(double e) {

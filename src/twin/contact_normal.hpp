@@ -47,6 +47,15 @@ struct CorePair {
 /// The same search contact_between uses for discs (docs/twin.md).
 CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 
+/// Where the normal force of two touching discs acts (B's centre ca + d, unit axes na, nb, core
+/// radius a, reach = twice the margin, the pair's overlap and the midpoint `exact` of its
+/// closest pair): with the axes within 20 degrees the pressure centroid of the overlap lens,
+/// beyond 30 degrees `exact`, blended linearly in cos(tilt) between (docs/twin.md). The point
+/// contact_between gives discs; exposed for the tests.
+Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
+                                 const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
+                                 double reach, double overlap, const Eigen::Vector3d& exact);
+
 /// Damping ratio of a linear spring-dashpot giving restitution e:
 /// zeta = -ln e / sqrt(pi^2 + ln^2 e) (1 for e = 0).
 double damping_ratio_from_restitution(double restitution);

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "scene_helpers.hpp"
@@ -433,6 +435,143 @@ TEST(Contacts, ParallelDiscStackActsAtTheLensCentroid) {
   // measured 1.6e-4 m off the grid; 3e-4 m = 6 % of the shift.
   EXPECT_NEAR(t.point.x(), spx / sp, 3e-4);
   EXPECT_NEAR(t.point.y(), spy / sp, 3e-4);
+}
+
+namespace {
+
+// The force point of face-to-face discs as computed before its closed-form rewrite (14 Dec
+// 2026, docs/performance.md "The lens and the phase"): per-component divisions, the reach test
+// on the distance, each strip's two half-lines by branches. Kept as the oracle the rewrite
+// must reproduce to rounding (same quadrature, same blend).
+Eigen::Vector3d previous_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na,
+                                     const Eigen::Vector3d& cb, const Eigen::Vector3d& nb, double a,
+                                     double reach, double overlap, const Eigen::Vector3d& exact) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double w_face = std::clamp(
+      (std::fabs(na.dot(nb)) - 0.8660254037844386) / (0.9396926207859084 - 0.8660254037844386), 0.0,
+      1.0);
+  if (w_face <= 0.0) return exact;
+  Eigen::Vector3d n = (na.dot(nb) >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb));
+  n.normalize();
+  const Eigen::Vector3d d = cb - ca;
+  if (d.dot(n) < 0.0) n = -n;
+  const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+  const double dist = in_plane.norm();
+  Eigen::Vector3d lens = exact;
+  if (dist < 2.0 * a) {
+    Eigen::Vector3d u;
+    if (dist > 1e-12 * a) {
+      u = in_plane / dist;
+    } else {
+      u = n.cross(std::fabs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY());
+      u.normalize();
+    }
+    const Eigen::Vector3d v = n.cross(u);
+    const Eigen::Vector3d m0 = 0.5 * (ca + cb);
+    const double ina = 1.0 / n.dot(na), inb = 1.0 / n.dot(nb);
+    const double g0 = (cb - m0).dot(nb) * inb - (ca - m0).dot(na) * ina;
+    const double gs = -u.dot(nb) * inb + u.dot(na) * ina;
+    const double gt = -v.dot(nb) * inb + v.dot(na) * ina;
+    const double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                          0.4786286704993665, 0.2369268850561891};
+    const double kSinPsi[5] = {-0.9891603345918137, -0.7485188432979580, 0.0, 0.7485188432979580,
+                               0.9891603345918137};
+    const double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0, 0.6631135206191221,
+                               0.1468394785819229};
+    const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist * dist));
+    double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0, p_max = 0.0;
+    const double inv_gs = gs != 0.0 ? 1.0 / gs : 0.0;
+    for (int i = 0; i < 5; ++i) {
+      const double t = half_width * kSinPsi[i];
+      const double w = 0.5 * kPi * kW[i] * half_width * kCosPsi[i];
+      const double len = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - 0.5 * dist);
+      const double p_t = reach - g0 - gt * t;
+      const double zero = gs != 0.0 ? std::fabs(p_t * inv_gs) : 0.0;
+      sum_w += 2.0 * w * len;
+      for (double side : {1.0, -1.0}) {
+        const double slope = gs * side;
+        double lo = 0.0, hi = len;
+        if (slope > 0.0) {
+          hi = p_t > 0.0 ? std::min(len, zero) : 0.0;
+        } else if (slope < 0.0) {
+          lo = p_t > 0.0 ? 0.0 : zero;
+        } else if (p_t <= 0.0) {
+          hi = 0.0;
+        }
+        if (hi <= lo) continue;
+        p_max = std::max(p_max, p_t - slope * (slope > 0.0 ? lo : hi));
+        const double i0 = p_t * (hi - lo) - 0.5 * slope * (hi * hi - lo * lo);
+        const double i1 =
+            0.5 * p_t * (hi * hi - lo * lo) - slope / 3.0 * (hi * hi * hi - lo * lo * lo);
+        sum_wp += w * i0;
+        sum_wps += w * side * i1;
+        sum_wpt += w * t * i0;
+      }
+    }
+    const double w_exact = sum_w / 10.0 * std::max(0.0, overlap - p_max);
+    const double total = sum_wp + w_exact;
+    if (total > 0.0) lens = m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) / total;
+  }
+  return w_face >= 1.0 ? lens : Eigen::Vector3d(w_face * lens + (1.0 - w_face) * exact);
+}
+
+}  // namespace
+
+// The closed-form force point (one reciprocal per quantity, branch-free half-lines) is the
+// previous quadrature to rounding: 20 000 random pairs of touching discs with axes within 32
+// degrees (the lens, the blend and the closest-pair point), crossed cores included, parallel
+// and exactly level ones too (the g = 0 branch), on either side of each other.
+TEST(Contacts, DiscForcePointIsThePreviousQuadratureToRounding) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto tilted = [&](double max_rad) {
+    const Eigen::Vector3d axis(unit(rng), unit(rng), 0.0);
+    const double angle = max_rad * 0.5 * (1.0 + unit(rng));
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  };
+  int lens = 0, blend = 0, crossed = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    Pose pa, pb;
+    pa.x = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    const int family = k % 4;  // 0: level pair, 1-3: tilts up to 8, 20, 32 degrees
+    const double max_tilt = (family == 1 ? 8.0 : family == 2 ? 20.0 : 32.0) * M_PI / 180.0;
+    if (family > 0) {
+      pa.r = tilted(0.5 * max_tilt);
+      pb.r = tilted(max_tilt);
+    }
+    const double side = k % 8 < 4 ? 1.0 : -1.0;
+    pb.x = pa.x + pa.r * Eigen::Vector3d(0.9 * unit(rng), 0.9 * unit(rng),
+                                         side * 0.18 * (0.5 + 0.5 * unit(rng)));
+    const ContactGeometry g = contact_between(disc, {}, pa, pb);
+    if (!g.touching) continue;
+    const CorePair c = disc_core_distance(disc, pa, pb);
+    const Eigen::Vector3d exact = 0.5 * (c.on_a + c.on_b);
+    const Eigen::Vector3d na = pa.r.col(2), nb = pb.r.col(2);
+    const Eigen::Vector3d point =
+        disc_force_point(pa.x, pb.x - pa.x, na, nb, a, reach, g.overlap_m, exact);
+    const Eigen::Vector3d truth =
+        previous_force_point(pa.x, na, pb.x, nb, a, reach, g.overlap_m, exact);
+    const double cos_ab = std::fabs(na.dot(nb));
+    lens += cos_ab >= 0.9396926207859084;
+    blend += cos_ab < 0.9396926207859084 && cos_ab > 0.8660254037844386;
+    crossed += c.intersecting;
+    worst = std::max(worst, (point - truth).norm());
+    // Round-off of points within 2 m of the origin (the sums' order and the reciprocals
+    // differ): measured below 1e-14 m on all but 2 pairs; 1.7e-13 m at most, at a 0.1 mm
+    // overlap where the few strips still touching cancel in the centroid. 1e-12 m: ~6x that.
+    ASSERT_LT((point - truth).norm(), 1e-12) << k << " cos " << cos_ab;
+  }
+  EXPECT_GT(lens, 3000);
+  EXPECT_GT(blend, 200);
+  EXPECT_GT(crossed, 100);
+  RecordProperty("worst_m", std::to_string(worst));
+  std::printf(
+      "force point against the previous quadrature: worst %.3g m over %d lens, %d blend, "
+      "%d crossed pairs\n",
+      worst, lens, blend, crossed);
 }
 
 TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
