@@ -433,6 +433,7 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   constexpr double kHalfPi = 0.5 * kPi, kThird = 1.0 / 3.0;
   double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
   double p_max = 0.0;  // deepest point the strips reach
+#pragma GCC unroll 5
   for (int i = 0; i < 5; ++i) {
     const double t = half_width * kSinPsi[i];
     const double w = kHalfPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi

@@ -62,6 +62,12 @@ Simulation::Simulation(const Scene& scene)
       broad_(1.0, 1.0, 1.0, false),
       rng_(scene.supply.seed) {
   derived_.mass = mass_properties(shape_, scene.floes.density_kg_m3);
+  // The phase table over the domain and a margin (feeder rows start upwave of x_min; a floe
+  // outside the table takes the library's cos / sin: the same phase to rounding).
+  {
+    const double pad = 0.5 * (scene.domain.barrier_x_m - scene.domain.x_min_m) + 10.0;
+    wave_.tabulate_phase(scene.domain.x_min_m - pad, scene.domain.barrier_x_m + pad);
+  }
   columns_ = footprint_columns(shape_, scene.hydro.quadrature);
   column_arrays_ = ColumnArrays(columns_);
   samples_ = core_boundary_samples(shape_, kBoundarySamples);
@@ -380,10 +386,14 @@ long Simulation::floe_pass() {
     floes_.has_floe_below[i] = below;
     floes_.in_contact[i] = touching;
   };
-  // The end walls (and the side walls) on free floe i.
+  // The end walls (and the side walls) on free floe i. A floe whose bounding sphere (padded
+  // by far more than the support's round-off) stays inside a wall's plane cannot touch it:
+  // no support point is computed (the usual case; the same force, zero, either way).
+  const double wall_reach = shape_.bounding_radius_m() * (1.0 + 1e-9) + 1e-9;
   auto wall_floe = [&](long i) {
     for (int w = 0; w < count; ++w) {
       const Plane& pl = planes[w];
+      if (pl.outward.dot(floes_.x[i]) + wall_reach <= pl.position) continue;
       const Eigen::Vector3d s = core_support(i, pl.outward);
       const double overlap = pl.outward.dot(s) + r - pl.position;
       if (overlap <= 0.0) continue;

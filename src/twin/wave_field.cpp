@@ -112,6 +112,11 @@ WaveInstant WaveField::instant(double t) const {
   if (ramp_s_ > 0.0 && t > 0.0 && t < ramp_s_) {
     now.ramp_rate_per_s = 0.5 * waves::kPi / ramp_s_ * std::sin(waves::kPi * t / ramp_s_);
   }
+  const auto& p = wave_.parameters();
+  const double time_phase = p.phase_rad - p.omega_rad_per_s * t;
+  now.cos_time = std::cos(time_phase);
+  now.sin_time = std::sin(time_phase);
+  now.has_phase = true;
   return now;
 }
 
@@ -135,7 +140,43 @@ constexpr double kSeriesLimit = 0.5;
 // deep-water profile e^{kz} up to this |kz|: their truncation, u^10 / 10!, is 3e-17 there
 // (below half an ulp), so the values are the library's to rounding.
 constexpr double kKinematicsSeriesLimit = 0.1;
+// The phase table's node spacing in k x (rad): a point is at most half of it from its node,
+// where the series' truncation is (0.025)^10 / 10! ~ 3e-23.
+constexpr double kPhaseNodeRad = 0.05;
+// Above this many nodes (a domain of 160 000 wavelengths) local() keeps the library call.
+constexpr double kMaxPhaseNodes = 1 << 20;
 }  // namespace
+
+void WaveField::tabulate_phase(double x_from, double x_to) {
+  phase_x_m_.clear();
+  phase_cos_.clear();
+  phase_sin_.clear();
+  phase_from_m_ = 0.0;
+  phase_to_m_ = -1.0;  // empty
+  const auto& p = wave_.parameters();
+  const double k = p.wave_number_rad_per_m;
+  if (!(k > 0.0) || !(x_to > x_from) || !std::isfinite(x_to - x_from)) return;
+  const double step = kPhaseNodeRad / k;
+  const double nodes = std::floor((x_to - x_from) / step) + 2.0;
+  if (!(nodes <= kMaxPhaseNodes)) return;
+  phase_from_m_ = x_from;
+  phase_inv_step_per_m_ = 1.0 / step;
+  const auto n = static_cast<std::size_t>(nodes);
+  phase_x_m_.resize(n);
+  phase_cos_.resize(n);
+  phase_sin_.resize(n);
+  // The nodes' phases in long double: k x exact to its 64-bit rounding, so each entry is the
+  // correctly rounded cos / sin of the double inputs' product (the library path's k x rounds
+  // to an ulp of k x, 7e-15 at 400 m of a field wave).
+  const long double kd = static_cast<long double>(p.direction) * k;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double x = x_from + static_cast<double>(j) * step;
+    phase_x_m_[j] = x;
+    phase_cos_[j] = static_cast<double>(std::cos(kd * x));
+    phase_sin_[j] = static_cast<double>(std::sin(kd * x));
+  }
+  phase_to_m_ = x_to;
+}
 
 LocalSurface WaveField::local(double x_ref, double t, double reach) const {
   return local(x_ref, instant(t), reach);
@@ -148,9 +189,20 @@ LocalSurface WaveField::local(double x_ref, const WaveInstant& now, double reach
   s.amplitude_m = now.ramp * p.amplitude_m;
   s.k_rad_per_m = p.direction * p.wave_number_rad_per_m;
   s.x_ref_m = x_ref;
-  const double theta = s.k_rad_per_m * x_ref - p.omega_rad_per_s * t + p.phase_rad;
-  s.cos_ref = std::cos(theta);
-  s.sin_ref = std::sin(theta);
+  if (now.has_phase && x_ref >= phase_from_m_ && x_ref <= phase_to_m_) {
+    // cos / sin of k x_ref from the nearest node's by the series, then + (phase - omega t).
+    const auto j = static_cast<std::size_t>((x_ref - phase_from_m_) * phase_inv_step_per_m_ + 0.5);
+    double cu, su;
+    small_angle_cos_sin(s.k_rad_per_m * (x_ref - phase_x_m_[j]), cu, su);
+    const double ck = phase_cos_[j] * cu - phase_sin_[j] * su;
+    const double sk = phase_sin_[j] * cu + phase_cos_[j] * su;
+    s.cos_ref = ck * now.cos_time - sk * now.sin_time;
+    s.sin_ref = sk * now.cos_time + ck * now.sin_time;
+  } else {
+    const double theta = s.k_rad_per_m * x_ref - p.omega_rad_per_s * t + p.phase_rad;
+    s.cos_ref = std::cos(theta);
+    s.sin_ref = std::sin(theta);
+  }
   s.series = std::fabs(p.wave_number_rad_per_m * reach) <= kSeriesLimit;
   s.direction = p.direction;
   if (second_order_) {

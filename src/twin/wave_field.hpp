@@ -52,6 +52,9 @@ struct WaveInstant {
   double t_s = 0.0;
   double ramp = 1.0;             // WaveField::ramp(t)
   double ramp_rate_per_s = 0.0;  // d ramp / dt (0 outside the ramp)
+  // cos and sin of the phase's time part, phase - omega t (set by instant(): has_phase).
+  bool has_phase = false;
+  double cos_time = 1.0, sin_time = 0.0;
 };
 
 class WaveField {
@@ -65,7 +68,16 @@ class WaveField {
   double elevation(double x_m, double t_s) const;
   /// Local expansion of the surface about x_ref for points within `reach_m` of it.
   LocalSurface local(double x_ref_m, double t_s, double reach_m) const;
+  /// The same at an instant from instant(): with the phase table (tabulate_phase) covering
+  /// x_ref, the reference phase k x_ref + (phase - omega t) by angle addition from the
+  /// instant's cos / sin of the time part and the table's cos / sin of k x at the nearest node
+  /// (the small-angle series over at most half a node spacing, |k dx| <= 0.025: truncation
+  /// far below an ulp), no library call; a few ulps from std::cos / std::sin of the summed phase
+  /// (whose own rounding, ulp(omega t), is the larger late in a run).
   LocalSurface local(double x_ref_m, const WaveInstant& now, double reach_m) const;
+  /// Tabulate cos / sin of k x on nodes over [x_from_m, x_to_m] (spacing 0.05 / k) for local();
+  /// outside the range (or if it would take over kMaxPhaseNodes nodes) local() calls the library.
+  void tabulate_phase(double x_from_m, double x_to_m);
   /// Water velocity and acceleration at (x, z) (z clamped to calm water as LinearWave does).
   waves::Kinematics kinematics(double x_m, double z_m, double t_s) const;
   waves::Kinematics kinematics(double x_m, double z_m, const WaveInstant& now) const;
@@ -115,6 +127,9 @@ class WaveField {
   // attenuation
   bool attenuated_ = false;
   double decay_per_m_ = 0.0, decay_from_x_m_ = 0.0;
+  // The phase table (tabulate_phase): node j at x = phase_x_m_[j], cos / sin of direction k x.
+  double phase_from_m_ = 0.0, phase_to_m_ = -1.0, phase_inv_step_per_m_ = 0.0;
+  std::vector<double> phase_x_m_, phase_cos_, phase_sin_;
 };
 
 }  // namespace wavetank::twin

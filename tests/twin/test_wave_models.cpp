@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -98,6 +100,65 @@ TEST(WaveKinematicsNear, AgreesWithTheLibraryKinematicsToRounding) {
   }
   EXPECT_EQ(checked, 3 * 3 * 4 * 5 * 4);
   EXPECT_GT(series, 0);  // the fast path was taken
+}
+
+TEST(WaveKinematicsNear, PhaseTableIsTheExactPhaseToRounding) {
+  // local() with the phase table: cos / sin of k x from the nearest node by the series, then
+  // the time part (phase - omega t) by angle addition. Truth: the phase summed and its cos /
+  // sin taken in long double (64-bit mantissa) from the same double inputs. The table path
+  // rounds phase - omega t (up to an ulp of it, as the library path does) and adds a few
+  // roundings for the node, the series and two angle additions, but not k x's (the nodes are
+  // tabulated in long double; the library path's error grows as eps |k x|): measured at most
+  // 0.92 eps (1 + |phase - omega t|); 4 eps (1 + |phase - omega t|). Points outside the table
+  // take the library path: bitwise the untabulated field's.
+  WaveSpec field = spec(1.5, std::sqrt(kG * 2.0 * kPi / 80.0) / (2.0 * kPi));
+  field.phase_rad = 0.7;
+  WaveSpec tank = spec(0.02, 0.86);
+  tank.phase_rad = -2.1;
+  struct Case {
+    WaveSpec w;
+    double depth, from, to;
+  };
+  const Case cases[] = {{field, std::numeric_limits<double>::infinity(), -310.0, 910.0},
+                        {tank, 0.515, -2.0, 14.0}};
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  long tabulated = 0, outside = 0;
+  double worst = 0.0;  // in units of eps (1 + |time phase|)
+  for (const Case& c : cases) {
+    WaveField plain(c.w, c.depth, kG);
+    WaveField f(c.w, c.depth, kG);
+    f.tabulate_phase(c.from, c.to);
+    const auto& p = f.wave().parameters();
+    const double kd = p.direction * p.wave_number_rad_per_m;
+    for (double t : {0.0, 0.7, 40.1, 2999.3, 7999.9}) {
+      const WaveInstant now = f.instant(t);
+      const double time_phase = std::fabs(p.phase_rad - p.omega_rad_per_s * t);
+      for (int i = 0; i <= 4000; ++i) {
+        // Across the table and 5 % beyond either end, nodes and midpoints included.
+        const double x = c.from + (c.to - c.from) * (-0.05 + 1.1 * i / 4000.0);
+        const LocalSurface s = f.local(x, now, 0.5);
+        const long double theta = static_cast<long double>(kd) * x -
+                                  static_cast<long double>(p.omega_rad_per_s) * t + p.phase_rad;
+        const double tol = 4.0 * kEps * (1.0 + time_phase);
+        if (x < c.from || x > c.to) {
+          const LocalSurface lib = plain.local(x, now, 0.5);
+          EXPECT_EQ(s.cos_ref, lib.cos_ref) << x;
+          EXPECT_EQ(s.sin_ref, lib.sin_ref) << x;
+          ++outside;
+          continue;
+        }
+        const double ec = std::fabs(s.cos_ref - static_cast<double>(std::cos(theta)));
+        const double es = std::fabs(s.sin_ref - static_cast<double>(std::sin(theta)));
+        EXPECT_LT(ec, tol) << x << " " << t;
+        EXPECT_LT(es, tol) << x << " " << t;
+        worst = std::max(worst, std::max(ec, es) / (kEps * (1.0 + time_phase)));
+        ++tabulated;
+      }
+    }
+  }
+  EXPECT_GT(tabulated, 30000);
+  EXPECT_GT(outside, 3000);
+  std::printf("phase table against long double: worst %.2f eps (1 + |time phase|)\n", worst);
 }
 
 TEST(WaveKinematicsNear, SmallExpIsTheLibraryExpWithinAnUlp) {
