@@ -111,6 +111,41 @@ static void BM_WetStateFieldDiscIsa(benchmark::State& state) {
 }
 BENCHMARK(BM_WetStateFieldDiscIsa)->Arg(0)->Arg(1);
 
+// The local surface at a floe (once per floe and step): range 0 the library's cos / sin of
+// the phase (a field without the phase table), 1 the phase table the simulation builds
+// (the node's cos / sin by the series, the instant's time part by angle addition; docs/
+// performance.md section 4 "The lens and the phase").
+static void BM_LocalSurface(benchmark::State& state) {
+  FieldDisc f;
+  if (state.range(0) == 1) f.field.tabulate_phase(-300.0, 900.0);
+  const WaveInstant now = f.field.instant(100.0);
+  double x = 10.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.field.local(x, now, 0.5));
+    x += 0.37;
+    if (x > 600.0) x -= 590.0;
+  }
+}
+BENCHMARK(BM_LocalSurface)->Arg(0)->Arg(1);
+
+// The force point of a face-to-face pair (the lens pressure centroid): B 0.15 m above A,
+// offset 0.3 m and tilted 3 degrees, so the pressure is clipped across part of the lens.
+static void BM_DiscForcePoint(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const Eigen::Vector3d ca(300.0, 1.0, 0.0), d(0.3, 0.1, 0.15);
+  const Eigen::Vector3d na = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d nb =
+      Eigen::AngleAxisd(0.052, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix().col(2);
+  const Eigen::Vector3d exact = ca + 0.5 * d;
+  double overlap = 0.017;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        disc_force_point(ca, d, na, nb, s.core_half_m, 2.0 * s.margin_m, overlap, exact));
+    overlap = overlap < 0.02 ? overlap + 1e-7 : 0.017;
+  }
+}
+BENCHMARK(BM_DiscForcePoint);
+
 static void BM_TankStep(benchmark::State& state) {
   wavetank::RunSpec run;
   run.id = "bench";
