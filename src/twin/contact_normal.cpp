@@ -78,6 +78,9 @@ constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
 // angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
 constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
+// Angle turns up to this go by the series: the Newton start's shift from its sample is at most
+// half a rim spacing, pi / 16 = 0.196.
+constexpr double kSeriesTurn = 0.2;
 // Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
 // centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
 // region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
@@ -162,22 +165,34 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
 }
 
-// An angle with its cosine and sine; small turns by angle addition with Taylor series (the
-// Newton steps after the first: no libm call), large ones by cos/sin.
+// An angle with its cosine and sine; turns within half a rim spacing by angle addition with
+// Taylor series (the Newton start from its sample and the steps after it: no libm call),
+// larger ones by cos/sin.
 struct Angle {
   double theta, c, s;
   explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
   Angle(double t, double cos_t, double sin_t) : theta(t), c(cos_t), s(sin_t) {}
   void turn_to(double next) {
     const double d = next - theta;
-    if (std::fabs(d) >= 1e-2) {
+    double cd, sd;
+    const double d2 = d * d;
+    if (std::fabs(d) < 1e-2) {
+      // Truncation below d^8 / 8! < 3e-21.
+      cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+      sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    } else if (std::fabs(d) <= kSeriesTurn) {
+      // To d^14 and d^15: truncation below d^16 / 16! < 4e-25 at d = 0.2.
+      constexpr double k2 = 1.0 / 2, k4 = 1.0 / 24, k6 = 1.0 / 720, k8 = 1.0 / 40320;
+      constexpr double k10 = 1.0 / 3628800, k12 = 1.0 / 479001600, k14 = 1.0 / 87178291200;
+      constexpr double k3 = 1.0 / 6, k5 = 1.0 / 120, k7 = 1.0 / 5040, k9 = 1.0 / 362880;
+      constexpr double k11 = 1.0 / 39916800, k13 = 1.0 / 6227020800, k15 = 1.0 / 1307674368000;
+      cd = 1.0 - d2 * (k2 - d2 * (k4 - d2 * (k6 - d2 * (k8 - d2 * (k10 - d2 * (k12 - d2 * k14))))));
+      sd = d * (1.0 -
+                d2 * (k3 - d2 * (k5 - d2 * (k7 - d2 * (k9 - d2 * (k11 - d2 * (k13 - d2 * k15)))))));
+    } else {
       *this = Angle(next);
       return;
     }
-    // Truncation below d^8 / 8! < 3e-21.
-    const double d2 = d * d;
-    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
-    const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
     const double c2 = c * cd - s * sd;
     s = s * cd + c * sd;
     c = c2;
@@ -189,7 +204,8 @@ struct Angle {
 // sample the bracket was built on) are replaced by any better point seen.
 void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
                 Angle& best) {
-  Angle x(start);
+  Angle x = best;  // the sample the bracket was built on, turned to the start
+  x.turn_to(start);
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
     const RimGap r = rim_gap(rim, x.c, x.s, a);
     if (r.g < best_g) {
