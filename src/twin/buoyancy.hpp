@@ -66,7 +66,7 @@ WetState wet_state(const Shape& shape, const std::vector<Column>& columns, const
 WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& pose,
                    const WaveField& wave, double t_s, const ColumnExtent* extent = nullptr);
 /// The same at an instant made once for all floes (WaveField::instant: the ramp's cos / sin
-/// once per step instead of per floe); bitwise the `t_s` form.
+/// and the phase's time part once per step instead of per floe); bitwise the `t_s` form.
 WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& pose,
                    const WaveField& wave, const WaveInstant& now,
                    const ColumnExtent* extent = nullptr);

@@ -532,9 +532,10 @@ void Simulation::compute_forces() {
 void Simulation::update_added_mass() {
   const double m = derived_.mass.mass_kg;
   inv_m_.assign(floes_.size(), Eigen::Vector3d::Constant(inv_mass_));
+  const WaveInstant now = wave_.instant(t_);  // the ramp and the time phase once for all floes
   for (std::size_t i = 0; i < floes_.size(); ++i) {
     if (floes_.fixed[i]) continue;
-    const WetState wet = wet_state(shape_, column_arrays_, pose(i), wave_, t_);
+    const WetState wet = wet_state(shape_, column_arrays_, pose(i), wave_, now);
     if (wet.volume_m3 <= 0.0) continue;
     inv_m_[i] = inverse_effective_mass(m, added_mass_kg(added_mass_, wet));
   }
