@@ -34,6 +34,11 @@ void register_study_twin(CLI::App& study, AppState& /*state*/) {
                   "far-feeder scene for --feeder (default: the built-in reduced field case)");
   sub->add_option("--feeder-gap-m", o->feeder_gap_m, "the near feeder's gap_m for --feeder")
       ->capture_default_str();
+  sub->add_option("--seeds", o->feeder_seeds,
+                  "--feeder's dt check as an ensemble: the near row and its dt / 4 row each at "
+                  "N values of supply.seed (the scene's, + 1, ...); reports each row's mean h_eq "
+                  "with its standard error and the difference of the means (docs/twin.md)")
+      ->capture_default_str();
   auto no_quarter = std::make_shared<bool>(false);
   sub->add_flag("--no-quarter-dt", *no_quarter, "skip the dt / 4 run of --feeder");
   auto no_tank = std::make_shared<bool>(false);

@@ -20,7 +20,7 @@ add_library(wavetank_twin
 )
 target_link_libraries(wavetank_twin
   PUBLIC wavetank_core wavetank_waves wavetank_theory Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE wavetank_warnings)
+  PRIVATE GSL::gsl wavetank_warnings)
 # The granular kernel's sqrt needs no errno (it never sees a negative argument): without this
 # flag GCC guards every sqrt with a compare and a library call (docs/performance.md).
 set_source_files_properties(granular.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -1,5 +1,7 @@
 #include "twin/study.hpp"
 
+#include <gsl/gsl_cdf.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "core/gnuplot.hpp"
 #include "core/output.hpp"
 #include "core/run_file.hpp"
@@ -126,6 +129,44 @@ double relative_difference(const nlohmann::json& a, const nlohmann::json& b, con
   return (a[key].get<double>() - ref) / std::fabs(ref);
 }
 
+// A feeder row with its seed ensemble: the row itself is the run at the scene's supply.seed
+// (what one seed gives); row["ensemble"] adds seed + 1, ... (seeds in all): each seed's h_eq,
+// V and t0 (the far_flux pre-run must not depend on the seed) and the ensemble's mean and
+// standard error of h_eq.
+nlohmann::json ensemble_feeder_row(const std::string& label, const Scene& scene, int seeds,
+                                   EnsembleSummary& summary) {
+  nlohmann::json row = feeder_row(label, scene);
+  nlohmann::json per_seed = nlohmann::json::array();
+  std::vector<double> h_m;
+  auto add = [&](unsigned seed, const nlohmann::json& r) {
+    const nlohmann::json& fj = r["feeder"];
+    per_seed.push_back(
+        {{"seed", seed},
+         {"equilibrium_thickness_m", r["equilibrium_thickness_m"]},
+         {"equilibrium_thickness_sd_m", r["equilibrium_thickness_sd_m"]},
+         {"equilibrium_reached", r["equilibrium_reached"]},
+         {"floes", r["floes"]},
+         {"rows", fj.value("rows", nlohmann::json(nullptr))},
+         {"feeder_drift_m_per_s", fj.value("drift_m_per_s", nlohmann::json(nullptr))},
+         {"clock_start_s", fj.value("clock_start_s", nlohmann::json(nullptr))},
+         {"cpu_s", r["cpu_s"]}});
+    h_m.push_back(number_or_nan(r, "equilibrium_thickness_m"));
+  };
+  add(scene.supply.seed, row);
+  for (int i = 1; i < seeds; ++i) {
+    Scene other = scene;
+    other.supply.seed = scene.supply.seed + static_cast<unsigned>(i);
+    add(other.supply.seed, feeder_row(label, other));
+  }
+  summary = summarize_ensemble(h_m);
+  row["ensemble"] = {{"seeds", seeds},
+                     {"per_seed", per_seed},
+                     {"mean_equilibrium_thickness_m", summary.mean_m},
+                     {"sd_equilibrium_thickness_m", summary.sd_m},
+                     {"standard_error_equilibrium_thickness_m", summary.standard_error_m}};
+  return row;
+}
+
 // The tank row run at the full preset's numerics on the default's strip (StudyOptions).
 constexpr const char* kFullNumericsRow = "default_full_numerics";
 
@@ -188,6 +229,60 @@ Scene reduced_field_scene() {
   return s;
 }
 
+EnsembleSummary summarize_ensemble(const std::vector<double>& values_m) {
+  EnsembleSummary e;
+  e.n = static_cast<int>(values_m.size());
+  if (e.n < 1) throw InputError("", "--seeds", "an ensemble needs at least one run");
+  double sum = 0.0;
+  for (double v : values_m) sum += v;
+  e.mean_m = sum / e.n;
+  if (e.n < 2) {
+    e.sd_m = e.standard_error_m = std::nan("");
+    return e;
+  }
+  double ss = 0.0;
+  for (double v : values_m) ss += (v - e.mean_m) * (v - e.mean_m);
+  e.sd_m = std::sqrt(ss / (e.n - 1));
+  e.standard_error_m = e.sd_m / std::sqrt(static_cast<double>(e.n));
+  return e;
+}
+
+DtCheck ensemble_dt_check(const EnsembleSummary& run, const EnsembleSummary& quarter,
+                          double threshold) {
+  DtCheck c;
+  c.threshold = threshold;
+  const double q = quarter.mean_m;
+  c.relative_difference = (run.mean_m - q) / std::fabs(q);
+  if (run.n < 2 || quarter.n < 2) {
+    c.relative_difference_se = c.dof = c.t_quantile = std::nan("");
+    c.verdict = "no_noise_estimate";
+    return c;
+  }
+  // Var(d) = se_run^2 / q^2 + run^2 se_q^2 / q^4 (first order in the standard errors).
+  const double a = std::pow(run.standard_error_m / q, 2);
+  const double b = std::pow(run.mean_m * quarter.standard_error_m / (q * q), 2);
+  c.relative_difference_se = std::sqrt(a + b);
+  if (a + b > 0.0) {
+    c.dof = (a + b) * (a + b) / (a * a / (run.n - 1) + b * b / (quarter.n - 1));
+    c.t_quantile = gsl_cdf_tdist_Pinv(0.95, c.dof);
+  } else {  // every seed gave the same h_eq in both ensembles: no scatter, d is exact
+    c.dof = std::numeric_limits<double>::infinity();
+    c.t_quantile = gsl_cdf_ugaussian_Pinv(0.95);
+  }
+  const double d = std::fabs(c.relative_difference);
+  const double margin = c.t_quantile * c.relative_difference_se;
+  if (!std::isfinite(d)) {
+    c.verdict = "no_noise_estimate";
+  } else if (d + margin < threshold) {
+    c.verdict = "pass";
+  } else if (d - margin > threshold) {
+    c.verdict = "fail";
+  } else {
+    c.verdict = "undecided";
+  }
+  return c;
+}
+
 Scene quarter_step_scene(const Scene& scene) {
   Scene quarter = scene;
   quarter.name = scene.name + "_dt_quarter";
@@ -202,11 +297,16 @@ Scene quarter_step_scene(const Scene& scene) {
 }
 
 nlohmann::json run_twin_study(const StudyOptions& o) {
+  if (o.feeder_seeds < 1) {
+    throw InputError("", "--seeds",
+                     "must be >= 1 (runs per dt row), got " + std::to_string(o.feeder_seeds));
+  }
   ensure_directory(o.out_dir);
   nlohmann::json rows = nlohmann::json::array();
   std::ostringstream csv;
   csv << "case,setting,dt_s,error,wall_s,value\n";
-  const double x_ref = single_floe(kReferenceSafety, 1).value;
+  // The lone floe's fine-step reference, only when there are steps to compare with it.
+  const double x_ref = o.dt_safety.empty() ? 0.0 : single_floe(kReferenceSafety, 1).value;
   std::ostringstream single_dat, collision_dat;
   for (double safety : o.dt_safety) {
     const double dt = Simulation(single_floe_scene(safety)).derived().dt_s;
@@ -331,7 +431,8 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
                                                        : std::nan(""))
           << '\n';
     };
-    nlohmann::json near_row = feeder_row("near", near);
+    EnsembleSummary near_ensemble;
+    nlohmann::json near_row = ensemble_feeder_row("near", near, o.feeder_seeds, near_ensemble);
     if (!given_near) {
       nlohmann::json far_row = feeder_row("far", given);
       auto against_far = [&](nlohmann::json& r) {
@@ -377,9 +478,24 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
     if (o.feeder_quarter_dt) {
       // The dt check: h_eq at a quarter of the step.
       const Scene quarter = quarter_step_scene(near);
-      nlohmann::json q = feeder_row("near_dt_quarter", quarter);
+      EnsembleSummary quarter_ensemble;
+      nlohmann::json q =
+          ensemble_feeder_row("near_dt_quarter", quarter, o.feeder_seeds, quarter_ensemble);
       const double dh = relative_difference(near_row, q, "equilibrium_thickness_m");
       q["relative_difference_of_near_to_this_equilibrium_thickness_m"] = dh;
+      // The ensemble dt check: the difference of the means against the realization noise.
+      const DtCheck c = ensemble_dt_check(near_ensemble, quarter_ensemble);
+      q["dt_check"] = {
+          {"seeds", o.feeder_seeds},
+          {"relative_difference_of_means", c.relative_difference},
+          {"relative_difference_standard_error", c.relative_difference_se},
+          {"degrees_of_freedom", c.dof},
+          {"t_quantile_0_95", c.t_quantile},
+          {"threshold", c.threshold},
+          {"criterion",
+           "pass: |d| + t(0.95, dof) se < threshold; fail: |d| - t(0.95, dof) se > threshold; "
+           "else undecided (two one-sided tests at 5 %, Welch dof)"},
+          {"verdict", c.verdict}};
       rows.push_back(q);
       csv_row(q, dh);
     }
@@ -389,7 +505,7 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
   nlohmann::json out;
   out["csv"] = csv_path;
   out["rows"] = rows;
-  if (gnuplot_available()) {
+  if (gnuplot_available() && !o.dt_safety.empty()) {  // the dt figure, when dt rows were run
     std::ostringstream gp;
     gp << "set logscale xy\nset xlabel 'wall time (s)'\nset ylabel 'error'\nset grid\n"
           "set title 'twin: error against run time for dt = safety x stability limit'\n"

@@ -30,3 +30,7 @@ wavetank_add_test(test_twin_feeder
 wavetank_add_test(test_twin_barrier
   SOURCES test_barrier_force.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json)
+# `study twin --feeder --seeds N`: the ensemble dt check (docs/performance.md 2a).
+wavetank_add_test(test_twin_study
+  SOURCES test_study.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
