@@ -26,4 +26,9 @@ target_link_libraries(wavetank_twin
 set_source_files_properties(granular.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 # The quadrature's column loop (buoyancy.cpp) is branch-free; GCC vectorises it only when it
 # may evaluate both sides of a select (no FP traps are ever enabled: values are unchanged).
+# The disc rim search's 16 samples (contact_normal.cpp) vectorise only with a sqrt without errno
+# (its argument is a sum of squares, never negative) and a max GCC may evaluate branch-free (no
+# FP traps are ever enabled: values are unchanged).
+set_source_files_properties(contact_normal.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fno-trapping-math")
 set_source_files_properties(buoyancy.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -130,14 +130,6 @@ struct RimCurve {
   }
 };
 
-// Squared distance from q (body frame) to the flat disc of radius a in the body x-y plane.
-inline double disc_gap2(double x, double y, double z, double a) {
-  const double rho2 = x * x + y * y;
-  if (rho2 <= a * a) return z * z;
-  const double e = std::sqrt(rho2) - a;
-  return z * z + e * e;
-}
-
 // g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
 // squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
 struct RimGap {
@@ -238,13 +230,53 @@ struct RimHeight {
   }
 };
 
-void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
+// The 16 samples g (squared distance to the flat disc of radius a in the body x-y plane) and
+// z of a rim. Branch-free: e = max(rho - a, 0) is 0 over the face (rho2 <= a^2 gives
+// sqrt(rho2) <= sqrt(fl(a^2)) = a, correctly rounded sqrt), so g = z^2 + e^2 has the bits of
+// the two-branch form; GCC vectorises the loop (sqrt without errno: CMakeLists.txt).
+[[gnu::always_inline]] inline void rim_samples(const RimCurve& rim, double a, double* __restrict g,
+                                               double* __restrict z) {
   const RimTable& tab = rim_table();
+  const double tx = rim.t.x(), ty = rim.t.y(), tz = rim.t.z();
+  const double cx = rim.mc.x(), cy = rim.mc.y(), cz = rim.mc.z();
+  const double sx = rim.ms.x(), sy = rim.ms.y(), sz = rim.ms.z();
   for (int i = 0; i < kRimSamples; ++i) {
-    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
-    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
-    z[i] = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
-    g[i] = disc_gap2(x, y, z[i], a);
+    const double x = tx + tab.c[i] * cx + tab.s[i] * sx;
+    const double y = ty + tab.c[i] * cy + tab.s[i] * sy;
+    const double zi = tz + tab.c[i] * cz + tab.s[i] * sz;
+    const double e = std::max(std::sqrt(x * x + y * y) - a, 0.0);
+    z[i] = zi;
+    g[i] = zi * zi + e * e;
+  }
+}
+
+// The same loop for the baseline x86-64 (SSE2: two samples per instruction) and for AVX
+// (four), chosen once at run time; element-wise IEEE operations only (no FMA: ISO C++ mode
+// does not contract), so both give the same bits.
+void sample_rim_baseline(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx")]] void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+bool rim_cpu_has_avx() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx");
+}
+#else
+void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+bool rim_cpu_has_avx() { return false; }
+#endif
+
+void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
+  static const bool avx = rim_cpu_has_avx();
+  if (avx) {
+    sample_rim_avx(rim, a, g, z);
+  } else {
+    sample_rim_baseline(rim, a, g, z);
   }
 }
 
