@@ -105,12 +105,19 @@ Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& na
   return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
 }
 
+// cos and sin at the samples kRimSpacing i, i = 0 .. 15 (c, s), and at kRimSpacing j for
+// j = -1 .. 16 at index j + 1 (turn_c, turn_s: the angles a search bracket can reach).
 struct RimTable {
   double c[kRimSamples], s[kRimSamples];
+  double turn_c[kRimSamples + 2], turn_s[kRimSamples + 2];
   RimTable() {
     for (int i = 0; i < kRimSamples; ++i) {
       c[i] = std::cos(kRimSpacing * i);
       s[i] = std::sin(kRimSpacing * i);
+    }
+    for (int j = -1; j <= kRimSamples; ++j) {
+      turn_c[j + 1] = std::cos(kRimSpacing * j);
+      turn_s[j + 1] = std::sin(kRimSpacing * j);
     }
   }
 };
@@ -154,16 +161,40 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
 }
 
-// An angle with its cosine and sine; small turns by angle addition with Taylor series (the
-// Newton steps after the first: no libm call), large ones by cos/sin.
+// An angle with its cosine and sine, no libm call: small turns by angle addition with Taylor
+// series; any angle of a search bracket, [-kRimSpacing, 2 pi + kRimSpacing], by angle addition
+// from the nearest tabulated multiple of kRimSpacing (|d| <= pi / 16 < 0.2).
 struct Angle {
   double theta, c, s;
-  explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
   Angle(double t, double cos_t, double sin_t) : theta(t), c(cos_t), s(sin_t) {}
+  static Angle near_sample(double t) {
+    constexpr double kInvSpacing = 1.0 / kRimSpacing;
+    // t >= -kRimSpacing - round-off: the truncation of t / spacing + 1.5 > 0 is its floor.
+    const int j = std::clamp(static_cast<int>(t * kInvSpacing + 1.5) - 1, -1, kRimSamples);
+    const double d = t - kRimSpacing * j;
+    // 1 - cos d and sin d to d^12 and d^13: truncation below 0.2^14 / 14! < 2e-21.
+    const double d2 = d * d;
+    const double h =
+        0.5 * d2 *
+        (1.0 - d2 * (1.0 / 12.0) *
+                   (1.0 - d2 * (1.0 / 30.0) *
+                              (1.0 - d2 * (1.0 / 56.0) *
+                                         (1.0 - d2 * (1.0 / 90.0) * (1.0 - d2 * (1.0 / 132.0))))));
+    const double sd =
+        d * (1.0 - d2 * (1.0 / 6.0) *
+                       (1.0 - d2 * (1.0 / 20.0) *
+                                  (1.0 - d2 * (1.0 / 42.0) *
+                                             (1.0 - d2 * (1.0 / 72.0) *
+                                                        (1.0 - d2 * (1.0 / 110.0) *
+                                                                   (1.0 - d2 * (1.0 / 156.0)))))));
+    const RimTable& tab = rim_table();
+    const double cj = tab.turn_c[j + 1], sj = tab.turn_s[j + 1];
+    return Angle(t, cj - (cj * h + sj * sd), sj - (sj * h - cj * sd));
+  }
   void turn_to(double next) {
     const double d = next - theta;
     if (std::fabs(d) >= 1e-2) {
-      *this = Angle(next);
+      *this = near_sample(next);
       return;
     }
     // Truncation below d^8 / 8! < 3e-21.
@@ -181,7 +212,7 @@ struct Angle {
 // sample the bracket was built on) are replaced by any better point seen.
 void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
                 Angle& best) {
-  Angle x(start);
+  Angle x = Angle::near_sample(start);
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
     const RimGap r = rim_gap(rim, x.c, x.s, a);
     if (r.g < best_g) {

@@ -464,3 +464,47 @@ TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
 TEST(Contacts, FaceToFaceDiscStackHasNoSpuriousTorque) {
   expect_off_centre_stack_rests(ShapeKind::kDisc);
 }
+
+// Rafted pairs as in a real pile (field_mu0_H5.0_L80, docs/performance.md section 4): B above
+// A within the reach, offset up to a diameter, tilted 2-25 degrees, so that each rim crosses
+// the other disc's plane: no closed form applies and both rims go through the 16 samples and
+// Newton (the Newton start and its large turns take cos/sin by angle addition from the
+// tabulated samples). Against the nested golden-section truth (good to ~1e-13 m): 1e-12 m,
+// a thousandth of the general test's tolerance (measured worst: 3e-16 m).
+TEST(Contacts, RaftedTiltedPairsTakeTheSampledPathToTheTruth) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int searched = 0;
+  double worst = 0.0;
+  for (int i = 0; i < 20000 && searched < 400; ++i) {
+    Pose pa, pb;
+    pa.r = random_rotation(rng);
+    const double tilt = (2.0 + 23.0 * u01(rng)) * 3.14159265358979323846 / 180.0;
+    const double az = 2.0 * 3.14159265358979323846 * u01(rng);
+    const Eigen::Vector3d axis = std::cos(az) * pa.r.col(0) + std::sin(az) * pa.r.col(1);
+    pb.r = Eigen::AngleAxisd(tilt, axis).toRotationMatrix() * pa.r;
+    const double phi = 2.0 * 3.14159265358979323846 * u01(rng);
+    const Eigen::Vector3d in_plane = std::cos(phi) * pa.r.col(0) + std::sin(phi) * pa.r.col(1);
+    pb.x = pa.x + 2.0 * a * u01(rng) * in_plane + reach * u01(rng) * pa.r.col(2);
+    // Each rim crosses the other's plane: |height of the centre| < a sin(tilt).
+    const Eigen::Vector3d na = pa.r.col(2), nb = pb.r.col(2), d = pb.x - pa.x;
+    const double amp = a * na.cross(nb).norm();
+    if (!(std::fabs(d.dot(na)) < amp && std::fabs(d.dot(nb)) < amp)) continue;
+    const double truth = reference_distance(pa, pb, a);
+    if (truth < 1e-6) continue;  // intersecting cores: not the rim search
+    ++searched;
+    const CorePair c = disc_core_distance(disc, pa, pb);
+    ASSERT_FALSE(c.intersecting);
+    EXPECT_NEAR(c.distance_m, truth, 1e-12) << "tilt " << tilt;
+    worst = std::max(worst, std::fabs(c.distance_m - truth));
+    EXPECT_NEAR((c.on_b - c.on_a).norm(), c.distance_m, 1e-12);
+    const ContactGeometry g = contact_between(disc, {}, pa, pb);
+    ASSERT_EQ(g.touching, truth < reach);
+    if (g.touching) EXPECT_NEAR(g.overlap_m, reach - truth, 1e-12);
+  }
+  EXPECT_GE(searched, 200);
+  std::printf("rafted tilted pairs: %d searched, worst |distance - truth| %.3g m\n", searched,
+              worst);
+}
