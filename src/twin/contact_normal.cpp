@@ -400,12 +400,33 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
   }
 }
 
+// Is the best pair of a rim search (x on the rim, y its closest point on the other disc)
+// within 1e-13 of the discs' distance, so that the other rim need not be searched? The
+// distance |x - y| over the two discs is convex; y is already optimal for x, and moving x by
+// w within its disc changes the distance by at least n . w (n = (x - y) / f, the gradient).
+// With r, t the rim's outward radial and tangent directions at x, n . w = n_r (r . w) +
+// n_t (t . w) where r . w <= 0 and |t . w| <= a: if n_r <= 0 (y lies outside x's rim or
+// straight across its face) no point of the disc comes closer than f - a |n_t|, and
+// a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
+// tolerance), i.e. the second search could gain at most 1e-13 f. Else (e.g. x's rim
+// crossing the other disc's face inward) the other rim is searched as before.
+bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
+  const Eigen::Vector3d radial = best.c * rim.mc + best.s * rim.ms;  // a r
+  const Eigen::Vector3d q = rim.t + radial;
+  const Eigen::Vector3d dq = best.c * rim.ms - best.s * rim.mc;
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  const double f = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
+  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
+  return e.dot(radial) <= 0.0 && std::fabs(e.dot(dq)) <= 1e-13 * e.squaredNorm();
+}
+
 // The distance between two discs' cores from their rims (first the one that may come
-// closer, so its result prunes the other's search).
+// closer, so its result prunes the other's search, or settles the distance by itself).
 void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
   if (rim_closed_form(rims[first], first, a, best)) return;
   if (rim_closed_form(rims[1 - first], 1 - first, a, best)) return;
   search_rim(rims[first], first, a, cutoff, best);
+  if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
   search_rim(rims[1 - first], 1 - first, a, cutoff, best);
 }
 
