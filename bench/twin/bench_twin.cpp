@@ -190,6 +190,37 @@ static void BM_ContactDiscsOffsetStack(benchmark::State& state) {
 }
 BENCHMARK(BM_ContactDiscsOffsetStack);
 
+// Rafted pairs as in a real pile (docs/performance.md section 4, session 7): B above A within
+// the reach, tilted 2-25 degrees, each rim crossing the other disc's plane (no closed form:
+// the 16 samples and Newton), cores touching but not intersecting. 64 poses cycled.
+static void BM_ContactDiscsRaftedTilted(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = s.core_half_m, reach = 2.0 * s.margin_m, pi = 3.14159265358979323846;
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<Pose> lower, upper;
+  while (lower.size() < 64) {
+    Pose p, q;
+    const double tilt = (2.0 + 23.0 * u01(rng)) * pi / 180.0, az = 2.0 * pi * u01(rng);
+    q.r = Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0.0))
+              .toRotationMatrix();
+    const double phi = 2.0 * pi * u01(rng), off = 2.0 * a * u01(rng);
+    q.x = Eigen::Vector3d(off * std::cos(phi), off * std::sin(phi), reach * u01(rng));
+    const double amp = a * std::sin(tilt);
+    if (!(std::fabs(q.x.z()) < amp && std::fabs(q.x.dot(q.r.col(2))) < amp)) continue;
+    const CorePair c = disc_core_distance(s, p, q);
+    if (c.intersecting || c.distance_m < 1e-6 || c.distance_m >= reach) continue;
+    lower.push_back(p);
+    upper.push_back(q);
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(contact_between(s, {}, lower[i], upper[i]));
+    i = (i + 1) & 63;
+  }
+}
+BENCHMARK(BM_ContactDiscsRaftedTilted);
+
 static void BM_ContactSquaresEdge(benchmark::State& state) {
   contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),
                Eigen::Vector3d(0.0495, 0.01, 0.001),
