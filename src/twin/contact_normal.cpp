@@ -333,11 +333,19 @@ void nearest_rim_direction(const RimCurve& rim, const RimHeight& height, double 
 // on a disc has its minimum on the rim, so every point of this rim's disc is at least |z| from
 // the other disc's plane, in which every point of the other disc lies: no pair comes closer.)
 // Sets best and returns true when it applies; the rims then need no search at all.
-bool rim_closed_form(const RimCurve& rim, int id, double a, RimBest& best) {
-  const RimHeight height(rim);
-  if (!(height.min_z2() > 0.0)) return false;
+// A rim's height over the other disc's plane and its direction nearest that plane, once per
+// rim for the closed form and the search.
+struct RimFrame {
+  RimHeight height;
   double ec, es;
-  nearest_rim_direction(rim, height, a, ec, es);
+  RimFrame(const RimCurve& rim, double a) : height(rim) {
+    nearest_rim_direction(rim, height, a, ec, es);
+  }
+};
+
+bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double a, RimBest& best) {
+  if (!(frame.height.min_z2() > 0.0)) return false;
+  const double ec = frame.ec, es = frame.es;
   const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
   if (q.x() * q.x() + q.y() * q.y() > a * a) return false;
   best = {std::fabs(q.z()), ec, es, id};
@@ -350,13 +358,13 @@ bool rim_closed_form(const RimCurve& rim, int id, double a, RimBest& best) {
 // 2. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
 //    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
-void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& best) {
-  const RimHeight height(rim);
+void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
+                RimBest& best) {
+  const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
   if (lb >= beat * beat) return;
-  double ec, es;
-  nearest_rim_direction(rim, height, a, ec, es);
+  const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
   const double min_g = *std::min_element(g, g + kRimSamples);
@@ -408,8 +416,8 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
 // n_t (t . w) where r . w <= 0 and |t . w| <= a: if n_r <= 0 (y lies outside x's rim or
 // straight across its face) no point of the disc comes closer than f - a |n_t|, and
 // a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
-// tolerance), i.e. the second search could gain at most 1e-13 f. Else (e.g. x's rim
-// crossing the other disc's face inward) the other rim is searched as before.
+// tolerance), i.e. the second search could gain at most 1e-13 f. Else the other rim is
+// searched as before.
 bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
   const Eigen::Vector3d radial = best.c * rim.mc + best.s * rim.ms;  // a r
   const Eigen::Vector3d q = rim.t + radial;
@@ -423,11 +431,13 @@ bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
 // The distance between two discs' cores from their rims (first the one that may come
 // closer, so its result prunes the other's search, or settles the distance by itself).
 void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
-  if (rim_closed_form(rims[first], first, a, best)) return;
-  if (rim_closed_form(rims[1 - first], 1 - first, a, best)) return;
-  search_rim(rims[first], first, a, cutoff, best);
+  const int second = 1 - first;
+  const RimFrame frames[2] = {RimFrame(rims[0], a), RimFrame(rims[1], a)};
+  if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
+  if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
+  search_rim(rims[first], frames[first], first, a, cutoff, best);
   if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
-  search_rim(rims[1 - first], 1 - first, a, cutoff, best);
+  search_rim(rims[second], frames[second], second, a, cutoff, best);
 }
 
 // Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
