@@ -209,12 +209,16 @@ struct Angle {
 };
 
 // Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
-// sample the bracket was built on) are replaced by any better point seen.
-void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
-                Angle& best) {
+// sample the bracket was built on) are replaced by any better point seen. Returns the last
+// iterate evaluated (near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any
+// point of that flat, the last iterate the one Newton converged on).
+Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
+                 Angle& best) {
   Angle x = Angle::near_sample(start);
+  Angle last = x;
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
     const RimGap r = rim_gap(rim, x.c, x.s, a);
+    last = x;
     if (r.g < best_g) {
       best_g = r.g;
       best = x;
@@ -229,6 +233,7 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
     x.turn_to(next);
     if (done || hi - lo < kAngleTolerance) {
       const double g = rim_gap(rim, x.c, x.s, a).g;
+      last = x;
       if (g < best_g) {
         best_g = g;
         best = x;
@@ -236,12 +241,15 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
       break;
     }
   }
+  return last;
 }
 
 struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
   double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
   int rim = -1;                                        // which rim holds it
+  // The last Newton iterate of the refinement that found it (evaluated: no closer than f).
+  double last_c = 1.0, last_s = 0.0;
 };
 
 // Height of the rim over the other disc's plane: z(theta) = tz + amp (ux cos + uy sin)(theta).
@@ -402,9 +410,10 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     const double theta0 = kRimSpacing * i;
     Angle at(theta0, tab.c[i], tab.s[i]);
     double gi = g[i];
-    refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
+    const Angle last =
+        refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
     const double f = std::sqrt(gi);
-    if (f < best.f) best = {f, at.c, at.s, id};
+    if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
 }
 
@@ -417,11 +426,13 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
 // straight across its face) no point of the disc comes closer than f - a |n_t|, and
 // a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
 // tolerance), i.e. the second search could gain at most 1e-13 f. Else the other rim is
-// searched as before.
+// searched as before. x is the last Newton iterate, which the search evaluated (so best.f <=
+// its f) and which has the tangent residual Newton left (best's own point may lie anywhere on
+// the ~1e-9 rad where g is flat to round-off, where |e . dq| is up to ~1e-6 g).
 bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
-  const Eigen::Vector3d radial = best.c * rim.mc + best.s * rim.ms;  // a r
+  const Eigen::Vector3d radial = best.last_c * rim.mc + best.last_s * rim.ms;  // a r
   const Eigen::Vector3d q = rim.t + radial;
-  const Eigen::Vector3d dq = best.c * rim.ms - best.s * rim.mc;
+  const Eigen::Vector3d dq = best.last_c * rim.ms - best.last_s * rim.mc;
   const double rho2 = q.x() * q.x() + q.y() * q.y();
   const double f = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
   const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
