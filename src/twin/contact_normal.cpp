@@ -78,9 +78,6 @@ constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
 // angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
 constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
-// Angle turns up to this go by the series: the Newton start's shift from its sample is at most
-// half a rim spacing, pi / 16 = 0.196.
-constexpr double kSeriesTurn = 0.2;
 // Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
 // centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
 // region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
@@ -108,12 +105,19 @@ Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
 }
 
+// cos and sin at the samples kRimSpacing i, i = 0 .. 15 (c, s), and at kRimSpacing j for
+// j = -1 .. 16 at index j + 1 (turn_c, turn_s: the angles a search bracket can reach).
 struct RimTable {
   double c[kRimSamples], s[kRimSamples];
+  double turn_c[kRimSamples + 2], turn_s[kRimSamples + 2];
   RimTable() {
     for (int i = 0; i < kRimSamples; ++i) {
       c[i] = std::cos(kRimSpacing * i);
       s[i] = std::sin(kRimSpacing * i);
+    }
+    for (int j = -1; j <= kRimSamples; ++j) {
+      turn_c[j + 1] = std::cos(kRimSpacing * j);
+      turn_s[j + 1] = std::sin(kRimSpacing * j);
     }
   }
 };
@@ -132,14 +136,6 @@ struct RimCurve {
     ms = a * m.col(1);
   }
 };
-
-// Squared distance from q (body frame) to the flat disc of radius a in the body x-y plane.
-inline double disc_gap2(double x, double y, double z, double a) {
-  const double rho2 = x * x + y * y;
-  if (rho2 <= a * a) return z * z;
-  const double e = std::sqrt(rho2) - a;
-  return z * z + e * e;
-}
 
 // g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
 // squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
@@ -165,32 +161,40 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
 }
 
-// An angle with its cosine and sine; turns within half a rim spacing by angle addition with
-// Taylor series (the Newton start from its sample and the steps after it: no libm call),
-// larger ones by cos/sin.
+// An angle with its cosine and sine, no libm call: small turns by angle addition with Taylor
+// series; any angle of a search bracket, [-kRimSpacing, 2 pi + kRimSpacing], by angle addition
+// from the nearest tabulated multiple of kRimSpacing (|d| <= pi / 16 < 0.2).
 struct Angle {
   double theta, c, s;
-  explicit Angle(double t) : theta(t), c(std::cos(t)), s(std::sin(t)) {}
   Angle(double t, double cos_t, double sin_t) : theta(t), c(cos_t), s(sin_t) {}
+  static Angle near_sample(double t) {
+    constexpr double kInvSpacing = 1.0 / kRimSpacing;
+    // t >= -kRimSpacing - round-off: the truncation of t / spacing + 1.5 > 0 is its floor.
+    const int j = std::clamp(static_cast<int>(t * kInvSpacing + 1.5) - 1, -1, kRimSamples);
+    const double d = t - kRimSpacing * j;
+    // 1 - cos d and sin d to d^12 and d^13: truncation below 0.2^14 / 14! < 2e-21.
+    const double d2 = d * d;
+    const double h =
+        0.5 * d2 *
+        (1.0 - d2 * (1.0 / 12.0) *
+                   (1.0 - d2 * (1.0 / 30.0) *
+                              (1.0 - d2 * (1.0 / 56.0) *
+                                         (1.0 - d2 * (1.0 / 90.0) * (1.0 - d2 * (1.0 / 132.0))))));
+    const double sd =
+        d * (1.0 - d2 * (1.0 / 6.0) *
+                       (1.0 - d2 * (1.0 / 20.0) *
+                                  (1.0 - d2 * (1.0 / 42.0) *
+                                             (1.0 - d2 * (1.0 / 72.0) *
+                                                        (1.0 - d2 * (1.0 / 110.0) *
+                                                                   (1.0 - d2 * (1.0 / 156.0)))))));
+    const RimTable& tab = rim_table();
+    const double cj = tab.turn_c[j + 1], sj = tab.turn_s[j + 1];
+    return Angle(t, cj - (cj * h + sj * sd), sj - (sj * h - cj * sd));
+  }
   void turn_to(double next) {
     const double d = next - theta;
-    double cd, sd;
-    const double d2 = d * d;
-    if (std::fabs(d) < 1e-2) {
-      // Truncation below d^8 / 8! < 3e-21.
-      cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
-      sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-    } else if (std::fabs(d) <= kSeriesTurn) {
-      // To d^14 and d^15: truncation below d^16 / 16! < 4e-25 at d = 0.2.
-      constexpr double k2 = 1.0 / 2, k4 = 1.0 / 24, k6 = 1.0 / 720, k8 = 1.0 / 40320;
-      constexpr double k10 = 1.0 / 3628800, k12 = 1.0 / 479001600, k14 = 1.0 / 87178291200;
-      constexpr double k3 = 1.0 / 6, k5 = 1.0 / 120, k7 = 1.0 / 5040, k9 = 1.0 / 362880;
-      constexpr double k11 = 1.0 / 39916800, k13 = 1.0 / 6227020800, k15 = 1.0 / 1307674368000;
-      cd = 1.0 - d2 * (k2 - d2 * (k4 - d2 * (k6 - d2 * (k8 - d2 * (k10 - d2 * (k12 - d2 * k14))))));
-      sd = d * (1.0 -
-                d2 * (k3 - d2 * (k5 - d2 * (k7 - d2 * (k9 - d2 * (k11 - d2 * (k13 - d2 * k15)))))));
-    } else {
-      *this = Angle(next);
+    if (std::fabs(d) >= 1e-2) {
+      *this = near_sample(next);
       return;
     }
     const double c2 = c * cd - s * sd;
@@ -201,13 +205,16 @@ struct Angle {
 };
 
 // Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
-// sample the bracket was built on) are replaced by any better point seen.
-void refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
-                Angle& best) {
-  Angle x = best;  // the sample the bracket was built on, turned to the start
-  x.turn_to(start);
+// sample the bracket was built on) are replaced by any better point seen. Returns the last
+// iterate evaluated (near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any
+// point of that flat, the last iterate the one Newton converged on).
+Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
+                 Angle& best) {
+  Angle x = Angle::near_sample(start);
+  Angle last = x;
   for (int it = 0; it < kMaxNewtonSteps; ++it) {
     const RimGap r = rim_gap(rim, x.c, x.s, a);
+    last = x;
     if (r.g < best_g) {
       best_g = r.g;
       best = x;
@@ -222,6 +229,7 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
     x.turn_to(next);
     if (done || hi - lo < kAngleTolerance) {
       const double g = rim_gap(rim, x.c, x.s, a).g;
+      last = x;
       if (g < best_g) {
         best_g = g;
         best = x;
@@ -229,12 +237,15 @@ void refine_rim(const RimCurve& rim, double a, double lo, double hi, double star
       break;
     }
   }
+  return last;
 }
 
 struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
   double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
   int rim = -1;                                        // which rim holds it
+  // The last Newton iterate of the refinement that found it (evaluated: no closer than f).
+  double last_c = 1.0, last_s = 0.0;
 };
 
 // Height of the rim over the other disc's plane: z(theta) = tz + amp (ux cos + uy sin)(theta).
@@ -254,13 +265,53 @@ struct RimHeight {
   }
 };
 
-void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
+// The 16 samples g (squared distance to the flat disc of radius a in the body x-y plane) and
+// z of a rim. Branch-free: e = max(rho - a, 0) is 0 over the face (rho2 <= a^2 gives
+// sqrt(rho2) <= sqrt(fl(a^2)) = a, correctly rounded sqrt), so g = z^2 + e^2 has the bits of
+// the two-branch form; GCC vectorises the loop (sqrt without errno: CMakeLists.txt).
+[[gnu::always_inline]] inline void rim_samples(const RimCurve& rim, double a, double* __restrict g,
+                                               double* __restrict z) {
   const RimTable& tab = rim_table();
+  const double tx = rim.t.x(), ty = rim.t.y(), tz = rim.t.z();
+  const double cx = rim.mc.x(), cy = rim.mc.y(), cz = rim.mc.z();
+  const double sx = rim.ms.x(), sy = rim.ms.y(), sz = rim.ms.z();
   for (int i = 0; i < kRimSamples; ++i) {
-    const double x = rim.t.x() + tab.c[i] * rim.mc.x() + tab.s[i] * rim.ms.x();
-    const double y = rim.t.y() + tab.c[i] * rim.mc.y() + tab.s[i] * rim.ms.y();
-    z[i] = rim.t.z() + tab.c[i] * rim.mc.z() + tab.s[i] * rim.ms.z();
-    g[i] = disc_gap2(x, y, z[i], a);
+    const double x = tx + tab.c[i] * cx + tab.s[i] * sx;
+    const double y = ty + tab.c[i] * cy + tab.s[i] * sy;
+    const double zi = tz + tab.c[i] * cz + tab.s[i] * sz;
+    const double e = std::max(std::sqrt(x * x + y * y) - a, 0.0);
+    z[i] = zi;
+    g[i] = zi * zi + e * e;
+  }
+}
+
+// The same loop for the baseline x86-64 (SSE2: two samples per instruction) and for AVX
+// (four), chosen once at run time; element-wise IEEE operations only (no FMA: ISO C++ mode
+// does not contract), so both give the same bits.
+void sample_rim_baseline(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+[[gnu::target("avx")]] void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+bool rim_cpu_has_avx() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx");
+}
+#else
+void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
+  rim_samples(rim, a, g, z);
+}
+bool rim_cpu_has_avx() { return false; }
+#endif
+
+void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
+  static const bool avx = rim_cpu_has_avx();
+  if (avx) {
+    sample_rim_avx(rim, a, g, z);
+  } else {
+    sample_rim_baseline(rim, a, g, z);
   }
 }
 
@@ -286,11 +337,19 @@ void nearest_rim_direction(const RimCurve& rim, const RimHeight& height, double 
 // on a disc has its minimum on the rim, so every point of this rim's disc is at least |z| from
 // the other disc's plane, in which every point of the other disc lies: no pair comes closer.)
 // Sets best and returns true when it applies; the rims then need no search at all.
-bool rim_closed_form(const RimCurve& rim, int id, double a, RimBest& best) {
-  const RimHeight height(rim);
-  if (!(height.min_z2() > 0.0)) return false;
+// A rim's height over the other disc's plane and its direction nearest that plane, once per
+// rim for the closed form and the search.
+struct RimFrame {
+  RimHeight height;
   double ec, es;
-  nearest_rim_direction(rim, height, a, ec, es);
+  RimFrame(const RimCurve& rim, double a) : height(rim) {
+    nearest_rim_direction(rim, height, a, ec, es);
+  }
+};
+
+bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double a, RimBest& best) {
+  if (!(frame.height.min_z2() > 0.0)) return false;
+  const double ec = frame.ec, es = frame.es;
   const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
   if (q.x() * q.x() + q.y() * q.y() > a * a) return false;
   best = {std::fabs(q.z()), ec, es, id};
@@ -303,13 +362,13 @@ bool rim_closed_form(const RimCurve& rim, int id, double a, RimBest& best) {
 // 2. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
 //    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
-void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& best) {
-  const RimHeight height(rim);
+void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
+                RimBest& best) {
+  const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
   if (lb >= beat * beat) return;
-  double ec, es;
-  nearest_rim_direction(rim, height, a, ec, es);
+  const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
   const double min_g = *std::min_element(g, g + kRimSamples);
@@ -347,19 +406,45 @@ void search_rim(const RimCurve& rim, int id, double a, double cutoff, RimBest& b
     const double theta0 = kRimSpacing * i;
     Angle at(theta0, tab.c[i], tab.s[i]);
     double gi = g[i];
-    refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
+    const Angle last =
+        refine_rim(rim, a, theta0 - kRimSpacing, theta0 + kRimSpacing, theta0 + shift, gi, at);
     const double f = std::sqrt(gi);
-    if (f < best.f) best = {f, at.c, at.s, id};
+    if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
 }
 
+// Is the best pair of a rim search (x on the rim, y its closest point on the other disc)
+// within 1e-13 of the discs' distance, so that the other rim need not be searched? The
+// distance |x - y| over the two discs is convex; y is already optimal for x, and moving x by
+// w within its disc changes the distance by at least n . w (n = (x - y) / f, the gradient).
+// With r, t the rim's outward radial and tangent directions at x, n . w = n_r (r . w) +
+// n_t (t . w) where r . w <= 0 and |t . w| <= a: if n_r <= 0 (y lies outside x's rim or
+// straight across its face) no point of the disc comes closer than f - a |n_t|, and
+// a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
+// tolerance), i.e. the second search could gain at most 1e-13 f. Else the other rim is
+// searched as before. x is the last Newton iterate, which the search evaluated (so best.f <=
+// its f) and which has the tangent residual Newton left (best's own point may lie anywhere on
+// the ~1e-9 rad where g is flat to round-off, where |e . dq| is up to ~1e-6 g).
+bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
+  const Eigen::Vector3d radial = best.last_c * rim.mc + best.last_s * rim.ms;  // a r
+  const Eigen::Vector3d q = rim.t + radial;
+  const Eigen::Vector3d dq = best.last_c * rim.ms - best.last_s * rim.mc;
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  const double f = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
+  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
+  return e.dot(radial) <= 0.0 && std::fabs(e.dot(dq)) <= 1e-13 * e.squaredNorm();
+}
+
 // The distance between two discs' cores from their rims (first the one that may come
-// closer, so its result prunes the other's search).
+// closer, so its result prunes the other's search, or settles the distance by itself).
 void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
-  if (rim_closed_form(rims[first], first, a, best)) return;
-  if (rim_closed_form(rims[1 - first], 1 - first, a, best)) return;
-  search_rim(rims[first], first, a, cutoff, best);
-  search_rim(rims[1 - first], 1 - first, a, cutoff, best);
+  const int second = 1 - first;
+  const RimFrame frames[2] = {RimFrame(rims[0], a), RimFrame(rims[1], a)};
+  if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
+  if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
+  search_rim(rims[first], frames[first], first, a, cutoff, best);
+  if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
+  search_rim(rims[second], frames[second], second, a, cutoff, best);
 }
 
 // Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
