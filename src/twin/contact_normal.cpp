@@ -197,6 +197,10 @@ struct Angle {
       *this = near_sample(next);
       return;
     }
+    // Truncation below d^8 / 8! < 3e-21.
+    const double d2 = d * d;
+    const double cd = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+    const double sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
     const double c2 = c * cd - s * sd;
     s = s * cd + c * sd;
     c = c2;

@@ -641,7 +641,9 @@ TEST(Contacts, RaftedTiltedPairsTakeTheSampledPathToTheTruth) {
     EXPECT_NEAR((c.on_b - c.on_a).norm(), c.distance_m, 1e-12);
     const ContactGeometry g = contact_between(disc, {}, pa, pb);
     ASSERT_EQ(g.touching, truth < reach);
-    if (g.touching) EXPECT_NEAR(g.overlap_m, reach - truth, 1e-12);
+    if (g.touching) {
+      EXPECT_NEAR(g.overlap_m, reach - truth, 1e-12);
+    }
   }
   EXPECT_GE(searched, 200);
   std::printf("rafted tilted pairs: %d searched, worst |distance - truth| %.3g m\n", searched,
