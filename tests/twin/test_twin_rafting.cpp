@@ -138,35 +138,39 @@ double signed_relative_trend(const std::vector<double>& t, const std::vector<dou
 
 TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
   // The shipped reduced field case with friction 0.35, H 3.5 m, 120 m waves (Table 4's physics
-  // on a 20 m closed-cover strip, 351 s = 40 periods: docs/twin.md "Field cases, reduced
-  // preset"): the field-scale floes (d = 0.167 m) must raft against the barrier to several
-  // thicknesses and the zone thickness must level off at the twin's plateau.
+  // on a 20 m closed-cover strip: docs/twin.md "Field cases, reduced preset"), run for 80
+  // periods (twice the preset's 40): the field-scale floes (d = 0.167 m) must raft against the
+  // barrier to several thicknesses and the zone thickness must level off at the twin's plateau.
   //
   // Judged on an ensemble, not on one run: the pile is chaotic, so one realization moves with
   // any rounding-level change of the step, and a single-run test pins one draw, not the physics.
-  // Measured on this scene (docs/twin.md "One run is one draw": seeds 1-5 on main and with the
-  // series quaternion turn; the feeder's fixed-time checks: 1 of 5 runs within 5 %, the 3-run
-  // ensemble's trend 0.016): one run's plateau trend over the last quarter scatters with sd
-  // 0.09 about a mean of 0.06 (-0.04 to +0.28; 6 of 10 runs within the 5 % tolerance), its
-  // barrier / upwave ratio from 1.15 to 2.47, its h_eq from 2.6 to 3.4 d. The realizations
-  // differ only in what must not matter: `supply.seed`, the jitter of the closed cover's and the
-  // feeder's floe positions (a tenth of the free spacing; docs/scenes.md).
+  // The realizations differ only in what must not matter: `supply.seed`, the jitter of the
+  // closed cover's and the feeder's floe positions (a tenth of the free spacing; docs/scenes.md).
   //
-  // Asserted on the ensemble means: h_eq > 2 d and barrier / upwave > 1.5 (the pile; both fail
-  // by hand with H 0.35 m: 0.35 d and 0.94), and the plateau: the ensemble-mean record's trend
-  // over the window not significantly above the run's own 5 % tolerance, i.e. below it plus
-  // two standard errors of the mean of the runs' signed trends. At 40 periods the pile is at
-  // the edge of its plateau (the 10 runs' mean trend 0.06; seeds 1-3: 0.093 with the old
-  // step-counted feeder checks, 0.016 with the fixed-time ones as shipped, docs/twin.md), so a
-  // plain 5 % on a 3-run mean would pass or fail by the draw; the run at half the length (20
-  // periods, still rafting: trends +0.13, +0.14, +0.16) fails the test by hand (0.142 against a
-  // bound of 0.066).
+  // Why 80 periods (docs/twin.md "One run is one draw"): at the preset's 40 the pile is still
+  // levelling off; one run's trend over the last quarter scatters with sd 0.09 about +0.06 to
+  // +0.1 depending on the build (20 runs over four rounding-level variants of the step), so a
+  // 5 % plateau test at 40 periods passes or fails by the draw (session 7's kernels: seeds 1-3
+  // +0.10 / +0.08 / +0.14, ensemble 0.106: the test below fails there, as it should: still
+  // rafting). At 80 periods seeds 1-3 give +0.040 / -0.021 / 0.000 (each within 5 %) and the
+  // ensemble-mean record 0.006.
+  //
+  // Asserted on the ensemble: the mean record's trend over the plateau window within the run's
+  // own 5 % tolerance; mean h_eq > 2 d and mean barrier / upwave > 1.5 (the pile; both fail by
+  // hand with H 0.35 m: 0.35 d and 0.94).
   constexpr int kRealizations = 3;
+  // Twice the scene's run: its duration_s is the preset's 40 periods.
+  constexpr double kRunsOfThePreset = 2.0;
   const std::string scene_text = read_text(wavetank::testing::source_path(
       "sample_data/scenes/field_reduced/field_mu035_H3.5_L120.scene.yaml"));
   const std::string supply_key = "\nsupply:\n";
   const std::size_t at = scene_text.find(supply_key);
   ASSERT_NE(at, std::string::npos);
+  const std::string duration_key = "duration_s: ";
+  const std::size_t d_at = scene_text.find(duration_key);
+  ASSERT_NE(d_at, std::string::npos);
+  const double duration_s =
+      kRunsOfThePreset * std::stod(scene_text.substr(d_at + duration_key.size()));
   ScratchDir dir;
   std::vector<nlohmann::json> runs;
   for (int seed = 1; seed <= kRealizations; ++seed) {
@@ -175,7 +179,8 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
     const std::string scene = dir.file("seed" + std::to_string(seed) + ".scene.yaml");
     const std::string out = dir.file("seed" + std::to_string(seed) + ".json");
     write_text(scene, text);
-    auto r = run_cli("twin " + scene + " --threads 1 -q --json " + out);
+    auto r = run_cli("twin " + scene + " --threads 1 -q --duration-s " +
+                     std::to_string(duration_s) + " --json " + out);
     ASSERT_EQ(r.exit_code, 0) << "seed " << seed << ": " << r.err;
     runs.push_back(nlohmann::json::parse(read_text(out)));
   }
@@ -206,15 +211,10 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
     }
   }
   RecordProperty("realizations", each.str());
-  double mean_trend = 0.0, var = 0.0;
-  for (double r : trends) mean_trend += r / kRealizations;
-  for (double r : trends) var += (r - mean_trend) * (r - mean_trend) / (kRealizations - 1);
-  const double standard_error = std::sqrt(var / kRealizations);
   const double ensemble_trend =
       wavetank::twin::plateau(t, h_mean, window, tolerance).relative_change;
-  EXPECT_LT(ensemble_trend, tolerance + 2.0 * standard_error)
-      << "ensemble-mean trend over " << window << " s; standard error " << standard_error << ";"
-      << each.str();
+  EXPECT_LT(ensemble_trend, tolerance)
+      << "ensemble-mean trend over " << window << " s;" << each.str();
   // Rafted: more than two floe thicknesses (a single closed layer reads about d).
   EXPECT_GT(h_eq, 2.0 * d) << each.str();
   // The pile stands at the barrier: the profile is thicker there than at the strip's upwave end.
