@@ -2,6 +2,7 @@ add_library(wavetank_core
   error.cpp
   csv.cpp
   parallel.cpp
+  cpu.cpp
   yaml_fields.cpp
   output.cpp
   progress.cpp

@@ -1,4 +1,5 @@
 #include "twin/buoyancy.hpp"
+#include "core/cpu.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -212,22 +213,17 @@ ColumnSums column_sums_baseline(const ColumnArrays& cols, const Eigen::Vector3d&
                                                   const LocalSurface& surface, SurfaceAt at) {
   return column_sums(cols, x0, r, surface, at);
 }
-bool cpu_has_avx() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx");
-}
 #else
 ColumnSums column_sums_avx(const ColumnArrays& cols, const Eigen::Vector3d& x0,
                            const Eigen::Matrix3d& r, const LocalSurface& surface, SurfaceAt at) {
   return column_sums(cols, x0, r, surface, at);
 }
-bool cpu_has_avx() { return false; }
 #endif
 
 }  // namespace
 
 bool column_loop_has_avx() {
-  static const bool has = cpu_has_avx();
+  static const bool has = cpu_has_avx();  // no call into core per floe
   return has;
 }
 

@@ -1,4 +1,5 @@
 #include "twin/contact_normal.hpp"
+#include "core/cpu.hpp"
 #include "waves/dispersion.hpp"
 
 #include <algorithm>
@@ -299,19 +300,14 @@ void sample_rim_baseline(const RimCurve& rim, double a, double* g, double* z) {
 [[gnu::target("avx")]] void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
   rim_samples(rim, a, g, z);
 }
-bool rim_cpu_has_avx() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx");
-}
 #else
 void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
   rim_samples(rim, a, g, z);
 }
-bool rim_cpu_has_avx() { return false; }
 #endif
 
 void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
-  static const bool avx = rim_cpu_has_avx();
+  static const bool avx = cpu_has_avx();  // no call into core per pair
   if (avx) {
     sample_rim_avx(rim, a, g, z);
   } else {
