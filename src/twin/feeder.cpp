@@ -7,6 +7,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "twin/probes.hpp"
@@ -323,6 +325,22 @@ FarFlux far_feeder_flux(const Scene& scene) {
   return far_feeder_flux(scene, kFarFluxSettlePeriods, kFarFluxWindowPeriods);
 }
 
+namespace {
+// t0 = (line - x_feed) / V, refused where the cover would reach the line only after the run.
+void start_clock_at_the_line(const Scene& scene, NearFeederClock& c) {
+  const SupplySpec& s = scene.supply;
+  const double line = near_feeder_line0_m(scene);
+  c.start_s = (line - s.feeder_x_m) / c.drift_m_per_s;
+  if (!(c.start_s < scene.run.duration_s)) {
+    std::ostringstream msg;
+    msg << "the cover fed at x_m = " << s.feeder_x_m << " m reaches the near feeder's line " << line
+        << " m only after " << c.start_s << " s at the drift " << c.drift_m_per_s
+        << " m/s, beyond run.duration_s = " << scene.run.duration_s << " s: use a larger gap_m";
+    throw InputError(scene.source, "supply.feeder.gap_m", msg.str());
+  }
+}
+}  // namespace
+
 NearFeederClock near_feeder_clock(const Scene& scene) {
   NearFeederClock c;
   const SupplySpec& s = scene.supply;
@@ -330,18 +348,7 @@ NearFeederClock near_feeder_clock(const Scene& scene) {
   if (s.feeder_drift_m_per_s) {
     c.drift_m_per_s = *s.feeder_drift_m_per_s;
   } else if (s.feeder_drift == FeederDrift::kFarFlux) {
-    // The far feeder's own flux; rows enter as with a given V (particle position, orbital
-    // velocity + V): the lone floe's orbit drifts at another speed.
-    c.far_flux = far_feeder_flux(scene);
-    c.drift_m_per_s = c.far_flux.speed_m_per_s;
-    c.drift_source = "far_flux";
-    if (!(c.drift_m_per_s > 0)) {
-      std::ostringstream msg;
-      msg << "far-feeder pre-run: " << c.far_flux.rows_fitted << " rows fed in "
-          << c.far_flux.window_s << " s after " << c.far_flux.settle_s << " s, cover speed "
-          << c.drift_m_per_s << " m/s";
-      throw NumericalError("the far feeder's cover does not drift downwave", msg.str());
-    }
+    return near_feeder_clock(scene, far_feeder_flux(scene));
   } else {
     c.drift_source = "lone_floe";
     LoneFloe lone = lone_floe(scene, kSettlePeriods, kDriftPeriods);
@@ -354,16 +361,36 @@ NearFeederClock near_feeder_clock(const Scene& scene) {
       throw NumericalError("the near feeder's drift does not carry floes downwave", msg.str());
     }
   }
-  const double line = near_feeder_line0_m(scene);
-  c.start_s = (line - s.feeder_x_m) / c.drift_m_per_s;
-  if (!(c.start_s < scene.run.duration_s)) {
-    std::ostringstream msg;
-    msg << "the cover fed at x_m = " << s.feeder_x_m << " m reaches the near feeder's line " << line
-        << " m only after " << c.start_s << " s at the drift " << c.drift_m_per_s
-        << " m/s, beyond run.duration_s = " << scene.run.duration_s << " s: use a larger gap_m";
-    throw InputError(scene.source, "supply.feeder.gap_m", msg.str());
-  }
+  start_clock_at_the_line(scene, c);
   return c;
+}
+
+NearFeederClock near_feeder_clock(const Scene& scene, FarFlux far_flux) {
+  if (!uses_far_flux(scene)) {
+    throw std::invalid_argument("near_feeder_clock: a far_flux pre-run's result for scene '" +
+                                scene.name + "', which has no supply.feeder.drift: far_flux");
+  }
+  // The far feeder's own flux; rows enter as with a given V (particle position, orbital
+  // velocity + V): the lone floe's orbit drifts at another speed.
+  NearFeederClock c;
+  c.far_flux = std::move(far_flux);
+  c.drift_m_per_s = c.far_flux.speed_m_per_s;
+  c.drift_source = "far_flux";
+  if (!(c.drift_m_per_s > 0)) {
+    std::ostringstream msg;
+    msg << "far-feeder pre-run: " << c.far_flux.rows_fitted << " rows fed in "
+        << c.far_flux.window_s << " s after " << c.far_flux.settle_s << " s, cover speed "
+        << c.drift_m_per_s << " m/s";
+    throw NumericalError("the far feeder's cover does not drift downwave", msg.str());
+  }
+  start_clock_at_the_line(scene, c);
+  return c;
+}
+
+bool uses_far_flux(const Scene& scene) {
+  const SupplySpec& s = scene.supply;
+  return s.feeder && s.feeder_follow == FeederFollow::kPile && !s.feeder_drift_m_per_s &&
+         s.feeder_drift == FeederDrift::kFarFlux;
 }
 
 }  // namespace wavetank::twin

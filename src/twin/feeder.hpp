@@ -95,4 +95,13 @@ struct NearFeederClock {
 /// run, and NumericalError when the measured drift is not upwave-to-downwave.
 NearFeederClock near_feeder_clock(const Scene& scene);
 
+/// Whether the scene's near feeder takes V from the far_flux pre-run (follow: pile,
+/// drift: far_flux, no drift_m_per_s).
+bool uses_far_flux(const Scene& scene);
+
+/// The clock of a uses_far_flux() scene from its pre-run's result, already measured (a resumed
+/// run: the checkpoint holds it): bitwise near_feeder_clock(scene) when `far_flux` is
+/// far_feeder_flux(scene), with the same checks. std::invalid_argument for another scene.
+NearFeederClock near_feeder_clock(const Scene& scene, FarFlux far_flux);
+
 }  // namespace wavetank::twin

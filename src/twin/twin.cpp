@@ -10,6 +10,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "core/csv.hpp"
@@ -84,14 +85,18 @@ std::string serialize(const Accumulators& a) {
   return out.str();
 }
 
-Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
-  auto get = [&](void* p, std::size_t n) {
+// Reads a checkpoint block front to back; a read past its end is a truncated checkpoint.
+struct BlockReader {
+  const std::string& s;
+  std::size_t pos = 0;
+  bool more() const { return pos < s.size(); }
+  void get(void* p, std::size_t n) {
     if (pos + n > s.size()) throw InputError("", "checkpoint", "truncated checkpoint");
     if (n == 0) return;  // an empty vector's data() may be null: memcpy(null, ..., 0) is UB
     std::memcpy(p, s.data() + pos, n);
     pos += n;
-  };
-  auto vec = [&](std::vector<double>& v) {
+  }
+  void vec(std::vector<double>& v) {
     std::uint64_t n = 0;
     get(&n, sizeof n);
     // A count larger than the bytes left is damage: refuse it before allocating.
@@ -99,14 +104,17 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
       throw InputError("", "checkpoint", "truncated checkpoint");
     v.resize(n);
     get(v.data(), n * sizeof(double));
-  };
+  }
+};
+
+Accumulators deserialize_accumulators(BlockReader& r) {
   Accumulators a;
-  vec(a.t);
-  vec(a.h);
-  vec(a.x0_t);
-  vec(a.x0);
+  r.vec(a.t);
+  r.vec(a.h);
+  r.vec(a.x0_t);
+  r.vec(a.x0);
   double scalars[6];
-  get(scalars, sizeof scalars);
+  r.get(scalars, sizeof scalars);
   a.drift_sum = scalars[0];
   a.drift_weight = scalars[1];
   a.kinetic_max = scalars[2];
@@ -114,24 +122,78 @@ Accumulators deserialize_accumulators(const std::string& s, std::size_t& pos) {
   a.contacts_per_floe_sum = scalars[4];
   a.max_overlap = scalars[5];
   // Written since the floe-step counts were added; a checkpoint without them resumes at zero.
-  if (pos < s.size()) get(a.floe_steps, sizeof a.floe_steps);
+  if (r.more()) r.get(a.floe_steps, sizeof a.floe_steps);
   // Written since the barrier force was added; older checkpoints resume with the samples
   // before the resume unknown (NaN, left out of the means).
-  if (pos < s.size()) {
-    vec(a.barrier_n_per_m);
-    vec(a.porosity);
-    get(&a.barrier_sum_n, sizeof a.barrier_sum_n);
-    get(&a.barrier_steps, sizeof a.barrier_steps);
+  if (r.more()) {
+    r.vec(a.barrier_n_per_m);
+    r.vec(a.porosity);
+    r.get(&a.barrier_sum_n, sizeof a.barrier_sum_n);
+    r.get(&a.barrier_steps, sizeof a.barrier_steps);
   }
-  if (pos < s.size()) {
-    vec(a.compression_sum_n);
-    get(&a.compression_steps, sizeof a.compression_steps);
+  if (r.more()) {
+    r.vec(a.compression_sum_n);
+    r.get(&a.compression_steps, sizeof a.compression_steps);
   }
   if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
     a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
     a.porosity.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
   }
   return a;
+}
+
+// The near feeder's far_flux pre-run result (feeder.hpp FarFlux) and the clock start t0 it
+// gave, after the accumulators: a resume takes V from it instead of re-running the pre-run
+// (docs/twin.md). A tag first: kNoFarFlux for every other run, so that later fields can follow.
+constexpr std::uint64_t kNoFarFlux = 0;
+constexpr std::uint64_t kFarFluxRecord = 1;
+
+struct StoredFarFlux {
+  FarFlux far_flux;
+  double start_s = 0.0;
+};
+
+void put_far_flux(std::ostringstream& out, const NearFeederClock& clock) {
+  const bool stored = clock.far_flux.simulated_s > 0;  // the pre-run ran (drift: far_flux)
+  const std::uint64_t tag = stored ? kFarFluxRecord : kNoFarFlux;
+  out.write(reinterpret_cast<const char*>(&tag), sizeof tag);
+  if (!stored) return;
+  const FarFlux& f = clock.far_flux;
+  const double scalars[] = {f.speed_m_per_s, f.front_speed_m_per_s, f.settle_s,
+                            f.window_s,      f.simulated_s,         f.dt_s,
+                            clock.start_s};
+  out.write(reinterpret_cast<const char*>(scalars), sizeof scalars);
+  const std::int64_t counts[] = {f.rows_fitted, f.floe_steps};
+  out.write(reinterpret_cast<const char*>(counts), sizeof counts);
+  put_vector(out, f.row_times_s);
+}
+
+// Written since a resume skips the far_flux pre-run; a checkpoint without it (or with
+// kNoFarFlux) re-runs the pre-run as before.
+std::optional<StoredFarFlux> get_far_flux(BlockReader& r) {
+  if (!r.more()) return std::nullopt;
+  std::uint64_t tag = 0;
+  r.get(&tag, sizeof tag);
+  if (tag == kNoFarFlux) return std::nullopt;
+  if (tag != kFarFluxRecord)
+    throw InputError("", "checkpoint", "unknown far_flux record tag " + std::to_string(tag));
+  StoredFarFlux out;
+  FarFlux& f = out.far_flux;
+  double scalars[7];
+  r.get(scalars, sizeof scalars);
+  f.speed_m_per_s = scalars[0];
+  f.front_speed_m_per_s = scalars[1];
+  f.settle_s = scalars[2];
+  f.window_s = scalars[3];
+  f.simulated_s = scalars[4];
+  f.dt_s = scalars[5];
+  out.start_s = scalars[6];
+  std::int64_t counts[2];
+  r.get(counts, sizeof counts);
+  f.rows_fitted = static_cast<long>(counts[0]);
+  f.floe_steps = counts[1];
+  r.vec(f.row_times_s);
+  return out;
 }
 
 // 64-bit FNV-1a of the payload: a flipped or lost byte anywhere in it is detected.
@@ -148,11 +210,15 @@ std::uint64_t checkpoint_checksum(const std::string& a, const std::string& b) {
 
 // Layout: magic line, scene name line, then uint64 sizes of the simulation and probe blocks,
 // uint64 checksum of both, the two blocks (native byte order; a checkpoint is for resuming on
-// the same machine, not for archiving). Written atomically: a kill leaves the old one whole.
+// the same machine, not for archiving). The probe block holds the accumulators, then the
+// far_flux record. Written atomically: a kill leaves the old one whole.
 void write_checkpoint(const std::string& path, const Scene& scene, const Simulation& sim,
-                      const Accumulators& acc) {
+                      const Accumulators& acc, const NearFeederClock& clock) {
   const std::string body = sim.serialize();
-  const std::string probes = serialize(acc);
+  std::ostringstream probe_block(std::ios::binary);
+  probe_block << serialize(acc);
+  put_far_flux(probe_block, clock);
+  const std::string probes = probe_block.str();
   std::ostringstream out(std::ios::binary);
   out << kCheckpointMagic << '\n' << scene.name << '\n';
   const std::uint64_t header[3] = {body.size(), probes.size(), checkpoint_checksum(body, probes)};
@@ -161,8 +227,16 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Simulat
   write_text_atomic(path, out.str());
 }
 
-void read_checkpoint(const std::string& path, const Scene& scene, Simulation& sim,
-                     Accumulators& acc) {
+struct Checkpoint {
+  std::string path;
+  std::string body;  // the Simulation's state (Simulation::deserialize)
+  Accumulators acc;
+  std::optional<StoredFarFlux> far_flux;
+};
+
+// Reads and checks the file and its probe block; the simulation block is restored by the
+// caller (after the near feeder's clock, which may come from the far_flux record).
+Checkpoint read_checkpoint(const std::string& path, const Scene& scene) {
   const std::string data = read_file_text(path);
   std::istringstream in(data);
   std::string magic, name;
@@ -193,17 +267,52 @@ void read_checkpoint(const std::string& path, const Scene& scene, Simulation& si
                      "corrupt checkpoint: " + std::to_string(left - header[0] - header[1]) +
                          " bytes after the data");
   }
-  const std::string body = data.substr(pos, header[0]);
+  Checkpoint c;
+  c.path = path;
+  c.body = data.substr(pos, header[0]);
   const std::string probes = data.substr(pos + header[0], header[1]);
-  if (checkpoint_checksum(body, probes) != header[2])
+  if (checkpoint_checksum(c.body, probes) != header[2])
     throw InputError(path, "", "corrupt checkpoint: checksum mismatch");
   try {
-    sim.deserialize(body);
-    std::size_t p2 = 0;
-    acc = deserialize_accumulators(probes, p2);
+    BlockReader r{probes};
+    c.acc = deserialize_accumulators(r);
+    c.far_flux = get_far_flux(r);
   } catch (const InputError& e) {
     throw InputError(path, e.field(), e.problem());  // the blocks' readers do not know the file
   }
+  return c;
+}
+
+void restore_simulation(const Checkpoint& c, Simulation& sim) {
+  try {
+    sim.deserialize(c.body);
+  } catch (const InputError& e) {
+    throw InputError(c.path, e.field(), e.problem());
+  }
+}
+
+// The near feeder's clock: on a resume of a far_flux scene from the pre-run's result in the
+// checkpoint (the clock start it gave must be the scene's: else the scene moved its feeder,
+// gap or barrier since), else measured now (the pre-run, the lone-floe probe) or the scene's V.
+// `from` says which: "checkpoint" | "pre_run" | "scene" (JSON feeder.drift_from).
+NearFeederClock feeder_clock(const Scene& scene, const std::optional<Checkpoint>& resumed,
+                             const char*& from) {
+  if (resumed && resumed->far_flux && uses_far_flux(scene)) {
+    const StoredFarFlux& stored = *resumed->far_flux;
+    NearFeederClock clock = near_feeder_clock(scene, stored.far_flux);
+    if (clock.start_s != stored.start_s) {
+      std::ostringstream msg;
+      msg << "the far_flux pre-run's clock start " << stored.start_s
+          << " s in the checkpoint is not the scene's " << clock.start_s
+          << " s at its V: the scene's feeder changed since; start again without --resume";
+      throw InputError(resumed->path, "supply.feeder", msg.str());
+    }
+    from = "checkpoint";
+    return clock;
+  }
+  NearFeederClock clock = near_feeder_clock(scene);
+  from = std::strcmp(clock.drift_source, "scene") == 0 ? "scene" : "pre_run";
+  return clock;
 }
 
 // Points in floe id order (creation order), the same numbering in every frame whatever the
@@ -308,15 +417,20 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   const Derived& d = sim.derived();
   const double dt = d.dt_s;
   Accumulators acc;
+  std::optional<Checkpoint> resumed;
+  if (!options.resume_path.empty()) resumed = read_checkpoint(options.resume_path, scene);
   // A near feeder starts the clock when the far feeder's cover would reach its line (0 else).
   const auto clock_start = std::chrono::steady_clock::now();
-  const NearFeederClock clock = near_feeder_clock(scene);
-  // The lone-floe probe or the far_flux pre-run (0 for a given V or a far feeder).
+  const char* drift_from = "scene";
+  const NearFeederClock clock = feeder_clock(scene, resumed, drift_from);
+  // The lone-floe probe or the far_flux pre-run (~0 for a given V, a far feeder or a far_flux
+  // result from the checkpoint).
   const double clock_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
-  sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's: not in the checkpoint)
-  if (!options.resume_path.empty()) {
-    read_checkpoint(options.resume_path, scene, sim, acc);  // forces restored, not recomputed
+  sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's, or the checkpoint's V)
+  if (resumed) {
+    restore_simulation(*resumed, sim);  // forces restored, not recomputed
+    acc = std::move(resumed->acc);
     // The near feeder's line is the running minimum of the fronts seen (minus the gap): replay.
     for (double x0 : acc.x0) sim.follow_front(x0);
   } else {
@@ -476,7 +590,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       write_vtp((std::filesystem::path(options.vtk_dir) / name).string(), sim);
     }
     if (checkpoint_every > 0 && !options.checkpoint_path.empty() && s % checkpoint_every == 0) {
-      write_checkpoint(options.checkpoint_path, scene, sim, acc);
+      write_checkpoint(options.checkpoint_path, scene, sim, acc, clock);
     }
   }
   progress.finish();
@@ -554,6 +668,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       fj["gap_m"] = scene.supply.feeder_gap_m;
       fj["drift_m_per_s"] = clock.drift_m_per_s;
       fj["drift_source"] = clock.drift_source;
+      fj["drift_from"] = drift_from;
       fj["drift_measurement_wall_s"] = clock_wall_s;
       if (clock.far_flux.simulated_s > 0) {
         const FarFlux& ff = clock.far_flux;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -830,6 +831,112 @@ TEST(NearFeeder, BadKeyExitsTwoThroughTheCli) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("supply.feeder.drift"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad_drift.scene.yaml"), std::string::npos) << r.err;
+}
+
+// ---- resume of a far_flux run: the pre-run's result is in the checkpoint ---------------------
+
+// 64-bit FNV-1a (the published constants), the checkpoint's checksum over its two blocks: the
+// test rewrites a checkpoint's probe block and must sign it again.
+std::uint64_t fnv1a64(const std::string& a, const std::string& b) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const std::string* part : {&a, &b}) {
+    for (unsigned char c : *part) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  }
+  return h;
+}
+
+// The JSON of a run less what differs between an uninterrupted and a resumed run by design:
+// the wall times and where V came from.
+nlohmann::json without_wall_times(nlohmann::json j) {
+  j.erase("wall_s");
+  j["feeder"].erase("drift_measurement_wall_s");
+  j["feeder"].erase("drift_from");
+  return j;
+}
+
+// A far_flux near feeder killed 12 s past its clock start and resumed: the checkpoint holds the
+// pre-run's result, so the resume takes V and t0 from it (feeder.drift_from "checkpoint": the
+// pre-run did not run) and continues bitwise: its JSON is the uninterrupted run's but for the
+// wall times, and the checkpoint it writes 24 s past t0 is byte for byte the uninterrupted
+// run's. A checkpoint without that record (the format before it: the record cut off the probe
+// block, re-signed) re-runs the pre-run (drift_from "pre_run") and is bitwise too; one whose
+// t0 is not the scene's (the gap changed) is refused naming supply.feeder. Tiny: the stream
+// scene with the pre-run at the scene's step (far_flux_dt_safety 1), 30 s past t0.
+TEST(FarFlux, ResumeTakesThePreRunFromTheCheckpointAndIsBitwise) {
+  Scene s = parse_scene(with("gap_m: 50}", "gap_m: 50, drift: far_flux, far_flux_dt_safety: 1}"),
+                        "s.scene.yaml");
+  s.run.duration_s = 1e4;
+  const NearFeederClock clock = near_feeder_clock(s);
+  s.run.duration_s = clock.start_s + 30.0;
+  wavetank::testing::ScratchDir dir;
+  SimulationOptions so;
+  so.threads = 1;
+  so.checkpoint_every_s = 12.0;
+  SimulationOptions whole_o = so;
+  whole_o.checkpoint_path = dir.file("whole.ckpt");
+  const nlohmann::json whole = simulate(s, whole_o);
+  SimulationOptions first = so;
+  first.checkpoint_path = dir.file("part.ckpt");
+  first.stop_after_s = clock.start_s + 12.0;
+  const nlohmann::json part = simulate(s, first);
+  const std::string part_bytes = wavetank::testing::read_text(first.checkpoint_path);
+  SimulationOptions second = so;
+  second.resume_path = first.checkpoint_path;
+  second.checkpoint_path = dir.file("resumed.ckpt");
+  const nlohmann::json resumed = simulate(s, second);
+
+  EXPECT_EQ(whole["feeder"]["drift_from"], "pre_run");
+  EXPECT_EQ(part["feeder"]["drift_from"], "pre_run");
+  EXPECT_EQ(resumed["feeder"]["drift_from"], "checkpoint");
+  EXPECT_EQ(resumed["feeder"]["drift_source"], "far_flux");
+  EXPECT_GT(part["feeder"]["rows"].get<long>(), 2);
+  EXPECT_GT(whole["feeder"]["rows"].get<long>(), part["feeder"]["rows"].get<long>() + 2);
+  EXPECT_EQ(without_wall_times(whole), without_wall_times(resumed));
+  EXPECT_EQ(resumed["feeder"]["far_flux"]["floe_steps"].get<std::int64_t>(),
+            clock.far_flux.floe_steps);  // the pre-run's report, from the checkpoint
+  const std::string whole_bytes = wavetank::testing::read_text(whole_o.checkpoint_path);
+  EXPECT_FALSE(whole_bytes.empty());
+  EXPECT_TRUE(whole_bytes == wavetank::testing::read_text(second.checkpoint_path));
+
+  // The same checkpoint without the far_flux record: magic and name lines, the header (block
+  // sizes and checksum), the simulation block, the probe block ending in the record (tag 1,
+  // 7 doubles, 2 counts, the row times as a count and doubles).
+  const std::size_t head = part_bytes.find('\n', part_bytes.find('\n') + 1) + 1;
+  std::uint64_t header[3];
+  std::memcpy(header, part_bytes.data() + head, sizeof header);
+  const std::string body = part_bytes.substr(head + sizeof header, header[0]);
+  std::string probes = part_bytes.substr(head + sizeof header + header[0], header[1]);
+  const std::size_t record = 8 + 7 * 8 + 2 * 8 + 8 + 8 * clock.far_flux.row_times_s.size();
+  ASSERT_GT(probes.size(), record);
+  std::uint64_t tag = 0;
+  std::memcpy(&tag, probes.data() + probes.size() - record, sizeof tag);
+  ASSERT_EQ(tag, 1u);
+  probes.resize(probes.size() - record);
+  const std::uint64_t old_header[3] = {body.size(), probes.size(), fnv1a64(body, probes)};
+  std::string old_format = part_bytes.substr(0, head);
+  old_format.append(reinterpret_cast<const char*>(old_header), sizeof old_header);
+  old_format += body + probes;
+  wavetank::testing::write_text(dir.file("old.ckpt"), old_format);
+  SimulationOptions third = so;
+  third.resume_path = dir.file("old.ckpt");
+  const nlohmann::json from_old = simulate(s, third);
+  EXPECT_EQ(from_old["feeder"]["drift_from"], "pre_run");
+  EXPECT_EQ(without_wall_times(whole), without_wall_times(from_old));
+
+  Scene moved = s;
+  moved.supply.feeder_gap_m = 60.0;
+  SimulationOptions fourth = so;
+  fourth.resume_path = first.checkpoint_path;
+  try {
+    simulate(moved, fourth);
+    ADD_FAILURE() << "a checkpoint whose t0 is not the scene's was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "supply.feeder") << e.what();
+    EXPECT_NE(std::string(e.what()).find("part.ckpt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
