@@ -16,6 +16,7 @@
 #include "report/figures.hpp"
 #include "theory/fit_table.hpp"
 #include "transducers/pipeline.hpp"
+#include "transducers/threads.hpp"
 #include "twin/twin.hpp"
 
 #ifndef WAVETANK_VERSION
@@ -55,7 +56,7 @@ bool natural_less(const std::string& a, const std::string& b) {
 
 // The field table's fits (overall and per group) with where it came from and its points
 // (x = log10 S D', y = log10 h', group) for the regression figure.
-nlohmann::json field_fit_json(const FieldTableChoice& field) {
+nlohmann::json field_fit_json(const FieldTableChoice& field, std::size_t csv_threads) {
   const theory::FitTable table = theory::read_fit_table(field.path);
   nlohmann::json fit = theory::fit_table_json(table);
   std::vector<double> x, y;
@@ -64,6 +65,7 @@ nlohmann::json field_fit_json(const FieldTableChoice& field) {
   CsvOptions csv_options;
   csv_options.text_columns = {"group", "name"};
   csv_options.allow_nan = true;
+  csv_options.threads = csv_threads;
   const CsvTable csv = read_csv(field.path, csv_options);
   const bool has_plateau = csv.has("equilibrium_reached") && csv.rows() == x.size();
   nlohmann::json points = nlohmann::json::array();
@@ -172,6 +174,10 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     throw std::logic_error("run_campaign: run_video needs CampaignOptions::measure_thickness");
   }
   const twin::Fidelity fidelity = parse_fidelity(o.fidelity);
+  // The CSV parses (the field table, the records the run figures plot) on the command's
+  // --threads, as the waves stage parses the records (transducers::worker_threads()).
+  const std::size_t csv_threads =
+      o.threads > 0 ? static_cast<std::size_t>(o.threads) : transducers::worker_threads();
   std::vector<std::string> dirs = find_run_dirs(o.input_dir);
   if (!o.only_runs.empty()) {
     std::erase_if(dirs, [&](const std::string& d) {
@@ -273,7 +279,7 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     // A damaged shipped table must not sink the campaign: reported, the rest goes on (an
     // explicit --field that is bad stays an input error, exit 2).
     try {
-      field_fit = field_fit_json(field);
+      field_fit = field_fit_json(field, csv_threads);
     } catch (const std::exception& e) {
       warnings.push_back(std::string("field table not fitted: ") + e.what());
       field_fit = {{"error", e.what()},
@@ -282,7 +288,7 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
                    {"label", field.label}};
     }
   } else if (!field.path.empty()) {
-    field_fit = field_fit_json(field);
+    field_fit = field_fit_json(field, csv_threads);
   }
   const nlohmann::json analysis = compare_with_theory(records, AnalysisSettings{}, field_fit);
 
@@ -327,7 +333,7 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
            "Run " + r.id +
                ": transducer records with the steady window; plateau thickness and boundary x0 "
                "from video and twin",
-           [&](const std::string& p) { draw_run(r, p); });
+           [&](const std::string& p) { draw_run(r, p, csv_threads); });
   }
   const std::string studies = o.studies_dir.empty() ? o.input_dir + "/studies" : o.studies_dir;
   std::error_code studies_ec;

@@ -183,7 +183,7 @@ void draw_regression(const nlohmann::json& analysis, const std::string& png_path
   render_png(gp.str(), files, png_path);
 }
 
-void draw_run(const RunRecord& run, const std::string& png_path) {
+void draw_run(const RunRecord& run, const std::string& png_path, std::size_t csv_threads) {
   std::vector<PlotFile> files;
   std::ostringstream gp;
   gp << "set multiplot layout 3,1 title 'run " << gnuplot_quote(run.id) << "'\nset grid\n";
@@ -193,7 +193,9 @@ void draw_run(const RunRecord& run, const std::string& png_path) {
   if (!run.transducer_file.empty()) {
     try {
       {
-        CsvTable t = read_csv(run.transducer_file);
+        CsvOptions csv;
+        csv.threads = csv_threads;
+        CsvTable t = read_csv(run.transducer_file, csv);
         const std::size_t stride = std::max<std::size_t>(1, t.rows() / kPlotPointsPerChannel);
         const auto& time = t.numeric[0];
         std::ostringstream out;

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <string>
 
 #include "report/analysis.hpp"
@@ -15,8 +16,10 @@ namespace wavetank::report {
 void draw_regression(const nlohmann::json& analysis, const std::string& png_path);
 
 /// One run: transducer records (first channels, decimated) with the steady window; the
-/// thickness history and boundary position x0(t) from video and twin.
-void draw_run(const RunRecord& run, const std::string& png_path);
+/// thickness history and boundary position x0(t) from video and twin. `csv_threads`: the
+/// threads the records' CSV parse may use (CsvOptions::threads: the command's --threads; 0,
+/// the caller does not say).
+void draw_run(const RunRecord& run, const std::string& png_path, std::size_t csv_threads = 0);
 
 /// Twin h_eq against lab h_eq with the 1:1 line.
 void draw_twin_vs_lab(const nlohmann::json& analysis, const std::string& png_path);
