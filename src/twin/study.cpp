@@ -24,6 +24,8 @@ namespace {
 // Reference solutions use this fraction of the stability limit: 1/16 of the finest studied
 // step, so the reference error is < 1/256 of the finest case's (second order).
 constexpr double kReferenceSafety = 0.003;
+// study_twin.csv's significant digits: the sweep's and the campaign's CSVs' 10 (report/).
+constexpr int kCsvSignificantDigits = 10;
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -304,6 +306,8 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
   ensure_directory(o.out_dir);
   nlohmann::json rows = nlohmann::json::array();
   std::ostringstream csv;
+  // The stream's default 6 digits are too few to difference two study rows.
+  csv.precision(kCsvSignificantDigits);
   csv << "case,setting,dt_s,error,wall_s,value\n";
   // The lone floe's fine-step reference, only when there are steps to compare with it.
   const double x_ref = o.dt_safety.empty() ? 0.0 : single_floe(kReferenceSafety, 1).value;
@@ -397,7 +401,7 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
       const double h = number_or_nan(r, "equilibrium_thickness_m");
       csv << "tank_fidelity," << r["setting"].get<std::string>() << ',' << r["dt_s"].get<double>()
           << ',';
-      if (reference) csv << err;  // as the other columns: the stream's 6 significant digits
+      if (reference) csv << err;  // as the other columns: kCsvSignificantDigits
       csv << ',' << r["wall_s"].get<double>() << ',' << h << '\n';
       tank_dat << r["wall_s"].get<double>() << ' ' << 1e3 * h << ' '
                << 1e3 * number_or_nan(r, "equilibrium_thickness_sd_m") << ' '

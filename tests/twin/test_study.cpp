@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 #include "support/cli.hpp"
 #include "twin/scene.hpp"
@@ -142,6 +143,25 @@ TEST(StudyEnsemble, FeederStudyRunsEachDtRowAtEverySeed) {
   EXPECT_EQ(check["threshold"], 0.05);
   const std::string verdict = check["verdict"];
   EXPECT_TRUE(verdict == "pass" || verdict == "fail" || verdict == "undecided") << verdict;
+  // study_twin.csv carries the rows' numbers to 10 significant digits (relative rounding
+  // <= 5e-10, so 1e-9 here; the stream's default 6 digits are off by up to 5e-6): the dt row's
+  // error is its JSON relative difference, its value the h_eq.
+  CsvOptions csv_options;
+  csv_options.text_columns = {"case", "setting"};
+  csv_options.allow_nan = true;
+  const CsvTable csv = read_csv(study["csv"].get<std::string>(), csv_options);
+  const auto& q = feeder_row_of(study, "near_dt_quarter");
+  bool found = false;
+  for (std::size_t i = 0; i < csv.rows(); ++i) {
+    if (csv.text_column("setting")[i] != "near_dt_quarter") continue;
+    found = true;
+    const double dh = q["relative_difference_of_near_to_this_equilibrium_thickness_m"];
+    ASSERT_NE(dh, 0.0);
+    EXPECT_NEAR(csv.column("error")[i] / dh, 1.0, 1e-9);
+    EXPECT_NEAR(csv.column("value")[i] / q["equilibrium_thickness_m"].get<double>(), 1.0, 1e-9);
+    EXPECT_NEAR(csv.column("dt_s")[i] / q["dt_s"].get<double>(), 1.0, 1e-9);
+  }
+  EXPECT_TRUE(found) << "no near_dt_quarter row in " << csv.path;
 }
 
 TEST(StudyEnsemble, FewerThanOneSeedIsBadInputNamingTheOption) {
