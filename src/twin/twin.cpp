@@ -418,7 +418,13 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   const double dt = d.dt_s;
   Accumulators acc;
   std::optional<Checkpoint> resumed;
-  if (!options.resume_path.empty()) resumed = read_checkpoint(options.resume_path, scene);
+  if (!options.resume_path.empty()) {
+    // The whole checkpoint first (a bad one exits before any pre-run); the clock is not in the
+    // simulation block (set_feed_clock below).
+    resumed = read_checkpoint(options.resume_path, scene);
+    restore_simulation(*resumed, sim);  // forces restored, not recomputed
+    acc = std::move(resumed->acc);
+  }
   // A near feeder starts the clock when the far feeder's cover would reach its line (0 else).
   const auto clock_start = std::chrono::steady_clock::now();
   const char* drift_from = "scene";
@@ -429,8 +435,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's, or the checkpoint's V)
   if (resumed) {
-    restore_simulation(*resumed, sim);  // forces restored, not recomputed
-    acc = std::move(resumed->acc);
     // The near feeder's line is the running minimum of the fronts seen (minus the gap): replay.
     for (double x0 : acc.x0) sim.follow_front(x0);
   } else {
