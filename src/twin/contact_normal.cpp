@@ -356,12 +356,27 @@ bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double 
   return true;
 }
 
+// Lower bound of g over one sample interval (width h = kRimSpacing) from its lower end gl to
+// its upper end gh. g is C1, and wherever defined g'' = q'^T H q' + 2 e . q'' <= 2 a^2 + 2 a f
+// (H, the Hessian of the squared distance to the disc, has eigenvalues in [0, 2]; |q'| = |q''|
+// = a) with f <= sqrt(gh) + a h / 2 on the interval (f is a-Lipschitz in the angle). So g lies
+// above the chord minus the parabola (M / 2) s (h - s), M = 2 a (a + sup f), whose least value
+// over the interval is gl - max(0, M h / 2 - (gh - gl) / h)^2 / (2 M). M is raised by 1e-6 and
+// the bound lowered by 1e-12 gh: far more than the rounding of the samples.
+double interval_lower_bound(double gl, double gh, double a) {
+  constexpr double kH = kRimSpacing;
+  const double m = 2.0 * a * (a + std::sqrt(gh) + 0.5 * a * kH) * (1.0 + 1e-6);
+  const double slope = 0.5 * m * kH - (gh - gl) / kH;
+  return (slope > 0.0 ? gl - slope * slope / (2.0 * m) : gl) - 1e-12 * gh;
+}
+
 // Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
 // For rims whose closed form (above) does not apply:
 // 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
 // 2. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
-//    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
+//    along the rim), by the curvature bound (interval_lower_bound on both sides) and by the
+//    bracket's least z^2 - is refined by safeguarded Newton.
 void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
                 RimBest& best) {
   const RimHeight& height = frame.height;
@@ -389,9 +404,12 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     const int i = order[k];
     const double limit = std::min(cutoff, best.f);
     if (std::sqrt(g[i]) - a * kRimSpacing >= limit) break;  // sorted: no later one can win
+    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
+    const double lower =
+        std::min(interval_lower_bound(g[i], g[im], a), interval_lower_bound(g[i], g[ip], a));
+    if (lower >= limit * limit) continue;
     // Least z^2 over the bracket (one sample either side): 0 if z changes sign, else the
     // smaller end, or the sinusoid's extreme nearer the plane if it lies inside.
-    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
     double zmin = z[im] * z[ip] <= 0.0 ? 0.0 : std::min(std::fabs(z[im]), std::fabs(z[ip]));
     if (zmin > 0.0 && ec * tab.c[i] + es * tab.s[i] >= cos_spacing) {
       zmin = std::max(0.0, std::fabs(height.tz) - height.amp);
