@@ -370,6 +370,25 @@ double interval_lower_bound(double gl, double gh, double a) {
   return (slope > 0.0 ? gl - slope * slope / (2.0 * m) : gl) - 1e-12 * gh;
 }
 
+// A lower bound of the two discs' distance from one rim point x = q(theta) (cosine c, sine s)
+// and its closest point y on the other disc. The distance |p - y'| over the two discs is
+// convex and y is the projection of x on a convex set, so |p - y'| >= f + n . (p - x) for all
+// p, y' (n = (x - y) / f); over x's disc p - x = rho u - a r (u in its plane, rho <= a), so no
+// pair comes closer than f - a (|n_in_plane| + n_r), n_r along x's outward radial r. With
+// e = x - y, e . (a r) = a f n_r and e . dq = a f n_t: f - (sqrt(er^2 + et^2) + er) / f.
+double pair_lower_bound(const RimCurve& rim, double a, double c, double s) {
+  const Eigen::Vector3d radial = c * rim.mc + s * rim.ms;  // a r
+  const Eigen::Vector3d q = rim.t + radial;
+  const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;  // a t
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  const double k = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
+  const Eigen::Vector3d e(q.x() * k, q.y() * k, q.z());
+  const double f = std::sqrt(e.squaredNorm());
+  if (!(f > 0.0)) return 0.0;
+  const double er = e.dot(radial), et = e.dot(dq);
+  return f - (std::sqrt(er * er + et * et) + er) / f;
+}
+
 // Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
 // For rims whose closed form (above) does not apply:
 // 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
@@ -377,17 +396,26 @@ double interval_lower_bound(double gl, double gh, double a) {
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
 //    along the rim), by the curvature bound (interval_lower_bound on both sides) and by the
 //    bracket's least z^2 - is refined by safeguarded Newton.
-void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
+// Returns true when the least sample's pair_lower_bound proves the two discs no closer than
+// the cutoff (then neither rim needs a search: the pair does not touch).
+bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
                 RimBest& best) {
   const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
-  if (lb >= beat * beat) return;
+  if (lb >= beat * beat) return false;
   const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
-  const double min_g = *std::min_element(g, g + kRimSamples);
-  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return;
+  const int least = static_cast<int>(std::min_element(g, g + kRimSamples) - g);
+  const double min_g = g[least];
+  const RimTable& tab = rim_table();
+  if (min_g >= beat * beat) {
+    const double bound = pair_lower_bound(rim, a, tab.c[least], tab.s[least]);
+    if (bound >= cutoff) return true;  // the pair is apart
+    if (bound >= beat) return false;   // nothing on this rim can beat best
+  }
+  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return false;
   int order[kRimSamples];
   int count = 0;
   for (int i = 0; i < kRimSamples; ++i) {
@@ -398,7 +426,6 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     order[count++] = 0;
   }
   std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
-  const RimTable& tab = rim_table();
   const double cos_spacing = tab.c[1];
   for (int k = 0; k < count; ++k) {
     const int i = order[k];
@@ -429,6 +456,7 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     const double f = std::sqrt(gi);
     if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
+  return false;
 }
 
 // Is the best pair of a rim search (x on the rim, y its closest point on the other disc)
@@ -460,7 +488,7 @@ void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff,
   const RimFrame frames[2] = {RimFrame(rims[0], a), RimFrame(rims[1], a)};
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
-  search_rim(rims[first], frames[first], first, a, cutoff, best);
+  if (search_rim(rims[first], frames[first], first, a, cutoff, best)) return;
   if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
   search_rim(rims[second], frames[second], second, a, cutoff, best);
 }
