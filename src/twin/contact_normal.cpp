@@ -130,13 +130,20 @@ const RimTable& rim_table() {
 // The rim of one disc in the other's body frame: q(theta) = t + mc cos(theta) + ms sin(theta).
 struct RimCurve {
   Eigen::Vector3d t, mc, ms;
-  RimCurve(const Pose& rim_of, const Pose& frame_of, double a)
-      : t(frame_of.r.transpose() * (rim_of.x - frame_of.x)) {
-    const Eigen::Matrix<double, 3, 2> m = frame_of.r.transpose() * rim_of.r.leftCols<2>();
-    mc = a * m.col(0);
-    ms = a * m.col(1);
-  }
 };
+
+// rims[0]: A's rim in B's frame, rims[1]: B's in A's, both of radius a. One relative rotation
+// m = R_B^T R_A: A's rim takes its first two columns, B's (R_A^T R_B = m^T) its first two
+// rows; each entry is the same three products summed in the same order either way.
+void make_rims(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
+  const Eigen::Matrix3d m = pb.r.transpose() * pa.r;
+  rims[0].t = pb.r.transpose() * (pa.x - pb.x);
+  rims[0].mc = a * m.col(0);
+  rims[0].ms = a * m.col(1);
+  rims[1].t = pa.r.transpose() * (pb.x - pa.x);
+  rims[1].mc = a * m.row(0).transpose();
+  rims[1].ms = a * m.row(1).transpose();
+}
 
 // g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
 // squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
@@ -483,9 +490,9 @@ bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
 
 // The distance between two discs' cores from their rims (first the one that may come
 // closer, so its result prunes the other's search, or settles the distance by itself).
-void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
+void closest_rims(const RimCurve (&rims)[2], const RimFrame (&frames)[2], int first, double a,
+                  double cutoff, RimBest& best) {
   const int second = 1 - first;
-  const RimFrame frames[2] = {RimFrame(rims[0], a), RimFrame(rims[1], a)};
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
   if (search_rim(rims[first], frames[first], first, a, cutoff, best)) return;
@@ -623,6 +630,16 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
   const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
   if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
+  RimCurve rims[2];
+  make_rims(a, b, r, rims);
+  const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
+  RimBest best;
+  // The rim that may come closer first, so its result prunes the other's search.
+  const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
+  closest_rims(rims, frames, first, r, reach, best);
+  // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc):
+  // they are never found apart, so the exact crossing test is needed only for touching pairs.
+  if (best.rim < 0 || !(best.f < reach)) return g;
   if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
     // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
     // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
@@ -635,12 +652,6 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid);
     return g;
   }
-  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
-  RimBest best;
-  // The rim that may come closer first, so its result prunes the other's search.
-  const int first = RimHeight(rims[0]).min_z2() <= RimHeight(rims[1]).min_z2() ? 0 : 1;
-  closest_rims(rims, first, r, reach, best);
-  if (best.rim < 0 || !(best.f < reach)) return g;
   const bool on_a = best.rim == 0;
   const double dist = best.f;
   const Pose& p = on_a ? a : b;
@@ -674,10 +685,12 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
     out.on_a = out.on_b = a.x + 0.5 * d;
     return out;
   }
-  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimCurve rims[2];
+  make_rims(a, b, r, rims);
+  const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
   RimBest best;
   const double inf = std::numeric_limits<double>::infinity();
-  closest_rims(rims, 0, r, inf, best);
+  closest_rims(rims, frames, 0, r, inf, best);
   const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;

@@ -649,3 +649,35 @@ TEST(Contacts, RaftedTiltedPairsTakeTheSampledPathToTheTruth) {
   std::printf("rafted tilted pairs: %d searched, worst |distance - truth| %.3g m\n", searched,
               worst);
 }
+
+// Crossing cores (spawned overlapping) are recognised only after the rim search has found the
+// pair closer than the reach (contact_normal.cpp: the exact crossing test runs on touching
+// pairs alone): every pair whose cores cross by the nested golden-section truth must still be
+// touching, separated along A's axis with at least the capped overlap (the crossing rule,
+// exactly as before). Random orientations, B's centre within a / 2 of A's: most cross.
+TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int crossing = 0;
+  for (int i = 0; i < 600; ++i) {
+    Pose pa, pb;
+    pa.r = random_rotation(rng);
+    pb.r = random_rotation(rng);
+    pa.x = Eigen::Vector3d(u01(rng), u01(rng), u01(rng));
+    const Eigen::Vector3d dir(u01(rng) - 0.5, u01(rng) - 0.5, u01(rng) - 0.5);
+    pb.x = pa.x + dir.normalized() * 0.5 * a * u01(rng);
+    // Clear crossings only (the truth is good to ~1e-13 m; a pair grazing at 1e-12 m is
+    // either).
+    if (!(reference_distance(pa, pb, a) < 1e-14)) continue;
+    ++crossing;
+    const ContactGeometry g = contact_between(disc, {}, pa, pb);
+    ASSERT_TRUE(g.touching) << i;
+    const Eigen::Vector3d na = pa.r.col(2);
+    const double h = (pb.x - pa.x).dot(na);
+    EXPECT_EQ(g.normal, h >= 0 ? na : Eigen::Vector3d(-na)) << i;
+    EXPECT_EQ(g.overlap_m, std::max(reach - std::fabs(h), kOverlapCapFraction * reach)) << i;
+  }
+  EXPECT_GE(crossing, 300);
+}
