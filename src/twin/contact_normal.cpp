@@ -466,26 +466,17 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
   return false;
 }
 
-// Is the best pair of a rim search (x on the rim, y its closest point on the other disc)
-// within 1e-13 of the discs' distance, so that the other rim need not be searched? The
-// distance |x - y| over the two discs is convex; y is already optimal for x, and moving x by
-// w within its disc changes the distance by at least n . w (n = (x - y) / f, the gradient).
-// With r, t the rim's outward radial and tangent directions at x, n . w = n_r (r . w) +
-// n_t (t . w) where r . w <= 0 and |t . w| <= a: if n_r <= 0 (y lies outside x's rim or
-// straight across its face) no point of the disc comes closer than f - a |n_t|, and
-// a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
-// tolerance), i.e. the second search could gain at most 1e-13 f. Else the other rim is
-// searched as before. x is the last Newton iterate, which the search evaluated (so best.f <=
-// its f) and which has the tangent residual Newton left (best's own point may lie anywhere on
-// the ~1e-9 rad where g is flat to round-off, where |e . dq| is up to ~1e-6 g).
-bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
-  const Eigen::Vector3d radial = best.last_c * rim.mc + best.last_s * rim.ms;  // a r
-  const Eigen::Vector3d q = rim.t + radial;
-  const Eigen::Vector3d dq = best.last_c * rim.ms - best.last_s * rim.mc;
-  const double rho2 = q.x() * q.x() + q.y() * q.y();
-  const double f = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
-  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
-  return e.dot(radial) <= 0.0 && std::fabs(e.dot(dq)) <= 1e-13 * e.squaredNorm();
+// Is the best pair of a rim search within 1e-13 of the discs' distance, so that the other
+// rim need not be searched? pair_lower_bound at the refinement's last Newton iterate x (which
+// the search evaluated, so best.f <= its distance, and which has the tangent residual Newton
+// left; best's own point may lie anywhere on the ~1e-9 rad where g is flat to round-off)
+// bounds every pair of the two discs: if it is within 1e-13 of best.f, or beyond the cutoff
+// (the pair is apart), the second search could gain nothing that matters. Where the other
+// disc's point lies outside x's rim or across its face (n_r <= 0) the bound's gap is
+// a n_t^2 / (2 |n_r|) to first order: second order in Newton's residual.
+bool rim_pair_is_closest(const RimCurve& rim, double a, double cutoff, const RimBest& best) {
+  const double bound = pair_lower_bound(rim, a, best.last_c, best.last_s);
+  return bound >= std::min(cutoff, (1.0 - 1e-13) * best.f);
 }
 
 // The distance between two discs' cores from their rims (first the one that may come
@@ -496,7 +487,7 @@ void closest_rims(const RimCurve (&rims)[2], const RimFrame (&frames)[2], int fi
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
   if (search_rim(rims[first], frames[first], first, a, cutoff, best)) return;
-  if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
+  if (best.rim == first && rim_pair_is_closest(rims[first], a, cutoff, best)) return;
   search_rim(rims[second], frames[second], second, a, cutoff, best);
 }
 
