@@ -79,6 +79,12 @@ constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
 // angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
 constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
+// A Newton step below this (rad) ends the refinement without evaluating its end point: g there
+// is the second-order Taylor value from the iterate the step was taken at. The end point's own
+// error is ~ |g''' / (2 g'')| step^2 ~ 1e-14 rad and the Taylor value's |g'''| step^3 / 6 ~
+// 1e-22: both below the rounding of g. Only within one region (face or rim: g'' jumps at their
+// join, where the bracket takes over as before).
+constexpr double kTaylorStep = 1e-7;
 // Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
 // centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
 // region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
@@ -149,6 +155,7 @@ void make_rims(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
 // squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
 struct RimGap {
   double g, d1, d2;
+  bool face;  // the rim point lies over the face (rho <= a)
 };
 RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
@@ -156,7 +163,7 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d ddq = rim.t - q;
   const double rho2 = q.x() * q.x() + q.y() * q.y();
   if (rho2 <= a * a) {  // over the face: e = (0, 0, z), Hessian diag(0, 0, 1)
-    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z())};
+    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z()), true};
   }
   const double inv_rho = 1.0 / std::sqrt(rho2);
   const double a_rho = a * inv_rho;
@@ -166,7 +173,7 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const double dxy2 = dq.x() * dq.x() + dq.y() * dq.y();
   const double radial = (q.x() * dq.x() + q.y() * dq.y()) * inv_rho;
   const double quad = dxy2 - a_rho * (dxy2 - radial * radial) + dq.z() * dq.z();
-  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
+  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq)), false};
 }
 
 // An angle with its cosine and sine, no libm call: small turns by angle addition with Taylor
@@ -218,8 +225,9 @@ struct Angle {
 
 // Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
 // sample the bracket was built on) are replaced by any better point seen. Returns the last
-// iterate evaluated (near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any
-// point of that flat, the last iterate the one Newton converged on).
+// iterate (evaluated, or the end of a Newton step below kTaylorStep with its Taylor value;
+// near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any point of that
+// flat, the last iterate the one Newton converged on).
 Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
                  Angle& best) {
   Angle x = Angle::near_sample(start);
@@ -236,9 +244,28 @@ Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double sta
     // Flat: even a straight descent over the whole bracket would gain less than 1e-13 g.
     if (std::fabs(r.d1) * (hi - lo) <= 1e-13 * r.g) break;
     double next = r.d2 > 0.0 ? x.theta - r.d1 / r.d2 : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool done = std::fabs(next - x.theta) < kAngleTolerance;
+    bool newton = r.d2 > 0.0;
+    if (!(next > lo && next < hi)) {
+      next = 0.5 * (lo + hi);
+      newton = false;
+    }
+    const double step = next - x.theta;
+    const bool done = std::fabs(step) < kAngleTolerance;
     x.turn_to(next);
+    if (newton && std::fabs(step) < kTaylorStep) {
+      const double qx = rim.t.x() + x.c * rim.mc.x() + x.s * rim.ms.x();
+      const double qy = rim.t.y() + x.c * rim.mc.y() + x.s * rim.ms.y();
+      if ((qx * qx + qy * qy <= a * a) == r.face) {
+        // (g >= 0: at a piercing point, g = 0, the value may round below.)
+        const double g = std::max(0.0, r.g + step * (r.d1 + 0.5 * step * r.d2));
+        last = x;
+        if (g < best_g) {
+          best_g = g;
+          best = x;
+        }
+        break;
+      }
+    }
     if (done || hi - lo < kAngleTolerance) {
       const double g = rim_gap(rim, x.c, x.s, a).g;
       last = x;
@@ -256,7 +283,7 @@ struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
   double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
   int rim = -1;                                        // which rim holds it
-  // The last Newton iterate of the refinement that found it (evaluated: no closer than f).
+  // The last Newton iterate of the refinement that found it (no closer than f).
   double last_c = 1.0, last_s = 0.0;
 };
 
