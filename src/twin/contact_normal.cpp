@@ -655,10 +655,12 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   // The rim that may come closer first, so its result prunes the other's search.
   const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
   closest_rims(rims, frames, first, r, reach, best);
-  // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc):
-  // they are never found apart, so the exact crossing test is needed only for touching pairs.
+  // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc) and
+  // the search finds to round-off: the exact crossing test is needed only for pairs it finds
+  // within kIntersectFraction of the margin (those take the axis normal below in any case).
   if (best.rim < 0 || !(best.f < reach)) return g;
-  if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
+  if (best.f <= kIntersectFraction * shape.margin_m &&
+      discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
     // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
     // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
     // alone would pull crossed discs whose centres are far apart along A's axis together).

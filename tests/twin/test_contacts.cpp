@@ -678,6 +678,11 @@ TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
     const double h = (pb.x - pa.x).dot(na);
     EXPECT_EQ(g.normal, h >= 0 ? na : Eigen::Vector3d(-na)) << i;
     EXPECT_EQ(g.overlap_m, std::max(reach - std::fabs(h), kOverlapCapFraction * reach)) << i;
+    // The crossing rule's force point: from the centres' midpoint, not from a closest pair.
+    const Eigen::Vector3d d = pb.x - pa.x;
+    EXPECT_EQ(g.point, disc_force_point(pa.x, d, na, pb.r.col(2), a, reach, g.overlap_m,
+                                        Eigen::Vector3d(pa.x + 0.5 * d)))
+        << i;
   }
   EXPECT_GE(crossing, 300);
 }
