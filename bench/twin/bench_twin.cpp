@@ -227,34 +227,51 @@ BENCHMARK(BM_ContactDiscsOffsetStack);
 
 // Rafted pairs as in a real pile (docs/performance.md section 4, session 7): B above A within
 // the reach, tilted 2-25 degrees, each rim crossing the other disc's plane (no closed form:
-// the 16 samples and Newton), cores touching but not intersecting. 64 poses cycled.
-static void BM_ContactDiscsRaftedTilted(benchmark::State& state) {
+// the 16 samples and Newton), offset up to a diameter plus extra_off_m, the cores' distance in
+// [min_m, max_m) (not intersecting).
+static void rafted_tilted_pairs(double extra_off_m, double min_m, double max_m,
+                                std::vector<Pose>& lower, std::vector<Pose>& upper) {
   const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
   const double a = s.core_half_m, reach = 2.0 * s.margin_m, pi = 3.14159265358979323846;
   std::mt19937_64 rng(29);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::vector<Pose> lower, upper;
   while (lower.size() < 64) {
     Pose p, q;
     const double tilt = (2.0 + 23.0 * u01(rng)) * pi / 180.0, az = 2.0 * pi * u01(rng);
     q.r = Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(az), std::sin(az), 0.0))
               .toRotationMatrix();
-    const double phi = 2.0 * pi * u01(rng), off = 2.0 * a * u01(rng);
+    const double phi = 2.0 * pi * u01(rng), off = (2.0 * a + extra_off_m) * u01(rng);
     q.x = Eigen::Vector3d(off * std::cos(phi), off * std::sin(phi), reach * u01(rng));
     const double amp = a * std::sin(tilt);
     if (!(std::fabs(q.x.z()) < amp && std::fabs(q.x.dot(q.r.col(2))) < amp)) continue;
     const CorePair c = disc_core_distance(s, p, q);
-    if (c.intersecting || c.distance_m < 1e-6 || c.distance_m >= reach) continue;
+    if (c.intersecting || c.distance_m < min_m || c.distance_m >= max_m) continue;
     lower.push_back(p);
     upper.push_back(q);
   }
+}
+static void rafted_loop(benchmark::State& state, double extra_off_m, double min_m, double max_m) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  std::vector<Pose> lower, upper;
+  rafted_tilted_pairs(extra_off_m, min_m, max_m, lower, upper);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(contact_between(s, {}, lower[i], upper[i]));
     i = (i + 1) & 63;
   }
 }
+// Cores touching (64 poses cycled).
+static void BM_ContactDiscsRaftedTilted(benchmark::State& state) {
+  rafted_loop(state, 0.0, 1e-6, 0.167);
+}
 BENCHMARK(BM_ContactDiscsRaftedTilted);
+// Such poses apart: offset up to a diameter plus two reaches, the cores 1-2 reaches apart
+// (session 8: most are settled from the first rim's least sample by the convexity bound,
+// before any Newton).
+static void BM_ContactDiscsRaftedApart(benchmark::State& state) {
+  rafted_loop(state, 2.0 * 0.167, 0.167, 0.334);
+}
+BENCHMARK(BM_ContactDiscsRaftedApart);
 
 static void BM_ContactSquaresEdge(benchmark::State& state) {
   contact_loop(state, Shape::make(ShapeKind::kSquare, 0.05, 0.006),
