@@ -494,9 +494,10 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
 }
 
 // Is the best pair of a rim search within 1e-13 of the discs' distance, so that the other
-// rim need not be searched? pair_lower_bound at the refinement's last Newton iterate x (which
-// the search evaluated, so best.f <= its distance, and which has the tangent residual Newton
-// left; best's own point may lie anywhere on the ~1e-9 rad where g is flat to round-off)
+// rim need not be searched? pair_lower_bound at the refinement's last Newton iterate x (its g
+// evaluated or, at a Taylor end, estimated, so best.f is at most its distance; it has the
+// tangent residual Newton left, while best's own point may lie anywhere on the ~1e-9 rad where
+// g is flat to round-off)
 // bounds every pair of the two discs: if it is within 1e-13 of best.f, or beyond the cutoff
 // (the pair is apart), the second search could gain nothing that matters. Where the other
 // disc's point lies outside x's rim or across its face (n_r <= 0) the bound's gap is
