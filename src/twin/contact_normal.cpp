@@ -79,6 +79,12 @@ constexpr double kRimSpacing = 2.0 * kPi / kRimSamples;
 // angle error at the minimum; at the C1 join of face and rim regions the bracket guards it.
 constexpr double kAngleTolerance = 1e-9;
 constexpr int kMaxNewtonSteps = 60;  // bisection fallback halves a 2 h bracket to 1e-13 in 43
+// A Newton step below this (rad) ends the refinement without evaluating its end point: g there
+// is the second-order Taylor value from the iterate the step was taken at. The end point's own
+// error is ~ |g''' / (2 g'')| step^2 ~ 1e-14 rad and the Taylor value's |g'''| step^3 / 6 ~
+// 1e-22: both below the rounding of g. Only within one region (face or rim: g'' jumps at their
+// join, where the bracket takes over as before).
+constexpr double kTaylorStep = 1e-7;
 // Discs whose axes are within 20 degrees are face to face: the force acts at the pressure
 // centroid of the overlap lens; beyond 30 degrees at the closest pair's midpoint (the touching
 // region is then a thin strip near it); in between the two blend linearly in cos(tilt), so
@@ -130,18 +136,26 @@ const RimTable& rim_table() {
 // The rim of one disc in the other's body frame: q(theta) = t + mc cos(theta) + ms sin(theta).
 struct RimCurve {
   Eigen::Vector3d t, mc, ms;
-  RimCurve(const Pose& rim_of, const Pose& frame_of, double a)
-      : t(frame_of.r.transpose() * (rim_of.x - frame_of.x)) {
-    const Eigen::Matrix<double, 3, 2> m = frame_of.r.transpose() * rim_of.r.leftCols<2>();
-    mc = a * m.col(0);
-    ms = a * m.col(1);
-  }
 };
+
+// rims[0]: A's rim in B's frame, rims[1]: B's in A's, both of radius a. One relative rotation
+// m = R_B^T R_A: A's rim takes its first two columns, B's (R_A^T R_B = m^T) its first two
+// rows; each entry is the same three products summed in the same order either way.
+void make_rims(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
+  const Eigen::Matrix3d m = pb.r.transpose() * pa.r;
+  rims[0].t = pb.r.transpose() * (pa.x - pb.x);
+  rims[0].mc = a * m.col(0);
+  rims[0].ms = a * m.col(1);
+  rims[1].t = pa.r.transpose() * (pb.x - pa.x);
+  rims[1].mc = a * m.row(0).transpose();
+  rims[1].ms = a * m.row(1).transpose();
+}
 
 // g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
 // squared distance to a convex set is), piecewise smooth: face region rho <= a, rim region.
 struct RimGap {
   double g, d1, d2;
+  bool face;  // the rim point lies over the face (rho <= a)
 };
 RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
@@ -149,7 +163,7 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d ddq = rim.t - q;
   const double rho2 = q.x() * q.x() + q.y() * q.y();
   if (rho2 <= a * a) {  // over the face: e = (0, 0, z), Hessian diag(0, 0, 1)
-    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z())};
+    return {q.z() * q.z(), 2.0 * q.z() * dq.z(), 2.0 * (dq.z() * dq.z() + q.z() * ddq.z()), true};
   }
   const double inv_rho = 1.0 / std::sqrt(rho2);
   const double a_rho = a * inv_rho;
@@ -159,7 +173,7 @@ RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const double dxy2 = dq.x() * dq.x() + dq.y() * dq.y();
   const double radial = (q.x() * dq.x() + q.y() * dq.y()) * inv_rho;
   const double quad = dxy2 - a_rho * (dxy2 - radial * radial) + dq.z() * dq.z();
-  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq))};
+  return {e.squaredNorm(), 2.0 * e.dot(dq), 2.0 * (quad + e.dot(ddq)), false};
 }
 
 // An angle with its cosine and sine, no libm call: small turns by angle addition with Taylor
@@ -211,8 +225,9 @@ struct Angle {
 
 // Safeguarded Newton on g'(theta) = 0 in [lo, hi] from `start`; `best_g`, `best` (the
 // sample the bracket was built on) are replaced by any better point seen. Returns the last
-// iterate evaluated (near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any
-// point of that flat, the last iterate the one Newton converged on).
+// iterate (evaluated, or the end of a Newton step below kTaylorStep with its Taylor value;
+// near the minimum g is flat to round-off over ~1e-9 rad, so `best` is any point of that
+// flat, the last iterate the one Newton converged on).
 Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double start, double& best_g,
                  Angle& best) {
   Angle x = Angle::near_sample(start);
@@ -229,9 +244,28 @@ Angle refine_rim(const RimCurve& rim, double a, double lo, double hi, double sta
     // Flat: even a straight descent over the whole bracket would gain less than 1e-13 g.
     if (std::fabs(r.d1) * (hi - lo) <= 1e-13 * r.g) break;
     double next = r.d2 > 0.0 ? x.theta - r.d1 / r.d2 : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    const bool done = std::fabs(next - x.theta) < kAngleTolerance;
+    bool newton = r.d2 > 0.0;
+    if (!(next > lo && next < hi)) {
+      next = 0.5 * (lo + hi);
+      newton = false;
+    }
+    const double step = next - x.theta;
+    const bool done = std::fabs(step) < kAngleTolerance;
     x.turn_to(next);
+    if (newton && std::fabs(step) < kTaylorStep) {
+      const double qx = rim.t.x() + x.c * rim.mc.x() + x.s * rim.ms.x();
+      const double qy = rim.t.y() + x.c * rim.mc.y() + x.s * rim.ms.y();
+      if ((qx * qx + qy * qy <= a * a) == r.face) {
+        // (g >= 0: at a piercing point, g = 0, the value may round below.)
+        const double g = std::max(0.0, r.g + step * (r.d1 + 0.5 * step * r.d2));
+        last = x;
+        if (g < best_g) {
+          best_g = g;
+          best = x;
+        }
+        break;
+      }
+    }
     if (done || hi - lo < kAngleTolerance) {
       const double g = rim_gap(rim, x.c, x.s, a).g;
       last = x;
@@ -249,7 +283,7 @@ struct RimBest {
   double f = std::numeric_limits<double>::infinity();  // distance of the best rim point
   double c = 1.0, s = 0.0;                             // its rim angle's cosine and sine
   int rim = -1;                                        // which rim holds it
-  // The last Newton iterate of the refinement that found it (evaluated: no closer than f).
+  // The last Newton iterate of the refinement that found it (no closer than f).
   double last_c = 1.0, last_s = 0.0;
 };
 
@@ -356,23 +390,66 @@ bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double 
   return true;
 }
 
+// Lower bound of g over one sample interval (width h = kRimSpacing) from its lower end gl to
+// its upper end gh. g is C1, and wherever defined g'' = q'^T H q' + 2 e . q'' <= 2 a^2 + 2 a f
+// (H, the Hessian of the squared distance to the disc, has eigenvalues in [0, 2]; |q'| = |q''|
+// = a) with f <= sqrt(gh) + a h / 2 on the interval (f is a-Lipschitz in the angle). So g lies
+// above the chord minus the parabola (M / 2) s (h - s), M = 2 a (a + sup f), whose least value
+// over the interval is gl - max(0, M h / 2 - (gh - gl) / h)^2 / (2 M). M is raised by 1e-6 and
+// the bound lowered by 1e-12 gh: far more than the rounding of the samples.
+double interval_lower_bound(double gl, double gh, double a) {
+  constexpr double kH = kRimSpacing;
+  const double m = 2.0 * a * (a + std::sqrt(gh) + 0.5 * a * kH) * (1.0 + 1e-6);
+  const double slope = 0.5 * m * kH - (gh - gl) / kH;
+  return (slope > 0.0 ? gl - slope * slope / (2.0 * m) : gl) - 1e-12 * gh;
+}
+
+// A lower bound of the two discs' distance from one rim point x = q(theta) (cosine c, sine s)
+// and its closest point y on the other disc. The distance |p - y'| over the two discs is
+// convex and y is the projection of x on a convex set, so |p - y'| >= f + n . (p - x) for all
+// p, y' (n = (x - y) / f); over x's disc p - x = rho u - a r (u in its plane, rho <= a), so no
+// pair comes closer than f - a (|n_in_plane| + n_r), n_r along x's outward radial r. With
+// e = x - y, e . (a r) = a f n_r and e . dq = a f n_t: f - (sqrt(er^2 + et^2) + er) / f.
+double pair_lower_bound(const RimCurve& rim, double a, double c, double s) {
+  const Eigen::Vector3d radial = c * rim.mc + s * rim.ms;  // a r
+  const Eigen::Vector3d q = rim.t + radial;
+  const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;  // a t
+  const double rho2 = q.x() * q.x() + q.y() * q.y();
+  const double k = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
+  const Eigen::Vector3d e(q.x() * k, q.y() * k, q.z());
+  const double f = std::sqrt(e.squaredNorm());
+  if (!(f > 0.0)) return 0.0;
+  const double er = e.dot(radial), et = e.dot(dq);
+  return f - (std::sqrt(er * er + et * et) + er) / f;
+}
+
 // Closest point of a rim to the other disc if it can beat min(cutoff, best.f); updates best.
 // For rims whose closed form (above) does not apply:
 // 1. g >= z^2 >= (|tz| - amp)^2 everywhere: if that bound cannot win, nothing to do.
 // 2. Otherwise 16 samples; every discrete local minimum whose bracket (one sample either side)
 //    could still win - by the Lipschitz bound (the distance changes by at most a per radian
-//    along the rim) and by the bracket's least z^2 - is refined by safeguarded Newton.
-void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
+//    along the rim), by the curvature bound (interval_lower_bound on both sides) and by the
+//    bracket's least z^2 - is refined by safeguarded Newton.
+// Returns true when the least sample's pair_lower_bound proves the two discs no closer than
+// the cutoff (then neither rim needs a search: the pair does not touch).
+bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
                 RimBest& best) {
   const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
-  if (lb >= beat * beat) return;
+  if (lb >= beat * beat) return false;
   const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
-  const double min_g = *std::min_element(g, g + kRimSamples);
-  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return;
+  const int least = static_cast<int>(std::min_element(g, g + kRimSamples) - g);
+  const double min_g = g[least];
+  const RimTable& tab = rim_table();
+  if (min_g >= beat * beat) {
+    const double bound = pair_lower_bound(rim, a, tab.c[least], tab.s[least]);
+    if (bound >= cutoff) return true;  // the pair is apart
+    if (bound >= beat) return false;   // nothing on this rim can beat best
+  }
+  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return false;
   int order[kRimSamples];
   int count = 0;
   for (int i = 0; i < kRimSamples; ++i) {
@@ -383,15 +460,17 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     order[count++] = 0;
   }
   std::sort(order, order + count, [&](int x, int y) { return g[x] < g[y]; });
-  const RimTable& tab = rim_table();
   const double cos_spacing = tab.c[1];
   for (int k = 0; k < count; ++k) {
     const int i = order[k];
     const double limit = std::min(cutoff, best.f);
     if (std::sqrt(g[i]) - a * kRimSpacing >= limit) break;  // sorted: no later one can win
+    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
+    const double lower =
+        std::min(interval_lower_bound(g[i], g[im], a), interval_lower_bound(g[i], g[ip], a));
+    if (lower >= limit * limit) continue;
     // Least z^2 over the bracket (one sample either side): 0 if z changes sign, else the
     // smaller end, or the sinusoid's extreme nearer the plane if it lies inside.
-    const int im = (i + kRimSamples - 1) % kRimSamples, ip = (i + 1) % kRimSamples;
     double zmin = z[im] * z[ip] <= 0.0 ? 0.0 : std::min(std::fabs(z[im]), std::fabs(z[ip]));
     if (zmin > 0.0 && ec * tab.c[i] + es * tab.s[i] >= cos_spacing) {
       zmin = std::max(0.0, std::fabs(height.tz) - height.amp);
@@ -411,39 +490,32 @@ void search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     const double f = std::sqrt(gi);
     if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
+  return false;
 }
 
-// Is the best pair of a rim search (x on the rim, y its closest point on the other disc)
-// within 1e-13 of the discs' distance, so that the other rim need not be searched? The
-// distance |x - y| over the two discs is convex; y is already optimal for x, and moving x by
-// w within its disc changes the distance by at least n . w (n = (x - y) / f, the gradient).
-// With r, t the rim's outward radial and tangent directions at x, n . w = n_r (r . w) +
-// n_t (t . w) where r . w <= 0 and |t . w| <= a: if n_r <= 0 (y lies outside x's rim or
-// straight across its face) no point of the disc comes closer than f - a |n_t|, and
-// a n_t = e . dq / f (e = x - y, dq = a t): skip when |e . dq| <= 1e-13 g (Newton's own
-// tolerance), i.e. the second search could gain at most 1e-13 f. Else the other rim is
-// searched as before. x is the last Newton iterate, which the search evaluated (so best.f <=
-// its f) and which has the tangent residual Newton left (best's own point may lie anywhere on
-// the ~1e-9 rad where g is flat to round-off, where |e . dq| is up to ~1e-6 g).
-bool rim_pair_is_closest(const RimCurve& rim, double a, const RimBest& best) {
-  const Eigen::Vector3d radial = best.last_c * rim.mc + best.last_s * rim.ms;  // a r
-  const Eigen::Vector3d q = rim.t + radial;
-  const Eigen::Vector3d dq = best.last_c * rim.ms - best.last_s * rim.mc;
-  const double rho2 = q.x() * q.x() + q.y() * q.y();
-  const double f = rho2 <= a * a ? 0.0 : 1.0 - a / std::sqrt(rho2);
-  const Eigen::Vector3d e(q.x() * f, q.y() * f, q.z());
-  return e.dot(radial) <= 0.0 && std::fabs(e.dot(dq)) <= 1e-13 * e.squaredNorm();
+// Is the best pair of a rim search within 1e-13 of the discs' distance, so that the other
+// rim need not be searched? pair_lower_bound at the refinement's last Newton iterate x (its g
+// evaluated or, at a Taylor end, estimated, so best.f is at most its distance; it has the
+// tangent residual Newton left, while best's own point may lie anywhere on the ~1e-9 rad where
+// g is flat to round-off)
+// bounds every pair of the two discs: if it is within 1e-13 of best.f, or beyond the cutoff
+// (the pair is apart), the second search could gain nothing that matters. Where the other
+// disc's point lies outside x's rim or across its face (n_r <= 0) the bound's gap is
+// a n_t^2 / (2 |n_r|) to first order: second order in Newton's residual.
+bool rim_pair_is_closest(const RimCurve& rim, double a, double cutoff, const RimBest& best) {
+  const double bound = pair_lower_bound(rim, a, best.last_c, best.last_s);
+  return bound >= std::min(cutoff, (1.0 - 1e-13) * best.f);
 }
 
 // The distance between two discs' cores from their rims (first the one that may come
 // closer, so its result prunes the other's search, or settles the distance by itself).
-void closest_rims(const RimCurve (&rims)[2], int first, double a, double cutoff, RimBest& best) {
+void closest_rims(const RimCurve (&rims)[2], const RimFrame (&frames)[2], int first, double a,
+                  double cutoff, RimBest& best) {
   const int second = 1 - first;
-  const RimFrame frames[2] = {RimFrame(rims[0], a), RimFrame(rims[1], a)};
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
-  search_rim(rims[first], frames[first], first, a, cutoff, best);
-  if (best.rim == first && rim_pair_is_closest(rims[first], a, best)) return;
+  if (search_rim(rims[first], frames[first], first, a, cutoff, best)) return;
+  if (best.rim == first && rim_pair_is_closest(rims[first], a, cutoff, best)) return;
   search_rim(rims[second], frames[second], second, a, cutoff, best);
 }
 
@@ -577,7 +649,19 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
   const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
   if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
-  if (discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
+  RimCurve rims[2];
+  make_rims(a, b, r, rims);
+  const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
+  RimBest best;
+  // The rim that may come closer first, so its result prunes the other's search.
+  const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
+  closest_rims(rims, frames, first, r, reach, best);
+  // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc) and
+  // the search finds to round-off: the exact crossing test is needed only for pairs it finds
+  // within kIntersectFraction of the margin (those take the axis normal below in any case).
+  if (best.rim < 0 || !(best.f < reach)) return g;
+  if (best.f <= kIntersectFraction * shape.margin_m &&
+      discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
     // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
     // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
     // alone would pull crossed discs whose centres are far apart along A's axis together).
@@ -589,12 +673,6 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid);
     return g;
   }
-  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
-  RimBest best;
-  // The rim that may come closer first, so its result prunes the other's search.
-  const int first = RimHeight(rims[0]).min_z2() <= RimHeight(rims[1]).min_z2() ? 0 : 1;
-  closest_rims(rims, first, r, reach, best);
-  if (best.rim < 0 || !(best.f < reach)) return g;
   const bool on_a = best.rim == 0;
   const double dist = best.f;
   const Pose& p = on_a ? a : b;
@@ -628,10 +706,12 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
     out.on_a = out.on_b = a.x + 0.5 * d;
     return out;
   }
-  const RimCurve rims[2] = {RimCurve(a, b, r), RimCurve(b, a, r)};
+  RimCurve rims[2];
+  make_rims(a, b, r, rims);
+  const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
   RimBest best;
   const double inf = std::numeric_limits<double>::infinity();
-  closest_rims(rims, 0, r, inf, best);
+  closest_rims(rims, frames, 0, r, inf, best);
   const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
