@@ -154,6 +154,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     }
   }
   pairs_.swap(scratch_);
+  fill_pair_floes();
   // CSR membership, in pair order (deterministic accumulation).
   offsets_.assign(n + 1, 0);
   for (const PairEntry& e : pairs_) {
@@ -167,6 +168,11 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     members_[fill_[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
     members_[fill_[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
   }
+}
+
+void BroadPhase::fill_pair_floes() {
+  pair_floes_.resize(pairs_.size());
+  for (std::size_t p = 0; p < pairs_.size(); ++p) pair_floes_[p] = {pairs_[p].i, pairs_[p].j};
 }
 
 void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
@@ -190,6 +196,7 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
   std::sort(pairs_.begin(), pairs_.end(), [](const PairEntry& a, const PairEntry& b) {
     return a.i < b.i || (a.i == b.i && a.j < b.j);
   });
+  fill_pair_floes();
   reference_.clear();
   offsets_.assign(1, 0);
   members_.clear();
@@ -198,20 +205,59 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
 void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
                            std::vector<Found>& found) const {
   const std::uint32_t home = static_cast<std::uint32_t>(cx * ny + cy);
-  if (cell_start_[home] == cell_start_[home + 1]) return;
-  // Walls: cells beyond the ends are not neighbours; in y the grid wraps when periodic. With
-  // fewer than three cells across, several offsets reach the same cell: visit each once.
+  const std::uint32_t home_begin = cell_start_[home], home_end = cell_start_[home + 1];
+  if (home_begin == home_end) return;
+  // Floe b's offset from floe a (the nearest image across a periodic width): the pair's entry
+  // if within the cutoff. Ordered (i < j) with the offset of j from i: swapping negates the
+  // offset exactly (a - b = -(b - a), round_offset(-t) = -round_offset(t)), so the entry has
+  // the same bits as one computed from i.
+  auto test = [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& xa) {
+    Eigen::Vector3d d = cell_x_[b] - xa;
+    double shift = 0.0;
+    if (periodic_) {
+      shift = -width_ * round_offset(d.y() / width_);
+      d.y() += shift;
+    }
+    if (d.squaredNorm() >= cutoff2) return;
+    const std::uint32_t i = cell_items_[a], j = cell_items_[b];
+    if (i < j) {
+      found.push_back({i, j, shift});
+    } else {
+      found.push_back({j, i, -shift});
+    }
+  };
+  auto wrap_y = [&](int ky) { return periodic_ ? ((ky % ny) + ny) % ny : ky; };
+  if (!periodic_ || ny >= 3) {
+    // Half shell: the cells (0, +1), (+1, -1), (+1, 0), (+1, +1) from home; the other four
+    // see home in theirs. Distinct cells and no cell pair twice (with 3 or more cells across).
+    std::uint32_t near[4];
+    int near_count = 0;
+    const int offsets[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+    for (const auto& o : offsets) {
+      const int kx = cx + o[0], ky = wrap_y(cy + o[1]);
+      if (kx < nx && ky >= 0 && ky < ny)
+        near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
+    }
+    for (std::uint32_t a = home_begin; a < home_end; ++a) {
+      const Eigen::Vector3d xa = cell_x_[a];
+      // A cell lists its floes by index: b > a in home is j > i.
+      for (std::uint32_t b = a + 1; b < home_end; ++b) test(a, b, xa);
+      for (int k = 0; k < near_count; ++k) {
+        for (std::uint32_t b = cell_start_[near[k]], e = cell_start_[near[k] + 1]; b < e; ++b) {
+          test(a, b, xa);
+        }
+      }
+    }
+    return;
+  }
+  // Fewer than three periodic cells across: several offsets reach the same cell; visit each
+  // once and keep the pairs with j > i.
   std::uint32_t near[9];
   int near_count = 0;
   int seen[3] = {-1, -1, -1};
   int seen_count = 0;
   for (int dy = -1; dy <= 1; ++dy) {
-    int ky = cy + dy;
-    if (periodic_) {
-      ky = ((ky % ny) + ny) % ny;
-    } else if (ky < 0 || ky >= ny) {
-      continue;
-    }
+    const int ky = wrap_y(cy + dy);
     bool dup = false;
     for (int s = 0; s < seen_count; ++s) dup = dup || seen[s] == ky;
     if (dup) continue;
@@ -221,21 +267,12 @@ void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
       if (kx >= 0 && kx < nx) near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
     }
   }
-  for (std::uint32_t a = cell_start_[home]; a < cell_start_[home + 1]; ++a) {
+  for (std::uint32_t a = home_begin; a < home_end; ++a) {
     const std::uint32_t i = cell_items_[a];
-    const Eigen::Vector3d xi = cell_x_[a];
+    const Eigen::Vector3d xa = cell_x_[a];
     for (int k = 0; k < near_count; ++k) {
-      const std::uint32_t cell = near[k];
-      for (std::uint32_t b = cell_start_[cell]; b < cell_start_[cell + 1]; ++b) {
-        const std::uint32_t j = cell_items_[b];
-        if (j <= i) continue;
-        Eigen::Vector3d d = cell_x_[b] - xi;
-        double shift = 0.0;
-        if (periodic_) {
-          shift = -width_ * round_offset(d.y() / width_);
-          d.y() += shift;
-        }
-        if (d.squaredNorm() < cutoff2) found.push_back({i, j, shift});
+      for (std::uint32_t b = cell_start_[near[k]], e = cell_start_[near[k] + 1]; b < e; ++b) {
+        if (cell_items_[b] > i) test(a, b, xa);
       }
     }
   }

@@ -26,6 +26,12 @@ struct PairEntry {
   Eigen::Vector3d spring = Eigen::Vector3d::Zero();  // tangential history (friction only)
 };
 
+/// The floes of a listed pair (the same order as the pairs): the pair loop's distance test
+/// reads these 8 bytes, not the 40 of a PairEntry.
+struct PairFloes {
+  std::uint32_t i = 0, j = 0;
+};
+
 class BroadPhase {
  public:
   /// `reach_m`: centre distance below which two floes may touch (2 x bounding radius);
@@ -54,6 +60,8 @@ class BroadPhase {
 
   std::vector<PairEntry>& pairs() { return pairs_; }
   const std::vector<PairEntry>& pairs() const { return pairs_; }
+  /// pair_floes()[p] = {pairs()[p].i, pairs()[p].j}.
+  const std::vector<PairFloes>& pair_floes() const { return pair_floes_; }
   /// CSR lists of the pairs each floe is in: entries [offset[i], offset[i+1]) of `members`,
   /// each a pair index; the floe is the pair's `i` when the pair's i equals it.
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
@@ -64,6 +72,7 @@ class BroadPhase {
   double reach_, skin_, width_;
   bool periodic_;
   std::vector<PairEntry> pairs_, scratch_;
+  std::vector<PairFloes> pair_floes_;
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
   std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
@@ -72,9 +81,12 @@ class BroadPhase {
     std::uint32_t i, j;
     double shift_y_m;
   };
-  // The pairs (i, j > i) of the floes i in home cell (cx, cy) against the 3 x 3 cells around
-  // it, appended to `found` in scan order (grid of nx x ny cells).
+  // The pairs (i < j) of the floes in home cell (cx, cy) with the floes of that cell and of the
+  // cells around it (grid of nx x ny cells), appended to `found` in scan order: the home cell
+  // against itself and 4 of its 8 neighbours (each pair of cells once), or with fewer than 3
+  // periodic cells across (neighbours repeat) against the 3 x 3 cells, keeping j > i.
   void scan_cell(int cx, int cy, int nx, int ny, double cutoff2, std::vector<Found>& found) const;
+  void fill_pair_floes();                     // pair_floes_ from pairs_
   std::vector<std::vector<Found>> chunks_;    // per thread: the pairs of its home cells
   std::vector<std::uint32_t> thread_counts_;  // per thread and floe: pairs found, then slots
   long rebuilds_ = 0;

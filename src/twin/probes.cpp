@@ -147,11 +147,11 @@ void add_compression(const Simulation& sim, double barrier, double spacing,
                      std::vector<double>& sum_n) {
   const auto& pairs = sim.pairs();
   const auto& force = sim.pair_forces();
-  const auto& active = sim.pair_active();
   const auto& x = sim.floes().x;
   const long sections = static_cast<long>(sum_n.size());
-  for (std::size_t p = 0; p < pairs.size() && p < active.size(); ++p) {
-    if (!active[p]) continue;
+  // The touching pairs in pair order: the same sum, in the same order, as a loop over all
+  // listed pairs skipping the inactive ones.
+  for (const std::uint32_t p : sim.touching_pairs()) {
     const double xi = x[pairs[p].i].x(), xj = x[pairs[p].j].x();
     if (xi == xj) continue;
     // The force of the upwave floe on the downwave one (pair_forces acts on j).

@@ -45,6 +45,10 @@ constexpr int kDraftBisections = 60;
 
 Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
   if (!periodic) return d;
+  // |d.y| < width / 2 exactly when the rounded quotient below is below 1/2 in size (width / 2
+  // is exact and the division rounds monotonically, with more than 2^-54 to spare below 1/2):
+  // the usual case, n = 0, without the division. d.y - width x 0 is d.y: the same bits.
+  if (std::fabs(d.y()) < 0.5 * width) return d;
   const double q = d.y() / width;
   // std::round(q) for |q| < 1.5 (floes are wrapped into the strip: the usual case) without
   // the library call; the same value, so the same bits.
@@ -231,18 +235,25 @@ Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& d
 void Simulation::contact_pass(bool rebuild) {
   if (rebuild) {
     broad_.rebuild(floes_.x);
+    // Sized, not cleared: a pair's force, torques and stacking flag are read only in a pass
+    // where it touches, which writes them first; pair_active_ is written for every pair.
     const std::size_t np = broad_.pairs().size();
-    pair_force_.assign(np, Eigen::Vector3d::Zero());
-    pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
-    pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
-    pair_active_.assign(np, 0);
-    pair_below_.assign(np, 0);
+    pair_force_.resize(np);
+    pair_torque_i_.resize(np);
+    pair_torque_j_.resize(np);
+    pair_active_.resize(np);
+    pair_below_.resize(np);
   }
   auto& pairs = broad_.pairs();
+  const auto& floes_of = broad_.pair_floes();
   const long np = static_cast<long>(pairs.size());
   const long n = static_cast<long>(floes_.size());
   update_ownership(owner_count(n), rebuild || pair_bounds_.empty() || pair_bounds_.back() != np);
   const int owners = static_cast<int>(pair_bounds_.size()) - 1;
+  if (owner_near_.size() < static_cast<std::size_t>(owners)) {
+    owner_near_.resize(owners);
+    owner_touching_.resize(owners);
+  }
   const double width = scene_.domain.width_m;
   const bool periodic = scene_.domain.sides == SideBoundary::kPeriodic;
   const double m = derived_.mass.mass_kg;
@@ -256,38 +267,66 @@ void Simulation::contact_pass(bool rebuild) {
 #pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts) reduction(max : max_overlap) if (owners > 1)
   for (int c = 0; c < owners; ++c) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
-    for (long p = pair_bounds_[c]; p < pair_bounds_[c + 1]; ++p) {
-      PairEntry& e = pairs[p];
-      const Eigen::Vector3d d = min_image(floes_.x[e.j] - floes_.x[e.i], width, periodic);
-      pair_active_[p] = 0;
-      if (d.squaredNorm() >= reach2) {  // most listed pairs (the skin): no poses built
-        e.spring.setZero();
-        continue;
+    const long p_begin = pair_bounds_[c], p_end = pair_bounds_[c + 1];
+    // The distance test of every listed pair, without branches: the pairs within reach, in
+    // pair order, with their offsets in `near` (on the pile a third of the list is the skin's,
+    // beyond reach). Raw pointers: the stores cannot alias the vectors' own members.
+    std::vector<NearPair>& near = owner_near_[c];
+    near.resize(static_cast<std::size_t>(p_end - p_begin));
+    NearPair* const near_out = near.data();
+    const PairFloes* const floe_pairs = floes_of.data();
+    const Eigen::Vector3d* const xs = floes_.x.data();
+    long within = 0;
+    for (long p = p_begin; p < p_end; ++p) {
+      const PairFloes f = floe_pairs[p];
+      const Eigen::Vector3d d = min_image(xs[f.j] - xs[f.i], width, periodic);
+      near_out[within].d = d;
+      near_out[within].p = static_cast<std::uint32_t>(p);
+      within += d.squaredNorm() < reach2 ? 1 : 0;
+    }
+    std::fill(pair_active_.begin() + p_begin, pair_active_.begin() + p_end, 0);
+    // Without friction every spring stays zero; with it, a pair out of touch loses its history.
+    if (friction) {
+      long q = 0;
+      for (long p = p_begin; p < p_end; ++p) {
+        if (q < within && near[q].p == static_cast<std::uint32_t>(p)) {
+          ++q;
+        } else {
+          pairs[p].spring.setZero();
+        }
       }
-      const Pose a = cached_pose(e.i);
-      const Pose b{a.x + d, rot_[e.j]};
+    }
+    std::vector<std::uint32_t>& touching = owner_touching_[c];
+    touching.clear();
+    for (long q = 0; q < within; ++q) {
+      const std::uint32_t p = near[q].p;
+      const PairFloes f = floe_pairs[p];
+      const Eigen::Vector3d& d = near[q].d;
+      const Pose a = cached_pose(f.i);
+      const Pose b{a.x + d, rot_[f.j]};
       const ContactGeometry g = contact_between(shape_, samples_, a, b);
       if (!g.touching) {
-        e.spring.setZero();
+        if (friction) pairs[p].spring.setZero();
         continue;
       }
-      const bool fi = floes_.fixed[e.i] != 0, fj = floes_.fixed[e.j] != 0;
+      const bool fi = floes_.fixed[f.i] != 0, fj = floes_.fixed[f.j] != 0;
       if (fi && fj) continue;
       const double m_eff = (fi || fj) ? m : 0.5 * m;
-      const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[e.i], 0.0, 0.0) : omega_[e.i];
-      const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[e.j], 0.0, 0.0) : omega_[e.j];
-      const Eigen::Vector3d va = floes_.v[e.i] + wa.cross(g.point - a.x);
-      const Eigen::Vector3d vb = floes_.v[e.j] + wb.cross(g.point - b.x);
+      const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[f.i], 0.0, 0.0) : omega_[f.i];
+      const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[f.j], 0.0, 0.0) : omega_[f.j];
+      const Eigen::Vector3d va = floes_.v[f.i] + wa.cross(g.point - a.x);
+      const Eigen::Vector3d vb = floes_.v[f.j] + wb.cross(g.point - b.x);
       const Eigen::Vector3d v_rel = vb - va;
       const double f_n = normal_.force(g.overlap_m, -v_rel.dot(g.normal), m_eff);
       Eigen::Vector3d force = f_n * g.normal;  // on B
-      if (friction) force += tangential_.force(e.spring, g.normal, v_rel, f_n, m_eff, dt);
+      if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
       pair_force_[p] = force;
       pair_torque_i_[p] = (g.point - a.x).cross(-force);
       pair_torque_j_[p] = (g.point - b.x).cross(force);
       pair_active_[p] = 1;
       pair_below_[p] =
           g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
+      touching.push_back(p);
       ++contacts;
       max_overlap = std::max(max_overlap, g.overlap_m);
     }
@@ -295,6 +334,24 @@ void Simulation::contact_pass(bool rebuild) {
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
+  // The touching pairs in pair order (the owners' ranges follow each other), and per floe its
+  // touching pairs in pair order (a stable counting sort), each entry 2 p + (floe is j).
+  touching_.clear();
+  for (int c = 0; c < owners; ++c) {
+    touching_.insert(touching_.end(), owner_touching_[c].begin(), owner_touching_[c].end());
+  }
+  touch_offsets_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const std::uint32_t p : touching_) {
+    ++touch_offsets_[floes_of[p].i + 1];
+    ++touch_offsets_[floes_of[p].j + 1];
+  }
+  for (long i = 0; i < n; ++i) touch_offsets_[i + 1] += touch_offsets_[i];
+  touch_members_.resize(touch_offsets_[n]);
+  touch_fill_.assign(touch_offsets_.begin(), touch_offsets_.end() - 1);
+  for (const std::uint32_t p : touching_) {
+    touch_members_[touch_fill_[floes_of[p].i]++] = 2 * p;
+    touch_members_[touch_fill_[floes_of[p].j]++] = 2 * p + 1;
+  }
 }
 
 template <bool kKick, bool kAddedMass>
@@ -312,10 +369,8 @@ long Simulation::floe_pass() {
   const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
   const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
   const WaveInstant wave_now = wave_.instant(t_);  // the ramp once for all floes
-  // Contacts: the pair forces of the pair pass, gathered per floe in pair order (CSR lists).
-  const auto& pairs = broad_.pairs();
-  const auto& offsets = broad_.offsets();
-  const auto& members = broad_.members();
+  // Contacts: the forces of the touching pairs, gathered per floe in pair order (contact_pass's
+  // CSR lists of the touching pairs).
   // Walls.
   const DomainSpec& dom = scene_.domain;
   const double r = shape_.margin_m;
@@ -368,12 +423,11 @@ long Simulation::floe_pass() {
   };
   // The forces of floe i's touching pairs, and its stacking and contact flags.
   auto gather_floe = [&](long i) {
-    unsigned char below = 0, touching = 0;
-    for (std::uint32_t s = offsets[i]; s < offsets[i + 1]; ++s) {
-      const std::uint32_t p = members[s];
-      if (!pair_active_[p]) continue;
-      touching = 1;
-      if (pairs[p].i == static_cast<std::uint32_t>(i)) {
+    unsigned char below = 0;
+    const std::uint32_t s_begin = touch_offsets_[i], s_end = touch_offsets_[i + 1];
+    for (std::uint32_t s = s_begin; s < s_end; ++s) {
+      const std::uint32_t p = touch_members_[s] >> 1;
+      if ((touch_members_[s] & 1u) == 0) {  // floe i is the pair's i
         floes_.f[i] -= pair_force_[p];
         floes_.tau[i] += pair_torque_i_[p];
         below |= pair_below_[p] == 2;
@@ -384,7 +438,7 @@ long Simulation::floe_pass() {
       }
     }
     floes_.has_floe_below[i] = below;
-    floes_.in_contact[i] = touching;
+    floes_.in_contact[i] = s_end > s_begin ? 1 : 0;
   };
   // The end walls (and the side walls) on free floe i. A floe whose bounding sphere (padded
   // by far more than the support's round-off) stays inside a wall's plane cannot touch it:

@@ -86,6 +86,8 @@ class Simulation {
   const std::vector<PairEntry>& pairs() const { return broad_.pairs(); }
   const std::vector<Eigen::Vector3d>& pair_forces() const { return pair_force_; }
   const std::vector<unsigned char>& pair_active() const { return pair_active_; }
+  /// The pairs p with pair_active()[p] in the last force pass, in pair order.
+  const std::vector<std::uint32_t>& touching_pairs() const { return touching_; }
   /// Neighbour-list rebuilds so far (benchmarks amortise their cost over the steps).
   long neighbour_rebuilds() const { return broad_.rebuilds(); }
 
@@ -216,6 +218,16 @@ class Simulation {
   // Per-pair results of the contact pass (indexed like the pair list).
   std::vector<Eigen::Vector3d> pair_force_, pair_torque_i_, pair_torque_j_;
   std::vector<unsigned char> pair_active_, pair_below_;
+  // The touching pairs in pair order, and per floe i its touching pairs in pair order: entries
+  // [touch_offsets_[i], touch_offsets_[i + 1]) of touch_members_, each 2 p + (i is the pair's j).
+  std::vector<std::uint32_t> touching_, touch_offsets_, touch_members_, touch_fill_;
+  // Per owner of the contact pass: its pairs within reach, and those touching (pair order).
+  struct NearPair {
+    Eigen::Vector3d d;  // offset of j from i (nearest image)
+    std::uint32_t p;    // pair index
+  };
+  std::vector<std::vector<NearPair>> owner_near_;
+  std::vector<std::vector<std::uint32_t>> owner_touching_;
   std::vector<Eigen::Vector3d> f_prev_, tau_prev_;
   // Per floe, valid during a force pass: body -> world rotation of q, and the angular velocity
   // from l (free floes; the passes compute a fixed floe's with zero inverse inertia).

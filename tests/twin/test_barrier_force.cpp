@@ -238,5 +238,59 @@ TEST(PilePorosity, ClosedLayerAndGappedStackMatchTheBlocksClosedForms) {
   EXPECT_TRUE(std::isnan(pile_porosity(empty, none, 14.0, kBarrier)));
 }
 
+TEST(BarrierForce, CompressionAndContactFlagsComeFromTheTouchingPairsInPairOrder) {
+  // The same pile as above, mid-settling (many contacts open and close): the touching list is
+  // exactly the pairs flagged active, in pair order; the compression profile equals the sum
+  // over every listed pair skipping the inactive ones (the same order: bitwise); a floe is in
+  // contact exactly when a touching pair holds it.
+  const Scene s = calm_strip();
+  Simulation sim(s);
+  const double z0 = sim.shape().margin_m - sim.derived().equilibrium_draft_m;
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < 4; ++c) {
+      const double x = kBarrier - 0.5 * kSize - row * 1.01 * kSize, y = (c + 0.5) * kSize;
+      sim.add_floe({x, y, z0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+      sim.add_floe({x + 0.3 * kSize, y, z0 + 1.01 * kThick}, Eigen::Vector3d::Zero(),
+                   Eigen::Quaterniond::Identity());
+    }
+  }
+  sim.set_body_force_n({0.02, 0.0, 0.0});
+  sim.compute_forces();
+  long checked = 0;
+  for (int step = 0; step < 400; ++step) {
+    sim.step();
+    if (step % 40 != 39) continue;
+    const auto& active = sim.pair_active();
+    std::vector<std::uint32_t> flagged;
+    for (std::uint32_t p = 0; p < active.size(); ++p) {
+      if (active[p]) flagged.push_back(p);
+    }
+    ASSERT_EQ(sim.touching_pairs(), flagged) << "step " << step;
+    EXPECT_EQ(static_cast<long>(flagged.size()), sim.last_stats().contacts);
+    checked += static_cast<long>(flagged.size());
+    std::vector<unsigned char> held(sim.floes().size(), 0);
+    for (const std::uint32_t p : flagged) held[sim.pairs()[p].i] = held[sim.pairs()[p].j] = 1;
+    EXPECT_EQ(held, sim.floes().in_contact) << "step " << step;
+    // The profile as a loop over every listed pair (the form before the touching list).
+    std::vector<double> expected(6, 0.0), got(6, 0.0);
+    const auto& x = sim.floes().x;
+    const double spacing = 0.5 * kSize;
+    for (std::size_t p = 0; p < sim.pairs().size(); ++p) {
+      if (!active[p]) continue;
+      const double xi = x[sim.pairs()[p].i].x(), xj = x[sim.pairs()[p].j].x();
+      if (xi == xj) continue;
+      const double fx = xj > xi ? sim.pair_forces()[p].x() : -sim.pair_forces()[p].x();
+      const double lo = std::min(xi, xj), hi = std::max(xi, xj);
+      for (long k = 1; k <= 6; ++k) {
+        const double section = kBarrier - k * spacing;
+        if (lo < section && section <= hi) expected[k - 1] += fx;
+      }
+    }
+    add_compression(sim, kBarrier, spacing, got);
+    for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(got[k], expected[k]) << "section " << k;
+  }
+  EXPECT_GT(checked, 100);  // the checks saw a pile in contact, not an empty list
+}
+
 }  // namespace
 }  // namespace wavetank::twin

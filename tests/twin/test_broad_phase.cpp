@@ -55,6 +55,12 @@ void expect_matches_brute(const BroadPhase& broad, const std::vector<Eigen::Vect
     ASSERT_EQ(pairs[p].j, truth[p].j) << "pair " << p;
     ASSERT_EQ(pairs[p].shift_y_m, truth[p].shift) << "pair " << p;
   }
+  // The compact copy of the pairs' floes the pair loop reads.
+  ASSERT_EQ(broad.pair_floes().size(), pairs.size());
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    ASSERT_EQ(broad.pair_floes()[p].i, pairs[p].i) << "pair " << p;
+    ASSERT_EQ(broad.pair_floes()[p].j, pairs[p].j) << "pair " << p;
+  }
   // CSR membership: each floe lists exactly the pairs it is in, in pair order.
   const auto& offsets = broad.offsets();
   const auto& members = broad.members();
@@ -165,4 +171,27 @@ TEST(BroadPhase, KeepsTheTangentialHistoryOfPairsStillListed) {
   EXPECT_FALSE(broad.needs_rebuild(x));
   x[7].x() += 0.076;  // more than half the skin
   EXPECT_TRUE(broad.needs_rebuild(x));
+}
+
+TEST(BroadPhase, PairFloesFollowTheListThroughARenumbering) {
+  // After renumber() the list holds only the pairs with history (under their new numbers):
+  // pair_floes() must mirror that list too, not the one before.
+  const double width = 3.75;
+  auto x = random_strip(200, 30.0, width, 21);
+  BroadPhase broad(1.0, 0.15, width, true);
+  broad.rebuild(x);
+  for (std::size_t p = 0; p < broad.pairs().size(); p += 3) {
+    broad.pairs()[p].spring = Eigen::Vector3d(1.0, 0.0, 0.0);
+  }
+  std::vector<std::uint32_t> order(x.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    order[k] = static_cast<std::uint32_t>(order.size() - 1 - k);
+  }
+  broad.renumber(order);
+  ASSERT_FALSE(broad.pairs().empty());
+  ASSERT_EQ(broad.pair_floes().size(), broad.pairs().size());
+  for (std::size_t p = 0; p < broad.pairs().size(); ++p) {
+    EXPECT_EQ(broad.pair_floes()[p].i, broad.pairs()[p].i);
+    EXPECT_EQ(broad.pair_floes()[p].j, broad.pairs()[p].j);
+  }
 }
