@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -9,14 +10,6 @@ namespace wavetank::twin {
 
 BroadPhase::BroadPhase(double reach, double skin, double width, bool periodic)
     : reach_(reach), skin_(skin), width_(width), periodic_(periodic) {}
-
-bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
-  if (x.size() != reference_.size()) return true;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (moved_beyond_skin(i, x[i])) return true;
-  }
-  return false;
-}
 
 namespace {
 
@@ -32,6 +25,69 @@ double round_offset(double t) {
 }
 
 }  // namespace
+
+bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
+  const std::size_t n = x.size();
+  if (n != reference_.size()) return true;
+  if (n == 0) return false;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Per column of the rebuild's grid: the box [lo, hi] of its floes' displacements.
+  const std::size_t cols = static_cast<std::size_t>(columns_);
+  column_box_.resize(6 * cols);
+  for (std::size_t c = 0; c < cols; ++c) {
+    double* box = &column_box_[6 * c];
+    box[0] = box[1] = box[2] = kInf;
+    box[3] = box[4] = box[5] = -kInf;
+  }
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d d = x[i] - reference_[i];
+    if (periodic_) {
+      d.y() -= width_ * round_offset(d.y() / width_);
+      if (std::fabs(d.y()) > 0.25 * width_) return true;
+    }
+    double* box = &column_box_[6 * (cell_of_[i] / static_cast<std::uint32_t>(cells_across_))];
+    for (int k = 0; k < 3; ++k) {
+      box[k] = std::min(box[k], d[k]);
+      box[3 + k] = std::max(box[3 + k], d[k]);
+      lo[k] = std::min(lo[k], d[k]);
+      hi[k] = std::max(hi[k], d[k]);
+    }
+  }
+  if (!(std::isfinite(lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2]))) return true;
+  // The largest |d_j - d_i| of two floes in columns a and b (each component at its extreme).
+  auto spread = [&](std::size_t a, std::size_t b) {
+    const double* p = &column_box_[6 * a];
+    const double* q = &column_box_[6 * b];
+    double s2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::max(q[3 + k] - p[k], p[3 + k] - q[k]);
+      s2 += e * e;
+    }
+    return std::sqrt(s2);
+  };
+  const double global =
+      std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double column_w = reach_ + skin_;
+  // Margin on the gaps for the binning's rounding (floes on a column edge): 1 nm.
+  constexpr double kGapMargin = 1e-9;
+  for (std::size_t a = 0; a < cols; ++a) {
+    if (column_box_[6 * a] == kInf) continue;  // an empty column
+    for (std::size_t k = 0; a + k < cols; ++k) {
+      // Floes k >= 2 columns apart were at least the k - 1 columns between them apart in x.
+      const double gap = k < 2 ? 0.0 : (static_cast<double>(k - 1) * column_w - kGapMargin);
+      if (gap >= reach_ + global) break;  // no pair this far apart can have come within reach
+      const std::size_t b = a + k;
+      if (column_box_[6 * b] == kInf) continue;
+      const double s = spread(a, b);
+      // Same or adjacent columns: an unlisted pair was beyond reach + skin. Further apart: beyond
+      // the gap.
+      if (k < 2 ? s > skin_ : s > gap - reach_) return true;
+    }
+  }
+  return false;
+}
 
 void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   ++rebuilds_;
@@ -51,6 +107,8 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
   const int nx = std::max(1, static_cast<int>((x_hi - x_lo) / cutoff) + 1);
   const int ny = std::max(1, static_cast<int>(width_ / cutoff));
+  columns_ = nx;
+  cells_across_ = ny;
   const double cell_y = width_ / ny;
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
   // Counting sort of floes into cells (stable: a cell lists its floes by index); positions

@@ -38,10 +38,17 @@ class BroadPhase {
   /// `skin_m`: extra margin; `width_m` and `periodic` describe the sides.
   BroadPhase(double reach_m, double skin_m, double width_m, bool periodic);
 
-  /// True when the list must be rebuilt for the positions `x`.
+  /// True when the list may miss a pair within reach at the positions `x` (or the floe count
+  /// changed). With d_i the displacement of floe i since the last rebuild, an unlisted pair
+  /// (i, j) comes within reach only if |d_j - d_i| exceeds the skin (and exceeds the gap
+  /// between them at the rebuild less the reach): the test bounds |d_j - d_i| by the boxes of
+  /// the displacements of the floes in each column of the rebuild's grid (x bins of width
+  /// reach + skin, all of y), pair of columns by pair of columns. Floes moving together (a
+  /// wave's orbits) keep the list however far they move; a floe more than a quarter of a
+  /// periodic width across (its wrap count would be ambiguous) forces a rebuild.
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
   /// True when floe i, now at `x`, has moved more than half the skin since the last rebuild
-  /// (i < listed_floes()); needs_rebuild is this over all floes plus a change of floe count.
+  /// (i < listed_floes()): the plain Verlet criterion, stricter than needs_rebuild's.
   bool moved_beyond_skin(std::size_t i, const Eigen::Vector3d& x) const {
     Eigen::Vector3d d = x - reference_[i];
     if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
@@ -76,7 +83,9 @@ class BroadPhase {
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
   std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
-  std::vector<Eigen::Vector3d> cell_x_;  // positions in cell order
+  int columns_ = 0, cells_across_ = 1;      // the last rebuild's grid: x columns, cells in y
+  mutable std::vector<double> column_box_;  // needs_rebuild's scratch: 6 per column
+  std::vector<Eigen::Vector3d> cell_x_;     // positions in cell order
   struct Found {  // a pair in scan order, before the sort by (i, j): 16 bytes, not 40
     std::uint32_t i, j;
     double shift_y_m;

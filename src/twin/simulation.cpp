@@ -618,20 +618,15 @@ template <bool kAddedMass>
 void Simulation::step_with() {
   const double dt = derived_.dt_s;
   const long n = static_cast<long>(floes_.size());
-  // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces;
-  // the same pass tells whether a floe has moved far enough for a new neighbour list.
+  // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
   std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
   std::vector<Eigen::Vector3d>& lh = tau_prev_;
-  const bool same_floes = broad_.listed_floes() == floes_.size();
-  bool moved = false;
   rot_.resize(floes_.size());
   omega_.resize(floes_.size());
   update_ownership(owner_count(n), false);
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
   // The floe ranges of the last force pass (fed floes, appended, go to the last owner).
-#pragma omp parallel for schedule(static, 1) num_threads(owners) \
-    reduction(||                                                 \
-              : moved) if (owners > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(owners) if (owners > 1)
   for (int o = 0; o < owners; ++o) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
@@ -653,7 +648,6 @@ void Simulation::step_with() {
       }
       rot_[i] = floes_.q[i].toRotationMatrix();
       omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
-      moved = moved || (same_floes && broad_.moved_beyond_skin(i, floes_.x[i]));
     }
     if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
   }
@@ -661,7 +655,7 @@ void Simulation::step_with() {
   // At a step count (not at a rebuild): a resumed run sorts at the same steps as the whole run.
   const bool sort_now = n > kMinParallelItems && steps_ % sort_every_ == 0;
   if (sort_now) sort_floes();
-  contact_pass(sort_now || !same_floes || moved);
+  contact_pass(sort_now || broad_.needs_rebuild(floes_.x));
   // Forces, the second half kick and the state check in one pass over the floes.
   const long first_bad = floe_pass<true, kAddedMass>();
   account_owners();

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "twin/broad_phase.hpp"
@@ -169,7 +171,11 @@ TEST(BroadPhase, KeepsTheTangentialHistoryOfPairsStillListed) {
     EXPECT_EQ(e.spring, Eigen::Vector3d(e.i, e.j, 1.0)) << e.i << "-" << e.j;
   }
   EXPECT_FALSE(broad.needs_rebuild(x));
-  x[7].x() += 0.076;  // more than half the skin
+  // One floe moving against the others of its column by more than the skin forces a rebuild
+  // (by more than half the skin alone does not: needs_rebuild bounds relative displacements).
+  x[7].x() += 0.076;
+  EXPECT_FALSE(broad.needs_rebuild(x));
+  x[7].x() += 0.076;
   EXPECT_TRUE(broad.needs_rebuild(x));
 }
 
@@ -195,3 +201,85 @@ TEST(BroadPhase, PairFloesFollowTheListThroughARenumbering) {
     EXPECT_EQ(broad.pair_floes()[p].j, broad.pairs()[p].j);
   }
 }
+
+namespace {
+
+// The pairs within `reach` (nearest image) of x that the list misses.
+long missed_pairs(const BroadPhase& broad, const std::vector<Eigen::Vector3d>& x, double reach,
+                  double width, bool periodic) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> listed;
+  for (const PairEntry& e : broad.pairs()) listed.emplace_back(e.i, e.j);
+  long missed = 0;
+  for (const Brute& b : brute_pairs(x, reach, width, periodic)) {
+    missed += std::binary_search(listed.begin(), listed.end(), std::make_pair(b.i, b.j)) ? 0 : 1;
+  }
+  return missed;
+}
+
+}  // namespace
+
+// needs_rebuild bounds the relative displacement of floes by column boxes: it must never keep a
+// list that misses a pair within reach (checked against the brute-force search), must keep the
+// list under motions that leave the neighbourhoods alone however large (a translation, a long
+// wave's orbits) and must ask for a rebuild once floes really rearrange.
+class BroadPhaseRebuildTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(BroadPhaseRebuildTest, KeepsTheListOnlyWhileItHoldsEveryPairWithinReach) {
+  const bool periodic = GetParam();
+  const double width = 3.75, reach = 1.0, skin = 0.15, length = 60.0;
+  const double k = 2.0 * 3.14159265358979323846 / 80.0;  // the pile probe's wave number
+  std::mt19937 rng(29);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  long kept = 0, rebuilt = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto x = random_strip(500, length, width, 100 + trial);
+    BroadPhase broad(reach, skin, width, periodic);
+    broad.rebuild(x);
+    // An orbital displacement of amplitude a (the same at every floe but for the phase k x and
+    // the depth decay), plus a translation and a jitter of each floe of size `noise`: first
+    // orbits growing to 0.76 m without jitter, then 0.3 m orbits with a jitter growing to 9.5 cm
+    // (0.76 m orbits move floes 2.3 m apart by 0.2 m relative to each other: beyond the skin).
+    const double a = trial < 20 ? 0.04 * trial : 0.3;
+    const double noise = trial < 20 ? 0.0 : 0.005 * (trial - 20);
+    const Eigen::Vector3d shift(0.3 * unit(rng), 0.2 * unit(rng), 0.1 * unit(rng));
+    auto moved = x;
+    for (auto& p : moved) {
+      const double decay = std::exp(k * p.z());
+      p += shift +
+           Eigen::Vector3d(a * decay * std::sin(k * p.x()), 0.0, a * decay * std::cos(k * p.x())) +
+           noise * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      if (periodic) p.y() -= width * std::floor(p.y() / width);
+    }
+    const bool rebuild = broad.needs_rebuild(moved);
+    if (!rebuild) {
+      ++kept;
+      EXPECT_EQ(missed_pairs(broad, moved, reach, width, periodic), 0) << "trial " << trial;
+    } else {
+      ++rebuilt;
+    }
+    if (a == 0.0 && noise == 0.0) EXPECT_FALSE(rebuild) << "a translation keeps the list";
+  }
+  // Kept under moves far beyond half the skin (the plain criterion's limit) and given up when
+  // the floes rearrange (measured: 17 kept, 23 rebuilt, on both sides). With needs_rebuild
+  // always false the jitter trials miss pairs within reach (1 to 4 each from 8 cm of jitter).
+  EXPECT_GT(kept, 10);
+  EXPECT_GT(rebuilt, 10);
+}
+
+TEST_P(BroadPhaseRebuildTest, AFloeDrivenIntoANeighbourForcesARebuild) {
+  // Two floes 1.2 apart (beyond reach + skin: not listed) in a sparse strip: moving one of them
+  // to 0.9 from the other (within reach) must ask for a rebuild.
+  const bool periodic = GetParam();
+  const double width = 3.75;
+  std::vector<Eigen::Vector3d> x;
+  for (int c = 0; c < 30; ++c) x.emplace_back(4.0 * c, 1.0, 0.0);
+  x.emplace_back(41.2, 1.0, 0.0);  // 1.2 downwave of floe 10
+  BroadPhase broad(1.0, 0.15, width, periodic);
+  broad.rebuild(x);
+  EXPECT_TRUE(broad.pairs().empty());
+  EXPECT_FALSE(broad.needs_rebuild(x));
+  x.back().x() -= 0.3;
+  EXPECT_TRUE(broad.needs_rebuild(x));
+}
+
+INSTANTIATE_TEST_SUITE_P(Sides, BroadPhaseRebuildTest, ::testing::Values(true, false));
