@@ -39,19 +39,43 @@ bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
     box[0] = box[1] = box[2] = kInf;
     box[3] = box[4] = box[5] = -kInf;
   }
-  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  // Floes sorted in space come column by column: a run of floes of one column is boxed in
+  // registers and merged into its column's box when the column changes (min and max: the same
+  // boxes in any order).
+  const double half_width = 0.5 * width_, quarter_width = 0.25 * width_;
+  std::uint32_t run_column = column_of_[0];
+  double run[6] = {kInf, kInf, kInf, -kInf, -kInf, -kInf};
+  auto merge_run = [&] {
+    double* box = &column_box_[6 * run_column];
+    for (int k = 0; k < 3; ++k) {
+      box[k] = std::min(box[k], run[k]);
+      box[3 + k] = std::max(box[3 + k], run[3 + k]);
+    }
+  };
   for (std::size_t i = 0; i < n; ++i) {
     Eigen::Vector3d d = x[i] - reference_[i];
     if (periodic_) {
-      d.y() -= width_ * round_offset(d.y() / width_);
-      if (std::fabs(d.y()) > 0.25 * width_) return true;
+      // |d.y| < width / 2: no wrap, without the division (as min_image in the pair loop).
+      if (!(std::fabs(d.y()) < half_width)) d.y() -= width_ * round_offset(d.y() / width_);
+      if (std::fabs(d.y()) > quarter_width) return true;
     }
-    double* box = &column_box_[6 * (cell_of_[i] / static_cast<std::uint32_t>(cells_across_))];
+    if (column_of_[i] != run_column) {
+      merge_run();
+      run_column = column_of_[i];
+      run[0] = run[1] = run[2] = kInf;
+      run[3] = run[4] = run[5] = -kInf;
+    }
     for (int k = 0; k < 3; ++k) {
-      box[k] = std::min(box[k], d[k]);
-      box[3 + k] = std::max(box[3 + k], d[k]);
-      lo[k] = std::min(lo[k], d[k]);
-      hi[k] = std::max(hi[k], d[k]);
+      run[k] = std::min(run[k], d[k]);
+      run[3 + k] = std::max(run[3 + k], d[k]);
+    }
+  }
+  merge_run();
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (std::size_t c = 0; c < cols; ++c) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], column_box_[6 * c + k]);
+      hi[k] = std::max(hi[k], column_box_[6 * c + 3 + k]);
     }
   }
   if (!(std::isfinite(lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2]))) return true;
@@ -108,12 +132,12 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   const int nx = std::max(1, static_cast<int>((x_hi - x_lo) / cutoff) + 1);
   const int ny = std::max(1, static_cast<int>(width_ / cutoff));
   columns_ = nx;
-  cells_across_ = ny;
   const double cell_y = width_ / ny;
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
   // Counting sort of floes into cells (stable: a cell lists its floes by index); positions
   // copied in cell order.
   cell_of_.resize(n);
+  column_of_.resize(n);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = std::clamp(static_cast<int>((x[i].x() - x_lo) / cutoff), 0, nx - 1);
@@ -121,6 +145,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     if (periodic_) y -= width_ * std::floor(y / width_);
     const int cy = std::clamp(static_cast<int>(y / cell_y), 0, ny - 1);
     cell_of_[i] = static_cast<std::uint32_t>(cx * ny + cy);
+    column_of_[i] = static_cast<std::uint32_t>(cx);
   }
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];

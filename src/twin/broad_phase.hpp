@@ -83,7 +83,8 @@ class BroadPhase {
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
   std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
-  int columns_ = 0, cells_across_ = 1;      // the last rebuild's grid: x columns, cells in y
+  int columns_ = 0;                         // x columns of the last rebuild's grid
+  std::vector<std::uint32_t> column_of_;    // per floe: its column at the last rebuild
   mutable std::vector<double> column_box_;  // needs_rebuild's scratch: 6 per column
   std::vector<Eigen::Vector3d> cell_x_;     // positions in cell order
   struct Found {  // a pair in scan order, before the sort by (i, j): 16 bytes, not 40

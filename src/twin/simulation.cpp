@@ -208,18 +208,19 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
 
 void Simulation::refresh_rotations() {
   const std::size_t n = floes_.size();
-  rot_.resize(n);
+  poses_.resize(n);
   omega_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    rot_[i] = floes_.q[i].toRotationMatrix();
-    omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
+    poses_[i].x = floes_.x[i];
+    poses_[i].r = floes_.q[i].toRotationMatrix();
+    omega_[i] = angular_velocity(poses_[i].r, floes_.l[i], inv_lateral_, inv_axial_);
   }
 }
 
 Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
   const Eigen::Vector3d& x = floes_.x[i];
   if (shape_.kind == ShapeKind::kSphere) return x;
-  const Eigen::Matrix3d& r = rot_[i];
+  const Eigen::Matrix3d& r = poses_[i].r;
   if (shape_.kind == ShapeKind::kDisc) {
     const Eigen::Vector3d n = r.col(2);
     const Eigen::Vector3d d = dir - dir.dot(n) * n;
@@ -302,8 +303,8 @@ void Simulation::contact_pass(bool rebuild) {
       const std::uint32_t p = near[q].p;
       const PairFloes f = floe_pairs[p];
       const Eigen::Vector3d& d = near[q].d;
-      const Pose a = cached_pose(f.i);
-      const Pose b{a.x + d, rot_[f.j]};
+      const Pose& a = cached_pose(f.i);
+      const Pose b{a.x + d, poses_[f.j].r};
       const ContactGeometry g = contact_between(shape_, samples_, a, b);
       if (!g.touching) {
         if (friction) pairs[p].spring.setZero();
@@ -394,7 +395,7 @@ long Simulation::floe_pass() {
 
   // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
   auto hydro_floe = [&](long i) {
-    const Pose p = cached_pose(i);
+    const Pose& p = cached_pose(i);
     const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
     if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
     if (h.buoyancy || h.froude_krylov) {
@@ -545,7 +546,7 @@ void Simulation::sort_floes() {
     std::iota(order_.begin(), order_.end(), 0u);
   }
   // Every per-floe array; the passes' caches and scratch too (sort_now in step_with comes
-  // between the drift loop, which fills rot_, omega_ and the half-step velocities in f_prev_ /
+  // between the drift loop, which fills poses_, omega_ and the half-step velocities in f_prev_ /
   // tau_prev_, and the force pass that reads them). Shorter ones are refilled before use.
   auto carry = [&](auto& v) {
     if (v.size() == n) apply_order(v, order_);
@@ -563,7 +564,7 @@ void Simulation::sort_floes() {
   carry(f_prev_);
   carry(tau_prev_);
   carry(inv_m_);
-  carry(rot_);
+  carry(poses_);
   carry(omega_);
   carry(barrier_fx_);
   broad_.renumber(order_);
@@ -621,7 +622,7 @@ void Simulation::step_with() {
   // Half kick, drift, and a velocity prediction (v + dt a) for the velocity-dependent forces.
   std::vector<Eigen::Vector3d>& vh = f_prev_;  // reused storage: half-step velocity
   std::vector<Eigen::Vector3d>& lh = tau_prev_;
-  rot_.resize(floes_.size());
+  poses_.resize(floes_.size());
   omega_.resize(floes_.size());
   update_ownership(owner_count(n), false);
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
@@ -646,8 +647,9 @@ void Simulation::step_with() {
           floes_.x[i].y() -= w * std::floor(floes_.x[i].y() / w);
         }
       }
-      rot_[i] = floes_.q[i].toRotationMatrix();
-      omega_[i] = angular_velocity(rot_[i], floes_.l[i], inv_lateral_, inv_axial_);
+      poses_[i].x = floes_.x[i];
+      poses_[i].r = floes_.q[i].toRotationMatrix();
+      omega_[i] = angular_velocity(poses_[i].r, floes_.l[i], inv_lateral_, inv_axial_);
     }
     if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
   }

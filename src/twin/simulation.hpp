@@ -196,10 +196,10 @@ class Simulation {
   // Inverse effective masses 1 / (m + m_a) of every floe at its current wet state.
   void update_added_mass();
   Eigen::Vector3d core_support(std::size_t i, const Eigen::Vector3d& direction) const;
-  // Rotation matrix and angular velocity of every floe at the current orientation and angular
+  // Pose and angular velocity of every floe at the current position, orientation and angular
   // momentum, the passes' per-floe cache (the drift loop fills it; compute_forces() here).
   void refresh_rotations();
-  Pose cached_pose(std::size_t i) const { return {floes_.x[i], rot_[i]}; }
+  const Pose& cached_pose(std::size_t i) const { return poses_[i]; }
 
   Scene scene_;
   Derived derived_;
@@ -229,9 +229,10 @@ class Simulation {
   std::vector<std::vector<NearPair>> owner_near_;
   std::vector<std::vector<std::uint32_t>> owner_touching_;
   std::vector<Eigen::Vector3d> f_prev_, tau_prev_;
-  // Per floe, valid during a force pass: body -> world rotation of q, and the angular velocity
-  // from l (free floes; the passes compute a fixed floe's with zero inverse inertia).
-  std::vector<Eigen::Matrix3d> rot_;
+  // Per floe, valid during a force pass: its pose (x and the body -> world rotation of q; the
+  // pair loop passes it by reference, no copy per pair), and the angular velocity from l (free
+  // floes; the passes compute a fixed floe's with zero inverse inertia).
+  std::vector<Pose> poses_;
   std::vector<Eigen::Vector3d> omega_;
   std::vector<double> barrier_fx_;    // per floe: x force on the barrier (wall pass)
   std::vector<std::uint32_t> order_;  // the last sort's permutation (new k was old order_[k])
