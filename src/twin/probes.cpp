@@ -13,6 +13,12 @@ constexpr double kZoneFactor = 1.5;
 constexpr int kZoneIterations = 4;
 // Floes within this many floe sizes of the barrier form the first zone estimate.
 constexpr double kZoneSeedSizes = 3.0;
+// static_cast<long>(std::ceil(t)) for |t| < 2^62 without the library call: truncation towards
+// zero, plus one where that fell below t (the same integer).
+long ceil_to_long(double t) {
+  const long c = static_cast<long>(t);
+  return c + (static_cast<double>(c) < t ? 1 : 0);
+}
 }  // namespace
 
 Profile thickness_profile(const Simulation& sim, int points, double x_from, double x_to,
@@ -158,9 +164,8 @@ void add_compression(const Simulation& sim, double barrier, double spacing,
     const double fx = xj > xi ? force[p].x() : -force[p].x();
     const double lo = std::min(xi, xj), hi = std::max(xi, xj);
     // Sections with lo < barrier - k spacing <= hi.
-    const long k_min = std::max(1L, static_cast<long>(std::ceil((barrier - hi) / spacing)));
-    const long k_max =
-        std::min(sections, static_cast<long>(std::ceil((barrier - lo) / spacing)) - 1);
+    const long k_min = std::max(1L, ceil_to_long((barrier - hi) / spacing));
+    const long k_max = std::min(sections, ceil_to_long((barrier - lo) / spacing) - 1);
     for (long k = k_min; k <= k_max; ++k) sum_n[k - 1] += fx;
   }
 }
