@@ -83,6 +83,7 @@ TEST(Stability, StepsAboveTheParallelThresholdAreBitwiseIndependentOfThreadCount
     const int previous = omp_get_max_threads();
     omp_set_num_threads(threads);
     Simulation sim(s);
+    sim.set_sort_interval_steps(20);  // sorts, each with its rebuild, at steps 0, 20 and 40
     sim.place_initial_cover();
     sim.compute_forces();
     for (int k = 0; k < kSteps; ++k) {
@@ -104,8 +105,9 @@ TEST(Stability, StepsAboveTheParallelThresholdAreBitwiseIndependentOfThreadCount
   EXPECT_EQ(r1, r2);
   EXPECT_EQ(c1, c2);
   // Not vacuous: the list was rebuilt during the steps (the first list, the feeder rows, the
-  // wave's motion: 4 here) and the stacked layers have settled onto each other (377 of the
-  // ~1100 floes rest on another and as many pairs touch).
+  // sorts: 4 here; the wave's motion alone no longer forces one, needs_rebuild keeps the list
+  // while the floes move together) and the stacked layers have settled onto each other (377 of
+  // the ~1100 floes rest on another and as many pairs touch).
   EXPECT_GE(r1, 3);
   EXPECT_GT(c1, 300);
   EXPECT_GT(s1, 300);
