@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -9,14 +10,6 @@ namespace wavetank::twin {
 
 BroadPhase::BroadPhase(double reach, double skin, double width, bool periodic)
     : reach_(reach), skin_(skin), width_(width), periodic_(periodic) {}
-
-bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
-  if (x.size() != reference_.size()) return true;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (moved_beyond_skin(i, x[i])) return true;
-  }
-  return false;
-}
 
 namespace {
 
@@ -32,6 +25,93 @@ double round_offset(double t) {
 }
 
 }  // namespace
+
+bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
+  const std::size_t n = x.size();
+  if (n != reference_.size()) return true;
+  if (n == 0) return false;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Per column of the rebuild's grid: the box [lo, hi] of its floes' displacements.
+  const std::size_t cols = static_cast<std::size_t>(columns_);
+  column_box_.resize(6 * cols);
+  for (std::size_t c = 0; c < cols; ++c) {
+    double* box = &column_box_[6 * c];
+    box[0] = box[1] = box[2] = kInf;
+    box[3] = box[4] = box[5] = -kInf;
+  }
+  // Floes sorted in space come column by column: a run of floes of one column is boxed in
+  // registers and merged into its column's box when the column changes (min and max: the same
+  // boxes in any order).
+  const double half_width = 0.5 * width_, quarter_width = 0.25 * width_;
+  std::uint32_t run_column = column_of_[0];
+  double run[6] = {kInf, kInf, kInf, -kInf, -kInf, -kInf};
+  auto merge_run = [&] {
+    double* box = &column_box_[6 * run_column];
+    for (int k = 0; k < 3; ++k) {
+      box[k] = std::min(box[k], run[k]);
+      box[3 + k] = std::max(box[3 + k], run[3 + k]);
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    Eigen::Vector3d d = x[i] - reference_[i];
+    if (periodic_) {
+      // |d.y| < width / 2: no wrap, without the division (as min_image in the pair loop).
+      if (!(std::fabs(d.y()) < half_width)) d.y() -= width_ * round_offset(d.y() / width_);
+      if (std::fabs(d.y()) > quarter_width) return true;
+    }
+    if (column_of_[i] != run_column) {
+      merge_run();
+      run_column = column_of_[i];
+      run[0] = run[1] = run[2] = kInf;
+      run[3] = run[4] = run[5] = -kInf;
+    }
+    for (int k = 0; k < 3; ++k) {
+      run[k] = std::min(run[k], d[k]);
+      run[3 + k] = std::max(run[3 + k], d[k]);
+    }
+  }
+  merge_run();
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  for (std::size_t c = 0; c < cols; ++c) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], column_box_[6 * c + k]);
+      hi[k] = std::max(hi[k], column_box_[6 * c + 3 + k]);
+    }
+  }
+  if (!(std::isfinite(lo[0] + lo[1] + lo[2] + hi[0] + hi[1] + hi[2]))) return true;
+  // The largest |d_j - d_i| of two floes in columns a and b (each component at its extreme).
+  auto spread = [&](std::size_t a, std::size_t b) {
+    const double* p = &column_box_[6 * a];
+    const double* q = &column_box_[6 * b];
+    double s2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::max(q[3 + k] - p[k], p[3 + k] - q[k]);
+      s2 += e * e;
+    }
+    return std::sqrt(s2);
+  };
+  const double global =
+      std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double column_w = reach_ + skin_;
+  // Margin on the gaps for the binning's rounding (floes on a column edge): 1 nm.
+  constexpr double kGapMargin = 1e-9;
+  for (std::size_t a = 0; a < cols; ++a) {
+    if (column_box_[6 * a] == kInf) continue;  // an empty column
+    for (std::size_t k = 0; a + k < cols; ++k) {
+      // Floes k >= 2 columns apart were at least the k - 1 columns between them apart in x.
+      const double gap = k < 2 ? 0.0 : (static_cast<double>(k - 1) * column_w - kGapMargin);
+      if (gap >= reach_ + global) break;  // no pair this far apart can have come within reach
+      const std::size_t b = a + k;
+      if (column_box_[6 * b] == kInf) continue;
+      const double s = spread(a, b);
+      // Same or adjacent columns: an unlisted pair was beyond reach + skin. Further apart: beyond
+      // the gap.
+      if (k < 2 ? s > skin_ : s > gap - reach_) return true;
+    }
+  }
+  return false;
+}
 
 void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   ++rebuilds_;
@@ -51,11 +131,13 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
   const int nx = std::max(1, static_cast<int>((x_hi - x_lo) / cutoff) + 1);
   const int ny = std::max(1, static_cast<int>(width_ / cutoff));
+  columns_ = nx;
   const double cell_y = width_ / ny;
   const std::size_t cells = static_cast<std::size_t>(nx) * ny;
   // Counting sort of floes into cells (stable: a cell lists its floes by index); positions
   // copied in cell order.
   cell_of_.resize(n);
+  column_of_.resize(n);
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = std::clamp(static_cast<int>((x[i].x() - x_lo) / cutoff), 0, nx - 1);
@@ -63,6 +145,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     if (periodic_) y -= width_ * std::floor(y / width_);
     const int cy = std::clamp(static_cast<int>(y / cell_y), 0, ny - 1);
     cell_of_[i] = static_cast<std::uint32_t>(cx * ny + cy);
+    column_of_[i] = static_cast<std::uint32_t>(cx);
   }
   cell_start_.assign(cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
@@ -154,6 +237,7 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     }
   }
   pairs_.swap(scratch_);
+  fill_pair_floes();
   // CSR membership, in pair order (deterministic accumulation).
   offsets_.assign(n + 1, 0);
   for (const PairEntry& e : pairs_) {
@@ -167,6 +251,11 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
     members_[fill_[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
     members_[fill_[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
   }
+}
+
+void BroadPhase::fill_pair_floes() {
+  pair_floes_.resize(pairs_.size());
+  for (std::size_t p = 0; p < pairs_.size(); ++p) pair_floes_[p] = {pairs_[p].i, pairs_[p].j};
 }
 
 void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
@@ -190,6 +279,7 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
   std::sort(pairs_.begin(), pairs_.end(), [](const PairEntry& a, const PairEntry& b) {
     return a.i < b.i || (a.i == b.i && a.j < b.j);
   });
+  fill_pair_floes();
   reference_.clear();
   offsets_.assign(1, 0);
   members_.clear();
@@ -198,20 +288,59 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
 void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
                            std::vector<Found>& found) const {
   const std::uint32_t home = static_cast<std::uint32_t>(cx * ny + cy);
-  if (cell_start_[home] == cell_start_[home + 1]) return;
-  // Walls: cells beyond the ends are not neighbours; in y the grid wraps when periodic. With
-  // fewer than three cells across, several offsets reach the same cell: visit each once.
+  const std::uint32_t home_begin = cell_start_[home], home_end = cell_start_[home + 1];
+  if (home_begin == home_end) return;
+  // Floe b's offset from floe a (the nearest image across a periodic width): the pair's entry
+  // if within the cutoff. Ordered (i < j) with the offset of j from i: swapping negates the
+  // offset exactly (a - b = -(b - a), round_offset(-t) = -round_offset(t)), so the entry has
+  // the same bits as one computed from i.
+  auto test = [&](std::uint32_t a, std::uint32_t b, const Eigen::Vector3d& xa) {
+    Eigen::Vector3d d = cell_x_[b] - xa;
+    double shift = 0.0;
+    if (periodic_) {
+      shift = -width_ * round_offset(d.y() / width_);
+      d.y() += shift;
+    }
+    if (d.squaredNorm() >= cutoff2) return;
+    const std::uint32_t i = cell_items_[a], j = cell_items_[b];
+    if (i < j) {
+      found.push_back({i, j, shift});
+    } else {
+      found.push_back({j, i, -shift});
+    }
+  };
+  auto wrap_y = [&](int ky) { return periodic_ ? ((ky % ny) + ny) % ny : ky; };
+  if (!periodic_ || ny >= 3) {
+    // Half shell: the cells (0, +1), (+1, -1), (+1, 0), (+1, +1) from home; the other four
+    // see home in theirs. Distinct cells and no cell pair twice (with 3 or more cells across).
+    std::uint32_t near[4];
+    int near_count = 0;
+    const int offsets[4][2] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+    for (const auto& o : offsets) {
+      const int kx = cx + o[0], ky = wrap_y(cy + o[1]);
+      if (kx < nx && ky >= 0 && ky < ny)
+        near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
+    }
+    for (std::uint32_t a = home_begin; a < home_end; ++a) {
+      const Eigen::Vector3d xa = cell_x_[a];
+      // A cell lists its floes by index: b > a in home is j > i.
+      for (std::uint32_t b = a + 1; b < home_end; ++b) test(a, b, xa);
+      for (int k = 0; k < near_count; ++k) {
+        for (std::uint32_t b = cell_start_[near[k]], e = cell_start_[near[k] + 1]; b < e; ++b) {
+          test(a, b, xa);
+        }
+      }
+    }
+    return;
+  }
+  // Fewer than three periodic cells across: several offsets reach the same cell; visit each
+  // once and keep the pairs with j > i.
   std::uint32_t near[9];
   int near_count = 0;
   int seen[3] = {-1, -1, -1};
   int seen_count = 0;
   for (int dy = -1; dy <= 1; ++dy) {
-    int ky = cy + dy;
-    if (periodic_) {
-      ky = ((ky % ny) + ny) % ny;
-    } else if (ky < 0 || ky >= ny) {
-      continue;
-    }
+    const int ky = wrap_y(cy + dy);
     bool dup = false;
     for (int s = 0; s < seen_count; ++s) dup = dup || seen[s] == ky;
     if (dup) continue;
@@ -221,21 +350,12 @@ void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,
       if (kx >= 0 && kx < nx) near[near_count++] = static_cast<std::uint32_t>(kx * ny + ky);
     }
   }
-  for (std::uint32_t a = cell_start_[home]; a < cell_start_[home + 1]; ++a) {
+  for (std::uint32_t a = home_begin; a < home_end; ++a) {
     const std::uint32_t i = cell_items_[a];
-    const Eigen::Vector3d xi = cell_x_[a];
+    const Eigen::Vector3d xa = cell_x_[a];
     for (int k = 0; k < near_count; ++k) {
-      const std::uint32_t cell = near[k];
-      for (std::uint32_t b = cell_start_[cell]; b < cell_start_[cell + 1]; ++b) {
-        const std::uint32_t j = cell_items_[b];
-        if (j <= i) continue;
-        Eigen::Vector3d d = cell_x_[b] - xi;
-        double shift = 0.0;
-        if (periodic_) {
-          shift = -width_ * round_offset(d.y() / width_);
-          d.y() += shift;
-        }
-        if (d.squaredNorm() < cutoff2) found.push_back({i, j, shift});
+      for (std::uint32_t b = cell_start_[near[k]], e = cell_start_[near[k] + 1]; b < e; ++b) {
+        if (cell_items_[b] > i) test(a, b, xa);
       }
     }
   }

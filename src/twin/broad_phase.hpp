@@ -26,16 +26,29 @@ struct PairEntry {
   Eigen::Vector3d spring = Eigen::Vector3d::Zero();  // tangential history (friction only)
 };
 
+/// The floes of a listed pair (the same order as the pairs): the pair loop's distance test
+/// reads these 8 bytes, not the 40 of a PairEntry.
+struct PairFloes {
+  std::uint32_t i = 0, j = 0;
+};
+
 class BroadPhase {
  public:
   /// `reach_m`: centre distance below which two floes may touch (2 x bounding radius);
   /// `skin_m`: extra margin; `width_m` and `periodic` describe the sides.
   BroadPhase(double reach_m, double skin_m, double width_m, bool periodic);
 
-  /// True when the list must be rebuilt for the positions `x`.
+  /// True when the list may miss a pair within reach at the positions `x` (or the floe count
+  /// changed). With d_i the displacement of floe i since the last rebuild, an unlisted pair
+  /// (i, j) comes within reach only if |d_j - d_i| exceeds the skin (and exceeds the gap
+  /// between them at the rebuild less the reach): the test bounds |d_j - d_i| by the boxes of
+  /// the displacements of the floes in each column of the rebuild's grid (x bins of width
+  /// reach + skin, all of y), pair of columns by pair of columns. Floes moving together (a
+  /// wave's orbits) keep the list however far they move; a floe more than a quarter of a
+  /// periodic width across (its wrap count would be ambiguous) forces a rebuild.
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
   /// True when floe i, now at `x`, has moved more than half the skin since the last rebuild
-  /// (i < listed_floes()); needs_rebuild is this over all floes plus a change of floe count.
+  /// (i < listed_floes()): the plain Verlet criterion, stricter than needs_rebuild's.
   bool moved_beyond_skin(std::size_t i, const Eigen::Vector3d& x) const {
     Eigen::Vector3d d = x - reference_[i];
     if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
@@ -54,6 +67,8 @@ class BroadPhase {
 
   std::vector<PairEntry>& pairs() { return pairs_; }
   const std::vector<PairEntry>& pairs() const { return pairs_; }
+  /// pair_floes()[p] = {pairs()[p].i, pairs()[p].j}.
+  const std::vector<PairFloes>& pair_floes() const { return pair_floes_; }
   /// CSR lists of the pairs each floe is in: entries [offset[i], offset[i+1]) of `members`,
   /// each a pair index; the floe is the pair's `i` when the pair's i equals it.
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
@@ -64,17 +79,24 @@ class BroadPhase {
   double reach_, skin_, width_;
   bool periodic_;
   std::vector<PairEntry> pairs_, scratch_;
+  std::vector<PairFloes> pair_floes_;
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
   std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
-  std::vector<Eigen::Vector3d> cell_x_;  // positions in cell order
+  int columns_ = 0;                         // x columns of the last rebuild's grid
+  std::vector<std::uint32_t> column_of_;    // per floe: its column at the last rebuild
+  mutable std::vector<double> column_box_;  // needs_rebuild's scratch: 6 per column
+  std::vector<Eigen::Vector3d> cell_x_;     // positions in cell order
   struct Found {  // a pair in scan order, before the sort by (i, j): 16 bytes, not 40
     std::uint32_t i, j;
     double shift_y_m;
   };
-  // The pairs (i, j > i) of the floes i in home cell (cx, cy) against the 3 x 3 cells around
-  // it, appended to `found` in scan order (grid of nx x ny cells).
+  // The pairs (i < j) of the floes in home cell (cx, cy) with the floes of that cell and of the
+  // cells around it (grid of nx x ny cells), appended to `found` in scan order: the home cell
+  // against itself and 4 of its 8 neighbours (each pair of cells once), or with fewer than 3
+  // periodic cells across (neighbours repeat) against the 3 x 3 cells, keeping j > i.
   void scan_cell(int cx, int cy, int nx, int ny, double cutoff2, std::vector<Found>& found) const;
+  void fill_pair_floes();                     // pair_floes_ from pairs_
   std::vector<std::vector<Found>> chunks_;    // per thread: the pairs of its home cells
   std::vector<std::uint32_t> thread_counts_;  // per thread and floe: pairs found, then slots
   long rebuilds_ = 0;

@@ -13,6 +13,12 @@ constexpr double kZoneFactor = 1.5;
 constexpr int kZoneIterations = 4;
 // Floes within this many floe sizes of the barrier form the first zone estimate.
 constexpr double kZoneSeedSizes = 3.0;
+// static_cast<long>(std::ceil(t)) for |t| < 2^62 without the library call: truncation towards
+// zero, plus one where that fell below t (the same integer).
+long ceil_to_long(double t) {
+  const long c = static_cast<long>(t);
+  return c + (static_cast<double>(c) < t ? 1 : 0);
+}
 }  // namespace
 
 Profile thickness_profile(const Simulation& sim, int points, double x_from, double x_to,
@@ -147,20 +153,19 @@ void add_compression(const Simulation& sim, double barrier, double spacing,
                      std::vector<double>& sum_n) {
   const auto& pairs = sim.pairs();
   const auto& force = sim.pair_forces();
-  const auto& active = sim.pair_active();
   const auto& x = sim.floes().x;
   const long sections = static_cast<long>(sum_n.size());
-  for (std::size_t p = 0; p < pairs.size() && p < active.size(); ++p) {
-    if (!active[p]) continue;
+  // The touching pairs in pair order: the same sum, in the same order, as a loop over all
+  // listed pairs skipping the inactive ones.
+  for (const std::uint32_t p : sim.touching_pairs()) {
     const double xi = x[pairs[p].i].x(), xj = x[pairs[p].j].x();
     if (xi == xj) continue;
     // The force of the upwave floe on the downwave one (pair_forces acts on j).
     const double fx = xj > xi ? force[p].x() : -force[p].x();
     const double lo = std::min(xi, xj), hi = std::max(xi, xj);
     // Sections with lo < barrier - k spacing <= hi.
-    const long k_min = std::max(1L, static_cast<long>(std::ceil((barrier - hi) / spacing)));
-    const long k_max =
-        std::min(sections, static_cast<long>(std::ceil((barrier - lo) / spacing)) - 1);
+    const long k_min = std::max(1L, ceil_to_long((barrier - hi) / spacing));
+    const long k_max = std::min(sections, ceil_to_long((barrier - lo) / spacing) - 1);
     for (long k = k_min; k <= k_max; ++k) sum_n[k - 1] += fx;
   }
 }
