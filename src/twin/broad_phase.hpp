@@ -47,13 +47,6 @@ class BroadPhase {
   /// wave's orbits) keep the list however far they move; a floe more than a quarter of a
   /// periodic width across (its wrap count would be ambiguous) forces a rebuild.
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
-  /// True when floe i, now at `x`, has moved more than half the skin since the last rebuild
-  /// (i < listed_floes()): the plain Verlet criterion, stricter than needs_rebuild's.
-  bool moved_beyond_skin(std::size_t i, const Eigen::Vector3d& x) const {
-    Eigen::Vector3d d = x - reference_[i];
-    if (periodic_) d.y() -= width_ * std::round(d.y() / width_);
-    return d.squaredNorm() > 0.25 * skin_ * skin_;
-  }
   /// Floes in the last rebuild.
   std::size_t listed_floes() const { return reference_.size(); }
   /// Rebuilds the pair list (keeping the history of pairs still listed).
