@@ -15,6 +15,7 @@ add_library(wavetank_twin
   feeder.cpp
   probes.cpp
   scene.cpp
+  checkpoint.cpp
   twin.cpp
   study.cpp
 )
