@@ -57,7 +57,7 @@ bool natural_less(const std::string& a, const std::string& b) {
 // The field table's fits (overall and per group) with where it came from and its points
 // (x = log10 S D', y = log10 h', group) for the regression figure.
 nlohmann::json field_fit_json(const FieldTableChoice& field, std::size_t csv_threads) {
-  const theory::FitTable table = theory::read_fit_table(field.path);
+  const theory::FitTable table = theory::read_fit_table(field.path, csv_threads);
   nlohmann::json fit = theory::fit_table_json(table);
   std::vector<double> x, y;
   theory::regression_variables(table.rows, x, y);

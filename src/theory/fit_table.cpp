@@ -32,9 +32,10 @@ std::string present(const CsvTable& t, const char* a, const char* b) { return t.
 
 }  // namespace
 
-FitTable read_fit_table(const std::string& path) {
+FitTable read_fit_table(const std::string& path, std::size_t csv_threads) {
   CsvOptions options;
   options.text_columns = {"group", "name"};  // name: the case names of a `wavetank sweep` table
+  options.threads = csv_threads;
   CsvTable t = read_csv(path, options);
   const auto& amplitude = either(t, "amplitude_m", "wave_height_m");
   const auto& wave = either(t, "wavelength_m", "wave_number_rad_per_m");

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,9 @@ struct FitTable {
 };
 
 /// Reads and validates the table; throws InputError naming file, line and column.
-FitTable read_fit_table(const std::string& path);
+/// `csv_threads`: the threads its CSV parse may use (CsvOptions::threads; 0: the parse's
+/// default). The table is the same for any count.
+FitTable read_fit_table(const std::string& path, std::size_t csv_threads = 0);
 
 /// JSON with the contract keys: n, slope, slope_ci95, intercept, intercept_ci95, r2,
 /// f_statistic, f_critical_99, kc_over_kr, kc_over_kr_ci95 (+ a few extra keys).
