@@ -238,19 +238,6 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
   }
   pairs_.swap(scratch_);
   fill_pair_floes();
-  // CSR membership, in pair order (deterministic accumulation).
-  offsets_.assign(n + 1, 0);
-  for (const PairEntry& e : pairs_) {
-    ++offsets_[e.i + 1];
-    ++offsets_[e.j + 1];
-  }
-  for (std::size_t i = 1; i <= n; ++i) offsets_[i] += offsets_[i - 1];
-  members_.resize(offsets_[n]);
-  fill_.assign(offsets_.begin(), offsets_.end() - 1);
-  for (std::size_t p = 0; p < pairs_.size(); ++p) {
-    members_[fill_[pairs_[p].i]++] = static_cast<std::uint32_t>(p);
-    members_[fill_[pairs_[p].j]++] = static_cast<std::uint32_t>(p);
-  }
 }
 
 void BroadPhase::fill_pair_floes() {
@@ -281,8 +268,6 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
   });
   fill_pair_floes();
   reference_.clear();
-  offsets_.assign(1, 0);
-  members_.clear();
 }
 
 void BroadPhase::scan_cell(int cx, int cy, int nx, int ny, double cutoff2,

@@ -62,10 +62,6 @@ class BroadPhase {
   const std::vector<PairEntry>& pairs() const { return pairs_; }
   /// pair_floes()[p] = {pairs()[p].i, pairs()[p].j}.
   const std::vector<PairFloes>& pair_floes() const { return pair_floes_; }
-  /// CSR lists of the pairs each floe is in: entries [offset[i], offset[i+1]) of `members`,
-  /// each a pair index; the floe is the pair's `i` when the pair's i equals it.
-  const std::vector<std::uint32_t>& offsets() const { return offsets_; }
-  const std::vector<std::uint32_t>& members() const { return members_; }
   long rebuilds() const { return rebuilds_; }
 
  private:
@@ -74,7 +70,6 @@ class BroadPhase {
   std::vector<PairEntry> pairs_, scratch_;
   std::vector<PairFloes> pair_floes_;
   std::vector<Eigen::Vector3d> reference_;  // positions at the last rebuild
-  std::vector<std::uint32_t> offsets_, members_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_, fill_;
   int columns_ = 0;                         // x columns of the last rebuild's grid
   std::vector<std::uint32_t> column_of_;    // per floe: its column at the last rebuild

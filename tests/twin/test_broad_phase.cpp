@@ -63,18 +63,26 @@ void expect_matches_brute(const BroadPhase& broad, const std::vector<Eigen::Vect
     ASSERT_EQ(broad.pair_floes()[p].i, pairs[p].i) << "pair " << p;
     ASSERT_EQ(broad.pair_floes()[p].j, pairs[p].j) << "pair " << p;
   }
-  // CSR membership: each floe lists exactly the pairs it is in, in pair order.
-  const auto& offsets = broad.offsets();
-  const auto& members = broad.members();
-  ASSERT_EQ(offsets.size(), x.size() + 1);
-  for (std::uint32_t k = 0; k < x.size(); ++k) {
-    std::vector<std::uint32_t> expected;
-    for (std::uint32_t p = 0; p < pairs.size(); ++p) {
-      if (pairs[p].i == k || pairs[p].j == k) expected.push_back(p);
+  // Each floe is in exactly the pairs of its brute-force neighbours, counted over the compact
+  // copy the engine builds its per-floe lists from (simulation.cpp), and that copy is in strict
+  // (i, j) order with i < j: every pair once, in the order a floe's pairs are gathered.
+  std::vector<std::uint32_t> listed(x.size(), 0), expected(x.size(), 0);
+  for (const PairFloes& f : broad.pair_floes()) {
+    ++listed[f.i];
+    ++listed[f.j];
+  }
+  for (const Brute& b : truth) {
+    ++expected[b.i];
+    ++expected[b.j];
+  }
+  for (std::uint32_t k = 0; k < x.size(); ++k) ASSERT_EQ(listed[k], expected[k]) << "floe " << k;
+  for (std::size_t p = 0; p < broad.pair_floes().size(); ++p) {
+    const PairFloes& f = broad.pair_floes()[p];
+    ASSERT_LT(f.i, f.j) << "pair " << p;
+    if (p > 0) {
+      const PairFloes& e = broad.pair_floes()[p - 1];
+      ASSERT_TRUE(e.i < f.i || (e.i == f.i && e.j < f.j)) << "pair " << p;
     }
-    const std::vector<std::uint32_t> listed(members.begin() + offsets[k],
-                                            members.begin() + offsets[k + 1]);
-    ASSERT_EQ(listed, expected) << "floe " << k;
   }
 }
 
@@ -112,8 +120,8 @@ INSTANTIATE_TEST_SUITE_P(Strips, BroadPhaseVsBrute,
                                            std::make_tuple(9.3, false)));
 
 // Above 1000 floes the rebuild bins and scans on all threads, each over a range of floes: the
-// list (pairs, shifts, history, CSR) must be the brute-force list and the same bit for bit on
-// one and two threads, also for a rebuild that carries history over.
+// list (pairs, shifts, history, their compact copy) must be the brute-force list and the same bit
+// for bit on one and two threads, also for a rebuild that carries history over.
 TEST(BroadPhase, ParallelRebuildIsExactAndIndependentOfThreadCount) {
   const double width = 3.75, reach = 1.0, skin = 0.15;
   auto x = random_strip(2400, 300.0, width, 13);  // ~2 floes per m^2, as the strips above
@@ -153,8 +161,12 @@ TEST(BroadPhase, ParallelRebuildIsExactAndIndependentOfThreadCount) {
   }
   EXPECT_GT(kept, one.pairs().size() / 2);  // most pairs survive a 0.2 m shuffle
   EXPECT_LT(kept, one.pairs().size());      // and some are new
-  EXPECT_EQ(one.offsets(), two.offsets());
-  EXPECT_EQ(one.members(), two.members());
+  // The compact copy the pair loop and the engine's per-floe lists read: the same too.
+  ASSERT_EQ(one.pair_floes().size(), two.pair_floes().size());
+  for (std::size_t p = 0; p < one.pair_floes().size(); ++p) {
+    ASSERT_EQ(one.pair_floes()[p].i, two.pair_floes()[p].i) << "pair " << p;
+    ASSERT_EQ(one.pair_floes()[p].j, two.pair_floes()[p].j) << "pair " << p;
+  }
 }
 
 TEST(BroadPhase, KeepsTheTangentialHistoryOfPairsStillListed) {
