@@ -1,5 +1,7 @@
 // wavetank fit TABLE.csv: the paper's regression of log10(h') on log10(S D').
 
+#include <algorithm>
+
 #include "commands.hpp"
 #include "theory/fit_table.hpp"
 
@@ -16,7 +18,9 @@ void register_fit(CLI::App& app, AppState& /*state*/) {
   add_common_options(*sub, *common);
   sub->callback([path, common] {
     apply_threads(*common);
-    emit_result(*common, theory::fit_table_json(theory::read_fit_table(*path)));
+    // The CSV parse on --threads too (0: the parse's default).
+    const auto csv_threads = static_cast<std::size_t>(std::max(0, common->threads));
+    emit_result(*common, theory::fit_table_json(theory::read_fit_table(*path, csv_threads)));
   });
 }
 
