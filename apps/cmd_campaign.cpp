@@ -36,6 +36,10 @@ void register_campaign(CLI::App& app, AppState& state) {
   sub->add_option("--studies", o.studies_dir,
                   "directory of `wavetank study` PNGs to include (default DIR/studies)");
   sub->add_option("--runs", o.only_runs, "only these run ids")->delimiter(',');
+  sub->add_option("--twin-seeds", o.twin_seeds,
+                  "twin runs per run at supply.seed + 0..N-1 (N > 1: twin.ensemble, the "
+                  "analysis on the ensemble mean; 1..100)")
+      ->capture_default_str();
   add_common_options(*sub, *common);
   sub->callback([options, common, &state] {
     apply_threads(*common);

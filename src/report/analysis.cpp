@@ -50,6 +50,35 @@ nlohmann::json fit_or_error(const std::vector<double>& x, const std::vector<doub
 
 }  // namespace
 
+TwinEquilibrium twin_equilibrium(const nlohmann::json& twin) {
+  TwinEquilibrium t;
+  if (!twin.is_object()) return t;
+  if (twin.contains("ensemble") && twin["ensemble"].is_object()) {
+    const nlohmann::json& e = twin["ensemble"];
+    t.ensemble = true;
+    t.thickness_m = number_or_nan(e, "mean_m");
+    t.sigma_m = number_or_nan(e, "standard_error_m");
+    t.seeds = e.value("seeds", 0);
+    t.plateau_count = e.value("plateau_count", 0);
+    t.plateau = 2 * t.plateau_count > t.seeds;
+    return t;
+  }
+  t.thickness_m = number_or_nan(twin, "equilibrium_thickness_m");
+  t.sigma_m = number_or_nan(twin, "equilibrium_thickness_sd_m");
+  t.plateau = twin.value("equilibrium_reached", false);
+  return t;
+}
+
+double twin_vs_lab_z(double h_twin_m, double se_twin_m, double h_lab_m, double sd_lab_m) {
+  if (!std::isfinite(h_twin_m) || !std::isfinite(h_lab_m) || !std::isfinite(se_twin_m) ||
+      !std::isfinite(sd_lab_m) || se_twin_m < 0.0 || sd_lab_m < 0.0) {
+    return std::nan("");
+  }
+  const double spread = std::sqrt(se_twin_m * se_twin_m + sd_lab_m * sd_lab_m);
+  if (!(spread > 0.0)) return std::nan("");
+  return (h_twin_m - h_lab_m) / spread;
+}
+
 std::optional<double> predicted_h_prime(const std::string& form, double beta) {
   if (!(beta > 0.0)) return std::nullopt;
   if (form == "small_amplitude") return theory::small_amplitude_thickness(beta);
@@ -150,10 +179,10 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
       lab_sd.push_back(sd_prime);
       lab_hp.push_back(k * h_lab);
     }
-    const double h_twin = number_or_nan(r.twin, "equilibrium_thickness_m");
+    const TwinEquilibrium te = twin_equilibrium(r.twin);
+    const double h_twin = te.thickness_m;
     if (usable(h_twin)) {
-      auto p = regression_point(a, sa, k, sk, r.floe_size_m, h_twin,
-                                number_or_nan(r.twin, "equilibrium_thickness_sd_m"));
+      auto p = regression_point(a, sa, k, sk, r.floe_size_m, h_twin, te.sigma_m);
       row["twin"] = {{"x", p.x},
                      {"y", p.y},
                      {"sigma_x", p.sigma_x},
@@ -162,8 +191,14 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
                      {"h_prime", k * h_twin}};
       // A twin run without a plateau has not reached its equilibrium (at default fidelity
       // some tank strips do not raft within the budget): reported, not fitted.
-      const bool plateau = r.twin.value("equilibrium_reached", false);
+      const bool plateau = te.plateau;
       row["twin"]["in_regression"] = plateau;
+      if (te.ensemble) {
+        row["twin"]["h_eq_source"] = "ensemble_mean";
+        row["twin"]["seeds"] = te.seeds;
+        row["twin"]["standard_error_m"] = te.sigma_m;
+        row["twin"]["plateau_count"] = te.plateau_count;
+      }
       if (plateau) {
         twin_x.push_back(p.x);
         twin_y.push_back(p.y);
@@ -172,7 +207,14 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
       } else {
         row["twin"]["excluded_because"] = "no plateau: equilibrium not reached";
       }
-      if (usable(h_lab)) row["twin_vs_lab_relative_error"] = (h_twin - h_lab) / h_lab;
+      if (usable(h_lab)) {
+        row["twin_vs_lab_relative_error"] = (h_twin - h_lab) / h_lab;
+        if (te.ensemble) {
+          const double z = twin_vs_lab_z(h_twin, te.sigma_m, h_lab,
+                                         number_or_nan(r.thickness, "equilibrium_thickness_sd_m"));
+          row["twin_vs_lab_z"] = std::isfinite(z) ? nlohmann::json(z) : nlohmann::json();
+        }
+      }
     }
     per_run.push_back(row);
   }
@@ -245,7 +287,8 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
 
   // Twin vs lab over the runs that have both.
   double sum = 0.0, sum2 = 0.0;
-  std::size_t n = 0;
+  std::size_t n = 0, n_z = 0, z_above_2 = 0;
+  bool any_ensemble = false;
   for (const auto& row : per_run) {
     if (row.contains("twin_vs_lab_relative_error")) {
       const double e = row["twin_vs_lab_relative_error"];
@@ -253,10 +296,23 @@ nlohmann::json compare_with_theory(const std::vector<RunRecord>& runs, const Ana
       sum2 += e * e;
       ++n;
     }
+    if (row.contains("twin_vs_lab_z")) {
+      any_ensemble = true;
+      if (row["twin_vs_lab_z"].is_number()) {
+        ++n_z;
+        if (std::fabs(row["twin_vs_lab_z"].get<double>()) > 2.0) ++z_above_2;
+      }
+    }
   }
   out["twin_vs_lab"] = {{"n", n},
                         {"mean_relative_error", n ? sum / n : NAN},
                         {"rms_relative_error", n ? std::sqrt(sum2 / n) : NAN}};
+  // Only with a seed ensemble (N = 1 keeps the keys of before): how many runs' twin mean lies
+  // more than 2 combined sigma from the lab.
+  if (any_ensemble) {
+    out["twin_vs_lab"]["n_z"] = n_z;
+    out["twin_vs_lab"]["n_abs_z_above_2"] = z_above_2;
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,26 @@ struct AnalysisSettings {
   /// Areal concentration in the rafted zone (C in beta); PHYSICS.md: 1.
   double rafted_concentration = 1.0;
 };
+
+/// The twin's h_eq as the analysis uses it. With a seed ensemble (`twin.ensemble`, campaign
+/// --twin-seeds N > 1): the ensemble mean, its standard error as the spread, and at the
+/// plateau when more than half the seeds reached it; else the single run's h_eq, its plateau
+/// sd and its equilibrium_reached.
+struct TwinEquilibrium {
+  bool ensemble = false;
+  double thickness_m = std::numeric_limits<double>::quiet_NaN();
+  double sigma_m = std::numeric_limits<double>::quiet_NaN();
+  bool plateau = false;
+  int seeds = 1;
+  int plateau_count = 0;
+};
+TwinEquilibrium twin_equilibrium(const nlohmann::json& twin);
+
+/// z = (h_twin - h_lab) / sqrt(se_twin^2 + sd_lab^2): the twin ensemble's mean against the lab
+/// in units of their combined spread (se_twin: the ensemble's standard error; sd_lab: the
+/// video's equilibrium_thickness_sd_m). NaN when a value or spread is missing or the combined
+/// spread is 0.
+double twin_vs_lab_z(double h_twin_m, double se_twin_m, double h_lab_m, double sd_lab_m);
 
 /// Per-run derived values and predictions, regressions, best form. Keys are documented in
 /// docs/campaign.md.

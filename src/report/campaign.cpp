@@ -17,6 +17,7 @@
 #include "theory/fit_table.hpp"
 #include "transducers/pipeline.hpp"
 #include "transducers/threads.hpp"
+#include "twin/study.hpp"
 #include "twin/twin.hpp"
 
 #ifndef WAVETANK_VERSION
@@ -126,7 +127,55 @@ std::string figure_name(const std::string& id) {
   return s;
 }
 
+// An ensemble whose usable seeds all gave the same h_eq has no spread to show: the tank scene
+// did not depend on supply.seed (the closed-cover presets, low and default, place their floes
+// on an exact grid at C = 1, so the seeded jitter has no room: docs/campaign.md).
+void warn_if_seed_inert(const RunRecord& record, const std::string& fidelity,
+                        nlohmann::json& warnings) {
+  if (!record.twin.is_object() || !record.twin.contains("ensemble")) return;
+  const nlohmann::json& e = record.twin["ensemble"];
+  const nlohmann::json& per_seed = e["per_seed"];
+  bool same = per_seed.size() >= 2;
+  for (const auto& s : per_seed) {
+    same = same && s["equilibrium_thickness_m"] == per_seed[0]["equilibrium_thickness_m"] &&
+           s["equilibrium_thickness_m"].is_number();
+  }
+  if (same) {
+    warnings.push_back(record.id + ": the twin's " + std::to_string(e.value("seeds", 0)) +
+                       " seeds gave the same h_eq: the tank scene at fidelity " + fidelity +
+                       " does not depend on supply.seed, the ensemble has no spread");
+  }
+}
+
 }  // namespace
+
+nlohmann::json twin_ensemble_json(const std::vector<unsigned>& seeds,
+                                  const std::vector<nlohmann::json>& results) {
+  nlohmann::json per_seed = nlohmann::json::array();
+  std::vector<double> usable_h;
+  int plateaus = 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const nlohmann::json& r = results.at(i);
+    const double h = number_or_nan(r, "equilibrium_thickness_m");
+    const bool plateau = r.value("equilibrium_reached", false);
+    per_seed.push_back(
+        {{"seed", seeds[i]},
+         {"equilibrium_thickness_m", r.value("equilibrium_thickness_m", nlohmann::json())},
+         {"equilibrium_reached", plateau}});
+    if (std::isfinite(h) && h > 0.0) usable_h.push_back(h);
+    if (plateau) ++plateaus;
+  }
+  // twin::summarize_ensemble's rules (study twin): sd and standard error NaN (null) for one
+  // usable seed; here also the mean null when no seed is usable.
+  const double nan = std::nan("");
+  twin::EnsembleSummary e;
+  e.mean_m = e.sd_m = e.standard_error_m = nan;
+  if (!usable_h.empty()) e = twin::summarize_ensemble(usable_h);
+  return {
+      {"seeds", seeds.size()},    {"per_seed", per_seed}, {"usable_seeds", usable_h.size()},
+      {"mean_m", e.mean_m},       {"sd_m", e.sd_m},       {"standard_error_m", e.standard_error_m},
+      {"plateau_count", plateaus}};
+}
 
 FieldTableChoice choose_field_table(const CampaignOptions& o) {
   FieldTableChoice c;
@@ -174,6 +223,11 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
     throw std::logic_error("run_campaign: run_video needs CampaignOptions::measure_thickness");
   }
   const twin::Fidelity fidelity = parse_fidelity(o.fidelity);
+  if (o.twin_seeds < 1 || o.twin_seeds > kMaxTwinSeeds) {
+    throw InputError("", "--twin-seeds",
+                     std::to_string(o.twin_seeds) + " is not a seed count in 1.." +
+                         std::to_string(kMaxTwinSeeds));
+  }
   // The CSV parses (the field table, the records the run figures plot) on the command's
   // --threads, as the waves stage parses the records (transducers::worker_threads()).
   const std::size_t csv_threads =
@@ -254,15 +308,30 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
         const double f = record.waves["frequency_hz"].get<double>();
         ContentHash key = base;
         key.add(kTwin).add(o.fidelity).add(std::to_string(a)).add(std::to_string(f));
+        // The seed count is part of the key (N = 1 keeps the key of before the option).
+        if (o.twin_seeds > 1) key.add("twin_seeds=" + std::to_string(o.twin_seeds));
         record.twin = run_stage(
             cache, kTwin, record, key.hex(),
             [&] {
               twin::SimulationOptions sim;
               sim.threads = o.threads;
               sim.verbosity = Verbosity::kQuiet;
-              return twin::simulate(twin::scene_from_run(run, a, f, fidelity), sim);
+              const twin::Scene scene = twin::scene_from_run(run, a, f, fidelity);
+              nlohmann::json first = twin::simulate(scene, sim);
+              if (o.twin_seeds == 1) return first;
+              std::vector<unsigned> seeds{scene.supply.seed};
+              std::vector<nlohmann::json> results{first};
+              for (int k = 1; k < o.twin_seeds; ++k) {
+                twin::Scene other = scene;
+                other.supply.seed = scene.supply.seed + static_cast<unsigned>(k);
+                seeds.push_back(other.supply.seed);
+                results.push_back(twin::simulate(other, sim));
+              }
+              first["ensemble"] = twin_ensemble_json(seeds, results);
+              return first;
             },
             reused);
+        warn_if_seed_inert(record, o.fidelity, warnings);
       } else {
         warnings.push_back(record.id + ": no measured wave, twin not run");
       }
@@ -364,6 +433,8 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
                          {"cache", o.use_cache},        {"field_table", field.path},
                          {"version", WAVETANK_VERSION}, {"field_table_source", field.source},
                          {"field_label", field.label}};
+  // Only with an ensemble: N = 1 keeps the settings of before the option.
+  if (o.twin_seeds > 1) results["settings"]["twin_seeds"] = o.twin_seeds;
   results["runs"] = runs;
   results["analysis"] = analysis;
   results["broken_runs"] = broken;

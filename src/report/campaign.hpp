@@ -29,6 +29,9 @@ struct CampaignOptions {
   std::string field_label;
   std::string studies_dir;  // PNG/CSV outputs of `wavetank study` to include; default DIR/studies
   std::vector<std::string> only_runs;  // run ids to process; empty: all
+  // Twin simulations per run (`--twin-seeds`): supply.seed = the scene's seed + k, k = 0..N-1.
+  // The run's `twin` object is the first seed's; N > 1 adds `twin.ensemble` (docs/campaign.md).
+  int twin_seeds = 1;
   int threads = 0;
   Verbosity verbosity = Verbosity::kNormal;
   // The video stage's measurement (`wavetank thickness RUN` with default options). Given by
@@ -46,6 +49,17 @@ struct CampaignOutcome {
 /// others still processed; throws InputError only when nothing can be done (no runs found,
 /// output directory unwritable).
 CampaignOutcome run_campaign(const CampaignOptions& options);
+
+/// The largest --twin-seeds: each seed is a full twin run, so more is a typing error.
+inline constexpr int kMaxTwinSeeds = 100;
+
+/// The seed ensemble of one run's twin from the per-seed `wavetank twin` JSON (first the
+/// scene's own seed): seeds, per_seed {seed, equilibrium_thickness_m, equilibrium_reached},
+/// mean_m, sd_m, standard_error_m (over the seeds whose h_eq is usable, finite and > 0; the
+/// sample sd (n - 1) and sd / sqrt(n) of twin::summarize_ensemble; null where undefined: no
+/// usable seed, or only one), usable_seeds, plateau_count.
+nlohmann::json twin_ensemble_json(const std::vector<unsigned>& seeds,
+                                  const std::vector<nlohmann::json>& results);
 
 /// The shipped field results table below a campaign DIR (the reduced field preset's sweep).
 inline constexpr const char* kDefaultFieldTable = "field_reduced/results.csv";

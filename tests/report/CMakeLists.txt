@@ -8,3 +8,9 @@ wavetank_add_test(test_campaign_e2e
   LIBS nlohmann_json::nlohmann_json
   LABELS e2e
   SLOW_CASES CampaignE2E.TwoRunsLowFidelityRecoverTheTruth)
+# The seed ensemble: 3 + 1 low-fidelity twin runs of run 5 plus 2 separate ones, over 20 s.
+wavetank_add_test(test_campaign_ensemble
+  SOURCES test_campaign_ensemble.cpp
+  LIBS wavetank_report wavetank_twin nlohmann_json::nlohmann_json
+  LABELS e2e
+  SLOW_CASES CampaignEnsemble.ThreeSeedsMatchSeparateTwinRuns)

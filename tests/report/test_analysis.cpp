@@ -4,6 +4,7 @@
 
 #include "report/analysis.hpp"
 #include "report/cache.hpp"
+#include "report/campaign.hpp"
 #include "report/paper.hpp"
 #include "theory/equilibrium.hpp"
 
@@ -145,4 +146,120 @@ TEST(Analysis, TwinRunsWithoutAPlateauAreShownButNotFitted) {
   EXPECT_FALSE(out["runs"][1]["twin"]["in_regression"].get<bool>());
   EXPECT_TRUE(out["runs"][0]["twin"]["in_regression"].get<bool>());
   EXPECT_EQ(out["twin_vs_lab"]["n"], 6);  // the comparison with the lab still covers it
+}
+
+namespace {
+
+// A run with a measured wave, a lab (video) h_eq +- sd and a twin seed ensemble summary.
+r::RunRecord ensemble_run(const std::string& id, double h_lab, double sd_lab, double mean,
+                          nlohmann::json se, int plateau_count) {
+  r::RunRecord run;
+  run.id = id;
+  run.floe_size_m = 0.05;
+  run.floe_thickness_m = 0.006;
+  run.waves = {{"amplitude_m", 0.02},
+               {"wave_number_rad_per_m", 3.0},
+               {"frequency_hz", 0.86},
+               {"amplitude_uncertainty_m", 0.0002},
+               {"wave_number_uncertainty_rad_per_m", 0.015}};
+  run.thickness = {{"equilibrium_thickness_m", h_lab}, {"equilibrium_thickness_sd_m", sd_lab}};
+  // The first seed's own values differ from the mean: the analysis must use the mean.
+  run.twin = {{"equilibrium_thickness_m", 0.5 * mean},
+              {"equilibrium_thickness_sd_m", 0.1 * mean},
+              {"equilibrium_reached", plateau_count == 0},
+              {"ensemble",
+               {{"seeds", 3},
+                {"usable_seeds", 3},
+                {"mean_m", mean},
+                {"sd_m", se.is_number() ? nlohmann::json(se.get<double>() * std::sqrt(3.0))
+                                        : nlohmann::json()},
+                {"standard_error_m", se},
+                {"plateau_count", plateau_count}}}};
+  return run;
+}
+
+}  // namespace
+
+TEST(Analysis, TwinVsLabZOfKnownNumbers) {
+  // 3-4-5 triangles: sqrt(0.6^2 + 0.8^2) mm = 1 mm, sqrt(0.3^2 + 0.4^2) mm = 0.5 mm.
+  EXPECT_NEAR(r::twin_vs_lab_z(0.011, 0.0008, 0.010, 0.0006), 1.0, 1e-12);
+  EXPECT_NEAR(r::twin_vs_lab_z(0.0080, 0.0004, 0.0092, 0.0003), -2.4, 1e-12);
+  // A missing spread, or none at all, gives no z.
+  EXPECT_TRUE(std::isnan(r::twin_vs_lab_z(0.011, std::nan(""), 0.010, 0.0006)));
+  EXPECT_TRUE(std::isnan(r::twin_vs_lab_z(0.011, 0.0008, 0.010, std::nan(""))));
+  EXPECT_TRUE(std::isnan(r::twin_vs_lab_z(0.011, 0.0, 0.010, 0.0)));
+  EXPECT_TRUE(std::isnan(r::twin_vs_lab_z(0.011, -0.001, 0.010, 0.0006)));
+}
+
+TEST(Analysis, TwinEnsembleMeanDrivesTheTwinPointAndZ) {
+  std::vector<r::RunRecord> runs;
+  runs.push_back(ensemble_run("e1", 0.010, 0.0006, 0.011, 0.0008, 2));    // z = 1
+  runs.push_back(ensemble_run("e2", 0.008, 0.0003, 0.0092, 0.0004, 1));   // z = 2.4
+  runs.push_back(ensemble_run("e3", 0.009, 0.0003, 0.0090, nullptr, 3));  // one usable seed
+  r::RunRecord single = ensemble_run("s", 0.010, 0.0006, 0.012, 0.0008, 0);
+  single.twin.erase("ensemble");  // a single twin run: h 6 mm, plateau, as before
+  runs.push_back(single);
+  auto out = r::compare_with_theory(runs, {});
+  const auto& rows = out["runs"];
+  // e1: the mean, its standard error in sigma_y, the majority plateau rule (2 of 3).
+  const auto& t1 = rows[0]["twin"];
+  EXPECT_EQ(t1["h_eq_source"], "ensemble_mean");
+  EXPECT_DOUBLE_EQ(t1["thickness_m"].get<double>(), 0.011);
+  EXPECT_DOUBLE_EQ(t1["h_prime"].get<double>(), 3.0 * 0.011);
+  EXPECT_DOUBLE_EQ(t1["standard_error_m"].get<double>(), 0.0008);
+  const double rk = 0.015 / 3.0, rh = 0.0008 / 0.011;
+  EXPECT_NEAR(t1["sigma_y"].get<double>(), std::sqrt(rk * rk + rh * rh) / std::log(10.0), 1e-15);
+  EXPECT_TRUE(t1["in_regression"].get<bool>());
+  EXPECT_NEAR(rows[0]["twin_vs_lab_relative_error"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(rows[0]["twin_vs_lab_z"].get<double>(), 1.0, 1e-12);
+  // e2: 1 of 3 at the plateau: not fitted; z from the numbers above.
+  EXPECT_FALSE(rows[1]["twin"]["in_regression"].get<bool>());
+  EXPECT_NEAR(rows[1]["twin_vs_lab_z"].get<double>(), 2.4, 1e-12);
+  // e3: no standard error, no z (the key says the ensemble ran: null).
+  EXPECT_TRUE(rows[2]["twin_vs_lab_z"].is_null());
+  EXPECT_NEAR(rows[2]["twin_vs_lab_relative_error"].get<double>(), 0.0, 1e-12);
+  // s: the single run's own h_eq and keys of before (no source, no z).
+  EXPECT_FALSE(rows[3]["twin"].contains("h_eq_source"));
+  EXPECT_FALSE(rows[3].contains("twin_vs_lab_z"));
+  EXPECT_DOUBLE_EQ(rows[3]["twin"]["thickness_m"].get<double>(), 0.006);
+  EXPECT_NEAR(rows[3]["twin_vs_lab_relative_error"].get<double>(), -0.4, 1e-12);
+  // Summary: z on 2 runs, 1 of them beyond 2; the relative error over all 4.
+  EXPECT_EQ(out["twin_vs_lab"]["n"], 4);
+  EXPECT_EQ(out["twin_vs_lab"]["n_z"], 2);
+  EXPECT_EQ(out["twin_vs_lab"]["n_abs_z_above_2"], 1);
+  EXPECT_NEAR(out["twin_vs_lab"]["mean_relative_error"].get<double>(),
+              (0.1 + 0.15 + 0.0 - 0.4) / 4.0, 1e-12);
+  // Without any ensemble the summary has only its keys of before.
+  auto plain = r::compare_with_theory(exact_root_runs(40.0, 1.1), {});
+  EXPECT_FALSE(plain["twin_vs_lab"].contains("n_z"));
+  EXPECT_FALSE(plain["runs"][0].contains("twin_vs_lab_z"));
+}
+
+TEST(Analysis, TwinEnsembleJsonSkipsUnusableSeeds) {
+  const std::vector<unsigned> seeds{7, 8, 9};
+  std::vector<nlohmann::json> results = {
+      {{"equilibrium_thickness_m", 0.010}, {"equilibrium_reached", true}},
+      {{"equilibrium_thickness_m", nullptr}, {"equilibrium_reached", false}},
+      {{"equilibrium_thickness_m", 0.012}, {"equilibrium_reached", true}}};
+  const auto e = r::twin_ensemble_json(seeds, results);
+  EXPECT_EQ(e["seeds"], 3);
+  EXPECT_EQ(e["usable_seeds"], 2);
+  EXPECT_EQ(e["plateau_count"], 2);
+  ASSERT_EQ(e["per_seed"].size(), 3u);
+  EXPECT_EQ(e["per_seed"][1]["seed"], 8);
+  EXPECT_TRUE(e["per_seed"][1]["equilibrium_thickness_m"].is_null());
+  // Over 10 and 12 mm: mean 11, sample sd sqrt(2) mm, standard error sd / sqrt(2) = 1 mm.
+  EXPECT_NEAR(e["mean_m"].get<double>(), 0.011, 1e-15);
+  EXPECT_NEAR(e["sd_m"].get<double>(), std::sqrt(2.0) * 1e-3, 1e-15);
+  EXPECT_NEAR(e["standard_error_m"].get<double>(), 1e-3, 1e-15);
+  // One usable seed: a mean, no spread; none: nothing.
+  results[2]["equilibrium_thickness_m"] = 0.0;
+  const auto one = r::twin_ensemble_json(seeds, results);
+  EXPECT_NEAR(one["mean_m"].get<double>(), 0.010, 1e-15);
+  EXPECT_TRUE(nlohmann::json::parse(one.dump())["sd_m"].is_null());
+  EXPECT_TRUE(nlohmann::json::parse(one.dump())["standard_error_m"].is_null());
+  results[0]["equilibrium_thickness_m"] = std::nan("");
+  const auto none = nlohmann::json::parse(r::twin_ensemble_json(seeds, results).dump());
+  EXPECT_EQ(none["usable_seeds"], 0);
+  EXPECT_TRUE(none["mean_m"].is_null());
 }
