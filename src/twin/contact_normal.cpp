@@ -287,6 +287,16 @@ struct RimBest {
   double last_c = 1.0, last_s = 0.0;
 };
 
+// Proven lower bounds on the discs' core distance that the search met where it pruned, for
+// the gap certificate of a pair found apart (ContactGeometry::gap_lower_m): `pair` bounds the
+// whole pair (pair_lower_bound), rim[k] the distance of rim k alone to the other disc (the
+// pair's distance is the smaller rim's: the closest pair has a point on a rim). 0: unknown.
+struct ApartBounds {
+  double pair = 0.0;
+  double rim[2] = {0.0, 0.0};
+  double core_distance() const { return std::max(pair, std::min(rim[0], rim[1])); }
+};
+
 // Height of the rim over the other disc's plane: z(theta) = tz + amp (ux cos + uy sin)(theta).
 struct RimHeight {
   double tz, amp, ux = 1.0, uy = 0.0;
@@ -297,9 +307,10 @@ struct RimHeight {
       uy = rim.ms.z() / amp;
     }
   }
-  // Lower bound of z^2 over the whole rim (0 if the rim crosses the plane).
+  // Lower bound of |z| over the whole rim (0 if the rim crosses the plane), and of z^2.
+  double min_z() const { return std::max(0.0, std::fabs(tz) - amp); }
   double min_z2() const {
-    const double m = std::max(0.0, std::fabs(tz) - amp);
+    const double m = min_z();
     return m * m;
   }
 };
@@ -386,7 +397,7 @@ bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double 
   const double ec = frame.ec, es = frame.es;
   const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
   if (q.x() * q.x() + q.y() * q.y() > a * a) return false;
-  best = {std::fabs(q.z()), ec, es, id};
+  best = {std::fabs(q.z()), ec, es, id, ec, es};
   return true;
 }
 
@@ -431,13 +442,17 @@ double pair_lower_bound(const RimCurve& rim, double a, double c, double s) {
 //    along the rim), by the curvature bound (interval_lower_bound on both sides) and by the
 //    bracket's least z^2 - is refined by safeguarded Newton.
 // Returns true when the least sample's pair_lower_bound proves the two discs no closer than
-// the cutoff (then neither rim needs a search: the pair does not touch).
+// the cutoff (then neither rim needs a search: the pair does not touch). Every bound it prunes
+// the whole rim (or pair) by goes to `bounds`.
 bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
-                RimBest& best) {
+                RimBest& best, ApartBounds& bounds) {
   const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
-  if (lb >= beat * beat) return false;
+  if (lb >= beat * beat) {
+    bounds.rim[id] = height.min_z();
+    return false;
+  }
   const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
   sample_rim(rim, a, g, z);
@@ -446,10 +461,17 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
   const RimTable& tab = rim_table();
   if (min_g >= beat * beat) {
     const double bound = pair_lower_bound(rim, a, tab.c[least], tab.s[least]);
+    bounds.pair = std::max(bounds.pair, bound);
     if (bound >= cutoff) return true;  // the pair is apart
     if (bound >= beat) return false;   // nothing on this rim can beat best
   }
-  if (std::sqrt(min_g) - 0.5 * a * kRimSpacing >= beat) return false;
+  // Every rim point is within half a spacing of a sample, and the distance is a-Lipschitz in
+  // the angle.
+  const double lipschitz = std::sqrt(min_g) - 0.5 * a * kRimSpacing;
+  if (lipschitz >= beat) {
+    bounds.rim[id] = lipschitz;
+    return false;
+  }
   int order[kRimSamples];
   int count = 0;
   for (int i = 0; i < kRimSamples; ++i) {
@@ -490,6 +512,11 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     const double f = std::sqrt(gi);
     if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
+  // Nothing found anywhere yet (every candidate pruned at the cutoff): the least sample's
+  // whole-pair bound is the certificate's (the pair is then apart, no refinement to bound).
+  if (best.rim < 0) {
+    bounds.pair = std::max(bounds.pair, pair_lower_bound(rim, a, tab.c[least], tab.s[least]));
+  }
   return false;
 }
 
@@ -510,13 +537,13 @@ bool rim_pair_is_closest(const RimCurve& rim, double a, double cutoff, const Rim
 // The distance between two discs' cores from their rims (first the one that may come
 // closer, so its result prunes the other's search, or settles the distance by itself).
 void closest_rims(const RimCurve (&rims)[2], const RimFrame (&frames)[2], int first, double a,
-                  double cutoff, RimBest& best) {
+                  double cutoff, RimBest& best, ApartBounds& bounds) {
   const int second = 1 - first;
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
-  if (search_rim(rims[first], frames[first], first, a, cutoff, best)) return;
+  if (search_rim(rims[first], frames[first], first, a, cutoff, best, bounds)) return;
   if (best.rim == first && rim_pair_is_closest(rims[first], a, cutoff, best)) return;
-  search_rim(rims[second], frames[second], second, a, cutoff, best);
+  search_rim(rims[second], frames[second], second, a, cutoff, best, bounds);
 }
 
 // Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
@@ -648,18 +675,37 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
   const double cos_ab = na.dot(nb);
   // Slabs: B's core spans d . na +- r |sin| along A's axis, and vice versa.
   const double spread = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab));
-  if (std::fabs(d.dot(na)) - spread >= reach || std::fabs(d.dot(nb)) - spread >= reach) return g;
+  const double ha = std::fabs(d.dot(na)), hb = std::fabs(d.dot(nb));
+  if (ha - spread >= reach || hb - spread >= reach) {
+    // The gap bound with the spread from sin^2 raised by 4e-15: the rounding of 1 - cos^2
+    // (cos_ab is within 3 ulp of the unit axes' true cosine) is below that, and its square
+    // root near parallel axes (sin^2 ~ 1e-16 -> sin ~ 1e-8) must not make the bound optimistic.
+    const double safe = r * std::sqrt(std::max(0.0, 1.0 - cos_ab * cos_ab) + 4e-15);
+    g.gap_lower_m = std::max(0.0, std::max(ha, hb) - safe - reach);
+    return g;
+  }
   RimCurve rims[2];
   make_rims(a, b, r, rims);
   const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
   RimBest best;
+  ApartBounds bounds;
   // The rim that may come closer first, so its result prunes the other's search.
   const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
-  closest_rims(rims, frames, first, r, reach, best);
+  closest_rims(rims, frames, first, r, reach, best, bounds);
   // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc) and
   // the search finds to round-off: the exact crossing test is needed only for pairs it finds
   // within kIntersectFraction of the margin (those take the axis normal below in any case).
-  if (best.rim < 0 || !(best.f < reach)) return g;
+  if (best.rim < 0 || !(best.f < reach)) {
+    // Apart: the bounds the search pruned by, and from the best pair found (the closed form's
+    // point or a refinement's last iterate) pair_lower_bound, which bounds the whole pair
+    // (tight to second order in Newton's residual when it is the closest pair).
+    double core = bounds.core_distance();
+    if (best.rim >= 0) {
+      core = std::max(core, pair_lower_bound(rims[best.rim], r, best.last_c, best.last_s));
+    }
+    g.gap_lower_m = std::max(0.0, core - reach);
+    return g;
+  }
   if (best.f <= kIntersectFraction * shape.margin_m &&
       discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
     // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
@@ -710,8 +756,9 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
   make_rims(a, b, r, rims);
   const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
   RimBest best;
+  ApartBounds bounds;  // unused: the search runs to the end
   const double inf = std::numeric_limits<double>::infinity();
-  closest_rims(rims, frames, 0, r, inf, best);
+  closest_rims(rims, frames, 0, r, inf, best, bounds);
   const bool on_a = best.rim == 0;
   const Pose& p = on_a ? a : b;
   const Pose& q = on_a ? b : a;
@@ -757,7 +804,10 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0) {
     const Eigen::Vector3d d = b.x - a.x;
     const double dist = d.norm();
-    if (dist >= reach) return g;
+    if (dist >= reach) {
+      g.gap_lower_m = dist - reach;
+      return g;
+    }
     g.touching = true;
     g.overlap_m = reach - dist;
     g.normal = dist > 0 ? Eigen::Vector3d(d / dist) : Eigen::Vector3d::UnitZ();
@@ -777,7 +827,11 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
         const double other = ext[0] * std::fabs(u.dot(r1.col(0))) +
                              ext[1] * std::fabs(u.dot(r1.col(1))) +
                              ext[2] * std::fabs(u.dot(r1.col(2)));
-        if (std::fabs(d.dot(u)) > ext[axis] + other) return g;
+        const double gap = std::fabs(d.dot(u)) - (ext[axis] + other);
+        if (gap > 0.0) {  // the boxes hold the rounded shapes: at least this far apart
+          g.gap_lower_m = gap;
+          return g;
+        }
       }
     }
   }
@@ -816,7 +870,11 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   // The distance is 1-Lipschitz along the boundary: nothing between samples can come closer
   // than the best sample minus half the sample spacing (arc length).
   const double spacing = (shape.kind == ShapeKind::kDisc ? shape.core_half_m : 1.0) * period / n;
-  if (best >= reach + 0.5 * spacing) return g;
+  if (best >= reach + 0.5 * spacing) {
+    g.gap_lower_m = best - 0.5 * spacing - reach;
+    return g;
+  }
+  const double sampled_lower = best - 0.5 * spacing;
   const Pose& p = best_side == 0 ? a : b;
   const Pose& q = best_side == 0 ? b : a;
   const double s0 = period * best_index / n;
@@ -830,7 +888,10 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
     on_p = p.x + p.r * samples[best_index];
   }
   on_q = distance_to_core(shape, q, on_p).on_core;
-  if (best >= reach) return g;
+  if (best >= reach) {
+    g.gap_lower_m = std::max(0.0, sampled_lower - reach);
+    return g;
+  }
   g.touching = true;
   g.overlap_m = reach - best;
   if (best > kIntersectFraction * shape.margin_m) {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <vector>
 
 #include "twin/shapes.hpp"
@@ -25,6 +26,12 @@ struct ContactGeometry {
   double overlap_m = 0.0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from A towards B
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world point where the force acts
+  /// Not touching: a proven lower bound (>= 0, up to the rounding of the poses' arithmetic,
+  /// ~1e-15 of the floe size) on the gap, the distance between the two rounded shapes (core
+  /// distance less twice the margin); 0 when the exit that found the pair apart proves no
+  /// more. The contact pass's separation certificates start from it (docs/twin.md). 0 when
+  /// touching.
+  double gap_lower_m = 0.0;
 };
 
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
@@ -55,6 +62,16 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
                                  double reach, double overlap, const Eigen::Vector3d& exact);
+
+/// How far any point within radius_m of a body's centre moves when the body turns about it
+/// from orientation q_old to q_new (unit quaternions, either sign): the rotation's chord
+/// 2 R |sin(theta / 2)| = 2 R |vec(q_new conj(q_old))| (the separation certificates' spin).
+inline double rotation_chord_m(const Eigen::Quaterniond& q_new, const Eigen::Quaterniond& q_old,
+                               double radius_m) {
+  const Eigen::Vector3d v1 = q_new.vec(), v0 = q_old.vec();
+  const Eigen::Vector3d v = q_old.w() * v1 - q_new.w() * v0 - v1.cross(v0);
+  return 2.0 * radius_m * std::sqrt(v.squaredNorm());
+}
 
 /// Damping ratio of a linear spring-dashpot giving restitution e:
 /// zeta = -ln e / sqrt(pi^2 + ln^2 e) (1 for e = 0).

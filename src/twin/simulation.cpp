@@ -42,6 +42,13 @@ constexpr double kFloeWorkInPairs = 7.0;
 constexpr long kBalanceEverySteps = 50;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
+// A separation certificate proves a pair apart when its gap bound less the closure since
+// exceeds kCertifyAbsM + kCertifyRelative x R (R the bounding radius): more than all the
+// rounding the proof ignores, each ~1e-15 of the scale it lives on (poses to ~1e3 m, the
+// narrow phase's distances and bounds, a step's rotation chord, ~1e-16 R x the steps between
+// rebuilds in the spin sums), and far below the gaps that pay (millimetres).
+constexpr double kCertifyAbsM = 1e-9;
+constexpr double kCertifyRelative = 1e-9;
 
 Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
   if (!periodic) return d;
@@ -234,21 +241,61 @@ Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& d
 }
 
 void Simulation::contact_pass(bool rebuild) {
+  const bool certify = certificates_;
   if (rebuild) {
+    // The certificates of the pairs still listed carry over (matched by their floes: both lists
+    // are in (i, j) order; a certificate is a statement about floes i and j whatever the pair's
+    // number) when they belong to the list being replaced and the floes kept their numbers
+    // (sort_floes drops them; fed floes are appended: the old numbers stand).
+    const bool carry = certify && cert_rebuild_ == broad_.rebuilds() &&
+                       certs_.size() == broad_.pairs().size() &&
+                       spin_.size() == floes_.size();
+    if (carry) {
+      cert_floes_ = broad_.pair_floes();
+      cert_scratch_.swap(certs_);
+    }
     broad_.rebuild(floes_.x);
     // Sized, not cleared: a pair's force, torques and stacking flag are read only in a pass
-    // where it touches, which writes them first; pair_active_ is written for every pair.
+    // where it touches, which writes them first.
     const std::size_t np = broad_.pairs().size();
     pair_force_.resize(np);
     pair_torque_i_.resize(np);
     pair_torque_j_.resize(np);
-    pair_active_.resize(np);
     pair_below_.resize(np);
+    if (carry) {
+      certs_.assign(np, Certificate{});
+      const std::vector<PairFloes>& now = broad_.pair_floes();
+      const std::size_t old_np = cert_floes_.size();
+      std::size_t k = 0;
+      for (std::size_t p = 0; p < np; ++p) {
+        const PairFloes f = now[p];
+        while (k < old_np && (cert_floes_[k].i < f.i ||
+                              (cert_floes_[k].i == f.i && cert_floes_[k].j < f.j))) {
+          ++k;
+        }
+        if (k < old_np && cert_floes_[k].i == f.i && cert_floes_[k].j == f.j) {
+          certs_[p] = cert_scratch_[k];
+        }
+      }
+      cert_rebuild_ = broad_.rebuilds();
+    }
   }
   auto& pairs = broad_.pairs();
   const auto& floes_of = broad_.pair_floes();
   const long np = static_cast<long>(pairs.size());
   const long n = static_cast<long>(floes_.size());
+  // Certificates belong to one pair list and one numbering of the floes: any other rebuild
+  // (a checkpoint's), a sort or a state set from outside (compute_forces) drops them all and
+  // restarts the spin sums.
+  if (certify && (cert_rebuild_ != broad_.rebuilds() || certs_.size() != pairs.size() ||
+                  spin_.size() != floes_.size())) {
+    certs_.assign(pairs.size(), Certificate{});
+    spin_.assign(floes_.size(), 0.0);
+    cert_rebuild_ = broad_.rebuilds();
+  }
+  const double certify_eps = kCertifyAbsM + kCertifyRelative * shape_.bounding_radius_m();
+  Certificate* const certs = certs_.data();
+  const double* const spin = spin_.data();
   update_ownership(owner_count(n), rebuild || pair_bounds_.empty() || pair_bounds_.back() != np);
   const int owners = static_cast<int>(pair_bounds_.size()) - 1;
   if (owner_near_.size() < static_cast<std::size_t>(owners)) {
@@ -262,10 +309,10 @@ void Simulation::contact_pass(bool rebuild) {
   const double dt = derived_.dt_s;
   const double bound = shape_.bounding_radius_m();
   const double reach2 = 4.0 * bound * bound;
-  long contacts = 0;
+  long contacts = 0, narrow_calls = 0, certified = 0;
   double max_overlap = 0.0;
   // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts) reduction(max : max_overlap) if (owners > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts, narrow_calls, certified) reduction(max : max_overlap) if (owners > 1)
   for (int c = 0; c < owners; ++c) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     const long p_begin = pair_bounds_[c], p_end = pair_bounds_[c + 1];
@@ -285,7 +332,6 @@ void Simulation::contact_pass(bool rebuild) {
       near_out[within].p = static_cast<std::uint32_t>(p);
       within += d.squaredNorm() < reach2 ? 1 : 0;
     }
-    std::fill(pair_active_.begin() + p_begin, pair_active_.begin() + p_end, 0);
     // Without friction every spring stays zero; with it, a pair out of touch loses its history.
     if (friction) {
       long q = 0;
@@ -303,13 +349,34 @@ void Simulation::contact_pass(bool rebuild) {
       const std::uint32_t p = near[q].p;
       const PairFloes f = floe_pairs[p];
       const Eigen::Vector3d& d = near[q].d;
+      // The certificate (g0 at offset d0, spin sum S0): in i's centre frame A's points have
+      // moved by at most spin_[i]'s growth since, B's by |d - d0| plus spin_[j]'s; so the gap
+      // is at least g0 - |d - d0| - (S - S0) > eps, the narrow phase would find the pair apart
+      // and the only effect of that, the spring's reset, is all there is to do.
+      if (certify) {
+        const Certificate& cert = certs[p];
+        const double room = cert.budget - (spin[f.i] + spin[f.j]);
+        if (room > 0.0 && (d - cert.d).squaredNorm() < room * room) {
+          if (friction) pairs[p].spring.setZero();
+          ++certified;
+          continue;
+        }
+      }
       const Pose& a = cached_pose(f.i);
       const Pose b{a.x + d, poses_[f.j].r};
       const ContactGeometry g = contact_between(shape_, samples_, a, b);
+      ++narrow_calls;
       if (!g.touching) {
         if (friction) pairs[p].spring.setZero();
+        if (certify) {
+          certs[p].d = d;
+          certs[p].budget = g.gap_lower_m > certify_eps
+                                ? (g.gap_lower_m - certify_eps) + (spin[f.i] + spin[f.j])
+                                : 0.0;
+        }
         continue;
       }
+      if (certify) certs[p].budget = 0.0;
       const bool fi = floes_.fixed[f.i] != 0, fj = floes_.fixed[f.j] != 0;
       if (fi && fj) continue;
       const double m_eff = (fi || fj) ? m : 0.5 * m;
@@ -324,7 +391,6 @@ void Simulation::contact_pass(bool rebuild) {
       pair_force_[p] = force;
       pair_torque_i_[p] = (g.point - a.x).cross(-force);
       pair_torque_j_[p] = (g.point - b.x).cross(force);
-      pair_active_[p] = 1;
       pair_below_[p] =
           g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
       touching.push_back(p);
@@ -335,6 +401,8 @@ void Simulation::contact_pass(bool rebuild) {
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
+  stats_.narrow_phase_calls = narrow_calls;
+  stats_.certified_apart = certified;
   // The touching pairs in pair order (the owners' ranges follow each other), and per floe its
   // touching pairs in pair order (a stable counting sort), each entry 2 p + (floe is j).
   touching_.clear();
@@ -570,6 +638,7 @@ void Simulation::sort_floes() {
   broad_.renumber(order_);
   floe_bounds_.clear();
   pair_bounds_.clear();
+  cert_rebuild_ = -1;  // the spin sums and the certificates' floes are in the old numbering
 }
 
 std::vector<std::size_t> Simulation::index_by_id() const {
@@ -579,6 +648,7 @@ std::vector<std::size_t> Simulation::index_by_id() const {
 }
 
 void Simulation::compute_forces() {
+  cert_rebuild_ = -1;  // the state may have been set from outside: no certificate survives
   refresh_rotations();
   contact_pass(broad_.needs_rebuild(floes_.x));
   floe_pass<false, false>();
@@ -626,6 +696,13 @@ void Simulation::step_with() {
   omega_.resize(floes_.size());
   update_ownership(owner_count(n), false);
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
+  // The spin sums of the certificates (fed floes start at 0: they are in no pair until the
+  // rebuild their arrival forces, which restarts every sum).
+  const bool certify = certificates_;
+  if (certify) spin_.resize(floes_.size(), 0.0);
+  // The core's farthest point from the centre (the gap is the cores' distance less the reach,
+  // so only core points count; the subtraction's ulp is within the certificates' eps).
+  const double core_radius = shape_.bounding_radius_m() - shape_.margin_m;
   // The floe ranges of the last force pass (fed floes, appended, go to the last owner).
 #pragma omp parallel for schedule(static, 1) num_threads(owners) if (owners > 1)
   for (int o = 0; o < owners; ++o) {
@@ -639,7 +716,9 @@ void Simulation::step_with() {
         lh[i] = floes_.l[i] + 0.5 * dt * floes_.tau[i];
         const Eigen::Matrix3d r = floes_.q[i].toRotationMatrix();
         floes_.x[i] += dt * vh[i];
-        floes_.q[i] = rotate(floes_.q[i], angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
+        const Eigen::Quaterniond q_old = floes_.q[i];
+        floes_.q[i] = rotate(q_old, angular_velocity(r, lh[i], inv_lateral_, inv_axial_), dt);
+        if (certify) spin_[i] += rotation_chord_m(floes_.q[i], q_old, core_radius);
         floes_.v[i] = vh[i] + half_kick<kAddedMass>(i, dt);
         floes_.l[i] = lh[i] + 0.5 * dt * floes_.tau[i];
         if (scene_.domain.sides == SideBoundary::kPeriodic) {
@@ -863,7 +942,6 @@ void Simulation::deserialize(const std::string& bytes) {
   pair_force_.assign(np, Eigen::Vector3d::Zero());
   pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
   pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
-  pair_active_.assign(np, 0);
   pair_below_.assign(np, 0);
   // The effective masses belong to the restored forces: recomputed from the same state.
   if (added_mass_.any()) update_added_mass();

@@ -59,6 +59,11 @@ struct StepStats {
   // downwave; the dashpot may make it negative), summed over the floes in index order (the
   // current, spatially sorted order: the same at every thread count).
   double barrier_force_n = 0.0;
+  // Pairs within reach (centre distance below two bounding radii) in the last contact pass: of
+  // these, narrow_phase_calls went to contact_between and certified_apart were skipped by
+  // their separation certificate (proven apart; docs/twin.md). Summed over the owners.
+  long narrow_phase_calls = 0;
+  long certified_apart = 0;
 };
 
 class Simulation {
@@ -76,17 +81,21 @@ class Simulation {
   const Derived& derived() const { return derived_; }
   const Shape& shape() const { return shape_; }
   const WaveField& wave() const { return wave_; }
+  /// Writable for tests and drivers that move floes between steps: a change of q (not of x,
+  /// which the certificates compare directly) must be followed by compute_forces(), which drops
+  /// the separation certificates (their rotation sums see only step()'s rotations).
   FloeArrays& floes() { return floes_; }
   const FloeArrays& floes() const { return floes_; }
   double time_s() const { return t_; }
   long steps() const { return steps_; }
   const StepStats& last_stats() const { return stats_; }
-  /// Contacts of the last force pass: where pair_active()[p], pair p of pairs() pushes floe j
-  /// with pair_forces()[p] and floe i with its negative (probes: the compression profile).
+  /// Contacts of the last force pass: for p in touching_pairs(), pair p of pairs() pushes floe
+  /// j with pair_forces()[p] and floe i with its negative (probes: the compression profile);
+  /// pair_forces() of the other pairs are stale.
   const std::vector<PairEntry>& pairs() const { return broad_.pairs(); }
   const std::vector<Eigen::Vector3d>& pair_forces() const { return pair_force_; }
-  const std::vector<unsigned char>& pair_active() const { return pair_active_; }
-  /// The pairs p with pair_active()[p] in the last force pass, in pair order.
+  /// The pairs that touched in the last force pass (pairs with both floes fixed excepted), in
+  /// pair order.
   const std::vector<std::uint32_t>& touching_pairs() const { return touching_; }
   /// Neighbour-list rebuilds so far (benchmarks amortise their cost over the steps).
   long neighbour_rebuilds() const { return broad_.rebuilds(); }
@@ -129,6 +138,14 @@ class Simulation {
   /// Floes out of the water skip the quadrature (on by default; off only to test that the
   /// skip changes nothing).
   void skip_dry_floes(bool on) { skip_dry_ = on; }
+  /// Separation certificates (docs/twin.md): a pair the narrow phase found apart keeps a proven
+  /// lower bound on its gap, and while its relative motion since cannot have closed it the
+  /// narrow phase is skipped (its answer would be "not touching": the same results, bitwise).
+  /// On by default; off only to test that they change nothing.
+  void use_separation_certificates(bool on) {
+    certificates_ = on;
+    cert_rebuild_ = -1;  // the spin sums stood still while off
+  }
   /// A constant force on every free floe, added to its weight (tests: a known push against the
   /// barrier; zero by default, never set by scenes).
   void set_body_force_n(const Eigen::Vector3d& force) { body_force_ = force; }
@@ -217,7 +234,22 @@ class Simulation {
   FloeArrays floes_;
   // Per-pair results of the contact pass (indexed like the pair list).
   std::vector<Eigen::Vector3d> pair_force_, pair_torque_i_, pair_torque_j_;
-  std::vector<unsigned char> pair_active_, pair_below_;
+  std::vector<unsigned char> pair_below_;
+  // Separation certificates, per pair (indexed like the pair list, valid for the list of
+  // rebuild number cert_rebuild_, -1: none): the offset d0 of j from i when the narrow phase
+  // proved the pair apart by a gap g0, and budget = g0 - eps + S0, S0 = spin_[i] + spin_[j]
+  // then (0: no certificate). Per floe, spin_[i] sums the chords rotation_chord_m of its core
+  // over the steps since the sums started: a bound on how far any core point of floe i has
+  // moved by its rotations. cert_floes_ and cert_scratch_: a rebuild's copies of the old list.
+  struct Certificate {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    double budget = 0.0;
+  };
+  std::vector<Certificate> certs_, cert_scratch_;
+  std::vector<PairFloes> cert_floes_;
+  std::vector<double> spin_;
+  long cert_rebuild_ = -1;
+  bool certificates_ = true;
   // The touching pairs in pair order, and per floe i its touching pairs in pair order: entries
   // [touch_offsets_[i], touch_offsets_[i + 1]) of touch_members_, each 2 p + (i is the pair's j).
   std::vector<std::uint32_t> touching_, touch_offsets_, touch_members_, touch_fill_;

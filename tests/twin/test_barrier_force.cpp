@@ -240,9 +240,11 @@ TEST(PilePorosity, ClosedLayerAndGappedStackMatchTheBlocksClosedForms) {
 
 TEST(BarrierForce, CompressionAndContactFlagsComeFromTheTouchingPairsInPairOrder) {
   // The same pile as above, mid-settling (many contacts open and close): the touching list is
-  // exactly the pairs flagged active, in pair order; the compression profile equals the sum
-  // over every listed pair skipping the inactive ones (the same order: bitwise); a floe is in
-  // contact exactly when a touching pair holds it.
+  // exactly the listed pairs the narrow phase, called here on every one at the step's poses,
+  // finds touching, in pair order (the contact pass skips pairs its separation certificates
+  // prove apart: none of those may be missing); the compression profile equals the sum over
+  // every listed pair skipping the others (the same order: bitwise); a floe is in contact
+  // exactly when a touching pair holds it.
   const Scene s = calm_strip();
   Simulation sim(s);
   const double z0 = sim.shape().margin_m - sim.derived().equilibrium_draft_m;
@@ -256,14 +258,24 @@ TEST(BarrierForce, CompressionAndContactFlagsComeFromTheTouchingPairsInPairOrder
   }
   sim.set_body_force_n({0.02, 0.0, 0.0});
   sim.compute_forces();
+  const std::vector<Eigen::Vector3d> samples = core_boundary_samples(sim.shape(), 16);
   long checked = 0;
   for (int step = 0; step < 400; ++step) {
     sim.step();
     if (step % 40 != 39) continue;
-    const auto& active = sim.pair_active();
+    // The truth: the narrow phase on every listed pair, j at its nearest periodic image.
+    std::vector<unsigned char> active(sim.pairs().size(), 0);
     std::vector<std::uint32_t> flagged;
-    for (std::uint32_t p = 0; p < active.size(); ++p) {
-      if (active[p]) flagged.push_back(p);
+    for (std::uint32_t p = 0; p < sim.pairs().size(); ++p) {
+      const PairEntry& e = sim.pairs()[p];
+      Eigen::Vector3d d = sim.floes().x[e.j] - sim.floes().x[e.i];
+      if (std::fabs(d.y()) >= 0.5 * kWidth) d.y() -= kWidth * std::round(d.y() / kWidth);
+      const Pose a = sim.pose(e.i);
+      const Pose b{a.x + d, sim.pose(e.j).r};
+      if (contact_between(sim.shape(), samples, a, b).touching) {
+        active[p] = 1;
+        flagged.push_back(p);
+      }
     }
     ASSERT_EQ(sim.touching_pairs(), flagged) << "step " << step;
     EXPECT_EQ(static_cast<long>(flagged.size()), sim.last_stats().contacts);

@@ -686,3 +686,146 @@ TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
   }
   EXPECT_GE(crossing, 300);
 }
+
+// The separation certificates' spin (simulation.cpp): rotation_chord_m is the largest
+// displacement of a point within R of the centre, 2 R sin(theta / 2), for any turn and either
+// sign of either quaternion; and no point within R moves farther (sampled points).
+TEST(Contacts, RotationChordIsTheLargestDisplacementOfTheTurn) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> g;
+  const double radius = 0.4165;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Quaterniond q_old =
+        Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+    // Angles from 1e-9 rad to pi (both halves of the sine's range).
+    const double theta =
+        i % 2 == 0 ? 3.14159265358979323846 * u01(rng) : std::pow(10.0, -9.0 + 8.0 * u01(rng));
+    const Eigen::Vector3d axis = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(theta, axis));
+    const Eigen::Quaterniond q_new = (turn * q_old).normalized();
+    const double truth = 2.0 * radius * std::sin(0.5 * theta);
+    const Eigen::Quaterniond minus_new(-q_new.w(), -q_new.x(), -q_new.y(), -q_new.z());
+    const Eigen::Quaterniond minus_old(-q_old.w(), -q_old.x(), -q_old.y(), -q_old.z());
+    // 1e-15 R absolute: the products of unit quaternions' components, a few ulp each.
+    EXPECT_NEAR(rotation_chord_m(q_new, q_old, radius), truth, 1e-15 * radius) << theta;
+    EXPECT_NEAR(rotation_chord_m(minus_new, q_old, radius), truth, 1e-15 * radius);
+    EXPECT_NEAR(rotation_chord_m(q_new, minus_old, radius), truth, 1e-15 * radius);
+    // Points within R of the centre, body frame p: world before r_old p, after r_new p.
+    const Eigen::Matrix3d r_old = q_old.toRotationMatrix(), r_new = q_new.toRotationMatrix();
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p =
+          radius * std::cbrt(u01(rng)) * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      EXPECT_LE((r_new * p - r_old * p).norm(), truth + 1e-15 * radius);
+    }
+  }
+}
+
+// ContactGeometry::gap_lower_m of a disc pair found apart is a proven lower bound on the gap
+// (core distance less the reach) at every exit of the narrow phase (slab test, closed form,
+// rim search pruned or finished): against the nested golden-section truth (good to ~1e-13 m),
+// never above it by more than 1e-12 m. And useful: where the truth's gap is below 5 cm (the
+// pairs a pile re-tests), the bound is most of it (the rim search's bounds are tight at its
+// closest pair, the slab test's where the discs are near parallel).
+TEST(Contacts, DiscGapLowerBoundIsBelowTheTruthAndNearIt) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  int apart = 0, near = 0, tight = 0;
+  double worst = -1.0;
+  for (const PosePair& p : random_pose_pairs(a, reach, 6000)) {
+    const ContactGeometry g = contact_between(disc, {}, p.a, p.b);
+    if (g.touching) {
+      EXPECT_EQ(g.gap_lower_m, 0.0);
+      continue;
+    }
+    const double gap = reference_distance(p.a, p.b, a) - reach;
+    ++apart;
+    EXPECT_GE(g.gap_lower_m, 0.0);
+    EXPECT_LE(g.gap_lower_m, gap + 1e-12) << "gap " << gap;
+    worst = std::max(worst, g.gap_lower_m - gap);
+    if (gap < 0.05) {
+      ++near;
+      tight += g.gap_lower_m >= 0.5 * gap ? 1 : 0;
+    }
+  }
+  std::printf("apart %d, near %d, bound >= half the gap: %d, worst bound - gap %.3g m\n", apart,
+              near, tight, worst);
+  EXPECT_GE(apart, 1000);
+  EXPECT_GE(near, 100);
+  EXPECT_GE(tight, 0.8 * near);  // measured: 95 %
+}
+
+// A certificate made at pose 0 (gap_lower_m g0, offset d0 of B's centre from A's) and carried
+// through small random rigid motions (each disc turns about its centre, B's centre moves;
+// spin S = the sum of rotation_chord_m of the core over the steps, as the contact pass sums
+// it): whenever g0 - |d - d0| - S exceeds the contact pass's eps, the exact distance (the rim
+// search without cutoff, disc_core_distance) is no closer than that bound, so the pair is
+// apart. When the certificate fails the narrow phase is asked again and, apart, gives the next
+// certificate (the contact pass's rule). Motions drift B towards A so that many pairs come to
+// touch (the bound is tested up to contact); in such slow relative motion most apart steps
+// must be certified (a certificate that never fires would pass the first part).
+TEST(Contacts, SeparationCertificateHoldsUnderSlowRigidMotion) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  const double eps = 1e-9 + 1e-9 * disc.bounding_radius_m();  // the contact pass's
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> gauss;
+  long apart_steps = 0, certified = 0, touched = 0, renewed = 0;
+  int pairs = 0;
+  for (const PosePair& p0 : random_pose_pairs(a, reach, 3000)) {
+    if (contact_between(disc, {}, p0.a, p0.b).touching) continue;
+    ++pairs;
+    Eigen::Quaterniond qa(p0.a.r), qb(p0.b.r);
+    Eigen::Vector3d d = p0.b.x - p0.a.x;
+    const Eigen::Vector3d xa = p0.a.x;
+    // Per step: turns up to 2e-3 rad, a random shift up to 0.5 mm and a drift of 1 mm towards A.
+    const Eigen::Vector3d drift = -1e-3 * d.normalized();
+    double g0 = 0.0, spin = 0.0, s0 = 0.0;
+    Eigen::Vector3d d0 = d;
+    bool have = false;
+    for (int step = 0; step < 60; ++step) {
+      const Pose pa{xa, qa.toRotationMatrix()};
+      const Pose pb{xa + d, qb.toRotationMatrix()};
+      const CorePair exact = disc_core_distance(disc, pa, pb);
+      const double gap = (exact.intersecting ? 0.0 : exact.distance_m) - reach;
+      const double bound = g0 - (d - d0).norm() - (spin - s0);
+      if (have && bound > eps) {
+        ++certified;
+        EXPECT_GE(gap, bound - 1e-12) << "pair " << pairs << " step " << step;
+        EXPECT_GT(gap, 0.0);
+      } else {
+        const ContactGeometry g = contact_between(disc, {}, pa, pb);
+        have = !g.touching;
+        if (have) {
+          g0 = g.gap_lower_m;
+          d0 = d;
+          s0 = spin;
+          ++renewed;
+        }
+      }
+      if (gap > 0.0) {
+        ++apart_steps;
+      } else {
+        ++touched;
+      }
+      // The next pose.
+      auto turn = [&](Eigen::Quaterniond& q) {
+        const Eigen::Quaterniond old = q;
+        const double angle = 2e-3 * u01(rng);
+        const Eigen::Vector3d axis = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+        q = (Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())) * q).normalized();
+        spin += rotation_chord_m(q, old, a);
+      };
+      turn(qa);
+      turn(qb);
+      d += drift +
+           5e-4 * u01(rng) * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    }
+  }
+  std::printf("%d pairs: %ld apart steps, %ld certified, %ld renewals, %ld touching steps\n", pairs,
+              apart_steps, certified, renewed, touched);
+  EXPECT_GE(pairs, 500);
+  EXPECT_GE(touched, 1000);  // the motions reach contact: the bound is tested up to it
+  EXPECT_GE(certified, 0.75 * apart_steps);  // measured: 91 %
+}

@@ -264,3 +264,43 @@ TEST(FloeOrder, CheckpointAfterASortContinuesBitwiseAtAnyThreadCount) {
   const std::string two = continued(2);
   EXPECT_TRUE(one == two) << "the 2-thread state differs from the 1-thread state";
 }
+
+TEST(FloeOrder, SeparationCertificatesChangeNothingBitwise) {
+  // The contact pass skips the narrow phase of pairs its separation certificates prove apart
+  // (docs/twin.md); the narrow phase would have found them apart, so the state is the same
+  // bytes with the certificates forced off, through sorts (which drop them), rebuilds (which
+  // carry them), two fed rows and friction (a skipped pair's spring is reset as an apart one's),
+  // on 1 and 2 threads. Per step the pairs within reach are the same either way: those the
+  // certificates skip plus those the narrow phase sees; and most apart ones are skipped.
+  const Scene s = layered_strip();
+  auto final_state = [&](bool certify, int threads, long& skipped, long& asked) {
+    const int previous = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Simulation sim(s);
+    sim.use_separation_certificates(certify);
+    sim.place_initial_cover();
+    sim.compute_forces();
+    sim.set_sort_interval_steps(20);
+    skipped = asked = 0;
+    for (int k = 0; k < 60; ++k) {
+      if (k == 0 || k == 30) sim.feed();
+      sim.step();
+      skipped += sim.last_stats().certified_apart;
+      asked += sim.last_stats().narrow_phase_calls;
+    }
+    omp_set_num_threads(previous);
+    EXPECT_GT(sim.last_stats().contacts, 300);
+    return sim.serialize();
+  };
+  long skipped_off = 0, asked_off = 0, skipped_on = 0, asked_on = 0, skipped_2 = 0, asked_2 = 0;
+  const std::string off = final_state(false, 1, skipped_off, asked_off);
+  const std::string on = final_state(true, 1, skipped_on, asked_on);
+  const std::string on_2 = final_state(true, 2, skipped_2, asked_2);
+  EXPECT_TRUE(on == off) << "the certificates changed the state";
+  EXPECT_TRUE(on_2 == off) << "the certificates on 2 threads changed the state";
+  EXPECT_EQ(skipped_off, 0);
+  EXPECT_EQ(skipped_on + asked_on, asked_off);  // the same pairs within reach
+  EXPECT_EQ(skipped_2, skipped_on);             // the same certificates on 2 threads
+  std::printf("within reach %ld pair-steps: %ld skipped by certificates\n", asked_off, skipped_on);
+  EXPECT_GT(skipped_on, asked_off / 4);
+}
