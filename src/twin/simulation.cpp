@@ -45,10 +45,14 @@ constexpr int kDraftBisections = 60;
 // A separation certificate proves a pair apart when its gap bound less the closure since
 // exceeds kCertifyAbsM + kCertifyRelative x R (R the bounding radius): more than all the
 // rounding the proof ignores, each ~1e-15 of the scale it lives on (poses to ~1e3 m, the
-// narrow phase's distances and bounds, a step's rotation chord, ~1e-16 R x the steps between
-// rebuilds in the spin sums), and far below the gaps that pay (millimetres).
+// narrow phase's distances and bounds, a step's rotation chord), and far below the gaps that
+// pay (millimetres). The spin sums restart with the certificates at least every
+// kCertifyRestartSteps steps: a sum then never holds more than 200 chords of at most 2 a each,
+// and its additions' rounding (half an ulp, 1.1e-16 of the sum, each; an addition too small
+// for the sum would be lost whole) stays below 200 x 1.1e-16 x 400 a ~ 1e-11 a.
 constexpr double kCertifyAbsM = 1e-9;
 constexpr double kCertifyRelative = 1e-9;
+constexpr long kCertifyRestartSteps = 200;
 
 Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
   if (!periodic) return d;
@@ -248,8 +252,7 @@ void Simulation::contact_pass(bool rebuild) {
     // number) when they belong to the list being replaced and the floes kept their numbers
     // (sort_floes drops them; fed floes are appended: the old numbers stand).
     const bool carry = certify && cert_rebuild_ == broad_.rebuilds() &&
-                       certs_.size() == broad_.pairs().size() &&
-                       spin_.size() == floes_.size();
+                       certs_.size() == broad_.pairs().size() && spin_.size() == floes_.size();
     if (carry) {
       cert_floes_ = broad_.pair_floes();
       cert_scratch_.swap(certs_);
@@ -269,8 +272,8 @@ void Simulation::contact_pass(bool rebuild) {
       std::size_t k = 0;
       for (std::size_t p = 0; p < np; ++p) {
         const PairFloes f = now[p];
-        while (k < old_np && (cert_floes_[k].i < f.i ||
-                              (cert_floes_[k].i == f.i && cert_floes_[k].j < f.j))) {
+        while (k < old_np &&
+               (cert_floes_[k].i < f.i || (cert_floes_[k].i == f.i && cert_floes_[k].j < f.j))) {
           ++k;
         }
         if (k < old_np && cert_floes_[k].i == f.i && cert_floes_[k].j == f.j) {
@@ -697,9 +700,12 @@ void Simulation::step_with() {
   update_ownership(owner_count(n), false);
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
   // The spin sums of the certificates (fed floes start at 0: they are in no pair until the
-  // rebuild their arrival forces, which restarts every sum).
+  // rebuild their arrival forces, so no certificate of theirs predates their sum). Every
+  // kCertifyRestartSteps steps the contact pass drops the certificates and restarts the sums
+  // (at the sorts' steps above the parallel threshold, where the sort drops them anyway).
   const bool certify = certificates_;
   if (certify) spin_.resize(floes_.size(), 0.0);
+  if (steps_ % kCertifyRestartSteps == 0) cert_rebuild_ = -1;
   // The core's farthest point from the centre (the gap is the cores' distance less the reach,
   // so only core points count; the subtraction's ulp is within the certificates' eps).
   const double core_radius = shape_.bounding_radius_m() - shape_.margin_m;
