@@ -438,3 +438,30 @@ static void BM_GranularStep(benchmark::State& state) {
       static_cast<double>(sys.particles().size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_GranularStep)->Arg(20)->Arg(40)->Unit(benchmark::kMicrosecond);
+
+// BM_TankStep's strip 8 wide with the separation certificates off (0) and on (1, the default:
+// the narrow phase skipped for the pairs they prove apart; docs/performance.md section 4,
+// "Separation certificates"), with the pairs skipped and sent to the narrow phase a step.
+static void BM_TankStepCertificates(benchmark::State& state) {
+  wavetank::RunSpec run;
+  run.id = "bench";
+  run.water_depth_m = 0.515;
+  run.barrier_x_m = 15.0;
+  Scene scene = scene_from_run(run, 0.025, 0.86, Fidelity::kDefault);
+  scene.domain.width_m *= 8.0;
+  Simulation sim(scene);
+  sim.use_separation_certificates(state.range(0) == 1);
+  sim.place_initial_cover();
+  sim.compute_forces();
+  for (int i = 0; i < 2000; ++i) sim.step();  // past the ramp's first contacts
+  double skipped = 0.0, narrow = 0.0;
+  for (auto _ : state) {
+    sim.step();
+    skipped += static_cast<double>(sim.last_stats().certified_apart);
+    narrow += static_cast<double>(sim.last_stats().narrow_phase_calls);
+  }
+  state.counters["floes"] = static_cast<double>(sim.floes().size());
+  state.counters["skipped"] = benchmark::Counter(skipped, benchmark::Counter::kAvgIterations);
+  state.counters["narrow"] = benchmark::Counter(narrow, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_TankStepCertificates)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
