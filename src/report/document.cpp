@@ -14,6 +14,7 @@ struct Column {
   std::vector<const char*> path;
   double scale;  // e.g. 1000 for m -> mm in the table
   int precision;
+  bool ensemble_after = false;  // the seed ensemble's columns follow this one (when present)
 };
 
 const std::vector<Column>& summary_columns() {
@@ -26,7 +27,7 @@ const std::vector<Column>& summary_columns() {
       {"h video (mm)", {"thickness", "equilibrium_thickness_m"}, 1000.0, 3},
       {"layers", {"thickness", "layers"}, 1.0, 3},
       {"dx0/dt video (mm/s)", {"thickness", "boundary_speed_m_per_s"}, 1000.0, 3},
-      {"h twin (mm)", {"twin", "equilibrium_thickness_m"}, 1000.0, 3},
+      {"h twin (mm)", {"twin", "equilibrium_thickness_m"}, 1000.0, 3, true},
       {"dx0/dt twin (mm/s)", {"twin", "boundary_speed_m_per_s"}, 1000.0, 3},
       {"drift twin (mm/s)", {"twin", "drift_speed_m_per_s"}, 1000.0, 3},
       {"h eq16 (mm)",
@@ -48,19 +49,77 @@ const nlohmann::json* lookup(const nlohmann::json& row, const std::vector<const 
   return j;
 }
 
-std::string cell(const nlohmann::json& row, const Column& c) {
-  const nlohmann::json* v = lookup(row, c.path);
+// A number scaled and with `precision` significant digits, "-" when not a number.
+std::string scaled(const nlohmann::json* v, double scale, int precision) {
   if (!v || !v->is_number()) return "-";
   std::ostringstream out;
-  out.precision(c.precision);
-  out << v->get<double>() * c.scale;
+  out.precision(precision);
+  out << v->get<double>() * scale;
   return out.str();
+}
+
+std::string cell(const nlohmann::json& row, const Column& c) {
+  return scaled(lookup(row, c.path), c.scale, c.precision);
 }
 
 // j[key] for a const object without the undefined behaviour of a missing key: null then.
 const nlohmann::json& member(const nlohmann::json& j, const char* key) {
   static const nlohmann::json kNull;
   return j.is_object() && j.contains(key) ? j[key] : kNull;
+}
+
+// The twin's seed ensemble of a run row (`campaign --twin-seeds N`, N > 1), else null.
+const nlohmann::json& ensemble_of(const nlohmann::json& row) {
+  return member(member(row, "twin"), "ensemble");
+}
+
+bool any_ensemble(const nlohmann::json& results) {
+  for (const auto& row : member(results, "runs")) {
+    if (ensemble_of(row).is_object()) return true;
+  }
+  return false;
+}
+
+// The analysis row (analysis.runs[]) of a run, else null.
+const nlohmann::json& analysis_row(const nlohmann::json& results, const nlohmann::json& row) {
+  static const nlohmann::json kNull;
+  const std::string id = row.value("id", std::string());
+  for (const auto& a : member(member(results, "analysis"), "runs")) {
+    if (a.value("id", std::string()) == id) return a;
+  }
+  return kNull;
+}
+
+// An ensemble of two or more seeds that all gave the same h_eq: the tank presets low and
+// default place the cover on an exact grid, so the seed changes nothing (docs/campaign.md).
+bool ensemble_without_spread(const nlohmann::json& e) {
+  const nlohmann::json& per_seed = member(e, "per_seed");
+  if (!per_seed.is_array() || per_seed.size() < 2) return false;
+  const nlohmann::json& first = member(per_seed[0], "equilibrium_thickness_m");
+  for (const auto& s : per_seed) {
+    const nlohmann::json& h = member(s, "equilibrium_thickness_m");
+    if (!h.is_number() || h != first) return false;
+  }
+  return true;
+}
+
+constexpr const char* kEnsembleHeaders = " h twin ens. (mm) | seeds | z twin-lab |";
+
+// The ensemble's cells of a run: mean +- standard error in mm (the precision of the twin's
+// h column), the seed count (and the usable ones when fewer) and z against the lab.
+std::string ensemble_cells(const nlohmann::json& results, const nlohmann::json& row) {
+  const nlohmann::json& e = ensemble_of(row);
+  const std::string z = scaled(&member(analysis_row(results, row), "twin_vs_lab_z"), 1.0, 3);
+  if (!e.is_object()) return " - | - | " + z + " |";
+  std::string mean = scaled(&member(e, "mean_m"), 1000.0, 3);
+  if (member(e, "mean_m").is_number() && member(e, "standard_error_m").is_number())
+    mean += " +- " + scaled(&member(e, "standard_error_m"), 1000.0, 3);
+  const std::string seeds = scaled(&member(e, "seeds"), 1.0, 6);
+  std::string count = seeds;
+  if (member(e, "usable_seeds").is_number() && member(e, "seeds").is_number() &&
+      e["usable_seeds"].get<double>() < e["seeds"].get<double>())
+    count += " (" + scaled(&member(e, "usable_seeds"), 1.0, 6) + " usable)";
+  return " " + mean + " | " + count + " | " + z + " |";
 }
 
 std::string num(const nlohmann::json& j, const char* key, int precision = 4) {
@@ -200,15 +259,24 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
      << settings.value("version", std::string("?")) << ", " << results["runs"].size() << " runs ("
      << results.value("broken_runs", nlohmann::json::array()).size() << " broken), wall time "
      << num(results, "wall_s", 3) << " s.\n\n";
+  // The seed ensemble's columns only with one (N = 1 keeps the table of before).
+  const bool ensemble = any_ensemble(results);
   md << "## Summary\n\n| run | status |";
-  for (const auto& c : summary_columns()) md << " " << c.header << " |";
+  for (const auto& c : summary_columns()) {
+    md << " " << c.header << " |";
+    if (ensemble && c.ensemble_after) md << kEnsembleHeaders;
+  }
   md << "\n|---|---|";
   for (std::size_t i = 0; i < summary_columns().size(); ++i) md << "---|";
+  if (ensemble) md << "---|---|---|";
   md << "\n";
   for (const auto& row : results["runs"]) {
     md << "| " << row["id"].get<std::string>() << " | " << row.value("status", std::string("?"))
        << " |";
-    for (const auto& c : summary_columns()) md << " " << cell(row, c) << " |";
+    for (const auto& c : summary_columns()) {
+      md << " " << cell(row, c) << " |";
+      if (ensemble && c.ensemble_after) md << ensemble_cells(results, row);
+    }
     md << "\n";
   }
   md << "\nh eq16 and h exact use K_c/K_r' from the lab's slope-2 fit ("
@@ -225,6 +293,27 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
     md << " Twin runs without a plateau (equilibrium not reached within the fidelity's duration) "
           "are shown but not fitted: "
        << unfitted << ".";
+  }
+  if (ensemble) {
+    md << " h twin ens. is the mean +- standard error of the twin's h_eq over the usable seeds of "
+          "its seed ensemble (`--twin-seeds`), the h_eq the analysis uses; the other twin columns "
+          "are the first seed's. z twin-lab = (h_twin - h_lab) / sqrt(se_twin^2 + sd_lab^2), "
+          "sd_lab the video's spatial sd (docs/campaign.md).";
+    std::string flat;
+    for (const auto& row : results["runs"]) {
+      if (ensemble_without_spread(ensemble_of(row)))
+        flat += (flat.empty() ? "" : ", ") + row["id"].get<std::string>();
+    }
+    if (!flat.empty()) {
+      const std::string fidelity = member(settings, "fidelity").is_string()
+                                       ? settings["fidelity"].get<std::string>()
+                                       : std::string();
+      md << " No spread in the seed ensemble of " << flat << ": every seed gave the same h_eq"
+         << (fidelity == "low" || fidelity == "default"
+                 ? " (the tank presets low and default do not depend on supply.seed)"
+                 : "")
+         << ", so its standard error is 0 and z holds the lab's spread only.";
+    }
   }
   md << "\n\n";
   md << "## Regression of log10(h') on log10(S D')\n\n"
@@ -287,7 +376,14 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
   const auto& tvl = member(member(results, "analysis"), "twin_vs_lab");
   md << "## Twin against lab\n\nRuns with both: " << tvl.value("n", 0)
      << "; mean relative error of h_eq " << num(tvl, "mean_relative_error", 3) << ", rms "
-     << num(tvl, "rms_relative_error", 3) << ".\n\n";
+     << num(tvl, "rms_relative_error", 3) << ".";
+  if (tvl.contains("n_z")) {
+    md << " With the twin's seed-ensemble mean: |z| > 2 in " << tvl.value("n_abs_z_above_2", 0)
+       << " of " << tvl.value("n_z", 0)
+       << " runs with a z (a disagreement beyond what the twin's standard error and the video's "
+          "spread explain).";
+  }
+  md << "\n\n";
   if (results.contains("broken_runs") && !results["broken_runs"].empty()) {
     md << "## Broken runs\n\n";
     for (const auto& b : results["broken_runs"]) {
@@ -408,14 +504,36 @@ std::string results_csv(const nlohmann::json& results) {
       {"thickness_exact_twin_kc_m", {"theory", "predicted_with_twin_kc", "exact_thickness_m"}},
       {"boundary_speed_eq19_m_per_s", {"theory", "boundary_speed_eq19_m_per_s"}},
   };
+  // The seed ensemble's columns only with one (N = 1 keeps the columns of before).
+  static const std::vector<std::pair<const char*, const char*>> ensemble_fields = {
+      {"twin_seeds", "seeds"},
+      {"twin_usable_seeds", "usable_seeds"},
+      {"twin_plateau_count", "plateau_count"},
+      {"thickness_twin_ensemble_mean_m", "mean_m"},
+      {"thickness_twin_ensemble_sd_m", "sd_m"},
+      {"thickness_twin_ensemble_standard_error_m", "standard_error_m"},
+  };
+  const bool ensemble = any_ensemble(results);
   for (const auto& f : fields) csv << "," << f.first;
+  if (ensemble) {
+    for (const auto& f : ensemble_fields) csv << "," << f.first;
+    csv << ",twin_vs_lab_z";
+  }
   csv << ",error\n";
+  auto number_cell = [&csv](const nlohmann::json& v) {
+    csv << ",";
+    if (v.is_number()) csv << v.get<double>();
+  };
   for (const auto& row : results["runs"]) {
     csv << row["id"].get<std::string>() << "," << row.value("status", std::string());
     for (const auto& f : fields) {
       const nlohmann::json* v = lookup(row, f.second);
       csv << ",";
       if (v && v->is_number()) csv << v->get<double>();
+    }
+    if (ensemble) {
+      for (const auto& f : ensemble_fields) number_cell(member(ensemble_of(row), f.second));
+      number_cell(member(analysis_row(results, row), "twin_vs_lab_z"));
     }
     std::string error;
     if (row.contains("errors")) {

@@ -1,5 +1,6 @@
 wavetank_add_test(test_report
-  SOURCES test_analysis.cpp test_document.cpp test_sweep.cpp test_figures.cpp
+  SOURCES test_analysis.cpp test_document.cpp test_document_ensemble.cpp test_sweep.cpp
+    test_figures.cpp
   LIBS wavetank_report wavetank_twin)
 # The two-run campaign (waves, video and twin of two runs): 27 s wall in Release at -j1 on the
 # shared machine (load 7-8), over the 20 s of `slow`; its other cases take 1-6 s.
