@@ -11,6 +11,7 @@ add_library(wavetank_twin
   broad_phase.cpp
   floe_order.cpp
   integrator.cpp
+  pair_distance.cpp
   simulation.cpp
   feeder.cpp
   probes.cpp

@@ -54,20 +54,6 @@ constexpr double kCertifyAbsM = 1e-9;
 constexpr double kCertifyRelative = 1e-9;
 constexpr long kCertifyRestartSteps = 200;
 
-Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
-  if (!periodic) return d;
-  // |d.y| < width / 2 exactly when the rounded quotient below is below 1/2 in size (width / 2
-  // is exact and the division rounds monotonically, with more than 2^-54 to spare below 1/2):
-  // the usual case, n = 0, without the division. d.y - width x 0 is d.y: the same bits.
-  if (std::fabs(d.y()) < 0.5 * width) return d;
-  const double q = d.y() / width;
-  // std::round(q) for |q| < 1.5 (floes are wrapped into the strip: the usual case) without
-  // the library call; the same value, so the same bits.
-  const double n = std::fabs(q) < 1.5 ? (q >= 0.5 ? 1.0 : (q <= -0.5 ? -1.0 : 0.0)) : std::round(q);
-  d.y() -= width * n;
-  return d;
-}
-
 }  // namespace
 
 Simulation::Simulation(const Scene& scene)
@@ -319,27 +305,35 @@ void Simulation::contact_pass(bool rebuild) {
   for (int c = 0; c < owners; ++c) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     const long p_begin = pair_bounds_[c], p_end = pair_bounds_[c + 1];
-    // The distance test of every listed pair, without branches: the pairs within reach, in
-    // pair order, with their offsets in `near` (on the pile a third of the list is the skin's,
-    // beyond reach). Raw pointers: the stores cannot alias the vectors' own members.
+    // The distance test of every listed pair, without branches, and the certificates of those
+    // within reach: the pairs left for the narrow phase, in pair order, with their offsets in
+    // `near` (on the pile a third of the list is the skin's, beyond reach, and 70 % of the rest
+    // certified apart; pair_distance.hpp: AVX2 when the CPU has it, the same bits).
     std::vector<NearPair>& near = owner_near_[c];
     near.resize(static_cast<std::size_t>(p_end - p_begin));
-    NearPair* const near_out = near.data();
     const PairFloes* const floe_pairs = floes_of.data();
-    const Eigen::Vector3d* const xs = floes_.x.data();
-    long within = 0;
-    for (long p = p_begin; p < p_end; ++p) {
-      const PairFloes f = floe_pairs[p];
-      const Eigen::Vector3d d = min_image(xs[f.j] - xs[f.i], width, periodic);
-      near_out[within].d = d;
-      near_out[within].p = static_cast<std::uint32_t>(p);
-      within += d.squaredNorm() < reach2 ? 1 : 0;
+    PairSweep sweep;
+    sweep.floes = floe_pairs;
+    sweep.p_begin = p_begin;
+    sweep.p_end = p_end;
+    sweep.x = floes_.x.data();
+    sweep.floe_count = n;
+    sweep.width_m = width;
+    sweep.periodic = periodic;
+    sweep.reach2_m2 = reach2;
+    if (certify) {
+      sweep.certs = certs;
+      sweep.spin = spin;
     }
-    // Without friction every spring stays zero; with it, a pair out of touch loses its history.
+    const PairSweepCounts counts = sweep_pairs(sweep, near.data());
+    const long kept = counts.kept;
+    certified += counts.certified;
+    // Without friction every spring stays zero; with it, a pair out of touch loses its history
+    // (one certified apart too: the narrow phase would find it apart).
     if (friction) {
       long q = 0;
       for (long p = p_begin; p < p_end; ++p) {
-        if (q < within && near[q].p == static_cast<std::uint32_t>(p)) {
+        if (q < kept && near[q].p == static_cast<std::uint32_t>(p)) {
           ++q;
         } else {
           pairs[p].spring.setZero();
@@ -348,23 +342,15 @@ void Simulation::contact_pass(bool rebuild) {
     }
     std::vector<std::uint32_t>& touching = owner_touching_[c];
     touching.clear();
-    for (long q = 0; q < within; ++q) {
+    for (long q = 0; q < kept; ++q) {
       const std::uint32_t p = near[q].p;
       const PairFloes f = floe_pairs[p];
       const Eigen::Vector3d& d = near[q].d;
-      // The certificate (g0 at offset d0, spin sum S0): in i's centre frame A's points have
-      // moved by at most spin_[i]'s growth since, B's by |d - d0| plus spin_[j]'s; so the gap
-      // is at least g0 - |d - d0| - (S - S0) > eps, the narrow phase would find the pair apart
-      // and the only effect of that, the spring's reset, is all there is to do.
-      if (certify) {
-        const Certificate& cert = certs[p];
-        const double room = cert.budget - (spin[f.i] + spin[f.j]);
-        if (room > 0.0 && (d - cert.d).squaredNorm() < room * room) {
-          if (friction) pairs[p].spring.setZero();
-          ++certified;
-          continue;
-        }
-      }
+      // The certificate (g0 at offset d0, spin sum S0), checked in the sweep: in i's centre
+      // frame A's points have moved by at most spin_[i]'s growth since, B's by |d - d0| plus
+      // spin_[j]'s; so the gap is at least g0 - |d - d0| - (S - S0) > eps, the narrow phase
+      // would find the pair apart and the only effect of that, the spring's reset, is all there
+      // is to do.
       const Pose& a = cached_pose(f.i);
       const Pose b{a.x + d, poses_[f.j].r};
       const ContactGeometry g = contact_between(shape_, samples_, a, b);

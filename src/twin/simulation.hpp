@@ -20,6 +20,7 @@
 #include "twin/drag.hpp"
 #include "twin/feeder.hpp"
 #include "twin/integrator.hpp"
+#include "twin/pair_distance.hpp"
 #include "twin/scene.hpp"
 #include "twin/wave_field.hpp"
 
@@ -241,10 +242,7 @@ class Simulation {
   // then (0: no certificate). Per floe, spin_[i] sums the chords rotation_chord_m of its core
   // over the steps since the sums started: a bound on how far any core point of floe i has
   // moved by its rotations. cert_floes_ and cert_scratch_: a rebuild's copies of the old list.
-  struct Certificate {
-    Eigen::Vector3d d = Eigen::Vector3d::Zero();
-    double budget = 0.0;
-  };
+  using Certificate = PairCertificate;
   std::vector<Certificate> certs_, cert_scratch_;
   std::vector<PairFloes> cert_floes_;
   std::vector<double> spin_;
@@ -253,11 +251,8 @@ class Simulation {
   // The touching pairs in pair order, and per floe i its touching pairs in pair order: entries
   // [touch_offsets_[i], touch_offsets_[i + 1]) of touch_members_, each 2 p + (i is the pair's j).
   std::vector<std::uint32_t> touching_, touch_offsets_, touch_members_, touch_fill_;
-  // Per owner of the contact pass: its pairs within reach, and those touching (pair order).
-  struct NearPair {
-    Eigen::Vector3d d;  // offset of j from i (nearest image)
-    std::uint32_t p;    // pair index
-  };
+  // Per owner of the contact pass: its pairs for the narrow phase (within reach, no standing
+  // certificate), and those touching (pair order).
   std::vector<std::vector<NearPair>> owner_near_;
   std::vector<std::vector<std::uint32_t>> owner_touching_;
   std::vector<Eigen::Vector3d> f_prev_, tau_prev_;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numeric>
 #include <random>
@@ -303,4 +304,122 @@ TEST(FloeOrder, SeparationCertificatesChangeNothingBitwise) {
   EXPECT_EQ(skipped_2, skipped_on);             // the same certificates on 2 threads
   std::printf("within reach %ld pair-steps: %ld skipped by certificates\n", asked_off, skipped_on);
   EXPECT_GT(skipped_on, asked_off / 4);
+}
+
+// The contact pass's sweep over the listed pairs (pair_distance.hpp): the AVX2 loop and the
+// baseline one keep the same pairs with the same offsets, bit for bit, and both are the plain
+// definition: d = x_j - x_i with d.y - width x round(d.y / width) on a periodic strip, kept
+// when |d|^2 < reach^2 and no certificate holds (room = budget - (spin_i + spin_j) > 0 and
+// |d - d0|^2 < room^2). Floes in and beyond the strip (|d.y / width| up to 4: the rare lanes
+// min_image rounds with the library), certificates that hold, fail by a hair or are absent,
+// ranges that do not start or end on a multiple of four.
+TEST(FloeOrder, PairSweepAvx2IsBitwiseTheBaseline) {
+  std::mt19937_64 rng(47);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double width = 3.75, reach = 1.2;
+  const long n_floes = 700;
+  std::vector<Eigen::Vector3d> x(n_floes);
+  for (long i = 0; i < n_floes; ++i) {
+    // One floe in 20 far outside the strip (a wrap by more than one width).
+    const double y = i % 20 == 0 ? (u(rng) - 0.5) * 8.0 * width : u(rng) * width;
+    x[i] = Eigen::Vector3d(30.0 * u(rng), y, 0.3 * (u(rng) - 0.5));
+  }
+  // Pairs of floes whose x are within 2 reach, in (i, j) order, as a broad phase lists them.
+  std::vector<PairFloes> floes;
+  for (long i = 0; i < n_floes; ++i) {
+    for (long j = i + 1; j < n_floes; ++j) {
+      if (std::fabs(x[j].x() - x[i].x()) < 2.0 * reach) {
+        floes.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+      }
+    }
+  }
+  const long np = static_cast<long>(floes.size());
+  std::vector<double> spin(n_floes);
+  for (double& s : spin) s = 0.01 * u(rng);
+  // Certificates: a third none, a third holding with room to spare, a third at the edge (the
+  // closure within 1e-12 of the room either side).
+  std::vector<PairCertificate> certs(np);
+  for (long p = 0; p < np; ++p) {
+    const PairFloes f = floes[p];
+    Eigen::Vector3d d = x[f.j] - x[f.i];
+    d.y() -= width * std::round(d.y() / width);
+    const Eigen::Vector3d shift = 0.02 * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+    const double kind = u(rng);
+    certs[p].d = d + shift;
+    const double spins = spin[f.i] + spin[f.j];
+    if (kind < 1.0 / 3.0) {
+      certs[p].budget = 0.0;
+    } else if (kind < 2.0 / 3.0) {
+      certs[p].budget = shift.norm() * 2.0 + spins;
+    } else {
+      certs[p].budget = shift.norm() + (u(rng) - 0.5) * 2e-12 + spins;
+    }
+  }
+  const double reach2 = reach * reach;
+  long compared = 0, far_lanes = 0, certified_total = 0, kept_total = 0, beyond_total = 0;
+  for (const bool periodic : {true, false}) {
+    for (const bool certify : {true, false}) {
+      for (const auto& [p_begin, p_end] : {std::pair<long, long>{0, np}, {3, np - 2}, {5, 11}}) {
+        PairSweep s;
+        s.floes = floes.data();
+        s.p_begin = p_begin;
+        s.p_end = p_end;
+        s.x = x.data();
+        s.floe_count = n_floes;
+        s.width_m = width;
+        s.periodic = periodic;
+        s.reach2_m2 = reach2;
+        if (certify) {
+          s.certs = certs.data();
+          s.spin = spin.data();
+        }
+        // The definition, pair by pair.
+        std::vector<NearPair> truth;
+        long truth_certified = 0;
+        for (long p = p_begin; p < p_end; ++p) {
+          const PairFloes f = floes[p];
+          Eigen::Vector3d d = x[f.j] - x[f.i];
+          if (periodic) {
+            far_lanes += std::fabs(d.y() / width) >= 1.5 ? 1 : 0;
+            d.y() -= width * std::round(d.y() / width);
+          }
+          if (!(d.squaredNorm() < reach2)) {
+            ++beyond_total;
+            continue;
+          }
+          if (certify) {
+            const double room = certs[p].budget - (spin[f.i] + spin[f.j]);
+            if (room > 0.0 && (d - certs[p].d).squaredNorm() < room * room) {
+              ++truth_certified;
+              continue;
+            }
+          }
+          truth.push_back({d, static_cast<std::uint32_t>(p)});
+        }
+        const long size = p_end - p_begin;
+        for (const PairIsa isa : {PairIsa::kBaseline, PairIsa::kAuto}) {
+          std::vector<NearPair> out(static_cast<std::size_t>(size));
+          const PairSweepCounts c = sweep_pairs(s, out.data(), isa);
+          ASSERT_EQ(c.kept, static_cast<long>(truth.size()));
+          ASSERT_EQ(c.certified, truth_certified);
+          for (long q = 0; q < c.kept; ++q) {
+            ASSERT_EQ(out[q].p, truth[q].p) << "slot " << q;
+            ASSERT_EQ(std::memcmp(out[q].d.data(), truth[q].d.data(), sizeof(double) * 3), 0)
+                << "pair " << out[q].p << " periodic " << periodic;
+          }
+          ++compared;
+        }
+        certified_total += truth_certified;
+        kept_total += static_cast<long>(truth.size());
+      }
+    }
+  }
+  EXPECT_EQ(compared, 24);
+  std::printf("AVX2: %s; %ld pairs: %ld kept, %ld certified, %ld beyond reach, %ld far wraps\n",
+              pair_sweep_has_avx2() ? "yes" : "no", np, kept_total, certified_total, beyond_total,
+              far_lanes);
+  EXPECT_GT(far_lanes, 100);
+  EXPECT_GT(certified_total, 1000);
+  EXPECT_GT(kept_total, 1000);
+  EXPECT_GT(beyond_total, 1000);
 }
