@@ -93,8 +93,14 @@ PairSweepCounts sweep_baseline(const PairSweep& s, NearPair* out) {
 // and stored one after the other, each advancing the count when kept.
 template <bool kPeriodic, bool kCertify>
 [[gnu::target("avx2")]] PairSweepCounts sweep_avx2(const PairSweep& s, NearPair* out) {
-  PairSweepCounts c;
+  // Locals: the stores to out could alias s's members for the compiler.
   const double* const xb = s.x->data();
+  const PairFloes* const floes = s.floes;
+  const PairCertificate* const certs = s.certs;
+  const double* const spin = s.spin;
+  const long p_end = s.p_end;
+  double* o = reinterpret_cast<double*>(out);
+  long certified_count = 0;
   const __m256d reach2 = _mm256_set1_pd(s.reach2_m2);
   const __m256d width = _mm256_set1_pd(s.width_m);
   const __m256d half_width = _mm256_set1_pd(0.5 * s.width_m);
@@ -106,9 +112,9 @@ template <bool kPeriodic, bool kCertify>
   const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
   long p = s.p_begin;
-  for (; p + 4 <= s.p_end; p += 4) {
+  for (; p + 4 <= p_end; p += 4) {
     const __m256i ij = _mm256_permutevar8x32_epi32(
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.floes + p)), split);
+        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(floes + p)), split);
     const __m256i ij3 = _mm256_add_epi32(ij, _mm256_add_epi32(ij, ij));
     const __m128i i3 = _mm256_castsi256_si128(ij3), j3 = _mm256_extracti128_si256(ij3, 1);
     __m256d dx = _mm256_sub_pd(gather4(xb, j3), gather4(xb, i3));
@@ -127,7 +133,7 @@ template <bool kPeriodic, bool kCertify>
         alignas(32) double ys[4];
         _mm256_store_pd(ys, dy);
         for (int l = 0; l < 4; ++l) {
-          const PairFloes f = s.floes[p + l];
+          const PairFloes f = floes[p + l];
           ys[l] = min_image(s.x[f.j] - s.x[f.i], s.width_m, true).y();
         }
         dy = _mm256_load_pd(ys);
@@ -138,7 +144,7 @@ template <bool kPeriodic, bool kCertify>
     int keep = _mm256_movemask_pd(_mm256_cmp_pd(r2, reach2, _CMP_LT_OQ));
     if constexpr (kCertify) {
       // Four certificates (d0, budget), transposed to d0.x, d0.y, d0.z, budget.
-      const double* const cb = reinterpret_cast<const double*>(s.certs + p);
+      const double* const cb = reinterpret_cast<const double*>(certs + p);
       const __m256d c0 = _mm256_loadu_pd(cb), c1 = _mm256_loadu_pd(cb + 4);
       const __m256d c2 = _mm256_loadu_pd(cb + 8), c3 = _mm256_loadu_pd(cb + 12);
       const __m256d u0 = _mm256_unpacklo_pd(c0, c1), u1 = _mm256_unpackhi_pd(c0, c1);
@@ -147,8 +153,8 @@ template <bool kPeriodic, bool kCertify>
       const __m256d cy = _mm256_permute2f128_pd(u1, u3, 0x20);
       const __m256d cz = _mm256_permute2f128_pd(u0, u2, 0x31);
       const __m256d budget = _mm256_permute2f128_pd(u1, u3, 0x31);
-      const __m256d spin_sum = _mm256_add_pd(gather4(s.spin, _mm256_castsi256_si128(ij)),
-                                             gather4(s.spin, _mm256_extracti128_si256(ij, 1)));
+      const __m256d spin_sum = _mm256_add_pd(gather4(spin, _mm256_castsi256_si128(ij)),
+                                             gather4(spin, _mm256_extracti128_si256(ij, 1)));
       const __m256d room = _mm256_sub_pd(budget, spin_sum);
       const __m256d ex = _mm256_sub_pd(dx, cx), ey = _mm256_sub_pd(dy, cy);
       const __m256d ez = _mm256_sub_pd(dz, cz);
@@ -157,23 +163,25 @@ template <bool kPeriodic, bool kCertify>
       const int certified = keep & _mm256_movemask_pd(_mm256_and_pd(
                                        _mm256_cmp_pd(room, zero, _CMP_GT_OQ),
                                        _mm256_cmp_pd(e2, _mm256_mul_pd(room, room), _CMP_LT_OQ)));
-      c.certified += __builtin_popcount(static_cast<unsigned>(certified));
+      certified_count += __builtin_popcount(static_cast<unsigned>(certified));
       keep &= ~certified;
     }
     // Rows (d.x, d.y, d.z, p): p in the low 32 bits of the fourth double, as NearPair lays it.
     const __m256d pv = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_set1_epi64x(p), lane));
     const __m256d t0 = _mm256_unpacklo_pd(dx, dy), t1 = _mm256_unpackhi_pd(dx, dy);
     const __m256d t2 = _mm256_unpacklo_pd(dz, pv), t3 = _mm256_unpackhi_pd(dz, pv);
-    double* const o = reinterpret_cast<double*>(out);
-    _mm256_storeu_pd(o + 4 * c.kept, _mm256_permute2f128_pd(t0, t2, 0x20));
-    c.kept += keep & 1;
-    _mm256_storeu_pd(o + 4 * c.kept, _mm256_permute2f128_pd(t1, t3, 0x20));
-    c.kept += (keep >> 1) & 1;
-    _mm256_storeu_pd(o + 4 * c.kept, _mm256_permute2f128_pd(t0, t2, 0x31));
-    c.kept += (keep >> 2) & 1;
-    _mm256_storeu_pd(o + 4 * c.kept, _mm256_permute2f128_pd(t1, t3, 0x31));
-    c.kept += (keep >> 3) & 1;
+    _mm256_storeu_pd(o, _mm256_permute2f128_pd(t0, t2, 0x20));
+    o += 4 * (keep & 1);
+    _mm256_storeu_pd(o, _mm256_permute2f128_pd(t1, t3, 0x20));
+    o += 4 * ((keep >> 1) & 1);
+    _mm256_storeu_pd(o, _mm256_permute2f128_pd(t0, t2, 0x31));
+    o += 4 * ((keep >> 2) & 1);
+    _mm256_storeu_pd(o, _mm256_permute2f128_pd(t1, t3, 0x31));
+    o += 4 * ((keep >> 3) & 1);
   }
+  PairSweepCounts c;
+  c.kept = (o - reinterpret_cast<double*>(out)) / 4;
+  c.certified = certified_count;
   for (; p < s.p_end; ++p) sweep_one(s, p, out, c);
   return c;
 }
