@@ -465,3 +465,56 @@ static void BM_TankStepCertificates(benchmark::State& state) {
   state.counters["narrow"] = benchmark::Counter(narrow, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_TankStepCertificates)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// The contact pass's sweep over the listed pairs (pair_distance.hpp): baseline x86-64 (0) and
+// AVX2 when the CPU has it (1). 2,000 floes in a periodic strip 3.75 m wide and 40 m long,
+// three layers; the pairs listed within 1.15 reach (the skin), so about two thirds are within
+// reach, as on the rafted pile; two thirds of those hold a certificate (docs/performance.md
+// section 4, "The contact pass's own cost").
+static void BM_PairSweep(benchmark::State& state) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double width = 3.75, reach = 0.5;
+  const long n = 2000;
+  std::vector<Eigen::Vector3d> x(n);
+  for (auto& p : x) p = Eigen::Vector3d(40.0 * u(rng), width * u(rng), 0.6 * (u(rng) - 0.5));
+  std::sort(x.begin(), x.end(),
+            [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.x() < b.x(); });
+  std::vector<PairFloes> floes;
+  std::vector<PairCertificate> certs;
+  for (long i = 0; i < n; ++i) {
+    for (long j = i + 1; j < n && x[j].x() - x[i].x() < 1.15 * reach; ++j) {
+      Eigen::Vector3d d = x[j] - x[i];
+      d.y() -= width * std::round(d.y() / width);
+      if (d.norm() >= 1.15 * reach) continue;
+      floes.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)});
+      PairCertificate c;
+      c.d = d;
+      c.budget = u(rng) < 2.0 / 3.0 ? 0.01 : 0.0;
+      certs.push_back(c);
+    }
+  }
+  const std::vector<double> spin(n, 0.0);
+  PairSweep s;
+  s.floes = floes.data();
+  s.p_end = static_cast<long>(floes.size());
+  s.x = x.data();
+  s.floe_count = n;
+  s.width_m = width;
+  s.periodic = true;
+  s.reach2_m2 = reach * reach;
+  s.certs = certs.data();
+  s.spin = spin.data();
+  std::vector<NearPair> out(floes.size());
+  const PairIsa isa = state.range(0) == 1 ? PairIsa::kAuto : PairIsa::kBaseline;
+  PairSweepCounts c;
+  for (auto _ : state) {
+    c = sweep_pairs(s, out.data(), isa);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["pairs"] = static_cast<double>(floes.size());
+  state.counters["kept"] = static_cast<double>(c.kept);
+  state.counters["certified"] = static_cast<double>(c.certified);
+  state.counters["avx2"] = state.range(0) == 1 && pair_sweep_has_avx2() ? 1.0 : 0.0;
+}
+BENCHMARK(BM_PairSweep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
