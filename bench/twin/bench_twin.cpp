@@ -499,7 +499,6 @@ static void BM_PairSweep(benchmark::State& state) {
   s.floes = floes.data();
   s.p_end = static_cast<long>(floes.size());
   s.x = x.data();
-  s.floe_count = n;
   s.width_m = width;
   s.periodic = true;
   s.reach2_m2 = reach * reach;

@@ -1,7 +1,6 @@
 #include "twin/pair_distance.hpp"
 
 #include <cmath>
-#include <limits>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
@@ -78,15 +77,9 @@ PairSweepCounts sweep_baseline(const PairSweep& s, NearPair* out) {
 }
 
 #ifdef WAVETANK_PAIR_AVX2
-// A gather of four doubles base[idx[l]] (the masked form: the plain one leaves GCC warning of
-// an undefined source).
-[[gnu::target("avx2"), gnu::always_inline]] inline __m256d gather4(const double* base,
-                                                                   __m128i idx) {
-  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), base, idx,
-                                  _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
-}
-
-// Four pairs an iteration: the positions gathered (indices 3 i, 3 j in doubles), the nearest
+// Four pairs an iteration: the positions loaded per floe, (x, y) as one 128-bit load and z
+// alone, and transposed (on this AMD EPYC the vgatherdpd form of the same loop was 1.6x slower
+// for 20 fewer instructions per iteration: docs/performance.md), the nearest
 // image by the same operations as min_image (a lane with |d.y / width| >= 1.5 or NaN goes
 // through min_image itself), the squared distances and the certificates' closures summed in
 // min_image's and squaredNorm's order ((x^2 + y^2) + z^2), the four (d, p) rows transposed
@@ -109,17 +102,32 @@ template <bool kPeriodic, bool kCertify>
   const __m256d half = _mm256_set1_pd(0.5), minus_half = _mm256_set1_pd(-0.5);
   const __m256d one_and_half = _mm256_set1_pd(1.5);
   const __m256d zero = _mm256_setzero_pd();
-  const __m256i split = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
   const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
   long p = s.p_begin;
   for (; p + 4 <= p_end; p += 4) {
-    const __m256i ij = _mm256_permutevar8x32_epi32(
-        _mm256_loadu_si256(reinterpret_cast<const __m256i*>(floes + p)), split);
-    const __m256i ij3 = _mm256_add_epi32(ij, _mm256_add_epi32(ij, ij));
-    const __m128i i3 = _mm256_castsi256_si128(ij3), j3 = _mm256_extracti128_si256(ij3, 1);
-    __m256d dx = _mm256_sub_pd(gather4(xb, j3), gather4(xb, i3));
-    __m256d dy = _mm256_sub_pd(gather4(xb + 1, j3), gather4(xb + 1, i3));
-    __m256d dz = _mm256_sub_pd(gather4(xb + 2, j3), gather4(xb + 2, i3));
+    const double* const a0 = xb + 3 * static_cast<long>(floes[p].i);
+    const double* const a1 = xb + 3 * static_cast<long>(floes[p + 1].i);
+    const double* const a2 = xb + 3 * static_cast<long>(floes[p + 2].i);
+    const double* const a3 = xb + 3 * static_cast<long>(floes[p + 3].i);
+    const double* const b0 = xb + 3 * static_cast<long>(floes[p].j);
+    const double* const b1 = xb + 3 * static_cast<long>(floes[p + 1].j);
+    const double* const b2 = xb + 3 * static_cast<long>(floes[p + 2].j);
+    const double* const b3 = xb + 3 * static_cast<long>(floes[p + 3].j);
+    const __m256d dxy01 = _mm256_sub_pd(
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(b0)), _mm_loadu_pd(b1), 1),
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(a0)), _mm_loadu_pd(a1), 1));
+    const __m256d dxy23 = _mm256_sub_pd(
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(b2)), _mm_loadu_pd(b3), 1),
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(a2)), _mm_loadu_pd(a3), 1));
+    __m256d dx = _mm256_permute4x64_pd(_mm256_unpacklo_pd(dxy01, dxy23), 0xd8);
+    __m256d dy = _mm256_permute4x64_pd(_mm256_unpackhi_pd(dxy01, dxy23), 0xd8);
+    const __m256d zb =
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadh_pd(_mm_load_sd(b0 + 2), b1 + 2)),
+                             _mm_loadh_pd(_mm_load_sd(b2 + 2), b3 + 2), 1);
+    const __m256d za =
+        _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadh_pd(_mm_load_sd(a0 + 2), a1 + 2)),
+                             _mm_loadh_pd(_mm_load_sd(a2 + 2), a3 + 2), 1);
+    __m256d dz = _mm256_sub_pd(zb, za);
     if constexpr (kPeriodic) {
       const __m256d wrap = _mm256_cmp_pd(_mm256_and_pd(dy, abs_mask), half_width, _CMP_NLT_UQ);
       const __m256d q = _mm256_div_pd(dy, width);
@@ -153,8 +161,11 @@ template <bool kPeriodic, bool kCertify>
       const __m256d cy = _mm256_permute2f128_pd(u1, u3, 0x20);
       const __m256d cz = _mm256_permute2f128_pd(u0, u2, 0x31);
       const __m256d budget = _mm256_permute2f128_pd(u1, u3, 0x31);
-      const __m256d spin_sum = _mm256_add_pd(gather4(spin, _mm256_castsi256_si128(ij)),
-                                             gather4(spin, _mm256_extracti128_si256(ij, 1)));
+      const __m256d spin_sum =
+          _mm256_add_pd(_mm256_setr_pd(spin[floes[p].i], spin[floes[p + 1].i], spin[floes[p + 2].i],
+                                       spin[floes[p + 3].i]),
+                        _mm256_setr_pd(spin[floes[p].j], spin[floes[p + 1].j], spin[floes[p + 2].j],
+                                       spin[floes[p + 3].j]));
       const __m256d room = _mm256_sub_pd(budget, spin_sum);
       const __m256d ex = _mm256_sub_pd(dx, cx), ey = _mm256_sub_pd(dy, cy);
       const __m256d ez = _mm256_sub_pd(dz, cz);
@@ -203,9 +214,7 @@ bool pair_sweep_has_avx2() {
 
 PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, PairIsa isa) {
 #ifdef WAVETANK_PAIR_AVX2
-  // The gathers take 32-bit signed indices 3 i + 2.
-  const bool indices_fit = s.floe_count < std::numeric_limits<std::int32_t>::max() / 3;
-  if (isa == PairIsa::kAuto && indices_fit && pair_sweep_has_avx2()) {
+  if (isa == PairIsa::kAuto && pair_sweep_has_avx2()) {
     const bool certify = s.certs != nullptr;
     if (s.periodic)
       return certify ? sweep_avx2<true, true>(s, out) : sweep_avx2<true, false>(s, out);

@@ -2,9 +2,9 @@
 // The contact pass's first sweep over the listed pairs: each pair's nearest-image offset, the
 // distance test against the reach, and the separation-certificate check, keeping only the pairs
 // the narrow phase must see. Compiled twice, for baseline x86-64 and for AVX2 (four pairs per
-// instruction, gathers of the positions), chosen once at run time; both do the same IEEE
-// operations (-, x, +, /, compares, selects; no FMA) in the same order per pair, so the same
-// bits (tested: FloeOrder.PairSweepAvx2IsBitwiseTheBaseline).
+// instruction, the positions loaded per floe and transposed), chosen once at run time; both do the
+// same IEEE operations (-, x, +, /, compares, selects; no FMA) in the same order per pair, so the
+// same bits (tested: FloeOrder.PairSweepAvx2IsBitwiseTheBaseline).
 
 #include <cstdint>
 
@@ -35,7 +35,6 @@ struct PairSweep {
   const PairFloes* floes = nullptr;  // the pair list's (i, j)
   long p_begin = 0, p_end = 0;       // the pairs [p_begin, p_end)
   const Eigen::Vector3d* x = nullptr;
-  long floe_count = 0;  // entries of x (and of spin)
   double width_m = 0.0;
   bool periodic = false;
   double reach2_m2 = 0.0;  // within reach: |d|^2 < reach2

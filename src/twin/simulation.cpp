@@ -317,7 +317,6 @@ void Simulation::contact_pass(bool rebuild) {
     sweep.p_begin = p_begin;
     sweep.p_end = p_end;
     sweep.x = floes_.x.data();
-    sweep.floe_count = n;
     sweep.width_m = width;
     sweep.periodic = periodic;
     sweep.reach2_m2 = reach2;

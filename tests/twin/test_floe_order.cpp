@@ -365,7 +365,6 @@ TEST(FloeOrder, PairSweepAvx2IsBitwiseTheBaseline) {
         s.p_begin = p_begin;
         s.p_end = p_end;
         s.x = x.data();
-        s.floe_count = n_floes;
         s.width_m = width;
         s.periodic = periodic;
         s.reach2_m2 = reach2;
