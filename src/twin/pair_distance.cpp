@@ -78,8 +78,8 @@ PairSweepCounts sweep_baseline(const PairSweep& s, NearPair* out) {
 
 #ifdef WAVETANK_PAIR_AVX2
 // Four pairs an iteration: the positions loaded per floe, (x, y) as one 128-bit load and z
-// alone, and transposed (on this AMD EPYC the vgatherdpd form of the same loop was 1.6x slower
-// for 20 fewer instructions per iteration: docs/performance.md), the nearest
+// alone, and transposed (on this AMD EPYC the vgatherdpd form of the same loop took 1.7x the
+// time for 45 fewer instructions per iteration: docs/performance.md), the nearest
 // image by the same operations as min_image (a lane with |d.y / width| >= 1.5 or NaN goes
 // through min_image itself), the squared distances and the certificates' closures summed in
 // min_image's and squaredNorm's order ((x^2 + y^2) + z^2), the four (d, p) rows transposed
