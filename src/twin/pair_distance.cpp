@@ -86,8 +86,9 @@ PairSweepCounts sweep_baseline(const PairSweep& s, NearPair* out) {
 // and stored one after the other, each advancing the count when kept.
 template <bool kPeriodic, bool kCertify>
 [[gnu::target("avx2")]] PairSweepCounts sweep_avx2(const PairSweep& s, NearPair* out) {
-  // Locals: the stores to out could alias s's members for the compiler.
-  const double* const xb = s.x->data();
+  // Locals: the stores to out could alias s's members for the compiler. Vector3d is three
+  // packed doubles; no deref of s.x: it is null for a strip without floes (and no pairs).
+  const double* const xb = reinterpret_cast<const double*>(s.x);
   const PairFloes* const floes = s.floes;
   const PairCertificate* const certs = s.certs;
   const double* const spin = s.spin;

@@ -422,3 +422,30 @@ TEST(FloeOrder, PairSweepAvx2IsBitwiseTheBaseline) {
   EXPECT_GT(kept_total, 1000);
   EXPECT_GT(beyond_total, 1000);
 }
+
+// A strip without floes has no pairs and a null position array (an empty vector's data()):
+// both loops must return nothing without touching it (UBSan found the AVX2 loop dereferencing
+// the null pointer for the fed strips that start empty).
+TEST(FloeOrder, PairSweepOfAnEmptyStripTouchesNoPositions) {
+  for (const bool periodic : {false, true}) {
+    for (const PairIsa isa : {PairIsa::kAuto, PairIsa::kBaseline}) {
+      PairSweep s;
+      s.floes = nullptr;
+      s.x = nullptr;
+      s.p_begin = s.p_end = 0;
+      s.width_m = 3.75;
+      s.periodic = periodic;
+      s.reach2_m2 = 1.44;
+      const double spin = 0.0;
+      const PairCertificate cert;
+      for (const bool certify : {false, true}) {
+        s.certs = certify ? &cert : nullptr;
+        s.spin = certify ? &spin : nullptr;
+        NearPair out[1];
+        const PairSweepCounts c = sweep_pairs(s, out, isa);
+        EXPECT_EQ(c.kept, 0);
+        EXPECT_EQ(c.certified, 0);
+      }
+    }
+  }
+}
