@@ -6,6 +6,8 @@
 
 #include <omp.h>
 
+#include "twin/periodic.hpp"
+
 namespace wavetank::twin {
 
 BroadPhase::BroadPhase(double reach, double skin, double width, bool periodic)
@@ -15,14 +17,6 @@ namespace {
 
 // Below this many floes a rebuild runs on one thread (as the simulation's passes).
 constexpr std::size_t kMinParallelFloes = 1000;
-
-// std::round(t) for the wrapped offsets of periodic sides (|t| < 1.5 but for round-off): the
-// same value, zero's sign included, without the libm call; anything else falls back.
-double round_offset(double t) {
-  if (t >= 0.5) return t < 1.5 ? 1.0 : std::round(t);
-  if (t <= -0.5) return t > -1.5 ? -1.0 : std::round(t);
-  return std::copysign(0.0, t);
-}
 
 }  // namespace
 
@@ -42,7 +36,7 @@ bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
   // Floes sorted in space come column by column: a run of floes of one column is boxed in
   // registers and merged into its column's box when the column changes (min and max: the same
   // boxes in any order).
-  const double half_width = 0.5 * width_, quarter_width = 0.25 * width_;
+  const double quarter_width = 0.25 * width_;
   std::uint32_t run_column = column_of_[0];
   double run[6] = {kInf, kInf, kInf, -kInf, -kInf, -kInf};
   auto merge_run = [&] {
@@ -53,12 +47,8 @@ bool BroadPhase::needs_rebuild(const std::vector<Eigen::Vector3d>& x) const {
     }
   };
   for (std::size_t i = 0; i < n; ++i) {
-    Eigen::Vector3d d = x[i] - reference_[i];
-    if (periodic_) {
-      // |d.y| < width / 2: no wrap, without the division (as min_image in the pair loop).
-      if (!(std::fabs(d.y()) < half_width)) d.y() -= width_ * round_offset(d.y() / width_);
-      if (std::fabs(d.y()) > quarter_width) return true;
-    }
+    const Eigen::Vector3d d = min_image(x[i] - reference_[i], width_, periodic_);
+    if (periodic_ && std::fabs(d.y()) > quarter_width) return true;
     if (column_of_[i] != run_column) {
       merge_run();
       run_column = column_of_[i];

@@ -14,20 +14,6 @@ static_assert(sizeof(NearPair) == 32, "NearPair: d at 0, p at 24, 4 bytes of pad
 static_assert(sizeof(PairCertificate) == 32, "PairCertificate: d at 0, budget at 24");
 static_assert(sizeof(Eigen::Vector3d) == 24 && sizeof(PairFloes) == 8, "packed arrays");
 
-Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic) {
-  if (!periodic) return d;
-  // |d.y| < width / 2 exactly when the rounded quotient below is below 1/2 in size (width / 2
-  // is exact and the division rounds monotonically, with more than 2^-54 to spare below 1/2):
-  // the usual case, n = 0, without the division. d.y - width x 0 is d.y: the same bits.
-  if (std::fabs(d.y()) < 0.5 * width) return d;
-  const double q = d.y() / width;
-  // std::round(q) for |q| < 1.5 (floes are wrapped into the strip: the usual case) without
-  // the library call; the same value, so the same bits.
-  const double n = std::fabs(q) < 1.5 ? (q >= 0.5 ? 1.0 : (q <= -0.5 ? -1.0 : 0.0)) : std::round(q);
-  d.y() -= width * n;
-  return d;
-}
-
 namespace {
 
 // One pair, as the baseline loop does it: the offset and its slot always written, the count

@@ -11,12 +11,9 @@
 #include <Eigen/Core>
 
 #include "twin/broad_phase.hpp"
+#include "twin/periodic.hpp"
 
 namespace wavetank::twin {
-
-/// The nearest image of the offset d on a strip periodic in y of width `width` (d itself when
-/// not `periodic`): d.y - width x round(d.y / width).
-Eigen::Vector3d min_image(Eigen::Vector3d d, double width, bool periodic);
 
 /// A pair the narrow phase must see: the offset of j from i (nearest image) and its pair index.
 struct NearPair {
