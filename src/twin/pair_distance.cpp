@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/cpu.hpp"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #define WAVETANK_PAIR_AVX2 1
@@ -184,19 +186,17 @@ template <bool kPeriodic, bool kCertify>
   return c;
 }
 
-bool ask_cpu_for_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
-#else
-bool ask_cpu_for_avx2() { return false; }
 #endif
 
 }  // namespace
 
 bool pair_sweep_has_avx2() {
-  static const bool has = ask_cpu_for_avx2();
+#ifdef WAVETANK_PAIR_AVX2
+  static const bool has = cpu_has_avx2();  // no call into core per sweep
   return has;
+#else
+  return false;
+#endif
 }
 
 PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, PairIsa isa) {
