@@ -69,6 +69,23 @@ TwinEquilibrium twin_equilibrium(const nlohmann::json& twin) {
   return t;
 }
 
+bool ensemble_without_spread(const nlohmann::json& ensemble) {
+  if (!ensemble.is_object() || !ensemble.contains("per_seed")) return false;
+  const nlohmann::json& per_seed = ensemble["per_seed"];
+  if (!per_seed.is_array() || per_seed.size() < 2) return false;
+  const auto h_of = [](const nlohmann::json& seed) {
+    return seed.is_object() && seed.contains("equilibrium_thickness_m")
+               ? seed["equilibrium_thickness_m"]
+               : nlohmann::json();
+  };
+  const nlohmann::json first = h_of(per_seed[0]);
+  for (const auto& seed : per_seed) {
+    const nlohmann::json h = h_of(seed);
+    if (!h.is_number() || h != first) return false;
+  }
+  return true;
+}
+
 double twin_vs_lab_z(double h_twin_m, double se_twin_m, double h_lab_m, double sd_lab_m) {
   if (!std::isfinite(h_twin_m) || !std::isfinite(h_lab_m) || !std::isfinite(se_twin_m) ||
       !std::isfinite(sd_lab_m) || se_twin_m < 0.0 || sd_lab_m < 0.0) {

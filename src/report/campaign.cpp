@@ -134,13 +134,7 @@ void warn_if_seed_inert(const RunRecord& record, const std::string& fidelity,
                         nlohmann::json& warnings) {
   if (!record.twin.is_object() || !record.twin.contains("ensemble")) return;
   const nlohmann::json& e = record.twin["ensemble"];
-  const nlohmann::json& per_seed = e["per_seed"];
-  bool same = per_seed.size() >= 2;
-  for (const auto& s : per_seed) {
-    same = same && s["equilibrium_thickness_m"] == per_seed[0]["equilibrium_thickness_m"] &&
-           s["equilibrium_thickness_m"].is_number();
-  }
-  if (same) {
+  if (ensemble_without_spread(e)) {
     warnings.push_back(record.id + ": the twin's " + std::to_string(e.value("seeds", 0)) +
                        " seeds gave the same h_eq: the tank scene at fidelity " + fidelity +
                        " does not depend on supply.seed, the ensemble has no spread");

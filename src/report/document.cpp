@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/csv.hpp"
+#include "report/analysis.hpp"
 
 namespace wavetank::report {
 namespace {
@@ -88,19 +89,6 @@ const nlohmann::json& analysis_row(const nlohmann::json& results, const nlohmann
     if (a.value("id", std::string()) == id) return a;
   }
   return kNull;
-}
-
-// An ensemble of two or more seeds that all gave the same h_eq: the tank presets low and
-// default place the cover on an exact grid, so the seed changes nothing (docs/campaign.md).
-bool ensemble_without_spread(const nlohmann::json& e) {
-  const nlohmann::json& per_seed = member(e, "per_seed");
-  if (!per_seed.is_array() || per_seed.size() < 2) return false;
-  const nlohmann::json& first = member(per_seed[0], "equilibrium_thickness_m");
-  for (const auto& s : per_seed) {
-    const nlohmann::json& h = member(s, "equilibrium_thickness_m");
-    if (!h.is_number() || h != first) return false;
-  }
-  return true;
 }
 
 constexpr const char* kEnsembleHeaders = " h twin ens. (mm) | seeds | z twin-lab |";
