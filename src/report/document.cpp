@@ -508,20 +508,17 @@ std::string results_csv(const nlohmann::json& results) {
     csv << ",twin_vs_lab_z";
   }
   csv << ",error\n";
-  auto number_cell = [&csv](const nlohmann::json& v) {
+  // A number cell (empty when the value is missing or not a number).
+  auto number_cell = [&csv](const nlohmann::json* v) {
     csv << ",";
-    if (v.is_number()) csv << v.get<double>();
+    if (v && v->is_number()) csv << v->get<double>();
   };
   for (const auto& row : results["runs"]) {
     csv << row["id"].get<std::string>() << "," << row.value("status", std::string());
-    for (const auto& f : fields) {
-      const nlohmann::json* v = lookup(row, f.second);
-      csv << ",";
-      if (v && v->is_number()) csv << v->get<double>();
-    }
+    for (const auto& f : fields) number_cell(lookup(row, f.second));
     if (ensemble) {
-      for (const auto& f : ensemble_fields) number_cell(member(ensemble_of(row), f.second));
-      number_cell(member(analysis_row(results, row), "twin_vs_lab_z"));
+      for (const auto& f : ensemble_fields) number_cell(&member(ensemble_of(row), f.second));
+      number_cell(&member(analysis_row(results, row), "twin_vs_lab_z"));
     }
     std::string error;
     if (row.contains("errors")) {
