@@ -459,9 +459,12 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
   const int least = static_cast<int>(std::min_element(g, g + kRimSamples) - g);
   const double min_g = g[least];
   const RimTable& tab = rim_table();
+  // The least sample's whole-pair bound, when computed (at most once: here or at the end).
+  bool least_bounded = false;
   if (min_g >= beat * beat) {
     const double bound = pair_lower_bound(rim, a, tab.c[least], tab.s[least]);
     bounds.pair = std::max(bounds.pair, bound);
+    least_bounded = true;
     if (bound >= cutoff) return true;  // the pair is apart
     if (bound >= beat) return false;   // nothing on this rim can beat best
   }
@@ -513,8 +516,9 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
     if (f < best.f) best = {f, at.c, at.s, id, last.c, last.s};
   }
   // Nothing found anywhere yet (every candidate pruned at the cutoff): the least sample's
-  // whole-pair bound is the certificate's (the pair is then apart, no refinement to bound).
-  if (best.rim < 0) {
+  // whole-pair bound is the certificate's (the pair is then apart, no refinement to bound);
+  // already in `bounds` when the samples' test above computed it.
+  if (best.rim < 0 && !least_bounded) {
     bounds.pair = std::max(bounds.pair, pair_lower_bound(rim, a, tab.c[least], tab.s[least]));
   }
   return false;
