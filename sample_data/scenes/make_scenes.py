@@ -63,6 +63,11 @@ KC_OVER_KR = 436.5158322401661
 FLOE_SIZE, FLOE_THICKNESS = 0.05, 0.006
 ZONE_TARGET_SIZES, PLATEAU_PERIODS, SPARE_COVER_SIZES = 3.0, 10.0, 4.0
 MIN_PERIODS, MAX_PERIODS, RAMP_PERIODS = 30.0, 60.0, 2.0
+# The closed-cover presets' seeded pose perturbation (src/twin/scene.cpp
+# kTankPoseJitterOfThickness; docs/twin.md "Seed ensembles of the tank presets"): a heave
+# offset, and a tilt lifting an edge, of up to 2 % of the thickness. The closed cover has no
+# room for the in-plane jitter, so without it every supply.seed gives the same run.
+POSE_JITTER_OF_THICKNESS = 0.02
 
 
 def exact_root(beta):
@@ -104,6 +109,8 @@ def tank(run, depth, freq, stroke):
                        MIN_PERIODS * period), MAX_PERIODS * period)
     length = round(length, 3)
     x_min = round(barrier - length, 3)
+    heave = POSE_JITTER_OF_THICKNESS * d
+    tilt_deg = math.degrees(math.asin(heave / (0.5 * FLOE_SIZE)))
     return f"""# Tank run {run} (PHYSICS.md Table 1): water depth {depth} m, {freq} Hz, paddle stroke {stroke}.
 # Default-fidelity tank strip (docs/twin.md): the last {length} m before the barrier, periodic
 # width of four blocks, {duration * freq:.1f} wave periods, closed cover (C = 1) plus a closed-cover
@@ -133,6 +140,8 @@ floes:
 supply:
   initial: {{concentration: 1.0, x_from_m: {round(x_min + 0.05, 3)}, x_to_m: {barrier}}}
   feeder: {{concentration: 1.0, x_m: {round(x_min + 0.05, 3)}}}
+  heave_jitter_m: {heave:.6g}   # the presets' seeded pose: the seed's only room at C = 1
+  tilt_jitter_deg: {tilt_deg:.4g}
 hydrodynamics:
   quadrature: 1
 run:

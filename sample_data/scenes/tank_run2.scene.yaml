@@ -27,6 +27,8 @@ floes:
 supply:
   initial: {concentration: 1.0, x_from_m: 13.958, x_to_m: 15.0}
   feeder: {concentration: 1.0, x_m: 13.958}
+  heave_jitter_m: 0.00012   # the presets' seeded pose: the seed's only room at C = 1
+  tilt_jitter_deg: 0.275
 hydrodynamics:
   quadrature: 1
 run:

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "twin/pose_jitter.hpp"
 #include "twin/probes.hpp"
 #include "twin/simulation.hpp"
 #include "waves/dispersion.hpp"
@@ -65,6 +66,7 @@ void Simulation::place_fed_row(double row_x, double drift) {
   for (int c = 0; c < across; ++c) {
     const double x_mean = row_x + jitter(rng_) * (spacing - size);
     const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
+    const PoseJitter p = draw_pose_jitter(s, rng_);  // none drawn without the keys
     if (orbit) {
       // The settled lone floe's state at this phase, about this guiding centre.
       const LoneFloeState& o = orbit_state(x_mean);
@@ -73,6 +75,8 @@ void Simulation::place_fed_row(double row_x, double drift) {
     } else {
       add_fed_floe(x_mean, y, drift);
     }
+    if (s.heave_jitter_m > 0) floes_.x.back().z() += p.heave_m;
+    if (s.tilt_jitter_rad > 0) floes_.q.back() = (p.tilt * floes_.q.back()).normalized();
   }
   ++feeder_rows_;
 }

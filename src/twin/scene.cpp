@@ -64,6 +64,14 @@ constexpr double kZoneTargetSizes = 3.0;
 constexpr double kPlateauPeriods = 10.0;
 // Cover beyond what the target zone consumes, in floe sizes (the zone must not starve).
 constexpr double kSpareCoverSizes = 4.0;
+// The closed-cover presets' pose perturbation (supply.heave_jitter_m, tilt_jitter_deg): a heave
+// offset, and a tilt lifting an edge, of up to this fraction of the thickness (0.12 mm for the
+// 6 mm blocks): the lab's unresolved initial pose, which seeds the pile's chaos (docs/twin.md
+// "Seed ensembles of the tank presets").
+constexpr double kTankPoseJitterOfThickness = 0.02;
+// A pose perturbation beyond this fraction of the thickness (heave, or the lift of a tilted
+// floe's edge) would change the cover, not only seed its chaos: refused.
+constexpr double kMaxPoseJitterOfThickness = 0.1;
 
 ShapeKind parse_shape(const YamlMap& m, const std::string& key, const std::string& fallback) {
   const std::string s = m.choice_or(key, {"square", "disc", "sphere"}, fallback);
@@ -144,6 +152,32 @@ void validate_granular(const Scene& s) {
   }
 }
 
+// supply.heave_jitter_m and tilt_jitter_deg: small against the thickness, one layer only.
+void validate_pose_jitter(const Scene& s) {
+  const double limit_m = kMaxPoseJitterOfThickness * s.floes.thickness_m;
+  const double d_mm = 1e3 * s.floes.thickness_m;
+  if (!(s.supply.heave_jitter_m >= 0 && s.supply.heave_jitter_m <= limit_m)) {
+    fail(s, "supply.heave_jitter_m",
+         "expected 0 to a tenth of floes.thickness_m (" + std::to_string(d_mm) +
+             " mm): a seed of the chaos, not a change of the cover");
+  }
+  const double edge_lift_m = 0.5 * s.floes.size_m * std::sin(s.supply.tilt_jitter_rad);
+  if (!(s.supply.tilt_jitter_rad >= 0 && s.supply.tilt_jitter_rad < 0.5 * waves::kPi &&
+        edge_lift_m <= limit_m)) {
+    fail(s, "supply.tilt_jitter_deg",
+         "expected a tilt from 0 whose edge lift (floes.size_m / 2) sin(tilt) is at most a tenth "
+         "of floes.thickness_m (" +
+             std::to_string(d_mm) + " mm)");
+  }
+  if (s.supply.initial_layers > 1) {
+    // Stacked layers lie 1e-3 d apart: a heave or tilt would push them into each other.
+    if (s.supply.heave_jitter_m > 0)
+      fail(s, "supply.heave_jitter_m", "only with supply.initial.layers 1");
+    if (s.supply.tilt_jitter_rad > 0)
+      fail(s, "supply.tilt_jitter_deg", "only with supply.initial.layers 1");
+  }
+}
+
 }  // namespace
 
 double feeder_row_spacing_m(const Scene& scene) {
@@ -198,6 +232,7 @@ void validate_scene(const Scene& s) {
          "the barrier must be at least two floe sizes beyond domain.x_min_m");
   }
   if (!(s.domain.width_m >= s.floes.size_m)) fail(s, "domain.width_m", "narrower than one floe");
+  validate_pose_jitter(s);
   if (s.supply.initial_concentration > 0 &&
       !(s.supply.initial_x_to_m > s.supply.initial_x_from_m)) {
     fail(s, "supply.initial.x_to_m", "expected x_to_m > x_from_m");
@@ -331,6 +366,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     YamlMap sup = root.map("supply");
     s.supply.seed = static_cast<unsigned>(sup.integer_or("seed", 1, {0, 4.0e9}));
     s.supply.position_jitter = sup.number_or("position_jitter", 0.1, {0.0, 0.5});
+    // Range-checked against the thickness in validate_scene (the message names the key).
+    s.supply.heave_jitter_m = sup.number_or("heave_jitter_m", 0.0, Range::non_negative());
+    s.supply.tilt_jitter_rad =
+        sup.number_or("tilt_jitter_deg", 0.0, {0.0, 90.0}) * waves::kPi / 180.0;
     if (sup.has("state_csv")) {  // relative to the scene file
       const std::filesystem::path p(sup.text("state_csv"));
       s.supply.state_csv =
@@ -523,6 +562,10 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
     s.domain.x_min_m = s.domain.barrier_x_m - length;
     s.supply.initial_concentration = 1.0;
     s.supply.feeder_concentration = 1.0;
+    // No room at C = 1 for the in-plane jitter: the seed acts through the pose perturbation.
+    const double lift_m = kTankPoseJitterOfThickness * d;
+    s.supply.heave_jitter_m = lift_m;
+    s.supply.tilt_jitter_rad = std::asin(lift_m / (0.5 * run.floes.size_m));
   } else {
     s.supply.initial_concentration = c0;
     s.supply.feeder_concentration = c0;

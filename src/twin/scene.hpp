@@ -108,6 +108,11 @@ struct SupplySpec {
   // drift: far_flux: the pre-run's own auto step, x the stability limit (or the scene's, finer)
   double feeder_far_flux_dt_safety = 0.1;
   double position_jitter = 0.1;  // random offset of placed floes, fraction of the spacing
+  // Seeded pose perturbation of the floes the initial cover and the feeder place (pose_jitter.hpp;
+  // 0: off): heave offset uniform in +-heave_jitter_m, tilt up to tilt_jitter_rad about a
+  // horizontal axis. Out of the plane, so a closed cover (C = 1) has room for it.
+  double heave_jitter_m = 0.0;
+  double tilt_jitter_rad = 0.0;
   unsigned seed = 1;
   std::vector<PlacedFloe> placed;
   std::string state_csv;  // granular scenes: initial particles (x_m, y_m, z_m, v..., w...)

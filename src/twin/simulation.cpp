@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "twin/added_mass.hpp"
 #include "twin/floe_order.hpp"
+#include "twin/pose_jitter.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
@@ -827,7 +828,8 @@ void Simulation::place_initial_cover() {
         const double x = s.initial_x_from_m + (r + 0.5) * spacing + jitter(rng_) * (spacing - size);
         const double y = (c + 0.5) * dy + jitter(rng_) * std::max(0.0, dy - size);
         const double z = z0 + layer * shape_.thickness_m() * (1.0 + 1e-3);
-        add_floe({x, y, z}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+        const PoseJitter p = draw_pose_jitter(s, rng_);  // none drawn without the keys
+        add_floe({x, y, z + p.heave_m}, Eigen::Vector3d::Zero(), p.tilt);
       }
     }
   }

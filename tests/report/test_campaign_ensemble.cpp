@@ -132,9 +132,13 @@ TEST(CampaignEnsemble, ThreeSeedsMatchSeparateTwinRuns) {
   EXPECT_NEAR(e["mean_m"].get<double>(), mean, 1e-12 * mean);
   EXPECT_NEAR(e["sd_m"].get<double>(), sd, 1e-12 * mean);
   EXPECT_NEAR(e["standard_error_m"].get<double>(), sd / std::sqrt(3.0), 1e-12 * mean);
-  // At low fidelity the tank's closed cover (C = 1 on an exact grid) leaves the seeded jitter
-  // no room, so the seeds may agree exactly; the campaign then says the ensemble has no spread.
+  // The low preset's closed cover (C = 1 on an exact grid) leaves the in-plane jitter no room;
+  // its seeded pose perturbation (supply.heave_jitter_m, tilt_jitter_deg) makes each seed
+  // another realization of the chaotic pile: the ensemble has a spread. The campaign warns
+  // exactly when the seeds agree.
+  EXPECT_GT(e["sd_m"].get<double>(), 0.0);
   const bool inert = h[0] == h[1] && h[1] == h[2];
+  EXPECT_FALSE(inert);
   EXPECT_EQ(three["warnings"].dump().find("does not depend on supply.seed") != std::string::npos,
             inert)
       << three["warnings"];

@@ -23,6 +23,10 @@ wavetank_add_test(test_twin_frames
   SOURCES test_frame_observer.cpp
   LIBS wavetank_twin)
 # The near feeder and the dry-floe skip (docs/twin.md "Field cases at speed").
+# The seeded pose perturbation of placed floes (supply.heave_jitter_m, tilt_jitter_deg).
+wavetank_add_test(test_twin_pose_jitter
+  SOURCES test_pose_jitter.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
 wavetank_add_test(test_twin_feeder
   SOURCES test_feeder.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/run_file.hpp"
 #include "twin/scene.hpp"
 
@@ -53,6 +55,25 @@ TEST(TankPresets, FullNumericsOnTheDefaultStripChangeOnlyTheNumerics) {
   apply_tank_numerics(again, Fidelity::kFull);
   EXPECT_EQ(again.floes.collision_time_s, full.floes.collision_time_s);
   EXPECT_EQ(again.probes.points, full.probes.points);
+}
+
+TEST(TankPresets, ClosedCoverPresetsSeedThePoseAndDriftInKeepsItsJitter) {
+  // At C = 1 on the exact grid the in-plane jitter has no room; low and default seed the pose
+  // instead: heave offsets and tilts lifting an edge by up to 2 % of the 6 mm thickness
+  // (docs/twin.md "Seed ensembles of the tank presets").
+  for (const Fidelity f : {Fidelity::kLow, Fidelity::kDefault}) {
+    const Scene s = scene_from_run(run5(), 0.0264, 0.86, f);
+    ASSERT_EQ(s.supply.initial_concentration, 1.0);
+    EXPECT_DOUBLE_EQ(s.supply.heave_jitter_m, 0.02 * 0.006);
+    EXPECT_DOUBLE_EQ(0.5 * 0.05 * std::sin(s.supply.tilt_jitter_rad), 0.02 * 0.006);
+    EXPECT_EQ(s.supply.initial_layers, 1);
+  }
+  // Full fidelity's drift-in cover (C0 = 0.8) has room for the seeded position jitter.
+  const Scene full = scene_from_run(run5(), 0.0264, 0.86, Fidelity::kFull);
+  EXPECT_LT(full.supply.initial_concentration, 1.0);
+  EXPECT_GT(full.supply.position_jitter, 0.0);
+  EXPECT_EQ(full.supply.heave_jitter_m, 0.0);
+  EXPECT_EQ(full.supply.tilt_jitter_rad, 0.0);
 }
 
 }  // namespace
