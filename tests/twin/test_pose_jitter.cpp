@@ -202,8 +202,9 @@ TEST(PoseJitter, TheSeedMakesAnotherRunOnlyWithTheKeys) {
   o.threads = 1;
   o.verbosity = Verbosity::kQuiet;
   auto history = [&](unsigned seed, bool on) {
-    const nlohmann::json j =
-        simulate(closed_cover(seed, on ? kHeaveM : 0.0, on ? kTiltRad : 0.0), o);
+    Scene s = closed_cover(seed, on ? kHeaveM : 0.0, on ? kTiltRad : 0.0);
+    s.run.duration_s = 1.5;  // the probe reads the perturbed poses from the first sample on
+    const nlohmann::json j = simulate(s, o);
     return j["thickness_history"]["h_m"].dump() + j["energy"].dump();
   };
   EXPECT_EQ(history(1, false), history(2, false));
