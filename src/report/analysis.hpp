@@ -55,9 +55,9 @@ struct TwinEquilibrium {
 TwinEquilibrium twin_equilibrium(const nlohmann::json& twin);
 
 /// True for a seed ensemble (`twin.ensemble`) of two or more seeds that all gave the same
-/// numeric h_eq: the scene did not depend on supply.seed (the tank presets low and default
-/// place the cover on an exact grid: docs/campaign.md), so the ensemble has no spread. False
-/// for anything else, null included.
+/// numeric h_eq: the scene did not depend on supply.seed (a closed cover on an exact grid
+/// without supply.heave_jitter_m / tilt_jitter_deg: docs/campaign.md), so the ensemble has no
+/// spread. False for anything else, null included.
 bool ensemble_without_spread(const nlohmann::json& ensemble);
 
 /// z = (h_twin - h_lab) / sqrt(se_twin^2 + sd_lab^2): the twin ensemble's mean against the lab

@@ -128,8 +128,9 @@ std::string figure_name(const std::string& id) {
 }
 
 // An ensemble whose usable seeds all gave the same h_eq has no spread to show: the tank scene
-// did not depend on supply.seed (the closed-cover presets, low and default, place their floes
-// on an exact grid at C = 1, so the seeded jitter has no room: docs/campaign.md).
+// did not depend on supply.seed (a closed cover at C = 1 leaves the in-plane jitter no room;
+// the presets low and default seed it by the pose perturbation since session 10, a scene
+// without supply.heave_jitter_m / tilt_jitter_deg does not: docs/campaign.md).
 void warn_if_seed_inert(const RunRecord& record, const std::string& fidelity,
                         nlohmann::json& warnings) {
   if (!record.twin.is_object() || !record.twin.contains("ensemble")) return;

@@ -293,14 +293,9 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
         flat += (flat.empty() ? "" : ", ") + row["id"].get<std::string>();
     }
     if (!flat.empty()) {
-      const std::string fidelity = member(settings, "fidelity").is_string()
-                                       ? settings["fidelity"].get<std::string>()
-                                       : std::string();
-      md << " No spread in the seed ensemble of " << flat << ": every seed gave the same h_eq"
-         << (fidelity == "low" || fidelity == "default"
-                 ? " (the tank presets low and default do not depend on supply.seed)"
-                 : "")
-         << ", so its standard error is 0 and z holds the lab's spread only.";
+      md << " No spread in the seed ensemble of " << flat
+         << ": every seed gave the same h_eq (the twin's scene did not depend on supply.seed), "
+            "so its standard error is 0 and z holds the lab's spread only.";
     }
   }
   md << "\n\n";

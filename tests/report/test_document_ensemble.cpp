@@ -278,15 +278,21 @@ TEST(DocumentEnsemble, CsvGainsEnsembleColumnsBeforeError) {
             std::vector<std::string>(old_run5.begin(), old_run5.begin() + 23));
 }
 
-TEST(DocumentEnsemble, NoSpreadNamesTheSeedInertPresetsOnlyAtTheirFidelities) {
+TEST(DocumentEnsemble, NoSpreadGivesTheSameCauseAtEveryFidelity) {
+  // Since the presets' pose perturbation no fidelity is seed-inert by construction: the note
+  // names the scene's independence of the seed, not a preset.
   auto j = results_ensemble();
-  j["settings"]["fidelity"] = "full";  // drift-in with a seeded placement: no known cause
-  const std::string md = r::markdown_report(j, kFigures);
-  EXPECT_NE(md.find("No spread in the seed ensemble of run5: every seed gave the same h_eq, so "
-                    "its standard error is 0"),
-            std::string::npos)
-      << md;
-  EXPECT_EQ(md.find("tank presets low and default"), std::string::npos);
+  for (const char* fidelity : {"low", "default", "full"}) {
+    j["settings"]["fidelity"] = fidelity;
+    const std::string md = r::markdown_report(j, kFigures);
+    EXPECT_NE(md.find("No spread in the seed ensemble of run5: every seed gave the same h_eq "
+                      "(the twin's scene did not depend on supply.seed), so its standard error "
+                      "is 0"),
+              std::string::npos)
+        << fidelity << "\n"
+        << md;
+    EXPECT_EQ(md.find("tank presets low and default"), std::string::npos) << fidelity;
+  }
   // Two seeds differing in the last digit have a spread.
   j["runs"][0]["twin"]["ensemble"]["per_seed"][1]["equilibrium_thickness_m"] = 0.0079700001;
   EXPECT_EQ(r::markdown_report(j, kFigures).find("No spread"), std::string::npos);
