@@ -99,16 +99,18 @@ double face_weight(double cos_ab) {
 
 Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                            const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
-                           double a, double reach, double overlap, const Eigen::Vector3d& exact);
+                           double a, double reach, double overlap, const Eigen::Vector3d& exact,
+                           NarrowIsa isa);
 
 // The force point: the lens pressure centroid (below) blended with the closest pair's
 // midpoint `exact` by face_weight. B's centre is ca + d, cos_ab = na . nb (the slab test's).
 Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                             const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
-                            double a, double reach, double overlap, const Eigen::Vector3d& exact) {
+                            double a, double reach, double overlap, const Eigen::Vector3d& exact,
+                            NarrowIsa isa = NarrowIsa::kAuto) {
   const double w = face_weight(cos_ab);
   if (w <= 0.0) return exact;
-  const Eigen::Vector3d lens = lens_point(ca, d, na, nb, cos_ab, a, reach, overlap, exact);
+  const Eigen::Vector3d lens = lens_point(ca, d, na, nb, cos_ab, a, reach, overlap, exact, isa);
   return w >= 1.0 ? lens : Eigen::Vector3d(w * lens + (1.0 - w) * exact);
 }
 
@@ -571,6 +573,107 @@ bool discs_intersect(const Eigen::Vector3d& d, const Eigen::Vector3d& na, const 
   return std::fabs(ta - tb) <= std::sqrt(a * a - da2) + std::sqrt(a * a - db2);
 }
 
+// ---- The lens quadrature's strips (lens_point below).
+
+// The 5-point Gauss nodes x = 0, +-0.5384693, +-0.9061798 in psi = (pi / 2) x: weights times
+// pi / 2 (dt = T cos(psi) dpsi), sin and cos of psi.
+constexpr double kHalfPiW[5] = {0.5 * kPi * 0.2369268850561891, 0.5 * kPi * 0.4786286704993665,
+                                0.5 * kPi * 0.5688888888888889, 0.5 * kPi * 0.4786286704993665,
+                                0.5 * kPi * 0.2369268850561891};
+constexpr double kSinPsi[5] = {-0.9891603345918137, -0.7485188432979580, 0.0, 0.7485188432979580,
+                               0.9891603345918137};
+constexpr double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0, 0.6631135206191221,
+                               0.1468394785819229};
+
+// One strip per node: its length len, the pressure p0 - gt t at s = 0 and its slope g = |gs|
+// along s (1 / g as inv_g, infinite at g = 0), falls_on the sign of s where it falls.
+struct LensStrips {
+  double half_width = 0.0, len[5] = {}, p0 = 0.0, gt = 0.0, g = 0.0, inv_g = 0.0, falls_on = 1.0;
+};
+struct LensSums {
+  double w, wp, wps, wpt, p_max;  // sum_w, sum_wp, sum_wps, sum_wpt and the deepest pressure
+};
+
+// What node i adds to each sum, for one node (V = double) or four (V = four doubles, GCC's
+// vector extension: the same IEEE operation lane by lane). min(len, x) and max(x, y) as
+// std::min and std::max evaluate them ((x < len) ? x : len, (x < y) ? y : x), so NaN and ties
+// select the same operand in both.
+template <class V>
+struct StripTerms {
+  V w_len, wp, wps, wpt, deepest;
+};
+template <class V>
+[[gnu::always_inline]] inline StripTerms<V> strip_terms(const LensStrips& in, V t, V w, V len) {
+  constexpr double kThird = 1.0 / 3.0;
+  const V zero{};  // +0 in every lane
+  const double g = in.g;
+  const V p_t = in.p0 - in.gt * t;  // pressure at s = 0 on this strip
+  const auto positive = p_t > 0.0;
+  // Falling half-line: [0, hf].
+  const V to_zero = p_t * in.inv_g;
+  const V hf = positive ? (to_zero < len ? to_zero : len) : zero;
+  const V hf2 = hf * hf;
+  const V i0_f = p_t * hf - 0.5 * g * hf2;
+  const V i1_f = 0.5 * p_t * hf2 - kThird * g * (hf2 * hf);
+  // Rising half-line: [lr, len] (empty when lr = len).
+  const V from_zero = -p_t * in.inv_g;
+  const V lr = positive ? zero : (from_zero < len ? from_zero : len);
+  const V lr2 = lr * lr, len2 = len * len;
+  const V i0_r = p_t * (len - lr) + 0.5 * g * (len2 - lr2);
+  const V i1_r = 0.5 * p_t * (len2 - lr2) + kThird * g * (len2 * len - lr2 * lr);
+  const V at_hf = hf > 0.0 ? p_t : zero, at_len = len > lr ? p_t + g * len : zero;
+  const V i0 = i0_f + i0_r;
+  return {2.0 * w * len, w * i0, w * in.falls_on * (i1_f - i1_r), w * t * i0,
+          at_hf < at_len ? at_len : at_hf};
+}
+
+// The sums over the five nodes in node order (each sum's additions in the loop's order, the
+// deepest pressure as the running std::max): node by node for the baseline x86-64, nodes 0-3
+// as four lanes and node 4 alone for AVX (chosen once at run time); the same bits.
+[[gnu::always_inline]] inline void add_node(LensSums& s, double w_len, double wp, double wps,
+                                            double wpt, double deepest) {
+  s.w += w_len;
+  s.wp += wp;
+  s.wps += wps;
+  s.wpt += wpt;
+  s.p_max = std::max(s.p_max, deepest);
+}
+[[gnu::always_inline]] inline StripTerms<double> node_terms(const LensStrips& in, int i) {
+  return strip_terms<double>(in, in.half_width * kSinPsi[i],
+                             kHalfPiW[i] * in.half_width * kCosPsi[i], in.len[i]);
+}
+LensSums lens_sums_baseline(const LensStrips& in) {
+  LensSums s{0.0, 0.0, 0.0, 0.0, 0.0};
+#pragma GCC unroll 5
+  for (int i = 0; i < 5; ++i) {
+    const StripTerms<double> n = node_terms(in, i);
+    add_node(s, n.w_len, n.wp, n.wps, n.wpt, n.deepest);
+  }
+  return s;
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+using Double4 = double __attribute__((vector_size(32)));
+[[gnu::target("avx")]] LensSums lens_sums_avx(const LensStrips& in) {
+  const double hw = in.half_width;
+  const Double4 t = {hw * kSinPsi[0], hw * kSinPsi[1], hw * kSinPsi[2], hw * kSinPsi[3]};
+  const Double4 w = Double4{kHalfPiW[0], kHalfPiW[1], kHalfPiW[2], kHalfPiW[3]} * hw *
+                    Double4{kCosPsi[0], kCosPsi[1], kCosPsi[2], kCosPsi[3]};
+  const Double4 len = {in.len[0], in.len[1], in.len[2], in.len[3]};
+  const StripTerms<Double4> v = strip_terms<Double4>(in, t, w, len);
+  LensSums s{0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int i = 0; i < 4; ++i) add_node(s, v.w_len[i], v.wp[i], v.wps[i], v.wpt[i], v.deepest[i]);
+  const StripTerms<double> n = node_terms(in, 4);
+  add_node(s, n.w_len, n.wp, n.wps, n.wpt, n.deepest);
+  return s;
+}
+#else
+LensSums lens_sums_avx(const LensStrips& in) { return lens_sums_baseline(in); }
+#endif
+LensSums lens_sums(const LensStrips& in, NarrowIsa isa) {
+  static const bool avx = cpu_has_avx();  // no call into core per pair
+  return avx && isa == NarrowIsa::kAuto ? lens_sums_avx(in) : lens_sums_baseline(in);
+}
+
 // Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected
 // on the mid-plane), pressure = reach - local gap between the two planes (linear across the
 // lens, clipped at zero), by Gauss quadrature on the lens' two circular segments; blended with
@@ -581,7 +684,8 @@ bool discs_intersect(const Eigen::Vector3d& d, const Eigen::Vector3d& na, const 
 // middle one is a - dist / 2 exactly) and each strip's two half-lines branch-free.
 Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                            const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
-                           double a, double reach, double overlap, const Eigen::Vector3d& exact) {
+                           double a, double reach, double overlap, const Eigen::Vector3d& exact,
+                           NarrowIsa isa) {
   // The unit bisector of the axes, oriented from A towards B: one square root, one division.
   Eigen::Vector3d n = cos_ab >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb);
   const double orient = d.dot(n) < 0.0 ? -1.0 : 1.0;
@@ -612,55 +716,28 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   // each, s runs over [0, sqrt(a^2 - t^2) - dist / 2] and the clipped linear pressure is
   // integrated exactly; across the strips 5-point Gauss in psi, t = T sin(psi) (the strip
   // length is smooth in psi even for the full disc, dist = 0). Nodes are constants: no trig.
-  static constexpr double kW[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                   0.4786286704993665, 0.2369268850561891};
-  // sin and cos of psi = (pi / 2) x at the Gauss nodes x = 0, +-0.5384693, +-0.9061798.
-  static constexpr double kSinPsi[5] = {-0.9891603345918137, -0.7485188432979580, 0.0,
-                                        0.7485188432979580, 0.9891603345918137};
-  static constexpr double kCosPsi[5] = {0.1468394785819229, 0.6631135206191221, 1.0,
-                                        0.6631135206191221, 0.1468394785819229};
-  const double half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist2));
+  LensStrips in;
+  in.half_width = std::sqrt(std::max(0.0, a * a - 0.25 * dist2));
   const double half_dist = 0.5 * dist;
   // Strip lengths at the nodes, symmetric about t = 0; at t = 0 it is a - dist / 2 (> 0).
-  double lens_len[3];
   for (int i = 0; i < 2; ++i) {
-    const double t = half_width * kSinPsi[i];
-    lens_len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - half_dist);
+    const double t = in.half_width * kSinPsi[i];
+    in.len[i] = std::max(0.0, std::sqrt(std::max(0.0, a * a - t * t)) - half_dist);
   }
-  lens_len[2] = a - half_dist;
+  in.len[2] = a - half_dist;
+  in.len[3] = in.len[1];
+  in.len[4] = in.len[0];
   // Along a strip the pressure is p_t -+ g sigma, sigma = |s|, g = |gs|: on the half-line where
   // it falls it is positive on [0, min(len, p_t / g)] (p_t > 0), on the other where it rises
   // on [max(0, -p_t / g), len]; g = 0 takes both half-lines whole when p_t > 0.
-  const double g = std::fabs(gs);
-  const double inv_g = g > 0.0 ? 1.0 / g : std::numeric_limits<double>::infinity();
-  const double falls_on = gs >= 0.0 ? 1.0 : -1.0;  // the sign of s where the pressure falls
-  constexpr double kHalfPi = 0.5 * kPi, kThird = 1.0 / 3.0;
-  double sum_w = 0.0, sum_wp = 0.0, sum_wps = 0.0, sum_wpt = 0.0;
-  double p_max = 0.0;  // deepest point the strips reach
-#pragma GCC unroll 5
-  for (int i = 0; i < 5; ++i) {
-    const double t = half_width * kSinPsi[i];
-    const double w = kHalfPi * kW[i] * half_width * kCosPsi[i];  // dt = T cos(psi) dpsi
-    const double len = lens_len[i < 3 ? i : 4 - i];
-    const double p_t = reach - g0 - gt * t;  // pressure at s = 0 on this strip
-    sum_w += 2.0 * w * len;
-    const bool positive = p_t > 0.0;
-    // Falling half-line: [0, hf].
-    const double hf = positive ? std::min(len, p_t * inv_g) : 0.0;
-    const double hf2 = hf * hf;
-    const double i0_f = p_t * hf - 0.5 * g * hf2;
-    const double i1_f = 0.5 * p_t * hf2 - kThird * g * (hf2 * hf);
-    // Rising half-line: [lr, len] (empty when lr = len).
-    const double lr = positive ? 0.0 : std::min(len, -p_t * inv_g);
-    const double lr2 = lr * lr, len2 = len * len;
-    const double i0_r = p_t * (len - lr) + 0.5 * g * (len2 - lr2);
-    const double i1_r = 0.5 * p_t * (len2 - lr2) + kThird * g * (len2 * len - lr2 * lr);
-    p_max = std::max(p_max, std::max(hf > 0.0 ? p_t : 0.0, len > lr ? p_t + g * len : 0.0));
-    const double i0 = i0_f + i0_r;
-    sum_wp += w * i0;
-    sum_wps += w * falls_on * (i1_f - i1_r);
-    sum_wpt += w * t * i0;
-  }
+  in.g = std::fabs(gs);
+  in.inv_g = in.g > 0.0 ? 1.0 / in.g : std::numeric_limits<double>::infinity();
+  in.falls_on = gs >= 0.0 ? 1.0 : -1.0;  // the sign of s where the pressure falls
+  in.p0 = reach - g0;
+  in.gt = gt;
+  const LensSums sums = lens_sums(in, isa);
+  const double sum_w = sums.w, sum_wp = sums.wp, sum_wps = sums.wps, sum_wpt = sums.wpt;
+  const double p_max = sums.p_max;  // deepest point the strips reach
   // The exact closest pair as one more strip's worth of area, weighted by how much deeper it
   // is than the deepest point the strips reach: zero when they resolve it (parallel discs:
   // uniform pressure), dominant when the touching region falls between strips; continuous.
@@ -776,8 +853,9 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
 
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
-                                 double reach, double overlap, const Eigen::Vector3d& exact) {
-  return force_point(ca, d, na, nb, na.dot(nb), a, reach, overlap, exact);
+                                 double reach, double overlap, const Eigen::Vector3d& exact,
+                                 NarrowIsa isa) {
+  return force_point(ca, d, na, nb, na.dot(nb), a, reach, overlap, exact, isa);
 }
 
 double damping_ratio_from_restitution(double e) {

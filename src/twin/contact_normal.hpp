@@ -54,6 +54,11 @@ struct CorePair {
 /// The same search contact_between uses for discs (docs/twin.md).
 CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 
+/// The instructions of the disc narrow phase's vector kernels (the lens quadrature's strips):
+/// kAuto takes AVX where the CPU has it, kBaseline the baseline x86-64 code; both give the same
+/// bits (tested).
+enum class NarrowIsa { kAuto, kBaseline };
+
 /// Where the normal force of two touching discs acts (B's centre ca + d, unit axes na, nb, core
 /// radius a, reach = twice the margin, the pair's overlap and the midpoint `exact` of its
 /// closest pair): with the axes within 20 degrees the pressure centroid of the overlap lens,
@@ -61,7 +66,8 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 /// contact_between gives discs; exposed for the tests.
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
-                                 double reach, double overlap, const Eigen::Vector3d& exact);
+                                 double reach, double overlap, const Eigen::Vector3d& exact,
+                                 NarrowIsa isa = NarrowIsa::kAuto);
 
 /// How far any point within radius_m of a body's centre moves when the body turns about it
 /// from orientation q_old to q_new (unit quaternions, either sign): the rotation's chord

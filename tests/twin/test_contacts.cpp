@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -515,6 +516,14 @@ Eigen::Vector3d previous_force_point(const Eigen::Vector3d& ca, const Eigen::Vec
   return w_face >= 1.0 ? lens : Eigen::Vector3d(w_face * lens + (1.0 - w_face) * exact);
 }
 
+// A rotation about a random horizontal axis by an angle uniform in [0, max_rad].
+Eigen::Matrix3d random_tilt(std::mt19937& rng, double max_rad) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Eigen::Vector3d axis(unit(rng), unit(rng), 0.0);
+  const double angle = max_rad * 0.5 * (1.0 + unit(rng));
+  return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+}
+
 }  // namespace
 
 // The closed-form force point (one reciprocal per quantity, branch-free half-lines) is the
@@ -526,11 +535,7 @@ TEST(Contacts, DiscForcePointIsThePreviousQuadratureToRounding) {
   const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  auto tilted = [&](double max_rad) {
-    const Eigen::Vector3d axis(unit(rng), unit(rng), 0.0);
-    const double angle = max_rad * 0.5 * (1.0 + unit(rng));
-    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-  };
+  auto tilted = [&](double max_rad) { return random_tilt(rng, max_rad); };
   int lens = 0, blend = 0, crossed = 0;
   double worst = 0.0;
   for (int k = 0; k < 20000; ++k) {
@@ -572,6 +577,48 @@ TEST(Contacts, DiscForcePointIsThePreviousQuadratureToRounding) {
       "force point against the previous quadrature: worst %.3g m over %d lens, %d blend, "
       "%d crossed pairs\n",
       worst, lens, blend, crossed);
+}
+
+// The lens quadrature's strips in four AVX lanes (NarrowIsa::kAuto on an AVX CPU) are the
+// baseline code's bits: 40 000 force points of discs within 32 degrees (the lens and the blend),
+// level pairs (the pressure slope g = 0 along every strip: its reciprocal infinite), concentric
+// ones (the in-plane direction by hand), overlaps from none to past the reach (strips wholly,
+// partly or not pressed), on either side; compared bit for bit, not to a tolerance.
+TEST(Contacts, DiscForcePointAvxIsBitwiseTheBaseline) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto axis = [&](double max_rad) { return Eigen::Vector3d(random_tilt(rng, max_rad).col(2)); };
+  int lens = 0, level = 0, concentric = 0, differ = 0;
+  for (int k = 0; k < 40000; ++k) {
+    const int family = k % 5;  // 0: level, 1: concentric and tilted, 2-4: tilts to 8, 20, 32 deg
+    const double max_tilt = (family == 2 ? 8.0 : family == 3 ? 20.0 : 32.0) * M_PI / 180.0;
+    const Eigen::Vector3d na = family == 0 ? Eigen::Vector3d::UnitZ() : axis(0.5 * max_tilt);
+    const Eigen::Vector3d nb = family == 0 ? Eigen::Vector3d::UnitZ() : axis(max_tilt);
+    const Eigen::Vector3d ca(300.0 * unit(rng), 2.0 * unit(rng), unit(rng));
+    const double side = k % 10 < 5 ? 1.0 : -1.0;
+    const Eigen::Vector3d up = side * 0.18 * (0.5 + 0.5 * unit(rng)) * (na + nb).normalized();
+    const Eigen::Vector3d d =
+        family == 1 ? up : Eigen::Vector3d(up + Eigen::Vector3d(unit(rng), unit(rng), 0.0));
+    const double overlap = reach * (0.6 + 0.6 * unit(rng));
+    const Eigen::Vector3d exact = ca + 0.5 * d + 0.1 * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+    const Eigen::Vector3d vec =
+        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, NarrowIsa::kAuto);
+    const Eigen::Vector3d base =
+        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, NarrowIsa::kBaseline);
+    lens += std::fabs(na.dot(nb)) > 0.8660254037844386 && (vec - exact).norm() > 0.0;
+    level += family == 0;
+    concentric += family == 1;
+    const bool same = std::memcmp(vec.data(), base.data(), sizeof(double) * 3) == 0;
+    differ += !same;
+    ASSERT_TRUE(same) << k << ": " << vec.transpose() << " against " << base.transpose();
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(lens, 20000);  // the strips ran (the point moved off `exact`)
+  EXPECT_EQ(level, 8000);
+  EXPECT_EQ(concentric, 8000);
+  std::printf("force point, AVX strips against the baseline: %d lens points bitwise equal\n", lens);
 }
 
 TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
