@@ -143,7 +143,7 @@ struct RimCurve {
 // rims[0]: A's rim in B's frame, rims[1]: B's in A's, both of radius a. One relative rotation
 // m = R_B^T R_A: A's rim takes its first two columns, B's (R_A^T R_B = m^T) its first two
 // rows; each entry is the same three products summed in the same order either way.
-void make_rims(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
+void make_rims_baseline(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
   const Eigen::Matrix3d m = pb.r.transpose() * pa.r;
   rims[0].t = pb.r.transpose() * (pa.x - pb.x);
   rims[0].mc = a * m.col(0);
@@ -151,6 +151,50 @@ void make_rims(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
   rims[1].t = pa.r.transpose() * (pb.x - pa.x);
   rims[1].mc = a * m.row(0).transpose();
   rims[1].ms = a * m.row(1).transpose();
+}
+// The same for AVX: every entry above is a sum over k of rb(k, i) ra(k, j) (or rb(k, i) v_k),
+// which Eigen adds as (k0 + k1) + k2; here a row of one rotation times the broadcast entries
+// of the other, the three products added in that order, lane by lane: the same bits.
+#if defined(__x86_64__) && defined(__GNUC__)
+using Double4 = double __attribute__((vector_size(32)));
+// scale x sum_k row[k] * w[k], w[k] = ra(k, j) (m's column j), rb(k, i) (its row i) or v_k,
+// into out (scale 1 for the offsets: x 1 is exact).
+[[gnu::target("avx"), gnu::always_inline]] inline void combine(Eigen::Vector3d& out,
+                                                               const Double4 (&row)[3], double w0,
+                                                               double w1, double w2, double scale) {
+  const Double4 v = scale * ((row[0] * w0 + row[1] * w1) + row[2] * w2);
+  out = Eigen::Vector3d(v[0], v[1], v[2]);
+}
+[[gnu::target("avx")]] void make_rims_avx(const Pose& pa, const Pose& pb, double a,
+                                          RimCurve (&rims)[2]) {
+  const double* ra = pa.r.data();  // column-major: r(k, j) = r[k + 3 j]
+  const double* rb = pb.r.data();
+  const Double4 ra_row[3] = {
+      {ra[0], ra[3], ra[6], 0.0}, {ra[1], ra[4], ra[7], 0.0}, {ra[2], ra[5], ra[8], 0.0}};
+  const Double4 rb_row[3] = {
+      {rb[0], rb[3], rb[6], 0.0}, {rb[1], rb[4], rb[7], 0.0}, {rb[2], rb[5], rb[8], 0.0}};
+  const Eigen::Vector3d v = pa.x - pb.x, w = pb.x - pa.x;
+  combine(rims[0].t, rb_row, v.x(), v.y(), v.z(), 1.0);
+  combine(rims[0].mc, rb_row, ra[0], ra[1], ra[2], a);
+  combine(rims[0].ms, rb_row, ra[3], ra[4], ra[5], a);
+  combine(rims[1].t, ra_row, w.x(), w.y(), w.z(), 1.0);
+  combine(rims[1].mc, ra_row, rb[0], rb[1], rb[2], a);
+  combine(rims[1].ms, ra_row, rb[3], rb[4], rb[5], a);
+}
+#else
+void make_rims_avx(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]) {
+  make_rims_baseline(pa, pb, a, rims);
+}
+#endif
+[[gnu::always_inline]] inline void make_rims(const Pose& pa, const Pose& pb, double a,
+                                             RimCurve (&rims)[2],
+                                             NarrowIsa isa = NarrowIsa::kAuto) {
+  static const bool avx = cpu_has_avx();  // no call into core per pair
+  if (avx && isa == NarrowIsa::kAuto) {
+    make_rims_avx(pa, pb, a, rims);
+  } else {
+    make_rims_baseline(pa, pb, a, rims);
+  }
 }
 
 // g(theta) = squared distance of the rim point to the disc, with g' and g''. g is C1 (the
@@ -652,7 +696,6 @@ LensSums lens_sums_baseline(const LensStrips& in) {
   return s;
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-using Double4 = double __attribute__((vector_size(32)));
 [[gnu::target("avx")]] LensSums lens_sums_avx(const LensStrips& in) {
   const double hw = in.half_width;
   const Double4 t = {hw * kSinPsi[0], hw * kSinPsi[1], hw * kSinPsi[2], hw * kSinPsi[3]};
@@ -748,7 +791,7 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) * (1.0 / total);
 }
 
-ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
+ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, NarrowIsa isa) {
   ContactGeometry g;
   const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
   const Eigen::Vector3d d = b.x - a.x;
@@ -766,7 +809,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     return g;
   }
   RimCurve rims[2];
-  make_rims(a, b, r, rims);
+  make_rims(a, b, r, rims, isa);
   const RimFrame frames[2] = {RimFrame(rims[0], r), RimFrame(rims[1], r)};
   RimBest best;
   ApartBounds bounds;
@@ -797,7 +840,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
     g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
     const Eigen::Vector3d mid = a.x + 0.5 * d;
-    g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid);
+    g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid, isa);
     return g;
   }
   const bool on_a = best.rim == 0;
@@ -817,7 +860,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b) {
     g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
   }
   const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
-  g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, exact);
+  g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, exact, isa);
   return g;
 }
 
@@ -879,8 +922,10 @@ double NormalLaw::force(double overlap, double approach, double m_eff) const {
 }
 
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b) {
-  if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) return disc_contact(shape, a, b);
+                                const Pose& a, const Pose& b, NarrowIsa isa) {
+  if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) {
+    return disc_contact(shape, a, b, isa);
+  }
   ContactGeometry g;
   const double reach = 2.0 * shape.margin_m;
   if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0) {

@@ -34,10 +34,15 @@ struct ContactGeometry {
   double gap_lower_m = 0.0;
 };
 
+/// The instructions of the disc narrow phase's vector kernels (the two rim curves from the
+/// poses, the lens quadrature's strips): kAuto takes AVX where the CPU has it, kBaseline the
+/// baseline x86-64 code; both give the same bits (tested).
+enum class NarrowIsa { kAuto, kBaseline };
+
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
 /// (used by squares; discs have their own exact path and ignore them).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b);
+                                const Pose& a, const Pose& b, NarrowIsa isa = NarrowIsa::kAuto);
 
 /// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.
 struct CorePair {
@@ -53,11 +58,6 @@ struct CorePair {
 /// samples, every candidate minimum the bounds do not rule out refined by safeguarded Newton).
 /// The same search contact_between uses for discs (docs/twin.md).
 CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
-
-/// The instructions of the disc narrow phase's vector kernels (the lens quadrature's strips):
-/// kAuto takes AVX where the CPU has it, kBaseline the baseline x86-64 code; both give the same
-/// bits (tested).
-enum class NarrowIsa { kAuto, kBaseline };
 
 /// Where the normal force of two touching discs acts (B's centre ca + d, unit axes na, nb, core
 /// radius a, reach = twice the margin, the pair's overlap and the midpoint `exact` of its

@@ -621,6 +621,41 @@ TEST(Contacts, DiscForcePointAvxIsBitwiseTheBaseline) {
   std::printf("force point, AVX strips against the baseline: %d lens points bitwise equal\n", lens);
 }
 
+// The whole disc narrow phase with its AVX kernels (the rim curves from the poses, the lens
+// strips) is the baseline code's bits: 20 000 pose pairs of the five families (any orientation,
+// near parallel, parallel, rim to rim, perpendicular) 300 m from the origin, as in the field
+// strip, touching and apart; every field of the result compared bit for bit.
+TEST(Contacts, DiscContactAvxIsBitwiseTheBaseline) {
+  const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
+  const Eigen::Vector3d field(300.0, 1.5, 0.2);
+  auto bits = [](const ContactGeometry& g) {
+    const double v[9] = {g.overlap_m,  g.normal.x(),  g.normal.y(),
+                         g.normal.z(), g.point.x(),   g.point.y(),
+                         g.point.z(),  g.gap_lower_m, g.touching ? 1.0 : 0.0};
+    std::vector<unsigned char> out(sizeof v);
+    std::memcpy(out.data(), v, sizeof v);
+    return out;
+  };
+  int touching = 0, apart = 0;
+  for (PosePair p : random_pose_pairs(a, reach, 20000)) {
+    p.a.x += field;
+    p.b.x += field;
+    const ContactGeometry vec = contact_between(disc, {}, p.a, p.b, NarrowIsa::kAuto);
+    const ContactGeometry base = contact_between(disc, {}, p.a, p.b, NarrowIsa::kBaseline);
+    ASSERT_TRUE(bits(vec) == bits(base))
+        << "touching " << vec.touching << " / " << base.touching << ", overlap " << vec.overlap_m
+        << " / " << base.overlap_m << ", point " << vec.point.transpose() << " / "
+        << base.point.transpose();
+    touching += vec.touching;
+    apart += !vec.touching;
+  }
+  EXPECT_GT(touching, 4000);
+  EXPECT_GT(apart, 4000);
+  std::printf("disc contact, AVX kernels against the baseline: %d touching, %d apart, bitwise\n",
+              touching, apart);
+}
+
 TEST(Contacts, DiscForcePointIsContinuousWhereTheFaceBlendStartsAndEnds) {
   // The force point blends from the lens centroid (axes within 20 degrees) to the closest
   // pair (beyond 30): a tilt change of 2e-9 rad at either end moves it by round-off only
