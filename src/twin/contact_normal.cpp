@@ -203,7 +203,7 @@ struct RimGap {
   double g, d1, d2;
   bool face;  // the rim point lies over the face (rho <= a)
 };
-RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
+[[gnu::always_inline]] inline RimGap rim_gap(const RimCurve& rim, double c, double s, double a) {
   const Eigen::Vector3d q = rim.t + c * rim.mc + s * rim.ms;
   const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;
   const Eigen::Vector3d ddq = rim.t - q;
@@ -438,7 +438,8 @@ struct RimFrame {
   }
 };
 
-bool rim_closed_form(const RimCurve& rim, const RimFrame& frame, int id, double a, RimBest& best) {
+[[gnu::always_inline]] inline bool rim_closed_form(const RimCurve& rim, const RimFrame& frame,
+                                                   int id, double a, RimBest& best) {
   if (!(frame.height.min_z2() > 0.0)) return false;
   const double ec = frame.ec, es = frame.es;
   const Eigen::Vector3d q = rim.t + ec * rim.mc + es * rim.ms;
@@ -467,7 +468,8 @@ double interval_lower_bound(double gl, double gh, double a) {
 // p, y' (n = (x - y) / f); over x's disc p - x = rho u - a r (u in its plane, rho <= a), so no
 // pair comes closer than f - a (|n_in_plane| + n_r), n_r along x's outward radial r. With
 // e = x - y, e . (a r) = a f n_r and e . dq = a f n_t: f - (sqrt(er^2 + et^2) + er) / f.
-double pair_lower_bound(const RimCurve& rim, double a, double c, double s) {
+[[gnu::always_inline]] inline double pair_lower_bound(const RimCurve& rim, double a, double c,
+                                                      double s) {
   const Eigen::Vector3d radial = c * rim.mc + s * rim.ms;  // a r
   const Eigen::Vector3d q = rim.t + radial;
   const Eigen::Vector3d dq = c * rim.ms - s * rim.mc;  // a t
