@@ -34,10 +34,15 @@ struct ContactGeometry {
   double gap_lower_m = 0.0;
 };
 
+/// The instructions of the disc narrow phase's vector kernels (the two rim curves from the
+/// poses, the lens quadrature's strips): kAuto takes AVX where the CPU has it, kBaseline the
+/// baseline x86-64 code; both give the same bits (tested).
+enum class NarrowIsa { kAuto, kBaseline };
+
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
 /// (used by squares; discs have their own exact path and ignore them).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b);
+                                const Pose& a, const Pose& b, NarrowIsa isa = NarrowIsa::kAuto);
 
 /// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.
 struct CorePair {
@@ -61,7 +66,8 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 /// contact_between gives discs; exposed for the tests.
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
-                                 double reach, double overlap, const Eigen::Vector3d& exact);
+                                 double reach, double overlap, const Eigen::Vector3d& exact,
+                                 NarrowIsa isa = NarrowIsa::kAuto);
 
 /// How far any point within radius_m of a body's centre moves when the body turns about it
 /// from orientation q_old to q_new (unit quaternions, either sign): the rotation's chord
