@@ -100,7 +100,7 @@ BENCHMARK(BM_WetStateFieldDisc)->Arg(0)->Arg(1);
 // the x86-64 baseline (SSE2) build; the same bits (docs/performance.md section 4).
 static void BM_WetStateFieldDiscIsa(benchmark::State& state) {
   FieldDisc f;
-  const ColumnIsa isa = state.range(0) == 0 ? ColumnIsa::kAuto : ColumnIsa::kBaseline;
+  const IsaChoice isa = state.range(0) == 0 ? IsaChoice::kAuto : IsaChoice::kBaseline;
   double t = 100.0;
   for (auto _ : state) {
     const WaveInstant now = f.field.instant(t);
@@ -505,7 +505,7 @@ static void BM_PairSweep(benchmark::State& state) {
   s.certs = certs.data();
   s.spin = spin.data();
   std::vector<NearPair> out(floes.size());
-  const PairIsa isa = state.range(0) == 1 ? PairIsa::kAuto : PairIsa::kBaseline;
+  const IsaChoice isa = state.range(0) == 1 ? IsaChoice::kAuto : IsaChoice::kBaseline;
   PairSweepCounts c;
   for (auto _ : state) {
     c = sweep_pairs(s, out.data(), isa);

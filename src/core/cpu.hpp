@@ -13,4 +13,9 @@ bool cpu_has_avx();
 /// The same for AVX2.
 bool cpu_has_avx2();
 
+/// Which build of such a loop to run: kAuto the vector one the CPU can run (AVX or AVX2, as
+/// the loop asks), kBaseline always the x86-64 baseline one. Both give the same bits; the
+/// choice exists for the tests that show it.
+enum class IsaChoice { kAuto, kBaseline };
+
 }  // namespace wavetank

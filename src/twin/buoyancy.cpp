@@ -234,10 +234,10 @@ WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pos
 
 WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pose,
                    const WaveField& wave, const WaveInstant& now, const ColumnExtent* extent) {
-  return wet_state(ColumnIsa::kAuto, shape, cols, pose, wave, now, extent);
+  return wet_state(IsaChoice::kAuto, shape, cols, pose, wave, now, extent);
 }
 
-WetState wet_state(ColumnIsa isa, const Shape& shape, const ColumnArrays& cols, const Pose& pose,
+WetState wet_state(IsaChoice isa, const Shape& shape, const ColumnArrays& cols, const Pose& pose,
                    const WaveField& wave, const WaveInstant& now, const ColumnExtent* extent) {
   WetState w;
   const bool sphere = shape.kind == ShapeKind::kSphere;
@@ -252,7 +252,7 @@ WetState wet_state(ColumnIsa isa, const Shape& shape, const ColumnArrays& cols, 
   const SurfaceAt at = bounds.submerged
                            ? SurfaceAt::kAbove
                            : (surface.plain() ? SurfaceAt::kPlain : SurfaceAt::kGeneral);
-  const bool avx = isa != ColumnIsa::kBaseline && column_loop_has_avx();
+  const bool avx = isa != IsaChoice::kBaseline && column_loop_has_avx();
   const ColumnSums sums = avx ? column_sums_avx(cols, pose.x, r, surface, at)
                               : column_sums_baseline(cols, pose.x, r, surface, at);
   const double volume = sums.volume, wetted = sums.wetted;

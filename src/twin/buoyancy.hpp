@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "core/cpu.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/shapes.hpp"
 #include "twin/wave_field.hpp"
@@ -71,12 +72,10 @@ WetState wet_state(const Shape& shape, const ColumnArrays& columns, const Pose& 
                    const WaveField& wave, const WaveInstant& now,
                    const ColumnExtent* extent = nullptr);
 
-/// Which build of the quadrature's column loop wet_state runs: kAuto the AVX one when the CPU
-/// has AVX (column_loop_has_avx), kBaseline always the x86-64 baseline (SSE2) one. Both give the
-/// same bits; the choice exists for the test that shows it.
-enum class ColumnIsa { kAuto, kBaseline };
+/// Which build of the quadrature's column loop wet_state runs (core/cpu.hpp IsaChoice): kAuto
+/// the AVX one when the CPU has AVX (column_loop_has_avx), kBaseline the SSE2 one.
 bool column_loop_has_avx();
-WetState wet_state(ColumnIsa isa, const Shape& shape, const ColumnArrays& columns, const Pose& pose,
+WetState wet_state(IsaChoice isa, const Shape& shape, const ColumnArrays& columns, const Pose& pose,
                    const WaveField& wave, const WaveInstant& now,
                    const ColumnExtent* extent = nullptr);
 

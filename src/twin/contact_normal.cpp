@@ -100,14 +100,14 @@ double face_weight(double cos_ab) {
 Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                            const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
                            double a, double reach, double overlap, const Eigen::Vector3d& exact,
-                           NarrowIsa isa);
+                           IsaChoice isa);
 
 // The force point: the lens pressure centroid (below) blended with the closest pair's
 // midpoint `exact` by face_weight. B's centre is ca + d, cos_ab = na . nb (the slab test's).
 Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                             const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
                             double a, double reach, double overlap, const Eigen::Vector3d& exact,
-                            NarrowIsa isa = NarrowIsa::kAuto) {
+                            IsaChoice isa = IsaChoice::kAuto) {
   const double w = face_weight(cos_ab);
   if (w <= 0.0) return exact;
   const Eigen::Vector3d lens = lens_point(ca, d, na, nb, cos_ab, a, reach, overlap, exact, isa);
@@ -188,9 +188,9 @@ void make_rims_avx(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]
 #endif
 [[gnu::always_inline]] inline void make_rims(const Pose& pa, const Pose& pb, double a,
                                              RimCurve (&rims)[2],
-                                             NarrowIsa isa = NarrowIsa::kAuto) {
+                                             IsaChoice isa = IsaChoice::kAuto) {
   static const bool avx = cpu_has_avx();  // no call into core per pair
-  if (avx && isa == NarrowIsa::kAuto) {
+  if (avx && isa == IsaChoice::kAuto) {
     make_rims_avx(pa, pb, a, rims);
   } else {
     make_rims_baseline(pa, pb, a, rims);
@@ -714,9 +714,9 @@ LensSums lens_sums_baseline(const LensStrips& in) {
 #else
 LensSums lens_sums_avx(const LensStrips& in) { return lens_sums_baseline(in); }
 #endif
-LensSums lens_sums(const LensStrips& in, NarrowIsa isa) {
+LensSums lens_sums(const LensStrips& in, IsaChoice isa) {
   static const bool avx = cpu_has_avx();  // no call into core per pair
-  return avx && isa == NarrowIsa::kAuto ? lens_sums_avx(in) : lens_sums_baseline(in);
+  return avx && isa == IsaChoice::kAuto ? lens_sums_avx(in) : lens_sums_baseline(in);
 }
 
 // Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected
@@ -730,7 +730,7 @@ LensSums lens_sums(const LensStrips& in, NarrowIsa isa) {
 Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                            const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
                            double a, double reach, double overlap, const Eigen::Vector3d& exact,
-                           NarrowIsa isa) {
+                           IsaChoice isa) {
   // The unit bisector of the axes, oriented from A towards B: one square root, one division.
   Eigen::Vector3d n = cos_ab >= 0.0 ? Eigen::Vector3d(na + nb) : Eigen::Vector3d(na - nb);
   const double orient = d.dot(n) < 0.0 ? -1.0 : 1.0;
@@ -793,7 +793,7 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) * (1.0 / total);
 }
 
-ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, NarrowIsa isa) {
+ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, IsaChoice isa) {
   ContactGeometry g;
   const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
   const Eigen::Vector3d d = b.x - a.x;
@@ -899,7 +899,7 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
                                  double reach, double overlap, const Eigen::Vector3d& exact,
-                                 NarrowIsa isa) {
+                                 IsaChoice isa) {
   return force_point(ca, d, na, nb, na.dot(nb), a, reach, overlap, exact, isa);
 }
 
@@ -924,7 +924,7 @@ double NormalLaw::force(double overlap, double approach, double m_eff) const {
 }
 
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b, NarrowIsa isa) {
+                                const Pose& a, const Pose& b, IsaChoice isa) {
   if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) {
     return disc_contact(shape, a, b, isa);
   }

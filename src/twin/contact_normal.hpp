@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/cpu.hpp"
 #include "twin/shapes.hpp"
 
 namespace wavetank::twin {
@@ -34,15 +35,16 @@ struct ContactGeometry {
   double gap_lower_m = 0.0;
 };
 
-/// The instructions of the disc narrow phase's vector kernels (the two rim curves from the
-/// poses, the lens quadrature's strips): kAuto takes AVX where the CPU has it, kBaseline the
-/// baseline x86-64 code; both give the same bits (tested).
-enum class NarrowIsa { kAuto, kBaseline };
+using ::wavetank::IsaChoice;  // core/cpu.hpp, for the ISA arguments below
+
+/// The disc narrow phase's vector kernels (the two rim curves from the poses, the lens
+/// quadrature's strips) take `isa` (core/cpu.hpp IsaChoice: AVX where the CPU has it, or the
+/// baseline x86-64 code; the same bits, tested).
 
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
 /// (used by squares; discs have their own exact path and ignore them).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b, NarrowIsa isa = NarrowIsa::kAuto);
+                                const Pose& a, const Pose& b, IsaChoice isa = IsaChoice::kAuto);
 
 /// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.
 struct CorePair {
@@ -67,7 +69,7 @@ CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b);
 Eigen::Vector3d disc_force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                                  const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double a,
                                  double reach, double overlap, const Eigen::Vector3d& exact,
-                                 NarrowIsa isa = NarrowIsa::kAuto);
+                                 IsaChoice isa = IsaChoice::kAuto);
 
 /// How far any point within radius_m of a body's centre moves when the body turns about it
 /// from orientation q_old to q_new (unit quaternions, either sign): the rotation's chord

@@ -199,9 +199,9 @@ bool pair_sweep_has_avx2() {
 #endif
 }
 
-PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, PairIsa isa) {
+PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, IsaChoice isa) {
 #ifdef WAVETANK_PAIR_AVX2
-  if (isa == PairIsa::kAuto && pair_sweep_has_avx2()) {
+  if (isa == IsaChoice::kAuto && pair_sweep_has_avx2()) {
     const bool certify = s.certs != nullptr;
     if (s.periodic)
       return certify ? sweep_avx2<true, true>(s, out) : sweep_avx2<true, false>(s, out);

@@ -10,10 +10,13 @@
 
 #include <Eigen/Core>
 
+#include "core/cpu.hpp"
 #include "twin/broad_phase.hpp"
 #include "twin/periodic.hpp"
 
 namespace wavetank::twin {
+
+using ::wavetank::IsaChoice;  // core/cpu.hpp, for sweep_pairs' ISA argument
 
 /// A pair the narrow phase must see: the offset of j from i (nearest image) and its pair index.
 struct NearPair {
@@ -47,11 +50,9 @@ struct PairSweepCounts {
   long certified = 0;  // pairs within reach certified apart
 };
 
-enum class PairIsa { kAuto, kBaseline };
-
 /// Writes to out (room for p_end - p_begin entries) the pairs within reach that no certificate
 /// proves apart, in pair order.
-PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, PairIsa isa = PairIsa::kAuto);
+PairSweepCounts sweep_pairs(const PairSweep& s, NearPair* out, IsaChoice isa = IsaChoice::kAuto);
 
 /// True when sweep_pairs' kAuto runs the AVX2 loop (x86-64 CPU with AVX2; the answer of the
 /// first call, kept).

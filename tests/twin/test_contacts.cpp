@@ -579,7 +579,7 @@ TEST(Contacts, DiscForcePointIsThePreviousQuadratureToRounding) {
       worst, lens, blend, crossed);
 }
 
-// The lens quadrature's strips in four AVX lanes (NarrowIsa::kAuto on an AVX CPU) are the
+// The lens quadrature's strips in four AVX lanes (IsaChoice::kAuto on an AVX CPU) are the
 // baseline code's bits: 40 000 force points of discs within 32 degrees (the lens and the blend),
 // level pairs (the pressure slope g = 0 along every strip: its reciprocal infinite), concentric
 // ones (the in-plane direction by hand), overlaps from none to past the reach (strips wholly,
@@ -604,9 +604,9 @@ TEST(Contacts, DiscForcePointAvxIsBitwiseTheBaseline) {
     const double overlap = reach * (0.6 + 0.6 * unit(rng));
     const Eigen::Vector3d exact = ca + 0.5 * d + 0.1 * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
     const Eigen::Vector3d vec =
-        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, NarrowIsa::kAuto);
+        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, IsaChoice::kAuto);
     const Eigen::Vector3d base =
-        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, NarrowIsa::kBaseline);
+        disc_force_point(ca, d, na, nb, a, reach, overlap, exact, IsaChoice::kBaseline);
     lens += std::fabs(na.dot(nb)) > 0.8660254037844386 && (vec - exact).norm() > 0.0;
     level += family == 0;
     concentric += family == 1;
@@ -641,8 +641,8 @@ TEST(Contacts, DiscContactAvxIsBitwiseTheBaseline) {
   for (PosePair p : random_pose_pairs(a, reach, 20000)) {
     p.a.x += field;
     p.b.x += field;
-    const ContactGeometry vec = contact_between(disc, {}, p.a, p.b, NarrowIsa::kAuto);
-    const ContactGeometry base = contact_between(disc, {}, p.a, p.b, NarrowIsa::kBaseline);
+    const ContactGeometry vec = contact_between(disc, {}, p.a, p.b, IsaChoice::kAuto);
+    const ContactGeometry base = contact_between(disc, {}, p.a, p.b, IsaChoice::kBaseline);
     ASSERT_TRUE(bits(vec) == bits(base))
         << "touching " << vec.touching << " / " << base.touching << ", overlap " << vec.overlap_m
         << " / " << base.overlap_m << ", point " << vec.point.transpose() << " / "

@@ -396,7 +396,7 @@ TEST(FloeOrder, PairSweepAvx2IsBitwiseTheBaseline) {
           truth.push_back({d, static_cast<std::uint32_t>(p)});
         }
         const long size = p_end - p_begin;
-        for (const PairIsa isa : {PairIsa::kBaseline, PairIsa::kAuto}) {
+        for (const IsaChoice isa : {IsaChoice::kBaseline, IsaChoice::kAuto}) {
           std::vector<NearPair> out(static_cast<std::size_t>(size));
           const PairSweepCounts c = sweep_pairs(s, out.data(), isa);
           ASSERT_EQ(c.kept, static_cast<long>(truth.size()));
@@ -428,7 +428,7 @@ TEST(FloeOrder, PairSweepAvx2IsBitwiseTheBaseline) {
 // the null pointer for the fed strips that start empty).
 TEST(FloeOrder, PairSweepOfAnEmptyStripTouchesNoPositions) {
   for (const bool periodic : {false, true}) {
-    for (const PairIsa isa : {PairIsa::kAuto, PairIsa::kBaseline}) {
+    for (const IsaChoice isa : {IsaChoice::kAuto, IsaChoice::kBaseline}) {
       PairSweep s;
       s.floes = nullptr;
       s.x = nullptr;

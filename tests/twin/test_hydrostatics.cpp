@@ -223,8 +223,8 @@ TEST(Hydrostatics, AvxColumnLoopIsBitwiseTheBaseline) {
                     .toRotationMatrix();
           const WaveInstant now = wave.instant(t);
           for (const ColumnExtent* e : {static_cast<const ColumnExtent*>(nullptr), &extent}) {
-            const WetState fast = wet_state(ColumnIsa::kAuto, shape, arrays, p, wave, now, e);
-            const WetState base = wet_state(ColumnIsa::kBaseline, shape, arrays, p, wave, now, e);
+            const WetState fast = wet_state(IsaChoice::kAuto, shape, arrays, p, wave, now, e);
+            const WetState base = wet_state(IsaChoice::kBaseline, shape, arrays, p, wave, now, e);
             ASSERT_TRUE(same_bits(fast, base)) << "n " << n << " quadrature " << quadrature;
             ++compared;
           }
