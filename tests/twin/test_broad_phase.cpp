@@ -269,7 +269,9 @@ TEST_P(BroadPhaseRebuildTest, KeepsTheListOnlyWhileItHoldsEveryPairWithinReach) 
     } else {
       ++rebuilt;
     }
-    if (a == 0.0 && noise == 0.0) EXPECT_FALSE(rebuild) << "a translation keeps the list";
+    if (a == 0.0 && noise == 0.0) {
+      EXPECT_FALSE(rebuild) << "a translation keeps the list";
+    }
   }
   // Kept under moves far beyond half the skin (the plain criterion's limit) and given up when
   // the floes rearrange (measured: 17 kept, 23 rebuilt, on both sides). With needs_rebuild
