@@ -1,7 +1,6 @@
 #include "core/cpu.hpp"
 
 namespace wavetank {
-namespace {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 bool ask_cpu_for_avx() {
   __builtin_cpu_init();
@@ -15,16 +14,5 @@ bool ask_cpu_for_avx2() {
 bool ask_cpu_for_avx() { return false; }
 bool ask_cpu_for_avx2() { return false; }
 #endif
-}  // namespace
-
-bool cpu_has_avx() {
-  static const bool has = ask_cpu_for_avx();
-  return has;
-}
-
-bool cpu_has_avx2() {
-  static const bool has = ask_cpu_for_avx2();
-  return has;
-}
 
 }  // namespace wavetank

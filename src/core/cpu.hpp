@@ -6,12 +6,23 @@
 
 namespace wavetank {
 
-/// True on an x86-64 CPU with AVX (GCC / Clang's __builtin_cpu_supports), false elsewhere;
-/// the answer of the first call, kept.
-bool cpu_has_avx();
+/// What the CPU says (GCC / Clang's __builtin_cpu_supports; false off x86-64): asked anew on
+/// every call, so call cpu_has_avx / cpu_has_avx2 instead.
+bool ask_cpu_for_avx();
+bool ask_cpu_for_avx2();
+
+/// True on an x86-64 CPU with AVX, false elsewhere: the answer of the first call, kept. Inline,
+/// so the per-pair and per-floe kernels that choose by it read the kept answer without a call.
+inline bool cpu_has_avx() {
+  static const bool has = ask_cpu_for_avx();
+  return has;
+}
 
 /// The same for AVX2.
-bool cpu_has_avx2();
+inline bool cpu_has_avx2() {
+  static const bool has = ask_cpu_for_avx2();
+  return has;
+}
 
 /// Which build of such a loop to run: kAuto the vector one the CPU can run (AVX or AVX2, as
 /// the loop asks), kBaseline always the x86-64 baseline one. Both give the same bits; the

@@ -222,10 +222,7 @@ ColumnSums column_sums_avx(const ColumnArrays& cols, const Eigen::Vector3d& x0,
 
 }  // namespace
 
-bool column_loop_has_avx() {
-  static const bool has = cpu_has_avx();  // no call into core per floe
-  return has;
-}
+bool column_loop_has_avx() { return cpu_has_avx(); }
 
 WetState wet_state(const Shape& shape, const ColumnArrays& cols, const Pose& pose,
                    const WaveField& wave, double t, const ColumnExtent* extent) {

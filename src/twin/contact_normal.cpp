@@ -107,7 +107,7 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
 Eigen::Vector3d force_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
                             const Eigen::Vector3d& na, const Eigen::Vector3d& nb, double cos_ab,
                             double a, double reach, double overlap, const Eigen::Vector3d& exact,
-                            IsaChoice isa = IsaChoice::kAuto) {
+                            IsaChoice isa) {
   const double w = face_weight(cos_ab);
   if (w <= 0.0) return exact;
   const Eigen::Vector3d lens = lens_point(ca, d, na, nb, cos_ab, a, reach, overlap, exact, isa);
@@ -189,8 +189,7 @@ void make_rims_avx(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]
 [[gnu::always_inline]] inline void make_rims(const Pose& pa, const Pose& pb, double a,
                                              RimCurve (&rims)[2],
                                              IsaChoice isa = IsaChoice::kAuto) {
-  static const bool avx = cpu_has_avx();  // no call into core per pair
-  if (avx && isa == IsaChoice::kAuto) {
+  if (isa == IsaChoice::kAuto && cpu_has_avx()) {
     make_rims_avx(pa, pb, a, rims);
   } else {
     make_rims_baseline(pa, pb, a, rims);
@@ -398,8 +397,7 @@ void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
 #endif
 
 void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
-  static const bool avx = cpu_has_avx();  // no call into core per pair
-  if (avx) {
+  if (cpu_has_avx()) {
     sample_rim_avx(rim, a, g, z);
   } else {
     sample_rim_baseline(rim, a, g, z);
@@ -715,8 +713,7 @@ LensSums lens_sums_baseline(const LensStrips& in) {
 LensSums lens_sums_avx(const LensStrips& in) { return lens_sums_baseline(in); }
 #endif
 LensSums lens_sums(const LensStrips& in, IsaChoice isa) {
-  static const bool avx = cpu_has_avx();  // no call into core per pair
-  return avx && isa == IsaChoice::kAuto ? lens_sums_avx(in) : lens_sums_baseline(in);
+  return isa == IsaChoice::kAuto && cpu_has_avx() ? lens_sums_avx(in) : lens_sums_baseline(in);
 }
 
 // Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected

@@ -192,8 +192,7 @@ template <bool kPeriodic, bool kCertify>
 
 bool pair_sweep_has_avx2() {
 #ifdef WAVETANK_PAIR_AVX2
-  static const bool has = cpu_has_avx2();  // no call into core per sweep
-  return has;
+  return cpu_has_avx2();
 #else
   return false;
 #endif
