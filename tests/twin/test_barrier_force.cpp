@@ -8,12 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
+#include "resume_helpers.hpp"
 #include "scene_helpers.hpp"
 #include "twin/probes.hpp"
 #include "twin/simulation.hpp"
@@ -180,27 +178,15 @@ TEST(BarrierForce, CheckpointResumeMidIntervalIsBitwise) {
   s.name = "barrier_resume";
   s.supply.initial_concentration = 1.0;  // closed rows: the last one touches the barrier
   s.run.duration_s = 1.5;
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("twin-barrier-ckpt-" + std::to_string(::getpid())))
-          .string();
-  const auto whole = simulate(s, SimulationOptions{});
-  SimulationOptions first;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 0.3;
-  first.stop_after_s = 0.6;
-  simulate(s, first);
-  SimulationOptions second;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  const auto& t = whole["barrier_force_history"]["t_s"];
-  const auto& f = whole["barrier_force_history"]["f_n_per_m"];
+  const testing::ResumedRun r =
+      testing::stop_and_resume(s, {.checkpoint_every_s = 0.3, .stop_after_s = 0.6});
+  const auto& t = r.whole["barrier_force_history"]["t_s"];
+  const auto& f = r.whole["barrier_force_history"]["f_n_per_m"];
   std::size_t split = 0;
   while (split < t.size() && t[split].get<double>() < 0.6) ++split;
   ASSERT_LT(split, t.size());
   EXPECT_GT(f[split].get<double>(), 0.0);
-  EXPECT_EQ(whole["barrier_force_history"], resumed["barrier_force_history"]);
-  EXPECT_EQ(whole["force_balance"], resumed["force_balance"]);
+  testing::expect_resumed_equal(r, {"/barrier_force_history", "/force_balance"});
 }
 
 // Porosity of a block arrangement at rest, measured on the raw (unsmoothed) profile along the

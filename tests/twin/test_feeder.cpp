@@ -9,14 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <random>
 #include <sstream>
 #include <string>
 
-#include <unistd.h>
-
 #include "core/error.hpp"
+#include "resume_helpers.hpp"
 #include "scene_helpers.hpp"
 #include "support/cli.hpp"
 #include "twin/buoyancy.hpp"
@@ -350,27 +348,14 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithAFollowedLine) {
   s.supply.feeder_drift_m_per_s = 0.01;  // t0 = (14.8 - 14.25) / 0.01 = 55 s
   s.run.duration_s = 56.0;
   validate_scene(s);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("twin-near-ckpt-" + std::to_string(::getpid())))
-          .string();
-  const auto whole = simulate(s, SimulationOptions{});
-  SimulationOptions first;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 0.25;
-  first.stop_after_s = 55.5;  // on the far feeder's clock: 0.5 s after t0
-  simulate(s, first);
-  SimulationOptions second;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  EXPECT_NEAR(whole["feeder"]["clock_start_s"].get<double>(), 55.0, 1e-9);
-  EXPECT_LT(whole["feeder"]["line_x_m"].get<double>(), 14.8);  // it followed the zone
-  EXPECT_EQ(whole["feeder"]["line_x_m"], resumed["feeder"]["line_x_m"]);
-  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
-  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
-  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
-  EXPECT_EQ(whole["steps"], resumed["steps"]);
-  EXPECT_GT(whole["thickness_history"]["t_s"][0].get<double>(), 55.0);
+  // Stopped on the far feeder's clock: 0.5 s after t0.
+  const testing::ResumedRun r =
+      testing::stop_and_resume(s, {.checkpoint_every_s = 0.25, .stop_after_s = 55.5});
+  EXPECT_NEAR(r.whole["feeder"]["clock_start_s"].get<double>(), 55.0, 1e-9);
+  EXPECT_LT(r.whole["feeder"]["line_x_m"].get<double>(), 14.8);  // it followed the zone
+  testing::expect_resumed_equal(r, {"/feeder/line_x_m", "/feeder/rows", "/thickness_history",
+                                    "/energy/kinetic_final_j", "/steps"});
+  EXPECT_GT(r.whole["thickness_history"]["t_s"][0].get<double>(), 55.0);
 }
 
 // Kill and resume a near feeder whose V and orbit come from the lone-floe probe: the schedule
@@ -386,26 +371,12 @@ TEST(NearFeeder, CheckpointResumeIsBitwiseWithTheMeasuredOrbit) {
   }());
   ASSERT_FALSE(clock.orbit.empty());
   s.run.duration_s = clock.start_s + 30.0;
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("twin-orbit-ckpt-" + std::to_string(::getpid())))
-          .string();
-  const auto whole = simulate(s, SimulationOptions{});
-  SimulationOptions first;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 1.0;
-  first.stop_after_s = clock.start_s + 12.0;
-  const auto part = simulate(s, first);
-  SimulationOptions second;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  EXPECT_EQ(whole["feeder"]["drift_source"], "lone_floe");
-  EXPECT_LT(part["feeder"]["rows"].get<long>(), whole["feeder"]["rows"].get<long>());
-  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
-  EXPECT_EQ(whole["floes"], resumed["floes"]);
-  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
-  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
-  EXPECT_EQ(whole["steps"], resumed["steps"]);
+  const testing::ResumedRun r = testing::stop_and_resume(
+      s, {.checkpoint_every_s = 1.0, .stop_after_s = clock.start_s + 12.0});
+  EXPECT_EQ(r.whole["feeder"]["drift_source"], "lone_floe");
+  EXPECT_LT(r.stopped["feeder"]["rows"].get<long>(), r.whole["feeder"]["rows"].get<long>());
+  testing::expect_resumed_equal(
+      r, {"/feeder/rows", "/floes", "/energy/kinetic_final_j", "/thickness_history", "/steps"});
 }
 
 // ---- feeder check times ----------------------------------------------------------------------
@@ -726,28 +697,14 @@ TEST(FarFlux, PreRunRunsAtItsOwnStep) {
 TEST(FeedChecks, ResumeBetweenChecksIsBitwise) {
   Scene s = parse_scene(far_stream_yaml(0.64), "far_stream.scene.yaml");
   s.run.duration_s = 60.0;
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("twin-feed-ckpt-" + std::to_string(::getpid())))
-          .string();
   SimulationOptions so;
   so.threads = 1;
-  const auto whole = simulate(s, so);
-  SimulationOptions first = so;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 25.03;
-  first.stop_after_s = 25.03;
-  const auto part = simulate(s, first);
-  SimulationOptions second = so;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  EXPECT_GT(part["feeder"]["rows"].get<long>(), 2);
-  EXPECT_GT(whole["feeder"]["rows"].get<long>(), part["feeder"]["rows"].get<long>() + 4);
-  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
-  EXPECT_EQ(whole["floes"], resumed["floes"]);
-  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
-  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
-  EXPECT_EQ(whole["steps"], resumed["steps"]);
+  const testing::ResumedRun r =
+      testing::stop_and_resume(s, {.checkpoint_every_s = 25.03, .stop_after_s = 25.03}, so);
+  EXPECT_GT(r.stopped["feeder"]["rows"].get<long>(), 2);
+  EXPECT_GT(r.whole["feeder"]["rows"].get<long>(), r.stopped["feeder"]["rows"].get<long>() + 4);
+  testing::expect_resumed_equal(
+      r, {"/feeder/rows", "/floes", "/thickness_history", "/energy/kinetic_final_j", "/steps"});
 }
 
 // The pre-run's step, chosen without a probe Simulation: an auto step at min(dt_safety,

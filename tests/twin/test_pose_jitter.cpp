@@ -9,14 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <numbers>
 #include <random>
 #include <string>
 
-#include <unistd.h>
-
 #include "core/error.hpp"
+#include "resume_helpers.hpp"
 #include "scene_helpers.hpp"
 #include "twin/pose_jitter.hpp"
 #include "twin/scene.hpp"
@@ -220,27 +218,13 @@ TEST(PoseJitter, ResumeAfterFedRowsIsBitwise) {
   Scene s = closed_cover(5, kHeaveM, kTiltRad);
   s.supply.initial_x_from_m = 14.6;
   s.run.duration_s = 3.0;
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("twin-pose-jitter-ckpt-" + std::to_string(::getpid())))
-                               .string();
   SimulationOptions quiet;
   quiet.threads = 1;
   quiet.verbosity = Verbosity::kQuiet;
-  const auto whole = simulate(s, quiet);
-  SimulationOptions first = quiet;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 0.5;
-  first.stop_after_s = 1.0;
-  const auto stopped = simulate(s, first);
-  SimulationOptions second = quiet;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  ASSERT_LT(stopped["feeder"]["rows"].get<long>(), whole["feeder"]["rows"].get<long>());
-  EXPECT_EQ(whole["feeder"]["rows"], resumed["feeder"]["rows"]);
-  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
-  EXPECT_EQ(whole["energy"], resumed["energy"]);
-  EXPECT_EQ(whole["profile"], resumed["profile"]);
+  const testing::ResumedRun r =
+      testing::stop_and_resume(s, {.checkpoint_every_s = 0.5, .stop_after_s = 1.0}, quiet);
+  ASSERT_LT(r.stopped["feeder"]["rows"].get<long>(), r.whole["feeder"]["rows"].get<long>());
+  testing::expect_resumed_equal(r, {"/feeder/rows", "/thickness_history", "/energy", "/profile"});
 }
 
 std::string scene_text(const std::string& supply, int layers = 1) {

@@ -7,9 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "core/error.hpp"
+#include "resume_helpers.hpp"
 #include "scene_helpers.hpp"
 #include "twin/simulation.hpp"
 #include "twin/twin.hpp"
@@ -152,23 +152,7 @@ TEST(Stability, IndependentOfThreadCountAndFloeOrder) {
 }
 
 TEST(Stability, CheckpointResumeIsBitwise) {
-  Scene s = small_tank();
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("twin-ckpt-" + std::to_string(::getpid())))
-          .string();
-  SimulationOptions full;
-  const auto whole = simulate(s, full);
-  SimulationOptions first;
-  first.checkpoint_path = path;
-  first.checkpoint_every_s = 1.0;
-  first.stop_after_s = 1.0;
-  simulate(s, first);
-  SimulationOptions second;
-  second.resume_path = path;
-  const auto resumed = simulate(s, second);
-  std::filesystem::remove(path);
-  EXPECT_EQ(whole["thickness_history"], resumed["thickness_history"]);
-  EXPECT_EQ(whole["profile"], resumed["profile"]);
-  EXPECT_EQ(whole["energy"]["kinetic_final_j"], resumed["energy"]["kinetic_final_j"]);
-  EXPECT_EQ(whole["steps"], resumed["steps"]);
+  const ResumedRun r =
+      stop_and_resume(small_tank(), {.checkpoint_every_s = 1.0, .stop_after_s = 1.0});
+  expect_resumed_equal(r, {"/thickness_history", "/profile", "/energy/kinetic_final_j", "/steps"});
 }
