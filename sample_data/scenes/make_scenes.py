@@ -44,11 +44,12 @@ TABLE4_HYDRODYNAMICS = """hydrodynamics:
 
 # The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
 NEAR_FEEDER_GAP_M = 30
-# The near feeder's step for frictionless cases: dt_safety 0.3 (3.62 ms) passed the ensemble dt
-# check of `wavetank study twin` (h_eq within 5 % of dt / 4 beyond the seed noise: 12 seeds on
-# the tiny case and on field_mu0_H4.5_L80 at 2300 s, docs/performance.md 2a "Ensemble dt check,
-# session 8"); frictional cases keep the default 0.2 (their check was undecided).
-NEAR_FRICTIONLESS_DT_SAFETY = 0.3
+# The near feeder's step: dt_safety 0.3 (3.62 ms) passed the ensemble dt check (h_eq within 5 %
+# of dt / 4 beyond the seed noise) on the frictionless cases (12 seeds on the tiny case and on
+# field_mu0_H4.5_L80 at 2300 s, docs/performance.md 2a "Ensemble dt check, session 8") and on
+# the frictional ones (58 + 33 seeds of field_mu035_H4.5_L100 at 1840 s: d -0.91 +- 1.20 %,
+# 90 % interval -2.91 to +1.09 %; "Frictional dt check, session 11").
+NEAR_DT_SAFETY = 0.3
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
 # 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).
@@ -162,9 +163,8 @@ def field(index, height, wavelength, duration, friction, feeder):
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
                   f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
-        if friction == 0:
-            dt_safety = (f"\n  dt_safety: {NEAR_FRICTIONLESS_DT_SAFETY}   # justified by the ensemble "
-                         "dt check (make_scenes.py)")
+        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # justified by the ensemble "
+                     "dt check (make_scenes.py)")
         note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
 # the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
 # pre-run of ~35 periods on this strip measures it), and the clock starts when the paper's
