@@ -29,4 +29,7 @@ inline bool cpu_has_avx2() {
 /// choice exists for the tests that show it.
 enum class IsaChoice { kAuto, kBaseline };
 
+/// Whether a loop with an AVX build runs it for `isa`: kAuto on a CPU with AVX.
+inline bool runs_avx(IsaChoice isa) { return isa == IsaChoice::kAuto && cpu_has_avx(); }
+
 }  // namespace wavetank

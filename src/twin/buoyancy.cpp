@@ -249,7 +249,7 @@ WetState wet_state(IsaChoice isa, const Shape& shape, const ColumnArrays& cols, 
   const SurfaceAt at = bounds.submerged
                            ? SurfaceAt::kAbove
                            : (surface.plain() ? SurfaceAt::kPlain : SurfaceAt::kGeneral);
-  const bool avx = isa != IsaChoice::kBaseline && column_loop_has_avx();
+  const bool avx = runs_avx(isa);
   const ColumnSums sums = avx ? column_sums_avx(cols, pose.x, r, surface, at)
                               : column_sums_baseline(cols, pose.x, r, surface, at);
   const double volume = sums.volume, wetted = sums.wetted;

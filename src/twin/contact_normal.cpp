@@ -189,7 +189,7 @@ void make_rims_avx(const Pose& pa, const Pose& pb, double a, RimCurve (&rims)[2]
 [[gnu::always_inline]] inline void make_rims(const Pose& pa, const Pose& pb, double a,
                                              RimCurve (&rims)[2],
                                              IsaChoice isa = IsaChoice::kAuto) {
-  if (isa == IsaChoice::kAuto && cpu_has_avx()) {
+  if (runs_avx(isa)) {
     make_rims_avx(pa, pb, a, rims);
   } else {
     make_rims_baseline(pa, pb, a, rims);
@@ -396,8 +396,8 @@ void sample_rim_avx(const RimCurve& rim, double a, double* g, double* z) {
 }
 #endif
 
-void sample_rim(const RimCurve& rim, double a, double* g, double* z) {
-  if (cpu_has_avx()) {
+void sample_rim(const RimCurve& rim, double a, double* g, double* z, IsaChoice isa) {
+  if (runs_avx(isa)) {
     sample_rim_avx(rim, a, g, z);
   } else {
     sample_rim_baseline(rim, a, g, z);
@@ -491,7 +491,7 @@ double interval_lower_bound(double gl, double gh, double a) {
 // the cutoff (then neither rim needs a search: the pair does not touch). Every bound it prunes
 // the whole rim (or pair) by goes to `bounds`.
 bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, double cutoff,
-                RimBest& best, ApartBounds& bounds) {
+                RimBest& best, ApartBounds& bounds, IsaChoice isa) {
   const RimHeight& height = frame.height;
   const double lb = height.min_z2();
   const double beat = std::min(cutoff, best.f);
@@ -501,7 +501,7 @@ bool search_rim(const RimCurve& rim, const RimFrame& frame, int id, double a, do
   }
   const double ec = frame.ec, es = frame.es;
   double g[kRimSamples], z[kRimSamples];
-  sample_rim(rim, a, g, z);
+  sample_rim(rim, a, g, z, isa);
   const int least = static_cast<int>(std::min_element(g, g + kRimSamples) - g);
   const double min_g = g[least];
   const RimTable& tab = rim_table();
@@ -587,13 +587,14 @@ bool rim_pair_is_closest(const RimCurve& rim, double a, double cutoff, const Rim
 // The distance between two discs' cores from their rims (first the one that may come
 // closer, so its result prunes the other's search, or settles the distance by itself).
 void closest_rims(const RimCurve (&rims)[2], const RimFrame (&frames)[2], int first, double a,
-                  double cutoff, RimBest& best, ApartBounds& bounds) {
+                  double cutoff, RimBest& best, ApartBounds& bounds,
+                  IsaChoice isa = IsaChoice::kAuto) {
   const int second = 1 - first;
   if (rim_closed_form(rims[first], frames[first], first, a, best)) return;
   if (rim_closed_form(rims[second], frames[second], second, a, best)) return;
-  if (search_rim(rims[first], frames[first], first, a, cutoff, best, bounds)) return;
+  if (search_rim(rims[first], frames[first], first, a, cutoff, best, bounds, isa)) return;
   if (best.rim == first && rim_pair_is_closest(rims[first], a, cutoff, best)) return;
-  search_rim(rims[second], frames[second], second, a, cutoff, best, bounds);
+  search_rim(rims[second], frames[second], second, a, cutoff, best, bounds, isa);
 }
 
 // Do the two flat discs (centres ca, cb, unit normals na, nb, radius a) intersect? Exact: both
@@ -713,7 +714,7 @@ LensSums lens_sums_baseline(const LensStrips& in) {
 LensSums lens_sums_avx(const LensStrips& in) { return lens_sums_baseline(in); }
 #endif
 LensSums lens_sums(const LensStrips& in, IsaChoice isa) {
-  return isa == IsaChoice::kAuto && cpu_has_avx() ? lens_sums_avx(in) : lens_sums_baseline(in);
+  return runs_avx(isa) ? lens_sums_avx(in) : lens_sums_baseline(in);
 }
 
 // Near-parallel discs: the pressure centroid of the overlap lens of the two circles (projected
@@ -814,7 +815,7 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
   ApartBounds bounds;
   // The rim that may come closer first, so its result prunes the other's search.
   const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
-  closest_rims(rims, frames, first, r, reach, best, bounds);
+  closest_rims(rims, frames, first, r, reach, best, bounds, isa);
   // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc) and
   // the search finds to round-off: the exact crossing test is needed only for pairs it finds
   // within kIntersectFraction of the margin (those take the axis normal below in any case).

@@ -621,10 +621,10 @@ TEST(Contacts, DiscForcePointAvxIsBitwiseTheBaseline) {
   std::printf("force point, AVX strips against the baseline: %d lens points bitwise equal\n", lens);
 }
 
-// The whole disc narrow phase with its AVX kernels (the rim curves from the poses, the lens
-// strips) is the baseline code's bits: 20 000 pose pairs of the five families (any orientation,
-// near parallel, parallel, rim to rim, perpendicular) 300 m from the origin, as in the field
-// strip, touching and apart; every field of the result compared bit for bit.
+// The whole disc narrow phase with its AVX kernels (the rim curves from the poses, the rim
+// samples, the lens strips) is the baseline code's bits: 20 000 pose pairs of the five families
+// (any orientation, near parallel, parallel, rim to rim, perpendicular) 300 m from the origin, as
+// in the field strip, touching and apart; every field of the result compared bit for bit.
 TEST(Contacts, DiscContactAvxIsBitwiseTheBaseline) {
   const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
   const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
