@@ -20,6 +20,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
+#include "core/periods.hpp"
 #include "core/run_file.hpp"
 #include "transducers/synth.hpp"
 #include "twin/twin.hpp"
@@ -43,9 +44,9 @@ constexpr double kTwinPlateauFraction = 0.25;
 constexpr double kMinRecordS = 120.0;
 // The window: 1 m of glass with the barrier near the right edge (as `synth video`).
 constexpr double kBarrierFromRight = 0.4;  // view centre = barrier - this x view width
-// Glass-plane profile truth: points along x, averaged over the last periods of the video.
+// Glass-plane profile truth: points along x, averaged over the frames of the video's reported
+// profile (its last whole periods counted from the first frame, core/periods.hpp).
 constexpr int kGlassPoints = 400;
-constexpr double kGlassPeriods = 3.0;  // as the video's reported profile (last 3 periods)
 // The twin's probe lines across the strip (src/twin/twin.cpp kProfileLines): y = W (l + 1/2) / 4.
 // The window plane defaults to the first of them.
 constexpr int kProbeLines = 4;
@@ -241,10 +242,14 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   const std::string camera_path = (dir / kCameraName).string();
   const std::unique_ptr<FloeVideoWriter> video = plugin.open_floe_video(s, video_path);
   video::FloeFrame frame;
-  // The glass-plane thickness the window shows, averaged over the last periods (its own truth).
+  // The glass-plane thickness the window shows, averaged over the frames the video's reported
+  // profile averages (its own truth): `wavetank thickness` counts whole periods of run.yaml's
+  // wave.frequency_hz from the first frame and reports the last 3 (core/periods.hpp).
   const double x_lo = s.view_centre_x_m - 0.5 * s.view_width_m;
   const double x_hi = s.barrier_x_m;
-  const double glass_from = duration - kGlassPeriods / scene.wave.frequency_hz;
+  std::vector<double> frame_t(frames);
+  for (int k = 0; k < frames; ++k) frame_t[k] = t0 + k / s.fps;
+  const auto [glass_first, glass_end] = profile_samples(frame_t, run.nominal_frequency_hz);
   std::vector<double> glass_x(kGlassPoints), glass_h(kGlassPoints, 0.0), probe_h(kGlassPoints, 0.0);
   std::vector<int> glass_present(kGlassPoints, 0), probe_present(kGlassPoints, 0);
   video::FloeVideoSpec line = s;  // a probe line of the twin, as a window plane
@@ -256,11 +261,12 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   so.verbosity = common.verbosity();
   so.frame_every_s = 1.0 / s.fps;
   so.frame_from_s = t0;
-  so.on_frame = [&](double frame_t, const twin::FrameState& state) {
-    if (video->frames() >= frames) return;
+  so.on_frame = [&](double, const twin::FrameState& state) {
+    const auto index = static_cast<std::size_t>(video->frames());
+    if (index >= static_cast<std::size_t>(frames)) return;
     to_frame(state, frame);
     video->add(frame);
-    if (frame_t >= glass_from - 1e-9) {
+    if (index >= glass_first && index < glass_end) {
       for (int i = 0; i < kGlassPoints; ++i) {
         const double g = plugin.glass_thickness_m(s, frame.floes, glass_x[i]);
         glass_h[i] += g;
@@ -345,14 +351,14 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   }
   if (!bx.empty() && !th["x0_start_m"].is_null()) th["x0_end_m"] = bx.back();
   th["profile"] = twin_json["profile"];
-  th["glass_profile"] = {{"x_m", glass_x},
-                         {"thickness_m", glass_mean},
-                         {"present_fraction", glass_fraction},
-                         {"from_s", glass_from},
-                         {"frames", glass_frames}};
+  const double glass_from = frame_t[glass_first], glass_to = frame_t[glass_end - 1];
+  th["glass_profile"] = {
+      {"x_m", glass_x},       {"thickness_m", glass_mean}, {"present_fraction", glass_fraction},
+      {"from_s", glass_from}, {"to_s", glass_to},          {"frames", glass_frames}};
   th["probe_profile"] = {
-      {"x_m", glass_x},       {"thickness_m", probe_mean}, {"present_fraction", probe_fraction},
-      {"lines", kProbeLines}, {"from_s", glass_from},      {"frames", glass_frames}};
+      {"x_m", glass_x},        {"thickness_m", probe_mean}, {"present_fraction", probe_fraction},
+      {"lines", kProbeLines},  {"from_s", glass_from},      {"to_s", glass_to},
+      {"frames", glass_frames}};
   th["floe_thickness_m"] = d;
   th["floe_size_m"] = scene.floes.size_m;
   th["concentration"] = scene.supply.feeder_concentration;
@@ -370,8 +376,9 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   th["notes"] = nlohmann::json::array(
       {"thickness from the twin's probes over the video's window (plateau window = video length)",
        "the window shows the pile's cut by the plane y = glass_y_m of the periodic strip; "
-       "glass_profile: that cut's thickness over the last 3 periods, mean where ice is present "
-       "(as the video's profile)",
+       "glass_profile: that cut's thickness over the frames of the video's reported profile "
+       "(its last 3 whole periods counted from the first frame, from_s..to_s), mean where ice "
+       "is present (as the video's profile)",
        "probe_profile: the twin's probe thickness (mean of 4 lines across the strip, "
        "unsmoothed) over the same frames, mean where ice is present"});
   nlohmann::json truth = {{"waves", waves_truth}, {"thickness", th}, {"twin", twin_json}};

@@ -8,6 +8,7 @@ add_library(wavetank_core
   progress.cpp
   run_file.cpp
   gnuplot.cpp
+  periods.cpp
 )
 target_include_directories(wavetank_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(wavetank_core

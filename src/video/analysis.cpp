@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/periods.hpp"
 
 namespace wavetank::video {
 namespace {
@@ -33,9 +34,6 @@ constexpr int kPlateauPasses = 3;
 constexpr double kEdgeRunM = 0.01;
 // Robust "largest" thickness: the 90th percentile, so a few noisy columns do not set it.
 constexpr double kReferenceQuantile = 0.9;
-// The profile reported is the mean of the last few periods: recent enough to show where the
-// boundary is, long enough to average out floe-scale flicker.
-constexpr std::size_t kProfilePeriods = 3;
 // Hysteresis of the mean-crossing frequency estimate, in signal standard deviations.
 constexpr double kCrossingHysteresis = 0.3;
 // Boundary outliers: residuals beyond 4 robust sigmas (MAD x 1.4826, the Gaussian factor).
@@ -269,21 +267,9 @@ Analysis analyse(const std::vector<FrameColumns>& frames, const AnalysisInputs& 
         "wave frequency unknown and not visible in the heave: averaging over "
         "the whole record instead of whole wave periods");
   }
-  const double dt = frames.size() > 1 ? (t.back() - t.front()) / (frames.size() - 1) : 1.0;
-  // Whole periods [t0 + nT, t0 + (n+1)T) measured from the first frame's sampling interval.
-  std::vector<std::pair<std::size_t, std::size_t>> windows;
-  if (a.frequency_hz > 0) {
-    const double period = 1.0 / a.frequency_hz;
-    const double start = t.front() - 0.5 * dt;
-    std::size_t i = 0;
-    for (int k = 0;; ++k) {
-      const double end = start + (k + 1) * period;
-      if (end > t.back() + 0.5 * dt + 1e-9) break;
-      const std::size_t first = i;
-      while (i < t.size() && t[i] < end) ++i;
-      if (i > first) windows.emplace_back(first, i);
-    }
-  }
+  // Whole periods measured from the first frame's sampling interval (core/periods.hpp: synth
+  // run's truth averages its profile over the same frames).
+  std::vector<std::pair<std::size_t, std::size_t>> windows = whole_periods(t, a.frequency_hz);
   if (windows.empty()) {
     if (a.frequency_hz > 0) {
       a.warnings.push_back("record shorter than one wave period: averaging over all frames");
@@ -330,6 +316,8 @@ Analysis analyse(const std::vector<FrameColumns>& frames, const AnalysisInputs& 
   a.profile_m.assign(columns, kNaN);
   const std::size_t from =
       a.periods.size() > kProfilePeriods ? a.periods.size() - kProfilePeriods : 0;
+  a.profile_t_from_s = t[windows[from].first];
+  a.profile_t_to_s = t[windows.back().second - 1];
   for (std::size_t j = 0; j < columns; ++j) {
     double s = 0;
     int c = 0;

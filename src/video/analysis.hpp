@@ -35,7 +35,8 @@ struct Analysis {
   std::string frequency_source;  // "given" | "heave"
   double heave_amplitude_m = 0.0;
   std::vector<PeriodResult> periods;
-  std::vector<double> profile_m;  // mean of the last periods (see kProfilePeriods)
+  std::vector<double> profile_m;  // mean of the last periods (core/periods.hpp kProfilePeriods)
+  double profile_t_from_s = 0.0, profile_t_to_s = 0.0;  // first and last frame in profile_m
   double equilibrium_thickness_m = 0.0;
   double equilibrium_thickness_sd_m = 0.0;  // spatial sd over the plateau
   double equilibrium_thickness_se_m = 0.0;  // sd of per-period values / sqrt(periods)

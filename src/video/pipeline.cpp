@@ -395,7 +395,10 @@ nlohmann::json measure_video(const VideoInputs& in, const ThicknessOptions& o) {
                                         ? nlohmann::json(a.equilibrium_thickness_se_m)
                                         : nlohmann::json(nullptr);
   j["layers"] = a.equilibrium_thickness_m / in.floe_thickness_m;
-  j["profile"] = {{"x_m", to_json(ai.x_m)}, {"thickness_m", to_json(a.profile_m)}};
+  j["profile"] = {{"x_m", to_json(ai.x_m)},
+                  {"thickness_m", to_json(a.profile_m)},
+                  {"t_from_s", a.profile_t_from_s},
+                  {"t_to_s", a.profile_t_to_s}};
   std::vector<double> bt, bx, ht, hh;
   for (const auto& p : a.periods) {
     if (p.x0_m) {

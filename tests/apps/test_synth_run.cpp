@@ -105,6 +105,18 @@ TEST(SynthRunEndToEnd, WavesAndThicknessRecoverTheTwinsTruth) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = load(dir.file("t.json"));
   EXPECT_EQ(t["frames"].get<int>(), 100);
+  // The truth's profile averages the frames the video's reported profile averages (its last 3
+  // whole periods from the first frame): before, it took the run's last 3 periods, 0.7 s
+  // later, and on a pile still building at the barrier that alone read +11.8 % (seed 3).
+  for (const char* key : {"glass_profile", "probe_profile"}) {
+    EXPECT_NEAR(truth["thickness"][key]["from_s"].get<double>(),
+                t["profile"]["t_from_s"].get<double>(), 1e-9)
+        << key;
+    EXPECT_NEAR(truth["thickness"][key]["to_s"].get<double>(), t["profile"]["t_to_s"].get<double>(),
+                1e-9)
+        << key;
+  }
+  EXPECT_EQ(truth["thickness"]["glass_profile"]["frames"].get<int>(), 35);  // 3 periods, 10 fps
   const Means m = pile_means(t, truth["thickness"]);
   ASSERT_GT(m.n, 50) << "no standing pile in the truth profile";  // > 9 cm of pile
   // The window's own truth (the pile's cut by the window plane): renderer + pipeline.
