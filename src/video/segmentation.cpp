@@ -15,6 +15,12 @@ constexpr double kSeedBand = 0.08;         // top/bottom fraction of the rows se
 constexpr int kTargetSamplesPerSide = 48;  // fit on a ~48 x 48 subsample: ample for 6 terms
 constexpr int kMinClassSamples = 24;       // fewer samples cannot pin a quadratic field
 constexpr int kEdgeReach = 2;  // samples each side of an edge for its two levels (blur ~1 sample)
+// An edge whose first samples reach less than this fraction of their ice run's largest
+// contrast starts with a shelf lent by blur from a neighbouring column's floe: a floe's own
+// contrast varies less along a column (shades +-5 %; a dark floe's darker seams stand ~1.25x
+// out). Below it the edge is read at half the run's level, which is the neighbour's edge only
+// where the neighbour covers more than half of the column.
+constexpr float kShelfFraction = 0.75f;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 struct Sample {
@@ -121,7 +127,12 @@ struct ColumnView {
 
 // Sub-sample position where the contrast crosses half way between the background level (the
 // samples beyond the run start `i0` in direction `out`) and the ice level (from i0 inwards).
-float refine_edge(const ColumnView& col, int rows, int i0, int out) {
+// `run_level` > 0: the largest contrast of the ice run that starts at i0, `run_length` its
+// samples; where the contrast next to i0 is below kShelfFraction of it, the run began with a
+// shelf (a neighbouring column's floe lent by blur, see find_edges), and the edge is where the
+// contrast reaches half of the run's level, further in.
+float refine_edge(const ColumnView& col, int rows, int i0, int out, float run_level = 0.0f,
+                  int run_length = 0) {
   auto inside = [rows](int i) { return i >= 0 && i < rows; };
   float lo = std::numeric_limits<float>::max(), hi = 0.0f;
   int reach = 0;
@@ -132,10 +143,15 @@ float refine_edge(const ColumnView& col, int rows, int i0, int out) {
   if (reach == 0) return static_cast<float>(i0) + 0.5f * out;  // ice reaches the grid end
   for (int k = 0; k <= kEdgeReach && inside(i0 - out * k); ++k)
     hi = std::max(hi, col.d(i0 - out * k));
+  int inner = kEdgeReach;
+  if (hi < kShelfFraction * run_level) {
+    hi = run_level;
+    inner = std::max(inner, run_length);
+  }
   const float level = 0.5f * (lo + hi);
   int prev_pos = i0 + out * reach;
   float prev = col.d(prev_pos);
-  for (int k = reach - 1; k >= -kEdgeReach && inside(i0 + out * k); --k) {
+  for (int k = reach - 1; k >= -inner && inside(i0 + out * k); --k) {
     const int pos = i0 + out * k;
     const float cur = col.d(pos);
     if (cur >= level && prev < level) {
@@ -348,7 +364,19 @@ void find_edges(const cv::Mat& rect, const BackgroundModel& m, const Segmentatio
       }
     }
     if (bottom_start < 0) continue;
-    const float top = refine_edge(col, rows, top_start, -1);
+    // The first ice run's level: blur across a floe end gives a column next to it a faint
+    // shelf of the higher floe (a quarter of its contrast half a column away), which starts the
+    // run; the column's own top is where its own ice reaches half the run's level, further in.
+    int run_last = top_start;  // last sample of the first ice run
+    float run_max2 = col.d2(top_start);
+    while (run_last < bottom_start) {
+      const float d2 = col.d2(run_last + 1);
+      if (!(d2 > t2)) break;
+      run_max2 = std::max(run_max2, d2);
+      ++run_last;
+    }
+    const float top =
+        refine_edge(col, rows, top_start, -1, std::sqrt(run_max2), run_last - top_start);
     const float bottom = refine_edge(bcol, rows, bottom_start, +1);
     if (!(bottom > top)) continue;
     edges.top_row[j] = top;

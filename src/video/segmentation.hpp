@@ -15,8 +15,11 @@
 // background samples in a row (floes in a pile touch; a bubble or a floe drifting below it
 // does not), and its last ice sample is the bottom of the bottommost floe. Each edge is refined to
 // sub-sample precision where the contrast crosses half way between its background and ice levels
-// (OpenLIF-style). Columns without ice give NaN. Inside the pile, the waterline is where the
-// ice turns from seen in air to seen through the water (meniscus.hpp uses it).
+// (OpenLIF-style); the top's ice level is the largest contrast of the whole first ice run, not
+// just of its first samples (blur across a floe end lends a column next to it a faint shelf of
+// the higher floe, which starts the run but is not the column's ice). Columns without ice give NaN.
+// Inside the pile, the waterline is where the ice turns from seen in air to seen through the water
+// (meniscus.hpp uses it).
 
 #include <opencv2/core.hpp>
 

@@ -26,8 +26,10 @@ double overlap(int i, double a, double b) {
   return std::clamp(std::min(b, i + 0.5) - std::max(a, i - 0.5), 0.0, 1.0);
 }
 
+// `blur_across`: the optical blur's sigma across the columns (x), in columns; the default
+// blurs along z only.
 cv::Mat render(const Scene& s, double noise_sd, unsigned seed, bool meniscus = false,
-               int bubble_row = -1) {
+               int bubble_row = -1, double blur_across = 0.01) {
   cv::Mat f(s.columns, s.rows, CV_32FC3);
   for (int j = 0; j < s.columns; ++j) {
     const double light = 1.0 + s.gradient * (static_cast<double>(j) / s.columns - 0.5);
@@ -45,8 +47,9 @@ cv::Mat render(const Scene& s, double noise_sd, unsigned seed, bool meniscus = f
       f.at<cv::Vec3f>(j, i) = cv::Vec3f(c * light);
     }
   }
-  // Optical blur along z only (the rows of the transposed layout are columns of the scene).
-  cv::GaussianBlur(f, f, {0, 0}, 0.6, 0.01);
+  // Optical blur, 0.6 samples along z (the rows of the transposed layout are the scene's
+  // columns) and `blur_across` across the columns.
+  cv::GaussianBlur(f, f, {0, 0}, 0.6, blur_across);
   cv::Mat noise(f.size(), CV_32FC3);
   cv::RNG rng(seed);
   rng.fill(noise, cv::RNG::NORMAL, 0.0, noise_sd);
@@ -104,6 +107,47 @@ TEST(Segmentation, SubPixelEdgesOnSyntheticPile) {
   EXPECT_LT(std::abs(sum_bottom / n), 0.1);
   EXPECT_GT(model.air_samples, 0);
   EXPECT_GT(model.water_samples, 0);
+}
+
+// A rafted pile's top steps by a floe thickness at every floe end. The optics blur across
+// the step too: a column next to it sees a faint shelf of the higher floe (a quarter of its
+// contrast half a column away at sigma 0.7), which passes the ice threshold and starts the
+// column's ice run at the higher floe's top. The top edge is where the contrast reaches half
+// the column's own ice level, wherever the run began: measured on synth run's seed-3 pile,
+// reading it from the shelf's level put the top +0.3 mm high on average (docs/video.md,
+// "Edges under blur").
+TEST(Segmentation, TopNextToAFloeEndIsTheColumnsOwnUnderBlur) {
+  Scene s;
+  s.top.assign(s.columns, NAN);
+  s.bottom.assign(s.columns, NAN);
+  for (int j = 8; j < s.columns - 8; ++j) {
+    // Floes 8 columns long, alternately 5 rows higher (steps at column boundaries), every top
+    // at least 3 rows above the waterline's own step.
+    s.top[j] = s.waterline - ((j / 8) % 2 ? 8.3 : 3.3);
+    s.bottom[j] = s.waterline + 20.0;
+  }
+  const cv::Mat frame = render(s, 3.0, 13, false, -1, 0.7);
+  SegmentationOptions o;
+  o.min_run = 3;
+  o.max_gap = 4;
+  o.median_columns = 1;  // judge the raw per-column search
+  const auto model = fit_background(frame, o);
+  ColumnEdges e;
+  find_edges(frame, model, o, e);
+  double sum = 0;
+  int n = 0;
+  for (int j = 9; j < s.columns - 9; ++j) {
+    ASSERT_FALSE(std::isnan(e.top_row[j])) << j;
+    // Next to a step the column's own coverage is 0.76 (its edge's half level moves by 0.4 of
+    // the 0.6-sample z blur, 0.25 samples, down on the high side and up on the low one); with
+    // noise 3 (0.1 samples) that is within 0.5. The shelf's top is 5 samples off.
+    EXPECT_NEAR(e.top_row[j], s.top[j], 0.5) << j;
+    sum += e.top_row[j] - s.top[j];
+    ++n;
+  }
+  // The two sides of each step cancel: the mean bias is a small fraction of a sample (with
+  // the shelf's level it was 0.65 samples high: 5 samples on every low-side column).
+  EXPECT_LT(std::abs(sum / n), 0.1);
 }
 
 TEST(Segmentation, TopJustAboveTheWaterlineIsWithinASample) {
