@@ -249,7 +249,9 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   const double x_hi = s.barrier_x_m;
   std::vector<double> frame_t(frames);
   for (int k = 0; k < frames; ++k) frame_t[k] = t0 + k / s.fps;
-  const auto [glass_first, glass_end] = profile_samples(frame_t, run.nominal_frequency_hz);
+  // Not a structured binding: the frame observer below captures it (clang < 16 refuses).
+  const std::pair<std::size_t, std::size_t> glass =
+      profile_samples(frame_t, run.nominal_frequency_hz);
   std::vector<double> glass_x(kGlassPoints), glass_h(kGlassPoints, 0.0), probe_h(kGlassPoints, 0.0);
   std::vector<int> glass_present(kGlassPoints, 0), probe_present(kGlassPoints, 0);
   video::FloeVideoSpec line = s;  // a probe line of the twin, as a window plane
@@ -266,7 +268,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
     if (index >= static_cast<std::size_t>(frames)) return;
     to_frame(state, frame);
     video->add(frame);
-    if (index >= glass_first && index < glass_end) {
+    if (index >= glass.first && index < glass.second) {
       for (int i = 0; i < kGlassPoints; ++i) {
         const double g = plugin.glass_thickness_m(s, frame.floes, glass_x[i]);
         glass_h[i] += g;
@@ -351,7 +353,7 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
   }
   if (!bx.empty() && !th["x0_start_m"].is_null()) th["x0_end_m"] = bx.back();
   th["profile"] = twin_json["profile"];
-  const double glass_from = frame_t[glass_first], glass_to = frame_t[glass_end - 1];
+  const double glass_from = frame_t[glass.first], glass_to = frame_t[glass.second - 1];
   th["glass_profile"] = {
       {"x_m", glass_x},       {"thickness_m", glass_mean}, {"present_fraction", glass_fraction},
       {"from_s", glass_from}, {"to_s", glass_to},          {"frames", glass_frames}};
