@@ -284,7 +284,6 @@ static void BM_NormalPlusTangentialForce(benchmark::State& state) {
   NormalLaw n;
   n.stiffness_n_per_m = 1.67e5;
   n.damping_ratio = 0.4;
-  n.overlap_cap_m = 0.03;
   TangentialLaw t;
   t.stiffness_n_per_m = 2.0 / 7.0 * 1.67e5;
   t.damping_ratio = 0.4;

@@ -221,8 +221,10 @@ void BroadPhase::rebuild(const std::vector<Eigen::Vector3d>& x) {
       while (k < pairs_.size() && before(pairs_[k], e)) ++k;
       if (k < pairs_.size() && pairs_[k].i == e.i && pairs_[k].j == e.j) {
         e.spring = pairs_[k].spring;
+        e.spawned = pairs_[k].spawned;
       } else {
         e.spring.setZero();
+        e.spawned = 0;
       }
     }
   }
@@ -241,7 +243,7 @@ void BroadPhase::renumber(const std::vector<std::uint32_t>& order) {
     new_of_old[order[k]] = static_cast<std::uint32_t>(k);
   std::size_t kept = 0;
   for (const PairEntry& e : pairs_) {
-    if (e.spring.squaredNorm() == 0.0) continue;  // no history: the rebuild lists it afresh
+    if (!e.has_history()) continue;  // the rebuild lists it afresh
     PairEntry r = e;
     r.i = new_of_old[e.i];
     r.j = new_of_old[e.j];

@@ -24,6 +24,11 @@ struct PairEntry {
   std::uint32_t i = 0, j = 0;
   double shift_y_m = 0.0;                            // add to j's y to get the nearest image
   Eigen::Vector3d spring = Eigen::Vector3d::Zero();  // tangential history (friction only)
+  /// 1 while the pair feels the spawn allowance (placed overlapping beyond it, not yet within
+  /// it since: kOverlapCapFraction in contact_normal.hpp).
+  std::uint8_t spawned = 0;
+  /// Whether the pair has a state to keep (a tangential history or the spawn allowance).
+  bool has_history() const { return spawned != 0 || spring.squaredNorm() > 0.0; }
 };
 
 /// The floes of a listed pair (the same order as the pairs): the pair loop's distance test
@@ -49,13 +54,13 @@ class BroadPhase {
   bool needs_rebuild(const std::vector<Eigen::Vector3d>& x) const;
   /// Floes in the last rebuild.
   std::size_t listed_floes() const { return reference_.size(); }
-  /// Rebuilds the pair list (keeping the history of pairs still listed).
+  /// Rebuilds the pair list (keeping the history of pairs still listed: spring and spawned).
   void rebuild(const std::vector<Eigen::Vector3d>& x);
 
   /// The floes were renumbered: new index k is old index order[k] (floe_order.hpp). Keeps the
-  /// tangential history under the new numbers (a pair whose numbers swap order gets its spring
-  /// negated: it is j's displacement relative to i) and drops the rest of the list, which must
-  /// be rebuilt before the next use (listed_floes() is 0 until then).
+  /// pairs' history (spring and spawned) under the new numbers (a pair whose numbers swap order
+  /// gets its spring negated: it is j's displacement relative to i) and drops the rest of the list,
+  /// which must be rebuilt before the next use (listed_floes() is 0 until then).
   void renumber(const std::vector<std::uint32_t>& order);
 
   std::vector<PairEntry>& pairs() { return pairs_; }

@@ -15,7 +15,9 @@ namespace {
 
 // Version 2 added the checksum; a file of another version is refused, never guessed at.
 constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
-constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-3";  // 3: floe ids
+// 3: floe ids; 4: the pairs' spawn allowance flag (the contact law changed with it: a version 3
+// state may hold floes a capped law let pass through each other).
+constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-4";
 
 void put_vector(std::ostringstream& out, const std::vector<double>& v) {
   const std::uint64_t n = v.size();

@@ -1,6 +1,6 @@
 #pragma once
 // The twin's checkpoint file (`wavetank twin --checkpoint FILE --every S`, `--resume FILE`),
-// format WAVETANK-TWIN-CHECKPOINT-3: the simulation block (Simulation::serialize) and the probe
+// format WAVETANK-TWIN-CHECKPOINT-4: the simulation block (Simulation::serialize) and the probe
 // block (the run's Accumulators, then a tagged far_flux record), sized and checksummed; the
 // layout is at write_checkpoint (checkpoint.cpp). Internal to the twin (twin.cpp simulate);
 // docs/twin.md, docs/reliability.md.

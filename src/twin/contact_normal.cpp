@@ -914,8 +914,7 @@ double stiffness_from_collision_time(double tc, double m_eff, double zeta) {
   return m_eff * omega_d * omega_d / one_minus;
 }
 
-double NormalLaw::force(double overlap, double approach, double m_eff) const {
-  const double felt = std::min(overlap, overlap_cap_m);
+double NormalLaw::force(double felt, double approach, double m_eff) const {
   const double c = 2.0 * damping_ratio * std::sqrt(stiffness_n_per_m * m_eff);
   return stiffness_n_per_m * felt + c * approach;
 }

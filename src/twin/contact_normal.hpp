@@ -90,19 +90,22 @@ double damping_ratio_from_restitution(double restitution);
 double stiffness_from_collision_time(double collision_time_s, double effective_mass_kg,
                                      double zeta);
 
-/// Overlap beyond this fraction of the floe thickness is felt as this much: a penalty cap so
-/// floes spawned overlapping separate gently instead of being shot apart. A physical pile
-/// never gets near it (docs/twin.md: overlaps stay below a few per cent of d).
+/// The spawn allowance: a pair whose floes were placed overlapping by more than this fraction of
+/// the floe thickness feels this much until it first comes within it, so spawned overlaps
+/// separate gently instead of being shot apart. Every other contact feels its whole overlap
+/// (the paper's linear law): a cap on dynamic contacts let a loaded pile's floes pass through
+/// each other (docs/twin.md "Contact law"). Crossed cores count as at least this overlap.
 inline constexpr double kOverlapCapFraction = 0.2;
 
 struct NormalLaw {
   double stiffness_n_per_m = 0.0;
   double damping_ratio = 0.0;
-  double overlap_cap_m = 0.0;
-  /// Scalar normal force (positive repulsive) for overlap and approach speed; the dashpot uses
+  /// Scalar normal force (positive repulsive) for the felt overlap and approach speed (the
+  /// felt overlap is the overlap, or the spawn allowance for a spawned pair); the dashpot uses
   /// c = 2 zeta sqrt(k m_eff). It may pull briefly at the end of a contact, as the analytic
   /// spring-dashpot whose restitution is e does.
-  double force(double overlap_m, double approach_speed_m_per_s, double effective_mass_kg) const;
+  double force(double felt_overlap_m, double approach_speed_m_per_s,
+               double effective_mass_kg) const;
 };
 
 }  // namespace wavetank::twin

@@ -88,7 +88,7 @@ Simulation::Simulation(const Scene& scene)
       waves::kPi / (std::sqrt(k / m_eff) * std::sqrt(std::max(1e-12, 1 - zeta * zeta)));
   normal_.stiffness_n_per_m = k;
   normal_.damping_ratio = zeta;
-  normal_.overlap_cap_m = kOverlapCapFraction * shape_.thickness_m();
+  spawn_allowance_m_ = kOverlapCapFraction * shape_.thickness_m();
   tangential_.stiffness_n_per_m = scene.floes.tangential_stiffness_ratio * k;
   tangential_.damping_ratio = zeta;
   tangential_.friction = scene.floes.friction;
@@ -198,6 +198,7 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   floes_.fixed.push_back(fixed ? 1 : 0);
   floes_.has_floe_below.push_back(0);
   floes_.in_contact.push_back(0);
+  floes_.wall_spawned.push_back(0);
   floes_.id.push_back(static_cast<std::uint32_t>(floes_.id.size()));
   f_prev_.push_back(Eigen::Vector3d::Zero());
   tau_prev_.push_back(Eigen::Vector3d::Zero());
@@ -299,6 +300,8 @@ void Simulation::contact_pass(bool rebuild) {
   const double dt = derived_.dt_s;
   const double bound = shape_.bounding_radius_m();
   const double reach2 = 4.0 * bound * bound;
+  const double spawn_allowance = spawn_allowance_m_;
+  const std::uint32_t fresh_from = fresh_id_from_;
   long contacts = 0, narrow_calls = 0, certified = 0;
   double max_overlap = 0.0;
   // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
@@ -374,7 +377,17 @@ void Simulation::contact_pass(bool rebuild) {
       const Eigen::Vector3d va = floes_.v[f.i] + wa.cross(g.point - a.x);
       const Eigen::Vector3d vb = floes_.v[f.j] + wb.cross(g.point - b.x);
       const Eigen::Vector3d v_rel = vb - va;
-      const double f_n = normal_.force(g.overlap_m, -v_rel.dot(g.normal), m_eff);
+      // The whole overlap is felt, but by a spawned pair (placed overlapping beyond the
+      // allowance), which feels the allowance until it first comes within it.
+      double felt = g.overlap_m;
+      if (g.overlap_m > spawn_allowance) {
+        PairEntry& e = pairs[p];
+        if (floes_.id[f.i] >= fresh_from || floes_.id[f.j] >= fresh_from) e.spawned = 1;
+        if (e.spawned) felt = spawn_allowance;
+      } else if (pairs[p].spawned) {
+        pairs[p].spawned = 0;
+      }
+      const double f_n = normal_.force(felt, -v_rel.dot(g.normal), m_eff);
       Eigen::Vector3d force = f_n * g.normal;  // on B
       if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
       pair_force_[p] = force;
@@ -502,7 +515,12 @@ long Simulation::floe_pass() {
   // by far more than the support's round-off) stays inside a wall's plane cannot touch it:
   // no support point is computed (the usual case; the same force, zero, either way).
   const double wall_reach = shape_.bounding_radius_m() * (1.0 + 1e-9) + 1e-9;
+  const double spawn_allowance = spawn_allowance_m_;
   auto wall_floe = [&](long i) {
+    // As for pairs: the whole overlap, but a floe placed into a wall beyond the allowance feels
+    // the allowance until it is first within it at every wall.
+    const bool fresh = floes_.id[i] >= fresh_id_from_;
+    bool spawned = floes_.wall_spawned[i] != 0, deep = false;
     for (int w = 0; w < count; ++w) {
       const Plane& pl = planes[w];
       if (pl.outward.dot(floes_.x[i]) + wall_reach <= pl.position) continue;
@@ -512,7 +530,13 @@ long Simulation::floe_pass() {
       const Eigen::Vector3d point = s + (r - 0.5 * overlap) * pl.outward;
       const Eigen::Vector3d vp = floes_.v[i] + omega_[i].cross(point - floes_.x[i]);
       const double approach = vp.dot(pl.outward);
-      const double f_n = k * std::min(overlap, normal_.overlap_cap_m) + c * approach;
+      double felt = overlap;
+      if (overlap > spawn_allowance) {
+        deep = true;
+        spawned = spawned || fresh;
+        if (spawned) felt = spawn_allowance;
+      }
+      const double f_n = k * felt + c * approach;
       Eigen::Vector3d force = -f_n * pl.outward;
       if (mu > 0.0) {
         const Eigen::Vector3d vt = vp - approach * pl.outward;
@@ -522,6 +546,8 @@ long Simulation::floe_pass() {
       floes_.tau[i] += (point - floes_.x[i]).cross(force);
       if (w == 0) barrier_fx_[i] = -force.x();  // Newton's third law: the floe pushes back
     }
+    const unsigned char now = spawned && deep ? 1 : 0;
+    if (floes_.wall_spawned[i] != now) floes_.wall_spawned[i] = now;
   };
 
   long dry = 0;
@@ -617,6 +643,7 @@ void Simulation::sort_floes() {
   carry(floes_.fixed);
   carry(floes_.has_floe_below);
   carry(floes_.in_contact);
+  carry(floes_.wall_spawned);
   carry(floes_.id);
   carry(f_prev_);
   carry(tau_prev_);
@@ -641,6 +668,7 @@ void Simulation::compute_forces() {
   refresh_rotations();
   contact_pass(broad_.needs_rebuild(floes_.x));
   floe_pass<false, false>();
+  fresh_id_from_ = static_cast<std::uint32_t>(floes_.size());  // each floe had its first pass
 }
 
 void Simulation::update_added_mass() {
@@ -731,6 +759,7 @@ void Simulation::step_with() {
   contact_pass(sort_now || broad_.needs_rebuild(floes_.x));
   // Forces, the second half kick and the state check in one pass over the floes.
   const long first_bad = floe_pass<true, kAddedMass>();
+  fresh_id_from_ = static_cast<std::uint32_t>(n);  // each floe had its first pass
   account_owners();
   ++steps_;
   if (first_bad < n) throw_bad_state(first_bad);
@@ -855,16 +884,18 @@ std::string Simulation::serialize() const {
     put(&floes_.fixed[i], 1);
     put(&floes_.has_floe_below[i], 1);
     put(&floes_.in_contact[i], 1);
+    put(&floes_.wall_spawned[i], 1);
     put(&floes_.id[i], sizeof floes_.id[i]);
   }
-  std::uint64_t springs = 0;
-  for (const PairEntry& e : broad_.pairs()) springs += e.spring.squaredNorm() > 0 ? 1 : 0;
-  put(&springs, sizeof springs);
+  std::uint64_t histories = 0;
+  for (const PairEntry& e : broad_.pairs()) histories += e.has_history() ? 1 : 0;
+  put(&histories, sizeof histories);
   for (const PairEntry& e : broad_.pairs()) {
-    if (e.spring.squaredNorm() == 0) continue;
+    if (!e.has_history()) continue;
     put(&e.i, sizeof e.i);
     put(&e.j, sizeof e.j);
     put(e.spring.data(), 3 * sizeof(double));
+    put(&e.spawned, sizeof e.spawned);
   }
   std::ostringstream rng;
   rng << rng_;
@@ -902,6 +933,7 @@ void Simulation::deserialize(const std::string& bytes) {
     get(&floes_.fixed[i], 1);
     get(&floes_.has_floe_below[i], 1);
     get(&floes_.in_contact[i], 1);
+    get(&floes_.wall_spawned[i], 1);
     get(&floes_.id[i], sizeof floes_.id[i]);
   }
   std::vector<unsigned char> seen(n, 0);
@@ -909,20 +941,26 @@ void Simulation::deserialize(const std::string& bytes) {
     if (id >= n || seen[id]) throw InputError("", "checkpoint", "floe ids are not 0..n-1");
     seen[id] = 1;
   }
-  std::uint64_t springs = 0;
-  get(&springs, sizeof springs);
+  std::uint64_t histories = 0;
+  get(&histories, sizeof histories);
   broad_.rebuild(floes_.x);
+  fresh_id_from_ = static_cast<std::uint32_t>(n);  // restored, not placed: none is fresh
   floe_bounds_.clear();
   pair_bounds_.clear();
   auto& pairs = broad_.pairs();
-  for (std::uint64_t s = 0; s < springs; ++s) {
+  for (std::uint64_t s = 0; s < histories; ++s) {
     std::uint32_t i = 0, j = 0;
     Eigen::Vector3d spring;
+    std::uint8_t spawned = 0;
     get(&i, sizeof i);
     get(&j, sizeof j);
     get(spring.data(), 3 * sizeof(double));
+    get(&spawned, sizeof spawned);
     for (PairEntry& e : pairs) {
-      if (e.i == i && e.j == j) e.spring = spring;
+      if (e.i == i && e.j == j) {
+        e.spring = spring;
+        e.spawned = spawned;
+      }
     }
   }
   std::uint64_t rl = 0;

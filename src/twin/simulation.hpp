@@ -45,6 +45,10 @@ struct FloeArrays {
   std::vector<Eigen::Quaterniond> q;
   std::vector<Eigen::Vector3d> f, tau;  // force, torque (current)
   std::vector<unsigned char> fixed, has_floe_below, in_contact;
+  // 1 while the floe feels the spawn allowance against the walls (placed into a wall beyond it,
+  // not yet within it since: the feeder's rows, placed at the water's orbital excursion, can
+  // start inside the upwave wall; kOverlapCapFraction in contact_normal.hpp).
+  std::vector<unsigned char> wall_spawned;
   // Stable identity: the floe's creation number (0, 1, ... in the order add_floe saw them). The
   // index of a floe in these arrays changes when the simulation sorts the floes in space
   // (Simulation::sort_floes); the id does not.
@@ -227,6 +231,12 @@ class Simulation {
   std::vector<Column> columns_;
   ColumnArrays column_arrays_;  // the same columns as arrays (the quadrature's form)
   NormalLaw normal_;
+  // The spawn allowance (kOverlapCapFraction of d), and the floes placed since the last force
+  // pass: those with id >= fresh_id_from_. A pair of which one floe is fresh and that overlaps by
+  // more than the allowance in that pass is a spawned pair (PairEntry::spawned); so is a fresh
+  // floe and a wall (FloeArrays::wall_spawned).
+  double spawn_allowance_m_ = 0.0;
+  std::uint32_t fresh_id_from_ = 0;
   TangentialLaw tangential_;
   DragModel drag_;
   AddedMassModel added_mass_;
