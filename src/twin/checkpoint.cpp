@@ -45,6 +45,7 @@ std::string serialize(const Accumulators& a) {
   out.write(reinterpret_cast<const char*>(&a.barrier_steps), sizeof a.barrier_steps);
   put_vector(out, a.compression_sum_n);
   out.write(reinterpret_cast<const char*>(&a.compression_steps), sizeof a.compression_steps);
+  out.write(reinterpret_cast<const char*>(&a.max_wall_overlap), sizeof a.max_wall_overlap);
   return out.str();
 }
 
@@ -98,6 +99,7 @@ Accumulators deserialize_accumulators(BlockReader& r) {
     r.vec(a.compression_sum_n);
     r.get(&a.compression_steps, sizeof a.compression_steps);
   }
+  if (r.more()) r.get(&a.max_wall_overlap, sizeof a.max_wall_overlap);
   if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
     a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
     a.porosity.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());

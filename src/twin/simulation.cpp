@@ -516,11 +516,13 @@ long Simulation::floe_pass() {
   // no support point is computed (the usual case; the same force, zero, either way).
   const double wall_reach = shape_.bounding_radius_m() * (1.0 + 1e-9) + 1e-9;
   const double spawn_allowance = spawn_allowance_m_;
+  // Returns the deepest overlap it felt in full (0: none).
   auto wall_floe = [&](long i) {
     // As for pairs: the whole overlap, but a floe placed into a wall beyond the allowance feels
     // the allowance until it is first within it at every wall.
     const bool fresh = floes_.id[i] >= fresh_id_from_;
     bool spawned = floes_.wall_spawned[i] != 0, deep = false;
+    double deepest = 0.0;
     for (int w = 0; w < count; ++w) {
       const Plane& pl = planes[w];
       if (pl.outward.dot(floes_.x[i]) + wall_reach <= pl.position) continue;
@@ -536,6 +538,7 @@ long Simulation::floe_pass() {
         spawned = spawned || fresh;
         if (spawned) felt = spawn_allowance;
       }
+      if (felt == overlap) deepest = std::max(deepest, overlap);
       const double f_n = k * felt + c * approach;
       Eigen::Vector3d force = -f_n * pl.outward;
       if (mu > 0.0) {
@@ -548,13 +551,15 @@ long Simulation::floe_pass() {
     }
     const unsigned char now = spawned && deep ? 1 : 0;
     if (floes_.wall_spawned[i] != now) floes_.wall_spawned[i] = now;
+    return deepest;
   };
 
   long dry = 0;
   long first_bad = n;
+  double wall_overlap = 0.0;
   update_ownership(owner_count(n), false);
   const int owners = static_cast<int>(floe_bounds_.size()) - 1;
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) if (owners > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) reduction(max : wall_overlap) if (owners > 1)
   for (int o = 0; o < owners; ++o) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
@@ -567,7 +572,7 @@ long Simulation::floe_pass() {
       // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
       if (hydro && !fixed && !hydro_floe(i)) ++dry;
       gather_floe(i);
-      if (!fixed) wall_floe(i);
+      if (!fixed) wall_overlap = std::max(wall_overlap, wall_floe(i));
       if constexpr (kKick) {
         if (!fixed) {
           floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
@@ -579,6 +584,7 @@ long Simulation::floe_pass() {
     if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
   }
   if (hydro) stats_.dry_floes = dry;
+  stats_.max_wall_overlap_m = wall_overlap;
   // Summed in floe order: the same at every thread count.
   double barrier = 0.0;
   for (long i = 0; i < n; ++i) barrier += barrier_fx_[i];

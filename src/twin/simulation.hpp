@@ -58,7 +58,10 @@ struct FloeArrays {
 
 struct StepStats {
   long contacts = 0;
-  double max_overlap_m = 0.0;
+  double max_overlap_m = 0.0;  // the deepest pair contact of the last contact pass
+  // The deepest wall contact of the last force pass felt in full: a floe spawned into a wall
+  // beyond the allowance (the far feeder's rows) is left out until it is within it.
+  double max_wall_overlap_m = 0.0;
   long dry_floes = 0;  // floes out of the water (no quadrature, no drag) in the last force pass
   // x force the floes exert on the barrier plane in the last force pass (N; positive = pushed
   // downwave; the dashpot may make it negative), summed over the floes in index order (the

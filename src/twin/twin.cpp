@@ -294,6 +294,9 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       acc.floe_steps[2] += sim.last_stats().dry_floes;
       acc.barrier_sum_n += sim.last_stats().barrier_force_n;
       ++acc.barrier_steps;
+      // Every step: a contact's deepest moment lasts a few steps and falls between samples.
+      acc.max_overlap = std::max(acc.max_overlap, sim.last_stats().max_overlap_m);
+      acc.max_wall_overlap = std::max(acc.max_wall_overlap, sim.last_stats().max_wall_overlap_m);
       if (sim.time_s() >= compression_from_s) {
         add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
         ++acc.compression_steps;
@@ -322,7 +325,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       acc.contacts_per_floe_sum +=
           sim.floes().size() ? 2.0 * sim.last_stats().contacts / sim.floes().size() : 0.0;
       ++acc.contact_samples;
-      acc.max_overlap = std::max(acc.max_overlap, sim.last_stats().max_overlap_m);
       std::ostringstream detail;
       detail << "t " << sim.time_s() << " s, " << sim.floes().size() << " floes";
       progress.update(sim.time_s(), detail.str());
@@ -443,10 +445,12 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
         "wave steeper than the Miche breaking limit H/lambda = 0.142 tanh kh: linear kinematics "
         "are outside their range");
   for (const std::string& w : sim.wave().validity_warnings()) warnings.push_back(w);
-  if (acc.max_overlap > 0.05 * sim.shape().thickness_m()) {
+  const double deepest = std::max(acc.max_overlap, acc.max_wall_overlap);
+  if (deepest > 0.05 * sim.shape().thickness_m()) {
     std::ostringstream w;
-    w << "largest contact overlap " << 100 * acc.max_overlap / sim.shape().thickness_m()
-      << " % of the floe thickness (soft contacts: raise stiffness for accuracy)";
+    w << "largest contact overlap " << 100 * deepest / sim.shape().thickness_m() << " % of the "
+      << (acc.max_wall_overlap > acc.max_overlap ? "floe thickness, at a wall" : "floe thickness")
+      << " (soft contacts: raise stiffness for accuracy)";
     warnings.push_back(w.str());
   }
   out["settings"] = {{"fidelity", fidelity_name(scene.fidelity)},
@@ -484,7 +488,9 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       {"mean_per_floe",
        acc.contact_samples ? acc.contacts_per_floe_sum / acc.contact_samples : 0.0},
       {"max_overlap_m", acc.max_overlap},
-      {"max_overlap_fraction_of_thickness", acc.max_overlap / sim.shape().thickness_m()}};
+      {"max_overlap_fraction_of_thickness", acc.max_overlap / sim.shape().thickness_m()},
+      {"max_wall_overlap_m", acc.max_wall_overlap},
+      {"max_wall_overlap_fraction_of_thickness", acc.max_wall_overlap / sim.shape().thickness_m()}};
   out["energy"] = {{"kinetic_final_j", sim.kinetic_energy_j()}, {"kinetic_max_j", acc.kinetic_max}};
   out["warnings"] = warnings;
   out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

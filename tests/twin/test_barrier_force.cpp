@@ -186,7 +186,7 @@ TEST(BarrierForce, CheckpointResumeMidIntervalIsBitwise) {
   while (split < t.size() && t[split].get<double>() < 0.6) ++split;
   ASSERT_LT(split, t.size());
   EXPECT_GT(f[split].get<double>(), 0.0);
-  testing::expect_resumed_equal(r, {"/barrier_force_history", "/force_balance"});
+  testing::expect_resumed_equal(r, {"/barrier_force_history", "/force_balance", "/contacts"});
 }
 
 // Porosity of a block arrangement at rest, measured on the raw (unsmoothed) profile along the

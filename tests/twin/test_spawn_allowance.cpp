@@ -61,6 +61,8 @@ TEST(SpawnAllowance, ALoadBeyondTheOldCapAgainstAWallRestsAtTheLinearOverlap) {
   while (sim.time_s() < 3.0) sim.step();
   const double expected = load / kStiffness;
   EXPECT_NEAR(sim.floes().x[0].x() - x0, expected, 0.01 * expected);
+  EXPECT_NEAR(sim.last_stats().max_wall_overlap_m, expected, 0.01 * expected);
+  EXPECT_EQ(sim.last_stats().max_overlap_m, 0.0);  // no pair
   EXPECT_LT(sim.floes().v[0].norm(), 1e-3);
 }
 
@@ -78,12 +80,14 @@ TEST(SpawnAllowance, AFloeSpawnedIntoAWallFeelsTheAllowanceUntilItIsOut) {
   sim.compute_forces();
   EXPECT_EQ(sim.floes().wall_spawned[0], 1);
   EXPECT_NEAR(sim.floes().f[0].x(), -kStiffness * cap, 1e-9 * kStiffness * cap);
+  EXPECT_EQ(sim.last_stats().max_wall_overlap_m, 0.0);  // a placement, not a load: not reported
   Simulation restored(s);
   restored.set_body_force_n({0, 0, weight_n(restored)});
   restored.deserialize(placed);
   restored.compute_forces();
   EXPECT_EQ(restored.floes().wall_spawned[0], 0);
   EXPECT_NEAR(restored.floes().f[0].x(), -kStiffness * depth, 1e-9 * kStiffness * depth);
+  EXPECT_NEAR(restored.last_stats().max_wall_overlap_m, depth, 1e-9 * depth);
   double fastest = 0.0;
   while (sim.time_s() < 1.0) {
     sim.step();

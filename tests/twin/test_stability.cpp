@@ -154,5 +154,6 @@ TEST(Stability, IndependentOfThreadCountAndFloeOrder) {
 TEST(Stability, CheckpointResumeIsBitwise) {
   const ResumedRun r =
       stop_and_resume(small_tank(), {.checkpoint_every_s = 1.0, .stop_after_s = 1.0});
-  expect_resumed_equal(r, {"/thickness_history", "/profile", "/energy/kinetic_final_j", "/steps"});
+  expect_resumed_equal(
+      r, {"/thickness_history", "/profile", "/energy/kinetic_final_j", "/steps", "/contacts"});
 }
