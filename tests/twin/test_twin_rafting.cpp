@@ -1,11 +1,13 @@
-// End to end: a short, steep tank run rafts against the barrier, a sample tank run and a short
-// field case (3 realizations) pile up to a plateau. Its own executable with the label `slow`: about
-// two minutes in Release but many minutes under ASan, whose preset skips it.
+// End to end: a short, steep tank run rafts against the barrier, a sample tank run piles up to a
+// plateau, and a short field case (3 realizations) rafts against the barrier and fills its
+// strip. Its own executable with the label `slow`: about two minutes in Release but many minutes
+// under ASan, whose preset skips it.
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -134,30 +136,46 @@ double signed_relative_trend(const std::vector<double>& t, const std::vector<dou
          wavetank::twin::window_stats(t, h, window_s).mean;
 }
 
+// The median of a run's rafted-zone front x0 over its samples from from_s on (NaN: none).
+double median_front_m(const nlohmann::json& j, double from_s) {
+  const auto& t = j["boundary"]["t_s"];
+  const auto& x = j["boundary"]["x0_m"];
+  std::vector<double> front;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i].get<double>() >= from_s) front.push_back(x[i].get<double>());
+  }
+  if (front.empty()) return std::nan("");
+  std::nth_element(front.begin(), front.begin() + front.size() / 2, front.end());
+  return front[front.size() / 2];
+}
+
+constexpr double kFloeSize = 1.0;  // the field discs' diameter (m)
+
 }  // namespace
 
-TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
+TEST(TwinRafting, ShortFieldCaseRaftsAgainstTheBarrierAndFillsItsStrip) {
   // The shipped reduced field case with friction 0.35, H 3.5 m, 120 m waves (Table 4's physics
   // on a 20 m closed-cover strip: docs/twin.md "Field cases, reduced preset"), run for 80
   // periods (twice the preset's 40): the field-scale floes (d = 0.167 m) must raft against the
-  // barrier to several thicknesses and the zone thickness must level off at the twin's plateau.
+  // barrier to several thicknesses, and the rafted zone must reach the feeder: the theory's h
+  // sits at its 1.5 d floor here, the strip was sized from it, and the twin's pile (3-4 d) fills
+  // it by 40 periods.
+  //
+  // No plateau is asserted (docs/twin.md "No plateau at field scale within 240 periods"): with
+  // its zone held at the feeder the pile keeps thickening with the supply, under the capped
+  // contact law of sessions 1-11 as under the linear law (ensemble-mean zone thickness 0.50 ->
+  // 0.62 -> 0.96 m and 0.52 -> 0.55 -> 0.69 m at 40 / 80 / 200 periods). The 5 % plateau test
+  // this case once passed at 80 periods was a draw of three seeds (ensemble trends over seeds of
+  // the same builds 0.006-0.084).
   //
   // Judged on an ensemble, not on one run: the pile is chaotic, so one realization moves with
   // any rounding-level change of the step, and a single-run test pins one draw, not the physics.
   // The realizations differ only in what must not matter: `supply.seed`, the jitter of the
   // closed cover's and the feeder's floe positions (a tenth of the free spacing; docs/scenes.md).
   //
-  // Why 80 periods (docs/twin.md "One run is one draw"): at the preset's 40 the pile is still
-  // levelling off; one run's trend over the last quarter scatters with sd 0.09 about +0.06 to
-  // +0.1 depending on the build (20 runs over four rounding-level variants of the step), so a
-  // 5 % plateau test at 40 periods passes or fails by the draw (session 7's kernels: seeds 1-3
-  // +0.10 / +0.08 / +0.14, ensemble 0.106: the test below fails there, as it should: still
-  // rafting). At 80 periods seeds 1-3 give +0.040 / -0.021 / 0.000 (each within 5 %) and the
-  // ensemble-mean record 0.006.
-  //
-  // Asserted on the ensemble: the mean record's trend over the plateau window within the run's
-  // own 5 % tolerance; mean h_eq > 2 d and mean barrier / upwave > 1.5 (the pile; both fail by
-  // hand with H 0.35 m: 0.35 d and 0.94).
+  // Asserted: mean h_eq > 2 d and mean barrier / upwave > 1.5 (the pile; both fail by hand with
+  // H 0.35 m: 0.35 d and 0.94), and in every run the zone's front over the last quarter within
+  // 3 floe sizes of the feeder line (it fails by hand with the strip twice as long).
   constexpr int kRealizations = 3;
   // Twice the scene's run: its duration_s is the preset's 40 periods.
   constexpr double kRunsOfThePreset = 2.0;
@@ -171,6 +189,10 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
   ASSERT_NE(d_at, std::string::npos);
   const double duration_s =
       kRunsOfThePreset * std::stod(scene_text.substr(d_at + duration_key.size()));
+  const std::string feeder_key = "feeder: {concentration: 1.0, x_m: ";
+  const std::size_t f_at = scene_text.find(feeder_key);
+  ASSERT_NE(f_at, std::string::npos);
+  const double feeder_x_m = std::stod(scene_text.substr(f_at + feeder_key.size()));
   ScratchDir dir;
   std::vector<nlohmann::json> runs;
   for (int seed = 1; seed <= kRealizations; ++seed) {
@@ -200,21 +222,23 @@ TEST(TwinRafting, ShortFieldCaseRaftsToAPlateauAgainstTheBarrier) {
     trends.push_back(signed_relative_trend(t, h, window));
     // The run's own plateau statistic is this trend's absolute value.
     EXPECT_NEAR(std::fabs(trends.back()), j["plateau"]["relative_change"].get<double>(), 1e-12);
+    const double x0 = median_front_m(j, t.back() - window);
+    EXPECT_LT(x0 - feeder_x_m, 3.0 * kFloeSize) << "seed " << k + 1 << ": the zone's front";
     h_eq += j["equilibrium_thickness_m"].get<double>() / kRealizations;
     ratio += barrier_to_upwave_ratio(j) / kRealizations;
-    each << " seed " << k + 1 << ": trend " << trends.back() << ", h_eq "
-         << j["equilibrium_thickness_m"].get<double>() << " m, ratio " << barrier_to_upwave_ratio(j)
-         << ";";
+    each << " seed " << k + 1 << ": trend " << trends.back() << ", front " << x0 - feeder_x_m
+         << " m from the feeder, h_eq " << j["equilibrium_thickness_m"].get<double>()
+         << " m, ratio " << barrier_to_upwave_ratio(j) << ";";
     if (k > 0) {  // the seed must make a different realization, or the ensemble is one run
       EXPECT_NE(j["thickness_history"]["h_m"], runs[0]["thickness_history"]["h_m"])
           << "seed " << k + 1 << " repeats seed 1";
     }
   }
   RecordProperty("realizations", each.str());
-  const double ensemble_trend =
-      wavetank::twin::plateau(t, h_mean, window, tolerance).relative_change;
-  EXPECT_LT(ensemble_trend, tolerance)
-      << "ensemble-mean trend over " << window << " s;" << each.str();
+  // Reported, not asserted (above): the ensemble-mean record's trend over the last quarter.
+  RecordProperty(
+      "ensemble_trend",
+      std::to_string(wavetank::twin::plateau(t, h_mean, window, tolerance).relative_change));
   // Rafted: more than two floe thicknesses (a single closed layer reads about d).
   EXPECT_GT(h_eq, 2.0 * d) << each.str();
   // The pile stands at the barrier: the profile is thicker there than at the strip's upwave end.
