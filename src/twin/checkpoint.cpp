@@ -15,7 +15,9 @@ namespace {
 
 // Version 2 added the checksum; a file of another version is refused, never guessed at.
 constexpr char kCheckpointFamily[] = "WAVETANK-TWIN-CHECKPOINT-";
-constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-3";  // 3: floe ids
+// 3: floe ids; 4: the pairs' spawn allowance flag (the contact law changed with it: a version 3
+// state may hold floes a capped law let pass through each other).
+constexpr char kCheckpointMagic[] = "WAVETANK-TWIN-CHECKPOINT-4";
 
 void put_vector(std::ostringstream& out, const std::vector<double>& v) {
   const std::uint64_t n = v.size();
@@ -43,6 +45,7 @@ std::string serialize(const Accumulators& a) {
   out.write(reinterpret_cast<const char*>(&a.barrier_steps), sizeof a.barrier_steps);
   put_vector(out, a.compression_sum_n);
   out.write(reinterpret_cast<const char*>(&a.compression_steps), sizeof a.compression_steps);
+  out.write(reinterpret_cast<const char*>(&a.max_wall_overlap), sizeof a.max_wall_overlap);
   return out.str();
 }
 
@@ -96,6 +99,7 @@ Accumulators deserialize_accumulators(BlockReader& r) {
     r.vec(a.compression_sum_n);
     r.get(&a.compression_steps, sizeof a.compression_steps);
   }
+  if (r.more()) r.get(&a.max_wall_overlap, sizeof a.max_wall_overlap);
   if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
     a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
     a.porosity.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());

@@ -1,6 +1,6 @@
 #pragma once
 // The twin's checkpoint file (`wavetank twin --checkpoint FILE --every S`, `--resume FILE`),
-// format WAVETANK-TWIN-CHECKPOINT-3: the simulation block (Simulation::serialize) and the probe
+// format WAVETANK-TWIN-CHECKPOINT-4: the simulation block (Simulation::serialize) and the probe
 // block (the run's Accumulators, then a tagged far_flux record), sized and checksummed; the
 // layout is at write_checkpoint (checkpoint.cpp). Internal to the twin (twin.cpp simulate);
 // docs/twin.md, docs/reliability.md.
@@ -25,7 +25,8 @@ struct Accumulators {
   double kinetic_max = 0.0;
   long contact_samples = 0;
   double contacts_per_floe_sum = 0.0;
-  double max_overlap = 0.0;
+  // The deepest pair and wall contacts over every step (StepStats).
+  double max_overlap = 0.0, max_wall_overlap = 0.0;
   // Floe-steps by kind: free = touching nothing (the single-layer drift), touching = in a
   // contact (the pile), dry = out of the water.
   std::int64_t floe_steps[3] = {0, 0, 0};
