@@ -24,8 +24,7 @@ std::pair<std::size_t, std::size_t> profile_samples(const std::vector<double>& t
                                                     double frequency_hz) {
   const auto windows = whole_periods(t, frequency_hz);
   if (windows.empty()) return {0, t.size()};
-  const std::size_t from = windows.size() > kProfilePeriods ? windows.size() - kProfilePeriods : 0;
-  return {windows[from].first, windows.back().second};
+  return {windows[first_profile_period(windows.size())].first, windows.back().second};
 }
 
 }  // namespace wavetank

@@ -14,6 +14,12 @@ namespace wavetank {
 /// is, long enough to average out floe-scale flicker.
 inline constexpr std::size_t kProfilePeriods = 3;
 
+/// The first of `periods` whole periods in the reported profile: the last kProfilePeriods
+/// (all of them when fewer). The one rule both the video analysis and profile_samples follow.
+inline std::size_t first_profile_period(std::size_t periods) {
+  return periods > kProfilePeriods ? periods - kProfilePeriods : 0;
+}
+
 /// Sample index ranges [first, last) of the whole periods [start + n T, start + (n + 1) T),
 /// start = t_s.front() - dt / 2 (dt: the mean sample interval), T = 1 / frequency_hz, that end
 /// within the record's last sample interval; periods holding no sample are skipped. Empty

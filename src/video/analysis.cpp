@@ -314,8 +314,7 @@ Analysis analyse(const std::vector<FrameColumns>& frames, const AnalysisInputs& 
   a.equilibrium_thickness_se_m = hp.size() > 1 ? std::sqrt(ss / (hp.size() - 1) / hp.size()) : kNaN;
   // Reported profile: the last few periods.
   a.profile_m.assign(columns, kNaN);
-  const std::size_t from =
-      a.periods.size() > kProfilePeriods ? a.periods.size() - kProfilePeriods : 0;
+  const std::size_t from = first_profile_period(a.periods.size());
   a.profile_t_from_s = t[windows[from].first];
   a.profile_t_to_s = t[windows.back().second - 1];
   for (std::size_t j = 0; j < columns; ++j) {
