@@ -1,6 +1,7 @@
 add_library(wavetank_twin
   shapes.cpp
   contact_normal.cpp
+  core_penetration.cpp
   contact_friction.cpp
   hooke_history.cpp
   granular.cpp

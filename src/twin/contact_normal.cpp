@@ -1,5 +1,6 @@
 #include "twin/contact_normal.hpp"
 #include "core/cpu.hpp"
+#include "twin/core_penetration.hpp"
 #include "waves/dispersion.hpp"
 
 #include <algorithm>
@@ -16,6 +17,9 @@ using waves::kPi;
 constexpr int kRefineSteps = 22;
 // Cores closer than this fraction of the margin are treated as intersecting (degenerate).
 constexpr double kIntersectFraction = 1e-9;
+// Square cores whose facet separation is below this fraction of the reach take the crossed
+// rule (their sampled closest pair is good to ~1e-6 m there, its direction no longer).
+constexpr double kSquareHandover = 1e-3;
 
 struct PointCore {
   double distance;
@@ -791,6 +795,21 @@ Eigen::Vector3d lens_point(const Eigen::Vector3d& ca, const Eigen::Vector3d& d,
   return m0 + (sum_wps * u + sum_wpt * v + w_exact * (exact - m0)) * (1.0 / total);
 }
 
+// Crossed cores (or cores too close for their closest pair to give a normal): the felt overlap
+// is reach + the penetration depth, along its direction (continuous with reach - distance as
+// the cores first touch, and one potential, so the contact makes no work: docs/twin.md
+// "Crossed cores"); the force acts at the shape's point for the midpoint of the cores' two
+// extreme points along it.
+template <class ForcePoint>
+ContactGeometry crossed_contact(const CorePenetration& pen, double reach, ForcePoint&& point) {
+  ContactGeometry g;
+  g.touching = true;
+  g.normal = pen.normal;
+  g.overlap_m = reach + pen.depth_m;
+  g.point = point(Eigen::Vector3d(0.5 * (pen.on_a + pen.on_b)), g.overlap_m);
+  return g;
+}
+
 ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, IsaChoice isa) {
   ContactGeometry g;
   const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
@@ -816,9 +835,11 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
   // The rim that may come closer first, so its result prunes the other's search.
   const int first = frames[0].height.min_z2() <= frames[1].height.min_z2() ? 0 : 1;
   closest_rims(rims, frames, first, r, reach, best, bounds, isa);
-  // Crossing cores are at distance 0, which a rim reaches (where it pierces the other disc) and
-  // the search finds to round-off: the exact crossing test is needed only for pairs it finds
-  // within kIntersectFraction of the margin (those take the axis normal below in any case).
+  // Crossing cores are at distance 0, which a rim reaches where it pierces the other disc; but
+  // where the rim dips only a little below the other's face, between two piercings, its
+  // samples may straddle both and Newton stop at the dip's bottom (a local maximum of the
+  // distance, which it reports): so every pair the search finds within reach takes the exact
+  // crossing test (docs/twin.md "Crossed cores").
   if (best.rim < 0 || !(best.f < reach)) {
     // Apart: the bounds the search pruned by, and from the best pair found (the closed form's
     // point or a refinement's last iterate) pair_lower_bound, which bounds the whole pair
@@ -830,18 +851,13 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
     g.gap_lower_m = std::max(0.0, core - reach);
     return g;
   }
-  if (best.f <= kIntersectFraction * shape.margin_m &&
+  // Crossed, or touching cores (their pair gives no normal): the crossed rule (at depth ~ -dist).
+  if (best.f <= kIntersectFraction * shape.margin_m ||
       discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
-    // Cores intersect (spawned overlapping or coincident): separate along A's axis, with at
-    // least the capped overlap (crossing cores overlap by more than the reach; reach - |h|
-    // alone would pull crossed discs whose centres are far apart along A's axis together).
-    const double h = d.dot(na);
-    g.touching = true;
-    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
-    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
-    const Eigen::Vector3d mid = a.x + 0.5 * d;
-    g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, mid, isa);
-    return g;
+    return crossed_contact(disc_core_penetration(r, a, b), reach,
+                           [&](const Eigen::Vector3d& at, double overlap) {
+                             return force_point(a.x, d, na, nb, cos_ab, r, reach, overlap, at, isa);
+                           });
   }
   const bool on_a = best.rim == 0;
   const double dist = best.f;
@@ -851,14 +867,8 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
   const Eigen::Vector3d on_q = distance_to_core(shape, q, on_p).on_core;
   g.touching = true;
   g.overlap_m = reach - dist;
-  if (dist > kIntersectFraction * shape.margin_m) {
-    const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
-    g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
-  } else {  // touching cores: as intersecting ones
-    const double h = d.dot(na);
-    g.normal = h >= 0 ? na : Eigen::Vector3d(-na);
-    g.overlap_m = std::max(reach - std::fabs(h), kOverlapCapFraction * reach);
-  }
+  const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
+  g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
   const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
   g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, exact, isa);
   return g;
@@ -1019,18 +1029,21 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
     return g;
   }
   g.touching = true;
-  g.overlap_m = reach - best;
-  if (best > kIntersectFraction * shape.margin_m) {
-    Eigen::Vector3d n_pq = (on_q - on_p) / best;
-    g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
+  // Crossed cores (the overlap along every direction positive; exact, from the zonotope's
+  // facets), or cores within kSquareHandover of the reach of each other, where the sampled pair's
+  // refinement error (~2.5e-5 of a sample spacing) would turn its normal: as crossed discs.
+  const CorePenetration pen = square_core_penetration(shape.core_half_m, a, b);
+  Eigen::Vector3d exact_point;
+  if (pen.depth_m > -kSquareHandover * reach) {
+    g.normal = pen.normal;
+    g.overlap_m = reach + pen.depth_m;
+    exact_point = 0.5 * (pen.on_a + pen.on_b);
   } else {
-    // Cores intersect (spawned overlapping or coincident): separate along A's axis.
-    const Eigen::Vector3d axis = a.r.col(2);
-    const double h = (b.x - a.x).dot(axis);
-    g.normal = h >= 0 ? axis : Eigen::Vector3d(-axis);
-    g.overlap_m = reach - std::fabs(h);
+    g.overlap_m = reach - best;
+    const Eigen::Vector3d n_pq = (on_q - on_p) / best;
+    g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
+    exact_point = 0.5 * (on_p + on_q);
   }
-  const Eigen::Vector3d exact_point = 0.5 * (on_p + on_q);
   weighted += g.overlap_m * exact_point;
   weight += g.overlap_m;
   g.point = weighted / weight;

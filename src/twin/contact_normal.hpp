@@ -94,7 +94,8 @@ double stiffness_from_collision_time(double collision_time_s, double effective_m
 /// the floe thickness feels this much until it first comes within it, so spawned overlaps
 /// separate gently instead of being shot apart. Every other contact feels its whole overlap
 /// (the paper's linear law): a cap on dynamic contacts let a loaded pile's floes pass through
-/// each other (docs/twin.md "Contact law"). Crossed cores count as at least this overlap.
+/// each other (docs/twin.md "Contact law"). Crossed cores feel reach + their penetration depth
+/// (core_penetration.hpp), more than this.
 inline constexpr double kOverlapCapFraction = 0.2;
 
 struct NormalLaw {

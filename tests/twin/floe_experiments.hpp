@@ -2,6 +2,8 @@
 // Single-floe experiments shared by the twin's tests: a block in a long wave compared with the
 // surface, and the heave period from upward zero crossings.
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -99,6 +101,40 @@ double worst_relative_drift(Simulation& sim, double t_end_s, Energy energy) {
     worst = std::max(worst, std::fabs(energy() - e0));
   }
   return worst / e0;
+}
+
+/// A plate driven through another (docs/twin.md "Crossed cores"): a field plate (1 m x 0.167 m,
+/// Table 4's stiffness, restitution 1: no dashpot) in air, tilted by `tilt_deg` about x and
+/// 0.1 m off centre, starting 0.7 m above a fixed flat one at `speed_m_per_s` towards it; run
+/// for 1 s, by when it has left for good. Returns the kinetic energy after over before (-1 if
+/// still touching), and the steps with crossed cores (overlap beyond the thickness).
+struct DropEnergy {
+  double ratio = 0.0;
+  int crossed_steps = 0;
+};
+inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s) {
+  constexpr double kThick = 0.167;
+  Scene s = basin(kind, 1.0, kThick);
+  dry(s);
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.67e5;
+  s.floes.restitution = 1.0;
+  if (dt_s > 0.0) s.run.dt_s = dt_s;
+  Simulation sim(s);
+  const Eigen::Quaterniond tilt(
+      Eigen::AngleAxisd(tilt_deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitX()));
+  sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
+  sim.add_floe({0.1, 0, 0.7}, {0, 0, -speed_m_per_s}, tilt);
+  sim.set_body_force_n({0, 0, sim.derived().mass.mass_kg * 9.81});  // weight cancelled
+  sim.compute_forces();
+  const double before = sim.kinetic_energy_j();
+  DropEnergy out;
+  while (sim.time_s() < 1.0) {
+    sim.step();
+    out.crossed_steps += sim.last_stats().max_overlap_m > kThick;
+  }
+  out.ratio = sim.last_stats().contacts > 0 ? -1.0 : sim.kinetic_energy_j() / before;
+  return out;
 }
 
 }  // namespace wavetank::twin::testing

@@ -13,6 +13,7 @@
 
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
+#include "twin/core_penetration.hpp"
 #include "twin/integrator.hpp"
 #include "twin/simulation.hpp"
 
@@ -385,8 +386,9 @@ TEST(Contacts, SecondRimClosedFormIsTheDiscDistance) {
 
 TEST(Contacts, CrossedDiscsPushApart) {
   // B perpendicular to A, its centre 0.3 m above A's plane, its core crossing A's: the cores
-  // intersect, so the pair separates along A's axis with at least the capped overlap (the
-  // plane-separation rule alone would give 0.167 - 0.3 < 0, an attraction).
+  // intersect, so the pair separates along A's axis (the least way out: lift B's lowest rim
+  // point, 0.3 - r below A's plane, out) with the reach and that depth (the plane-separation
+  // rule alone would give 0.167 - 0.3 < 0, an attraction).
   const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
   Pose a, b;
   b.r =
@@ -394,7 +396,7 @@ TEST(Contacts, CrossedDiscsPushApart) {
   b.x = Eigen::Vector3d(0.1, 0.0, 0.3);
   const ContactGeometry g = contact_between(disc, {}, a, b);
   ASSERT_TRUE(g.touching);
-  EXPECT_GE(g.overlap_m, kOverlapCapFraction * 0.167);
+  EXPECT_NEAR(g.overlap_m, 0.167 + (disc.core_half_m - 0.3), 1e-12);
   EXPECT_NEAR(g.normal.z(), 1.0, 1e-15);
 }
 
@@ -732,11 +734,12 @@ TEST(Contacts, RaftedTiltedPairsTakeTheSampledPathToTheTruth) {
               worst);
 }
 
-// Crossing cores (spawned overlapping) are recognised only after the rim search has found the
-// pair closer than the reach (contact_normal.cpp: the exact crossing test runs on touching
-// pairs alone): every pair whose cores cross by the nested golden-section truth must still be
-// touching, separated along A's axis with at least the capped overlap (the crossing rule,
-// exactly as before). Random orientations, B's centre within a / 2 of A's: most cross.
+// Crossing cores (spawned overlapping, or driven through) are recognised only after the rim
+// search has found the pair closer than the reach (contact_normal.cpp: the exact crossing test
+// runs on touching pairs alone): every pair whose cores cross by the nested golden-section truth
+// must still be touching, and take the crossing rule: the penetration depth's direction, reach
+// + depth, the force point for the midpoint of the cores' extreme points (test_crossing.cpp
+// checks the depth itself). Random orientations, B's centre within a / 2 of A's: most cross.
 TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
   const Shape disc = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
   const double a = disc.core_half_m, reach = 2.0 * disc.margin_m;
@@ -757,13 +760,14 @@ TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
     const ContactGeometry g = contact_between(disc, {}, pa, pb);
     ASSERT_TRUE(g.touching) << i;
     const Eigen::Vector3d na = pa.r.col(2);
-    const double h = (pb.x - pa.x).dot(na);
-    EXPECT_EQ(g.normal, h >= 0 ? na : Eigen::Vector3d(-na)) << i;
-    EXPECT_EQ(g.overlap_m, std::max(reach - std::fabs(h), kOverlapCapFraction * reach)) << i;
-    // The crossing rule's force point: from the centres' midpoint, not from a closest pair.
+    const CorePenetration pen = disc_core_penetration(a, pa, pb);
+    EXPECT_GT(pen.depth_m, 0.0) << i;
+    EXPECT_EQ(g.normal, pen.normal) << i;
+    EXPECT_EQ(g.overlap_m, reach + pen.depth_m) << i;
+    // The crossing rule's force point: from the extreme points' midpoint, not a closest pair.
     const Eigen::Vector3d d = pb.x - pa.x;
     EXPECT_EQ(g.point, disc_force_point(pa.x, d, na, pb.r.col(2), a, reach, g.overlap_m,
-                                        Eigen::Vector3d(pa.x + 0.5 * d)))
+                                        Eigen::Vector3d(0.5 * (pen.on_a + pen.on_b))))
         << i;
   }
   EXPECT_GE(crossing, 300);
