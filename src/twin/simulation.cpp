@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numeric>
 #include <sstream>
+#include <string>
 
 #include <omp.h>
 
@@ -12,6 +13,7 @@
 #include "twin/added_mass.hpp"
 #include "twin/floe_order.hpp"
 #include "twin/pose_jitter.hpp"
+#include "twin/simulation_detail.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
@@ -20,8 +22,6 @@ namespace {
 // Boundary samples per core: 16 puts one on every square corner and three along each edge,
 // and keeps a disc's sample chord sag below 2 % of its radius before the exact refinement.
 constexpr int kBoundarySamples = 16;
-// Verlet skin as a fraction of the bounding diameter: rebuilds every few wave-induced strokes.
-constexpr double kSkinFraction = 0.15;
 // A contact normal with |n_z| above this is "one floe on top of the other" (bottom layer test).
 constexpr double kStackedNormalZ = 0.5;
 // Runaway: a floe faster than this many times the scene's reference speed (orbital speed plus
@@ -29,9 +29,6 @@ constexpr double kStackedNormalZ = 0.5;
 constexpr double kRunawayFactor = 50.0;
 // Regularisation speed of wall friction (Coulomb with a viscous core below it).
 constexpr double kWallSlipSpeedM = 1e-4;
-// Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
-// saves, and on a shared 2-core machine idle spinning threads slow everyone down.
-constexpr long kMinParallelItems = 1000;
 // A floe's work in the step's loops (drift, hydrodynamics, gather, walls) in units of one listed
 // pair's (distance test, and the narrow phase for the touching ones), for balancing the owners'
 // ranges: in threads.sh's field case (cachegrind, one thread, 0.3 s) the per-floe functions take
@@ -43,17 +40,6 @@ constexpr double kFloeWorkInPairs = 7.0;
 constexpr long kBalanceEverySteps = 50;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
-// A separation certificate proves a pair apart when its gap bound less the closure since
-// exceeds kCertifyAbsM + kCertifyRelative x R (R the bounding radius): more than all the
-// rounding the proof ignores, each ~1e-15 of the scale it lives on (poses to ~1e3 m, the
-// narrow phase's distances and bounds, a step's rotation chord), and far below the gaps that
-// pay (millimetres). The spin sums restart with the certificates at least every
-// kCertifyRestartSteps steps: a sum then never holds more than 200 chords of at most 2 a each,
-// and its additions' rounding (half an ulp, 1.1e-16 of the sum, each; an addition too small
-// for the sum would be lost whole) stays below 200 x 1.1e-16 x 400 a ~ 1e-11 a.
-constexpr double kCertifyAbsM = 1e-9;
-constexpr double kCertifyRelative = 1e-9;
-constexpr long kCertifyRestartSteps = 200;
 
 }  // namespace
 
@@ -133,7 +119,7 @@ Simulation::Simulation(const Scene& scene)
       calibrated_damping_ratio(scene.floes.restitution, k, m_eff, derived_.dt_s);
   normal_.damping_ratio = derived_.integrator_damping_ratio;
   const double reach = 2.0 * shape_.bounding_radius_m();
-  const double skin = kSkinFraction * reach;
+  const double skin = detail::kSkinFraction * reach;
   const bool periodic = scene.domain.sides == SideBoundary::kPeriodic;
   if (periodic && scene.domain.width_m < 2.0 * (reach + skin)) {
     std::ostringstream msg;
@@ -284,7 +270,8 @@ void Simulation::contact_pass(bool rebuild) {
     spin_.assign(floes_.size(), 0.0);
     cert_rebuild_ = broad_.rebuilds();
   }
-  const double certify_eps = kCertifyAbsM + kCertifyRelative * shape_.bounding_radius_m();
+  const double certify_eps =
+      detail::kCertifyAbsM + detail::kCertifyRelative * shape_.bounding_radius_m();
   Certificate* const certs = certs_.data();
   const double* const spin = spin_.data();
   update_ownership(owner_count(n), rebuild || pair_bounds_.empty() || pair_bounds_.back() != np);
@@ -592,7 +579,9 @@ long Simulation::floe_pass() {
   return first_bad;
 }
 
-int Simulation::owner_count(long n) { return n > kMinParallelItems ? omp_get_max_threads() : 1; }
+int Simulation::owner_count(long n) {
+  return n > detail::kMinParallelItems ? omp_get_max_threads() : 1;
+}
 
 void Simulation::update_ownership(int owners, bool force) {
   const std::size_t parts = static_cast<std::size_t>(owners);
@@ -627,7 +616,7 @@ void Simulation::account_owners() {
 void Simulation::sort_floes() {
   const std::size_t n = floes_.size();
   if (spatial_sort_) {
-    const double cutoff = 2.0 * shape_.bounding_radius_m() * (1.0 + kSkinFraction);
+    const double cutoff = 2.0 * shape_.bounding_radius_m() * (1.0 + detail::kSkinFraction);
     spatial_order(floes_.x, cutoff, scene_.domain.width_m,
                   scene_.domain.sides == SideBoundary::kPeriodic, order_);
   } else {
@@ -698,17 +687,6 @@ void Simulation::step() {
 }
 
 template <bool kAddedMass>
-Eigen::Vector3d Simulation::half_kick(long i, double dt) const {
-  // dt/2 x the acceleration of floe i: force over the dry mass, or with added mass over the
-  // effective mass per direction evaluated with the force (one state: Verlet stays order 2).
-  if constexpr (kAddedMass) {
-    return 0.5 * dt * floes_.f[i].cwiseProduct(inv_m_[i]);
-  } else {
-    return 0.5 * dt * inv_mass_ * floes_.f[i];
-  }
-}
-
-template <bool kAddedMass>
 void Simulation::step_with() {
   const double dt = derived_.dt_s;
   const long n = static_cast<long>(floes_.size());
@@ -725,7 +703,7 @@ void Simulation::step_with() {
   // (at the sorts' steps above the parallel threshold, where the sort drops them anyway).
   const bool certify = certificates_;
   if (certify) spin_.resize(floes_.size(), 0.0);
-  if (steps_ % kCertifyRestartSteps == 0) cert_rebuild_ = -1;
+  if (steps_ % detail::kCertifyRestartSteps == 0) cert_rebuild_ = -1;
   // The core's farthest point from the centre (the gap is the cores' distance less the reach,
   // so only core points count; the subtraction's ulp is within the certificates' eps).
   const double core_radius = shape_.bounding_radius_m() - shape_.margin_m;
@@ -760,7 +738,7 @@ void Simulation::step_with() {
   }
   t_ += dt;
   // At a step count (not at a rebuild): a resumed run sorts at the same steps as the whole run.
-  const bool sort_now = n > kMinParallelItems && steps_ % sort_every_ == 0;
+  const bool sort_now = n > detail::kMinParallelItems && steps_ % sort_every_ == 0;
   if (sort_now) sort_floes();
   contact_pass(sort_now || broad_.needs_rebuild(floes_.x));
   // Forces, the second half kick and the state check in one pass over the floes.
