@@ -13,6 +13,7 @@ add_library(wavetank_twin
   integrator.cpp
   pair_distance.cpp
   simulation.cpp
+  contact_pass.cpp
   feeder.cpp
   pose_jitter.cpp
   probes.cpp
