@@ -14,6 +14,7 @@ add_library(wavetank_twin
   pair_distance.cpp
   simulation.cpp
   contact_pass.cpp
+  floe_pass.cpp
   feeder.cpp
   pose_jitter.cpp
   probes.cpp

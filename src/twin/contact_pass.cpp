@@ -3,7 +3,7 @@
 // Simulation::contact_pass: the neighbour list, the pairs' distance test and separation
 // certificates (pair_distance.hpp), the narrow phase of the pairs left (contact_normal.hpp) and
 // the force of every touching pair, then the per-floe lists of the touching pairs that the
-// force pass (Simulation::floe_pass) gathers.
+// force pass (floe_pass.cpp) gathers.
 
 #include <algorithm>
 #include <cstddef>

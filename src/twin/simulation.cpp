@@ -2,7 +2,8 @@
 
 // The Simulation's construction (the numerics derived from the scene), its floes' arrival
 // (add_floe, the initial cover), the time step and its state checks, and the per-floe queries. The
-// step's passes: contact_pass.cpp (pairs); the feeder: feeder.cpp.
+// step's passes: contact_pass.cpp (pairs), floe_pass.cpp (forces on each floe); the feeder:
+// feeder.cpp.
 
 #include <algorithm>
 #include <cmath>
@@ -29,8 +30,6 @@ constexpr int kBoundarySamples = 16;
 // Runaway: a floe faster than this many times the scene's reference speed (orbital speed plus
 // the free-fall speed over one floe size) has been shot out by an instability.
 constexpr double kRunawayFactor = 50.0;
-// Regularisation speed of wall friction (Coulomb with a viscous core below it).
-constexpr double kWallSlipSpeedM = 1e-4;
 // A floe's work in the step's loops (drift, hydrodynamics, gather, walls) in units of one listed
 // pair's (distance test, and the narrow phase for the touching ones), for balancing the owners'
 // ranges: in threads.sh's field case (cachegrind, one thread, 0.3 s) the per-floe functions take
@@ -204,189 +203,6 @@ void Simulation::refresh_rotations() {
   }
 }
 
-Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
-  const Eigen::Vector3d& x = floes_.x[i];
-  if (shape_.kind == ShapeKind::kSphere) return x;
-  const Eigen::Matrix3d& r = poses_[i].r;
-  if (shape_.kind == ShapeKind::kDisc) {
-    const Eigen::Vector3d n = r.col(2);
-    const Eigen::Vector3d d = dir - dir.dot(n) * n;
-    const double len = d.norm();
-    return len > 1e-12 ? Eigen::Vector3d(x + shape_.core_half_m * d / len) : x;
-  }
-  const double a = shape_.core_half_m;
-  const double s1 = dir.dot(r.col(0)) >= 0 ? a : -a;
-  const double s2 = dir.dot(r.col(1)) >= 0 ? a : -a;
-  return x + s1 * r.col(0) + s2 * r.col(1);
-}
-
-template <bool kKick, bool kAddedMass>
-long Simulation::floe_pass() {
-  const long n = static_cast<long>(floes_.size());
-  const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
-  // Hydrodynamics.
-  const HydroSpec& h = scene_.hydro;
-  const bool added = added_mass_.any();
-  const bool hydro = h.buoyancy || h.froude_krylov || drag_.any() || added;
-  const double rho = h.water_density_kg_m3, g = scene_.run.gravity_m_per_s2;
-  const double m = derived_.mass.mass_kg;
-  const bool drag = drag_.any();
-  const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
-  const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
-  const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
-  const WaveInstant wave_now = wave_.instant(t_);  // the ramp once for all floes
-  // Contacts: the forces of the touching pairs, gathered per floe in pair order (contact_pass's
-  // CSR lists of the touching pairs).
-  // Walls.
-  const DomainSpec& dom = scene_.domain;
-  const double r = shape_.margin_m;
-  const double k = normal_.stiffness_n_per_m;
-  const double c = 2.0 * normal_.damping_ratio * std::sqrt(k * derived_.mass.mass_kg);
-  const double mu = dom.wall_friction;
-  const bool walls = dom.sides == SideBoundary::kWalls;
-  struct Plane {
-    Eigen::Vector3d outward;  // direction out of the domain
-    double position;          // plane: outward . x = position
-  };
-  Plane planes[4] = {{Eigen::Vector3d::UnitX(), dom.barrier_x_m},
-                     {-Eigen::Vector3d::UnitX(), -dom.x_min_m},
-                     {Eigen::Vector3d::UnitY(), dom.width_m},
-                     {-Eigen::Vector3d::UnitY(), 0.0}};
-  const int count = walls ? 4 : 2;
-  const double dt = derived_.dt_s;
-  // Dry (and fixed) floes keep the dry mass; the hydro part sets the wet ones' effective mass.
-  if (added) inv_m_.resize(floes_.size());
-  barrier_fx_.resize(floes_.size());
-
-  // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
-  auto hydro_floe = [&](long i) {
-    const Pose& p = cached_pose(i);
-    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
-    if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
-    if (h.buoyancy || h.froude_krylov) {
-      HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
-      if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
-        const Eigen::Vector3d hydrostatic(0, 0, rho * wet.volume_m3 * g);
-        b.force -= hydrostatic;
-        b.torque -= (wet.centre - p.x).cross(hydrostatic);
-      }
-      floes_.f[i] += b.force;
-      floes_.tau[i] += b.torque;
-    }
-    if (added) {  // the water-acceleration part here, the floe's in the effective mass
-      const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
-      const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
-      floes_.f[i] += f_a;
-      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
-      inv_m_[i] = inverse_effective_mass(m, m_a);
-    }
-    if (drag && !(bottom_only && floes_.has_floe_below[i])) {
-      const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
-      floes_.f[i] += d.force;
-      floes_.tau[i] += d.torque;
-    }
-    return true;
-  };
-  // The forces of floe i's touching pairs, and its stacking and contact flags.
-  auto gather_floe = [&](long i) {
-    unsigned char below = 0;
-    const std::uint32_t s_begin = touch_offsets_[i], s_end = touch_offsets_[i + 1];
-    for (std::uint32_t s = s_begin; s < s_end; ++s) {
-      const std::uint32_t p = touch_members_[s] >> 1;
-      if ((touch_members_[s] & 1u) == 0) {  // floe i is the pair's i
-        floes_.f[i] -= pair_force_[p];
-        floes_.tau[i] += pair_torque_i_[p];
-        below |= pair_below_[p] == 2;
-      } else {
-        floes_.f[i] += pair_force_[p];
-        floes_.tau[i] += pair_torque_j_[p];
-        below |= pair_below_[p] == 1;
-      }
-    }
-    floes_.has_floe_below[i] = below;
-    floes_.in_contact[i] = s_end > s_begin ? 1 : 0;
-  };
-  // The end walls (and the side walls) on free floe i. A floe whose bounding sphere (padded
-  // by far more than the support's round-off) stays inside a wall's plane cannot touch it:
-  // no support point is computed (the usual case; the same force, zero, either way).
-  const double wall_reach = shape_.bounding_radius_m() * (1.0 + 1e-9) + 1e-9;
-  const double spawn_allowance = spawn_allowance_m_;
-  // Returns the deepest overlap it felt in full (0: none).
-  auto wall_floe = [&](long i) {
-    // As for pairs: the whole overlap, but a floe placed into a wall beyond the allowance feels
-    // the allowance until it is first within it at every wall.
-    const bool fresh = floes_.id[i] >= fresh_id_from_;
-    bool spawned = floes_.wall_spawned[i] != 0, deep = false;
-    double deepest = 0.0;
-    for (int w = 0; w < count; ++w) {
-      const Plane& pl = planes[w];
-      if (pl.outward.dot(floes_.x[i]) + wall_reach <= pl.position) continue;
-      const Eigen::Vector3d s = core_support(i, pl.outward);
-      const double overlap = pl.outward.dot(s) + r - pl.position;
-      if (overlap <= 0.0) continue;
-      const Eigen::Vector3d point = s + (r - 0.5 * overlap) * pl.outward;
-      const Eigen::Vector3d vp = floes_.v[i] + omega_[i].cross(point - floes_.x[i]);
-      const double approach = vp.dot(pl.outward);
-      double felt = overlap;
-      if (overlap > spawn_allowance) {
-        deep = true;
-        spawned = spawned || fresh;
-        if (spawned) felt = spawn_allowance;
-      }
-      if (felt == overlap) deepest = std::max(deepest, overlap);
-      const double f_n = k * felt + c * approach;
-      Eigen::Vector3d force = -f_n * pl.outward;
-      if (mu > 0.0) {
-        const Eigen::Vector3d vt = vp - approach * pl.outward;
-        force -= mu * std::fabs(f_n) * vt / std::max(vt.norm(), kWallSlipSpeedM);
-      }
-      floes_.f[i] += force;
-      floes_.tau[i] += (point - floes_.x[i]).cross(force);
-      if (w == 0) barrier_fx_[i] = -force.x();  // Newton's third law: the floe pushes back
-    }
-    const unsigned char now = spawned && deep ? 1 : 0;
-    if (floes_.wall_spawned[i] != now) floes_.wall_spawned[i] = now;
-    return deepest;
-  };
-
-  long dry = 0;
-  long first_bad = n;
-  double wall_overlap = 0.0;
-  update_ownership(owner_count(n), false);
-  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) reduction(max : wall_overlap) if (owners > 1)
-  for (int o = 0; o < owners; ++o) {
-    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
-    for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
-      const bool fixed = floes_.fixed[i] != 0;
-      floes_.f[i] = fixed ? Eigen::Vector3d::Zero()
-                          : Eigen::Vector3d(Eigen::Vector3d(0, 0, -weight) + body_force_);
-      floes_.tau[i].setZero();
-      barrier_fx_[i] = 0.0;
-      if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
-      // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
-      if (hydro && !fixed && !hydro_floe(i)) ++dry;
-      gather_floe(i);
-      if (!fixed) wall_overlap = std::max(wall_overlap, wall_floe(i));
-      if constexpr (kKick) {
-        if (!fixed) {
-          floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
-          floes_.l[i] = tau_prev_[i] + 0.5 * dt * floes_.tau[i];
-        }
-        if (!state_ok(i)) first_bad = std::min(first_bad, i);
-      }
-    }
-    if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
-  }
-  if (hydro) stats_.dry_floes = dry;
-  stats_.max_wall_overlap_m = wall_overlap;
-  // Summed in floe order: the same at every thread count.
-  double barrier = 0.0;
-  for (long i = 0; i < n; ++i) barrier += barrier_fx_[i];
-  stats_.barrier_force_n = barrier;
-  return first_bad;
-}
-
 int Simulation::owner_count(long n) {
   return n > detail::kMinParallelItems ? omp_get_max_threads() : 1;
 }
@@ -555,11 +371,6 @@ void Simulation::step_with() {
   account_owners();
   ++steps_;
   if (first_bad < n) throw_bad_state(first_bad);
-}
-
-bool Simulation::state_ok(long i) const {
-  const double speed = floes_.v[i].norm();
-  return std::isfinite(speed) && floes_.x[i].allFinite() && speed <= runaway_speed_;
 }
 
 void Simulation::throw_bad_state(long i) const {
