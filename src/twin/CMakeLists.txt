@@ -15,6 +15,7 @@ add_library(wavetank_twin
   simulation.cpp
   contact_pass.cpp
   floe_pass.cpp
+  simulation_order.cpp
   feeder.cpp
   pose_jitter.cpp
   probes.cpp

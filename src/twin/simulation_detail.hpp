@@ -1,7 +1,7 @@
 #pragma once
-// Internal to the Simulation's source files (simulation.cpp, contact_pass.cpp, floe_pass.cpp): the
-// numerical constants more than one part of the Simulation uses, and the half kick both the drift
-// loop and the force pass apply. Not a public header.
+// Internal to the Simulation's source files (simulation.cpp, contact_pass.cpp, floe_pass.cpp,
+// simulation_order.cpp): the numerical constants more than one part of the Simulation uses, and the
+// half kick both the drift loop and the force pass apply. Not a public header.
 
 #include <Eigen/Core>
 
