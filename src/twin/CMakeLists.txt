@@ -16,6 +16,7 @@ add_library(wavetank_twin
   contact_pass.cpp
   floe_pass.cpp
   simulation_order.cpp
+  simulation_state.cpp
   feeder.cpp
   pose_jitter.cpp
   probes.cpp

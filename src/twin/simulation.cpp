@@ -3,11 +3,11 @@
 // The Simulation's construction (the numerics derived from the scene), its floes' arrival
 // (add_floe, the initial cover), the time step and its state checks, and the per-floe queries. The
 // step's passes: contact_pass.cpp (pairs), floe_pass.cpp (forces on each floe); the floes' order
-// and the threads' ownership: simulation_order.cpp; the feeder: feeder.cpp.
+// and the threads' ownership: simulation_order.cpp; the checkpoint bytes: simulation_state.cpp; the
+// feeder: feeder.cpp.
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -375,120 +375,6 @@ void Simulation::place_initial_cover() {
       }
     }
   }
-}
-
-std::string Simulation::serialize() const {
-  std::ostringstream out(std::ios::binary);
-  auto put = [&](const void* p, std::size_t bytes) {
-    out.write(static_cast<const char*>(p), bytes);
-  };
-  const std::uint64_t n = floes_.size();
-  put(&t_, sizeof t_);
-  put(&steps_, sizeof steps_);
-  put(&feeder_rows_, sizeof feeder_rows_);
-  put(&n, sizeof n);
-  for (std::size_t i = 0; i < n; ++i) {
-    put(floes_.x[i].data(), 3 * sizeof(double));
-    put(floes_.v[i].data(), 3 * sizeof(double));
-    put(floes_.l[i].data(), 3 * sizeof(double));
-    put(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    put(floes_.f[i].data(), 3 * sizeof(double));
-    put(floes_.tau[i].data(), 3 * sizeof(double));
-    put(&floes_.fixed[i], 1);
-    put(&floes_.has_floe_below[i], 1);
-    put(&floes_.in_contact[i], 1);
-    put(&floes_.wall_spawned[i], 1);
-    put(&floes_.id[i], sizeof floes_.id[i]);
-  }
-  std::uint64_t histories = 0;
-  for (const PairEntry& e : broad_.pairs()) histories += e.has_history() ? 1 : 0;
-  put(&histories, sizeof histories);
-  for (const PairEntry& e : broad_.pairs()) {
-    if (!e.has_history()) continue;
-    put(&e.i, sizeof e.i);
-    put(&e.j, sizeof e.j);
-    put(e.spring.data(), 3 * sizeof(double));
-    put(&e.spawned, sizeof e.spawned);
-  }
-  std::ostringstream rng;
-  rng << rng_;
-  const std::string r = rng.str();
-  const std::uint64_t rl = r.size();
-  put(&rl, sizeof rl);
-  put(r.data(), r.size());
-  return out.str();
-}
-
-void Simulation::deserialize(const std::string& bytes) {
-  std::size_t pos = 0;
-  auto get = [&](void* p, std::size_t count) {
-    if (pos + count > bytes.size()) throw InputError("", "checkpoint", "truncated checkpoint data");
-    if (count == 0) return;  // empty vectors: data() may be null, memcpy(null, ..., 0) is UB
-    std::memcpy(p, bytes.data() + pos, count);
-    pos += count;
-  };
-  std::uint64_t n = 0;
-  get(&t_, sizeof t_);
-  get(&steps_, sizeof steps_);
-  get(&feeder_rows_, sizeof feeder_rows_);
-  get(&n, sizeof n);
-  floes_ = FloeArrays{};
-  f_prev_.clear();
-  tau_prev_.clear();
-  for (std::uint64_t i = 0; i < n; ++i) {
-    add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-    get(floes_.x[i].data(), 3 * sizeof(double));
-    get(floes_.v[i].data(), 3 * sizeof(double));
-    get(floes_.l[i].data(), 3 * sizeof(double));
-    get(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    get(floes_.f[i].data(), 3 * sizeof(double));
-    get(floes_.tau[i].data(), 3 * sizeof(double));
-    get(&floes_.fixed[i], 1);
-    get(&floes_.has_floe_below[i], 1);
-    get(&floes_.in_contact[i], 1);
-    get(&floes_.wall_spawned[i], 1);
-    get(&floes_.id[i], sizeof floes_.id[i]);
-  }
-  std::vector<unsigned char> seen(n, 0);
-  for (std::uint32_t id : floes_.id) {
-    if (id >= n || seen[id]) throw InputError("", "checkpoint", "floe ids are not 0..n-1");
-    seen[id] = 1;
-  }
-  std::uint64_t histories = 0;
-  get(&histories, sizeof histories);
-  broad_.rebuild(floes_.x);
-  fresh_id_from_ = static_cast<std::uint32_t>(n);  // restored, not placed: none is fresh
-  floe_bounds_.clear();
-  pair_bounds_.clear();
-  auto& pairs = broad_.pairs();
-  for (std::uint64_t s = 0; s < histories; ++s) {
-    std::uint32_t i = 0, j = 0;
-    Eigen::Vector3d spring;
-    std::uint8_t spawned = 0;
-    get(&i, sizeof i);
-    get(&j, sizeof j);
-    get(spring.data(), 3 * sizeof(double));
-    get(&spawned, sizeof spawned);
-    for (PairEntry& e : pairs) {
-      if (e.i == i && e.j == j) {
-        e.spring = spring;
-        e.spawned = spawned;
-      }
-    }
-  }
-  std::uint64_t rl = 0;
-  get(&rl, sizeof rl);
-  std::string r(rl, '\0');
-  get(r.data(), rl);
-  std::istringstream rng(r);
-  rng >> rng_;
-  const std::size_t np = pairs.size();
-  pair_force_.assign(np, Eigen::Vector3d::Zero());
-  pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
-  pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
-  pair_below_.assign(np, 0);
-  // The effective masses belong to the restored forces: recomputed from the same state.
-  if (added_mass_.any()) update_added_mass();
 }
 
 }  // namespace wavetank::twin
