@@ -132,6 +132,12 @@ void Simulation::set_feed_clock(const NearFeederClock& clock) {
   feed_clock_ = clock;
 }
 
+void Simulation::follow_front(double x0_m) {
+  const SupplySpec& s = scene_.supply;
+  if (!s.feeder || s.feeder_follow != FeederFollow::kPile) return;
+  feed_line_x_ = std::max(s.feeder_x_m, std::min(feed_line_x_, x0_m - s.feeder_gap_m));
+}
+
 long Simulation::feeder_rows_due() const {
   const SupplySpec& s = scene_.supply;
   if (!s.feeder || s.feeder_follow != FeederFollow::kPile || !(feed_clock_.drift_m_per_s > 0))

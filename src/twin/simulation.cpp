@@ -145,12 +145,6 @@ Simulation::Simulation(const Scene& scene)
                                                                    : scene.supply.feeder_x_m;
 }
 
-void Simulation::follow_front(double x0_m) {
-  const SupplySpec& s = scene_.supply;
-  if (!s.feeder || s.feeder_follow != FeederFollow::kPile) return;
-  feed_line_x_ = std::max(s.feeder_x_m, std::min(feed_line_x_, x0_m - s.feeder_gap_m));
-}
-
 void Simulation::start_clock(double t_s) {
   if (steps_ != 0) throw InputError(scene_.source, "run", "the clock is set before the first step");
   t_ = t_s;
