@@ -15,6 +15,26 @@
 #include "core/error.hpp"
 
 namespace wavetank::twin {
+namespace {
+
+// The per-floe part of the checkpoint: io(pointer, bytes) for each field in its order, one list
+// for serialize (Floes = const FloeArrays) and deserialize.
+template <class Floes, class Io>
+void floe_fields(Floes& floes, std::size_t i, Io& io) {
+  io(floes.x[i].data(), 3 * sizeof(double));
+  io(floes.v[i].data(), 3 * sizeof(double));
+  io(floes.l[i].data(), 3 * sizeof(double));
+  io(floes.q[i].coeffs().data(), 4 * sizeof(double));
+  io(floes.f[i].data(), 3 * sizeof(double));
+  io(floes.tau[i].data(), 3 * sizeof(double));
+  io(&floes.fixed[i], 1);
+  io(&floes.has_floe_below[i], 1);
+  io(&floes.in_contact[i], 1);
+  io(&floes.wall_spawned[i], 1);
+  io(&floes.id[i], sizeof floes.id[i]);
+}
+
+}  // namespace
 
 std::string Simulation::serialize() const {
   std::ostringstream out(std::ios::binary);
@@ -27,17 +47,7 @@ std::string Simulation::serialize() const {
   put(&feeder_rows_, sizeof feeder_rows_);
   put(&n, sizeof n);
   for (std::size_t i = 0; i < n; ++i) {
-    put(floes_.x[i].data(), 3 * sizeof(double));
-    put(floes_.v[i].data(), 3 * sizeof(double));
-    put(floes_.l[i].data(), 3 * sizeof(double));
-    put(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    put(floes_.f[i].data(), 3 * sizeof(double));
-    put(floes_.tau[i].data(), 3 * sizeof(double));
-    put(&floes_.fixed[i], 1);
-    put(&floes_.has_floe_below[i], 1);
-    put(&floes_.in_contact[i], 1);
-    put(&floes_.wall_spawned[i], 1);
-    put(&floes_.id[i], sizeof floes_.id[i]);
+    floe_fields(floes_, i, put);
   }
   std::uint64_t histories = 0;
   for (const PairEntry& e : broad_.pairs()) histories += e.has_history() ? 1 : 0;
@@ -76,17 +86,7 @@ void Simulation::deserialize(const std::string& bytes) {
   tau_prev_.clear();
   for (std::uint64_t i = 0; i < n; ++i) {
     add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-    get(floes_.x[i].data(), 3 * sizeof(double));
-    get(floes_.v[i].data(), 3 * sizeof(double));
-    get(floes_.l[i].data(), 3 * sizeof(double));
-    get(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    get(floes_.f[i].data(), 3 * sizeof(double));
-    get(floes_.tau[i].data(), 3 * sizeof(double));
-    get(&floes_.fixed[i], 1);
-    get(&floes_.has_floe_below[i], 1);
-    get(&floes_.in_contact[i], 1);
-    get(&floes_.wall_spawned[i], 1);
-    get(&floes_.id[i], sizeof floes_.id[i]);
+    floe_fields(floes_, i, get);
   }
   std::vector<unsigned char> seen(n, 0);
   for (std::uint32_t id : floes_.id) {
