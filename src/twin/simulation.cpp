@@ -1,10 +1,11 @@
 #include "twin/simulation.hpp"
 
 // The Simulation's construction (the numerics derived from the scene), its floes' arrival
-// (add_floe, the initial cover), the time step and its state checks, and the per-floe queries. The
-// step's passes: contact_pass.cpp (pairs), floe_pass.cpp (forces on each floe); the floes' order
-// and the threads' ownership: simulation_order.cpp; the checkpoint bytes: simulation_state.cpp; the
-// feeder: feeder.cpp.
+// (add_floe, the initial cover), the time step (step_with: the drift loop, then the two passes)
+// and the diagnosis of a bad state, and the per-floe queries. Elsewhere: the passes,
+// contact_pass.cpp (pairs) and floe_pass.cpp (forces on each floe, the state check); the floes'
+// order and the threads' ownership, simulation_order.cpp; the checkpoint bytes,
+// simulation_state.cpp; the feeder, feeder.cpp.
 
 #include <algorithm>
 #include <cmath>
