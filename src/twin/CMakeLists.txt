@@ -14,6 +14,10 @@ add_library(wavetank_twin
   integrator.cpp
   pair_distance.cpp
   simulation.cpp
+  contact_pass.cpp
+  floe_pass.cpp
+  simulation_order.cpp
+  simulation_state.cpp
   feeder.cpp
   pose_jitter.cpp
   probes.cpp

@@ -1,17 +1,23 @@
 #include "twin/simulation.hpp"
 
+// The Simulation's construction (the numerics derived from the scene), its floes' arrival
+// (add_floe, the initial cover), the time step (step_with: the drift loop, then the two passes)
+// and the diagnosis of a bad state, and the per-floe queries. Elsewhere: the passes,
+// contact_pass.cpp (pairs) and floe_pass.cpp (forces on each floe, the state check); the floes'
+// order and the threads' ownership, simulation_order.cpp; the checkpoint bytes,
+// simulation_state.cpp; the feeder, feeder.cpp.
+
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <numeric>
 #include <sstream>
+#include <string>
 
 #include <omp.h>
 
 #include "core/error.hpp"
 #include "twin/added_mass.hpp"
-#include "twin/floe_order.hpp"
 #include "twin/pose_jitter.hpp"
+#include "twin/simulation_detail.hpp"
 #include "waves/dispersion.hpp"
 
 namespace wavetank::twin {
@@ -20,40 +26,11 @@ namespace {
 // Boundary samples per core: 16 puts one on every square corner and three along each edge,
 // and keeps a disc's sample chord sag below 2 % of its radius before the exact refinement.
 constexpr int kBoundarySamples = 16;
-// Verlet skin as a fraction of the bounding diameter: rebuilds every few wave-induced strokes.
-constexpr double kSkinFraction = 0.15;
-// A contact normal with |n_z| above this is "one floe on top of the other" (bottom layer test).
-constexpr double kStackedNormalZ = 0.5;
 // Runaway: a floe faster than this many times the scene's reference speed (orbital speed plus
 // the free-fall speed over one floe size) has been shot out by an instability.
 constexpr double kRunawayFactor = 50.0;
-// Regularisation speed of wall friction (Coulomb with a viscous core below it).
-constexpr double kWallSlipSpeedM = 1e-4;
-// Below this many floes (or pairs) a pass runs on one thread: fork/join costs more than it
-// saves, and on a shared 2-core machine idle spinning threads slow everyone down.
-constexpr long kMinParallelItems = 1000;
-// A floe's work in the step's loops (drift, hydrodynamics, gather, walls) in units of one listed
-// pair's (distance test, and the narrow phase for the touching ones), for balancing the owners'
-// ranges: in threads.sh's field case (cachegrind, one thread, 0.3 s) the per-floe functions take
-// 60 % of the instructions and the pair functions 29 %, with 3.3 listed pairs per floe.
-constexpr double kFloeWorkInPairs = 7.0;
-// Steps between rebalancings of the owners' ranges by their measured speed: 50 steps are 0.1-0.2
-// s of loop time, long against the timer (omp_get_wtime, ~30 ns) and the scheduler's slices,
-// short against the minutes over which the two cores' speeds drift.
-constexpr long kBalanceEverySteps = 50;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
-// A separation certificate proves a pair apart when its gap bound less the closure since
-// exceeds kCertifyAbsM + kCertifyRelative x R (R the bounding radius): more than all the
-// rounding the proof ignores, each ~1e-15 of the scale it lives on (poses to ~1e3 m, the
-// narrow phase's distances and bounds, a step's rotation chord), and far below the gaps that
-// pay (millimetres). The spin sums restart with the certificates at least every
-// kCertifyRestartSteps steps: a sum then never holds more than 200 chords of at most 2 a each,
-// and its additions' rounding (half an ulp, 1.1e-16 of the sum, each; an addition too small
-// for the sum would be lost whole) stays below 200 x 1.1e-16 x 400 a ~ 1e-11 a.
-constexpr double kCertifyAbsM = 1e-9;
-constexpr double kCertifyRelative = 1e-9;
-constexpr long kCertifyRestartSteps = 200;
 
 }  // namespace
 
@@ -133,7 +110,7 @@ Simulation::Simulation(const Scene& scene)
       calibrated_damping_ratio(scene.floes.restitution, k, m_eff, derived_.dt_s);
   normal_.damping_ratio = derived_.integrator_damping_ratio;
   const double reach = 2.0 * shape_.bounding_radius_m();
-  const double skin = kSkinFraction * reach;
+  const double skin = detail::kSkinFraction * reach;
   const bool periodic = scene.domain.sides == SideBoundary::kPeriodic;
   if (periodic && scene.domain.width_m < 2.0 * (reach + skin)) {
     std::ostringstream msg;
@@ -167,12 +144,6 @@ Simulation::Simulation(const Scene& scene)
   column_extent_ = column_extent(columns_);
   feed_line_x_ = scene.supply.feeder_follow == FeederFollow::kPile ? near_feeder_line0_m(scene)
                                                                    : scene.supply.feeder_x_m;
-}
-
-void Simulation::follow_front(double x0_m) {
-  const SupplySpec& s = scene_.supply;
-  if (!s.feeder || s.feeder_follow != FeederFollow::kPile) return;
-  feed_line_x_ = std::max(s.feeder_x_m, std::min(feed_line_x_, x0_m - s.feeder_gap_m));
 }
 
 void Simulation::start_clock(double t_s) {
@@ -216,459 +187,6 @@ void Simulation::refresh_rotations() {
   }
 }
 
-Eigen::Vector3d Simulation::core_support(std::size_t i, const Eigen::Vector3d& dir) const {
-  const Eigen::Vector3d& x = floes_.x[i];
-  if (shape_.kind == ShapeKind::kSphere) return x;
-  const Eigen::Matrix3d& r = poses_[i].r;
-  if (shape_.kind == ShapeKind::kDisc) {
-    const Eigen::Vector3d n = r.col(2);
-    const Eigen::Vector3d d = dir - dir.dot(n) * n;
-    const double len = d.norm();
-    return len > 1e-12 ? Eigen::Vector3d(x + shape_.core_half_m * d / len) : x;
-  }
-  const double a = shape_.core_half_m;
-  const double s1 = dir.dot(r.col(0)) >= 0 ? a : -a;
-  const double s2 = dir.dot(r.col(1)) >= 0 ? a : -a;
-  return x + s1 * r.col(0) + s2 * r.col(1);
-}
-
-void Simulation::contact_pass(bool rebuild) {
-  const bool certify = certificates_;
-  if (rebuild) {
-    // The certificates of the pairs still listed carry over (matched by their floes: both lists
-    // are in (i, j) order; a certificate is a statement about floes i and j whatever the pair's
-    // number) when they belong to the list being replaced and the floes kept their numbers
-    // (sort_floes drops them; fed floes are appended: the old numbers stand).
-    const bool carry = certify && cert_rebuild_ == broad_.rebuilds() &&
-                       certs_.size() == broad_.pairs().size() && spin_.size() == floes_.size();
-    if (carry) {
-      cert_floes_ = broad_.pair_floes();
-      cert_scratch_.swap(certs_);
-    }
-    broad_.rebuild(floes_.x);
-    // Sized, not cleared: a pair's force, torques and stacking flag are read only in a pass
-    // where it touches, which writes them first.
-    const std::size_t np = broad_.pairs().size();
-    pair_force_.resize(np);
-    pair_torque_i_.resize(np);
-    pair_torque_j_.resize(np);
-    pair_below_.resize(np);
-    if (carry) {
-      certs_.assign(np, Certificate{});
-      const std::vector<PairFloes>& now = broad_.pair_floes();
-      const std::size_t old_np = cert_floes_.size();
-      std::size_t k = 0;
-      for (std::size_t p = 0; p < np; ++p) {
-        const PairFloes f = now[p];
-        while (k < old_np &&
-               (cert_floes_[k].i < f.i || (cert_floes_[k].i == f.i && cert_floes_[k].j < f.j))) {
-          ++k;
-        }
-        if (k < old_np && cert_floes_[k].i == f.i && cert_floes_[k].j == f.j) {
-          certs_[p] = cert_scratch_[k];
-        }
-      }
-      cert_rebuild_ = broad_.rebuilds();
-    }
-  }
-  auto& pairs = broad_.pairs();
-  const auto& floes_of = broad_.pair_floes();
-  const long np = static_cast<long>(pairs.size());
-  const long n = static_cast<long>(floes_.size());
-  // Certificates belong to one pair list and one numbering of the floes: any other rebuild
-  // (a checkpoint's), a sort or a state set from outside (compute_forces) drops them all and
-  // restarts the spin sums.
-  if (certify && (cert_rebuild_ != broad_.rebuilds() || certs_.size() != pairs.size() ||
-                  spin_.size() != floes_.size())) {
-    certs_.assign(pairs.size(), Certificate{});
-    spin_.assign(floes_.size(), 0.0);
-    cert_rebuild_ = broad_.rebuilds();
-  }
-  const double certify_eps = kCertifyAbsM + kCertifyRelative * shape_.bounding_radius_m();
-  Certificate* const certs = certs_.data();
-  const double* const spin = spin_.data();
-  update_ownership(owner_count(n), rebuild || pair_bounds_.empty() || pair_bounds_.back() != np);
-  const int owners = static_cast<int>(pair_bounds_.size()) - 1;
-  if (owner_near_.size() < static_cast<std::size_t>(owners)) {
-    owner_near_.resize(owners);
-    owner_touching_.resize(owners);
-  }
-  const double width = scene_.domain.width_m;
-  const bool periodic = scene_.domain.sides == SideBoundary::kPeriodic;
-  const double m = derived_.mass.mass_kg;
-  const bool friction = tangential_.friction > 0.0;
-  const double dt = derived_.dt_s;
-  const double bound = shape_.bounding_radius_m();
-  const double reach2 = 4.0 * bound * bound;
-  const double spawn_allowance = spawn_allowance_m_;
-  const std::uint32_t fresh_from = fresh_id_from_;
-  long contacts = 0, narrow_calls = 0, certified = 0;
-  double max_overlap = 0.0;
-  // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts, narrow_calls, certified) reduction(max : max_overlap) if (owners > 1)
-  for (int c = 0; c < owners; ++c) {
-    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
-    const long p_begin = pair_bounds_[c], p_end = pair_bounds_[c + 1];
-    // The distance test of every listed pair, without branches, and the certificates of those
-    // within reach: the pairs left for the narrow phase, in pair order, with their offsets in
-    // `near` (on the pile a third of the list is the skin's, beyond reach, and 70 % of the rest
-    // certified apart; pair_distance.hpp: AVX2 when the CPU has it, the same bits).
-    std::vector<NearPair>& near = owner_near_[c];
-    near.resize(static_cast<std::size_t>(p_end - p_begin));
-    const PairFloes* const floe_pairs = floes_of.data();
-    PairSweep sweep;
-    sweep.floes = floe_pairs;
-    sweep.p_begin = p_begin;
-    sweep.p_end = p_end;
-    sweep.x = floes_.x.data();
-    sweep.width_m = width;
-    sweep.periodic = periodic;
-    sweep.reach2_m2 = reach2;
-    if (certify) {
-      sweep.certs = certs;
-      sweep.spin = spin;
-    }
-    const PairSweepCounts counts = sweep_pairs(sweep, near.data());
-    const long kept = counts.kept;
-    certified += counts.certified;
-    // Without friction every spring stays zero; with it, a pair out of touch loses its history
-    // (one certified apart too: the narrow phase would find it apart).
-    if (friction) {
-      long q = 0;
-      for (long p = p_begin; p < p_end; ++p) {
-        if (q < kept && near[q].p == static_cast<std::uint32_t>(p)) {
-          ++q;
-        } else {
-          pairs[p].spring.setZero();
-        }
-      }
-    }
-    std::vector<std::uint32_t>& touching = owner_touching_[c];
-    touching.clear();
-    for (long q = 0; q < kept; ++q) {
-      const std::uint32_t p = near[q].p;
-      const PairFloes f = floe_pairs[p];
-      const Eigen::Vector3d& d = near[q].d;
-      // The certificate (g0 at offset d0, spin sum S0), checked in the sweep: in i's centre
-      // frame A's points have moved by at most spin_[i]'s growth since, B's by |d - d0| plus
-      // spin_[j]'s; so the gap is at least g0 - |d - d0| - (S - S0) > eps, the narrow phase
-      // would find the pair apart and the only effect of that, the spring's reset, is all there
-      // is to do.
-      const Pose& a = cached_pose(f.i);
-      const Pose b{a.x + d, poses_[f.j].r};
-      const ContactGeometry g = contact_between(shape_, samples_, a, b);
-      ++narrow_calls;
-      if (!g.touching) {
-        if (friction) pairs[p].spring.setZero();
-        if (certify) {
-          certs[p].d = d;
-          certs[p].budget = g.gap_lower_m > certify_eps
-                                ? (g.gap_lower_m - certify_eps) + (spin[f.i] + spin[f.j])
-                                : 0.0;
-        }
-        continue;
-      }
-      if (certify) certs[p].budget = 0.0;
-      const bool fi = floes_.fixed[f.i] != 0, fj = floes_.fixed[f.j] != 0;
-      if (fi && fj) continue;
-      const double m_eff = (fi || fj) ? m : 0.5 * m;
-      const Eigen::Vector3d wa = fi ? angular_velocity(a.r, floes_.l[f.i], 0.0, 0.0) : omega_[f.i];
-      const Eigen::Vector3d wb = fj ? angular_velocity(b.r, floes_.l[f.j], 0.0, 0.0) : omega_[f.j];
-      const Eigen::Vector3d va = floes_.v[f.i] + wa.cross(g.point - a.x);
-      const Eigen::Vector3d vb = floes_.v[f.j] + wb.cross(g.point - b.x);
-      const Eigen::Vector3d v_rel = vb - va;
-      // The whole overlap is felt, but by a spawned pair (placed overlapping beyond the
-      // allowance), which feels the allowance until it first comes within it.
-      double felt = g.overlap_m;
-      if (g.overlap_m > spawn_allowance) {
-        PairEntry& e = pairs[p];
-        if (floes_.id[f.i] >= fresh_from || floes_.id[f.j] >= fresh_from) e.spawned = 1;
-        if (e.spawned) felt = spawn_allowance;
-      } else if (pairs[p].spawned) {
-        pairs[p].spawned = 0;
-      }
-      const double f_n = normal_.force(felt, -v_rel.dot(g.normal), m_eff);
-      Eigen::Vector3d force = f_n * g.normal;  // on B
-      if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
-      pair_force_[p] = force;
-      pair_torque_i_[p] = (g.point - a.x).cross(-force);
-      pair_torque_j_[p] = (g.point - b.x).cross(force);
-      pair_below_[p] =
-          g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
-      touching.push_back(p);
-      ++contacts;
-      max_overlap = std::max(max_overlap, g.overlap_m);
-    }
-    if (owners > 1) owner_s_[c] += omp_get_wtime() - t0;
-  }
-  stats_.contacts = contacts;
-  stats_.max_overlap_m = max_overlap;
-  stats_.narrow_phase_calls = narrow_calls;
-  stats_.certified_apart = certified;
-  // The touching pairs in pair order (the owners' ranges follow each other), and per floe its
-  // touching pairs in pair order (a stable counting sort), each entry 2 p + (floe is j).
-  touching_.clear();
-  for (int c = 0; c < owners; ++c) {
-    touching_.insert(touching_.end(), owner_touching_[c].begin(), owner_touching_[c].end());
-  }
-  touch_offsets_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (const std::uint32_t p : touching_) {
-    ++touch_offsets_[floes_of[p].i + 1];
-    ++touch_offsets_[floes_of[p].j + 1];
-  }
-  for (long i = 0; i < n; ++i) touch_offsets_[i + 1] += touch_offsets_[i];
-  touch_members_.resize(touch_offsets_[n]);
-  touch_fill_.assign(touch_offsets_.begin(), touch_offsets_.end() - 1);
-  for (const std::uint32_t p : touching_) {
-    touch_members_[touch_fill_[floes_of[p].i]++] = 2 * p;
-    touch_members_[touch_fill_[floes_of[p].j]++] = 2 * p + 1;
-  }
-}
-
-template <bool kKick, bool kAddedMass>
-long Simulation::floe_pass() {
-  const long n = static_cast<long>(floes_.size());
-  const double weight = derived_.mass.mass_kg * scene_.run.gravity_m_per_s2;
-  // Hydrodynamics.
-  const HydroSpec& h = scene_.hydro;
-  const bool added = added_mass_.any();
-  const bool hydro = h.buoyancy || h.froude_krylov || drag_.any() || added;
-  const double rho = h.water_density_kg_m3, g = scene_.run.gravity_m_per_s2;
-  const double m = derived_.mass.mass_kg;
-  const bool drag = drag_.any();
-  const bool bottom_only = h.drag_on == DragOn::kBottomLayer;
-  const double k_omega = derived_.wave_number_rad_per_m * derived_.omega_rad_per_s;
-  const ColumnExtent* extent = skip_dry_ ? &column_extent_ : nullptr;
-  const WaveInstant wave_now = wave_.instant(t_);  // the ramp once for all floes
-  // Contacts: the forces of the touching pairs, gathered per floe in pair order (contact_pass's
-  // CSR lists of the touching pairs).
-  // Walls.
-  const DomainSpec& dom = scene_.domain;
-  const double r = shape_.margin_m;
-  const double k = normal_.stiffness_n_per_m;
-  const double c = 2.0 * normal_.damping_ratio * std::sqrt(k * derived_.mass.mass_kg);
-  const double mu = dom.wall_friction;
-  const bool walls = dom.sides == SideBoundary::kWalls;
-  struct Plane {
-    Eigen::Vector3d outward;  // direction out of the domain
-    double position;          // plane: outward . x = position
-  };
-  Plane planes[4] = {{Eigen::Vector3d::UnitX(), dom.barrier_x_m},
-                     {-Eigen::Vector3d::UnitX(), -dom.x_min_m},
-                     {Eigen::Vector3d::UnitY(), dom.width_m},
-                     {-Eigen::Vector3d::UnitY(), 0.0}};
-  const int count = walls ? 4 : 2;
-  const double dt = derived_.dt_s;
-  // Dry (and fixed) floes keep the dry mass; the hydro part sets the wet ones' effective mass.
-  if (added) inv_m_.resize(floes_.size());
-  barrier_fx_.resize(floes_.size());
-
-  // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
-  auto hydro_floe = [&](long i) {
-    const Pose& p = cached_pose(i);
-    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
-    if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
-    if (h.buoyancy || h.froude_krylov) {
-      HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
-      if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
-        const Eigen::Vector3d hydrostatic(0, 0, rho * wet.volume_m3 * g);
-        b.force -= hydrostatic;
-        b.torque -= (wet.centre - p.x).cross(hydrostatic);
-      }
-      floes_.f[i] += b.force;
-      floes_.tau[i] += b.torque;
-    }
-    if (added) {  // the water-acceleration part here, the floe's in the effective mass
-      const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
-      const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
-      floes_.f[i] += f_a;
-      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
-      inv_m_[i] = inverse_effective_mass(m, m_a);
-    }
-    if (drag && !(bottom_only && floes_.has_floe_below[i])) {
-      const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
-      floes_.f[i] += d.force;
-      floes_.tau[i] += d.torque;
-    }
-    return true;
-  };
-  // The forces of floe i's touching pairs, and its stacking and contact flags.
-  auto gather_floe = [&](long i) {
-    unsigned char below = 0;
-    const std::uint32_t s_begin = touch_offsets_[i], s_end = touch_offsets_[i + 1];
-    for (std::uint32_t s = s_begin; s < s_end; ++s) {
-      const std::uint32_t p = touch_members_[s] >> 1;
-      if ((touch_members_[s] & 1u) == 0) {  // floe i is the pair's i
-        floes_.f[i] -= pair_force_[p];
-        floes_.tau[i] += pair_torque_i_[p];
-        below |= pair_below_[p] == 2;
-      } else {
-        floes_.f[i] += pair_force_[p];
-        floes_.tau[i] += pair_torque_j_[p];
-        below |= pair_below_[p] == 1;
-      }
-    }
-    floes_.has_floe_below[i] = below;
-    floes_.in_contact[i] = s_end > s_begin ? 1 : 0;
-  };
-  // The end walls (and the side walls) on free floe i. A floe whose bounding sphere (padded
-  // by far more than the support's round-off) stays inside a wall's plane cannot touch it:
-  // no support point is computed (the usual case; the same force, zero, either way).
-  const double wall_reach = shape_.bounding_radius_m() * (1.0 + 1e-9) + 1e-9;
-  const double spawn_allowance = spawn_allowance_m_;
-  // Returns the deepest overlap it felt in full (0: none).
-  auto wall_floe = [&](long i) {
-    // As for pairs: the whole overlap, but a floe placed into a wall beyond the allowance feels
-    // the allowance until it is first within it at every wall.
-    const bool fresh = floes_.id[i] >= fresh_id_from_;
-    bool spawned = floes_.wall_spawned[i] != 0, deep = false;
-    double deepest = 0.0;
-    for (int w = 0; w < count; ++w) {
-      const Plane& pl = planes[w];
-      if (pl.outward.dot(floes_.x[i]) + wall_reach <= pl.position) continue;
-      const Eigen::Vector3d s = core_support(i, pl.outward);
-      const double overlap = pl.outward.dot(s) + r - pl.position;
-      if (overlap <= 0.0) continue;
-      const Eigen::Vector3d point = s + (r - 0.5 * overlap) * pl.outward;
-      const Eigen::Vector3d vp = floes_.v[i] + omega_[i].cross(point - floes_.x[i]);
-      const double approach = vp.dot(pl.outward);
-      double felt = overlap;
-      if (overlap > spawn_allowance) {
-        deep = true;
-        spawned = spawned || fresh;
-        if (spawned) felt = spawn_allowance;
-      }
-      if (felt == overlap) deepest = std::max(deepest, overlap);
-      const double f_n = k * felt + c * approach;
-      Eigen::Vector3d force = -f_n * pl.outward;
-      if (mu > 0.0) {
-        const Eigen::Vector3d vt = vp - approach * pl.outward;
-        force -= mu * std::fabs(f_n) * vt / std::max(vt.norm(), kWallSlipSpeedM);
-      }
-      floes_.f[i] += force;
-      floes_.tau[i] += (point - floes_.x[i]).cross(force);
-      if (w == 0) barrier_fx_[i] = -force.x();  // Newton's third law: the floe pushes back
-    }
-    const unsigned char now = spawned && deep ? 1 : 0;
-    if (floes_.wall_spawned[i] != now) floes_.wall_spawned[i] = now;
-    return deepest;
-  };
-
-  long dry = 0;
-  long first_bad = n;
-  double wall_overlap = 0.0;
-  update_ownership(owner_count(n), false);
-  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : dry) reduction(min : first_bad) reduction(max : wall_overlap) if (owners > 1)
-  for (int o = 0; o < owners; ++o) {
-    const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
-    for (long i = floe_bounds_[o], end = o + 1 == owners ? n : floe_bounds_[o + 1]; i < end; ++i) {
-      const bool fixed = floes_.fixed[i] != 0;
-      floes_.f[i] = fixed ? Eigen::Vector3d::Zero()
-                          : Eigen::Vector3d(Eigen::Vector3d(0, 0, -weight) + body_force_);
-      floes_.tau[i].setZero();
-      barrier_fx_[i] = 0.0;
-      if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
-      // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
-      if (hydro && !fixed && !hydro_floe(i)) ++dry;
-      gather_floe(i);
-      if (!fixed) wall_overlap = std::max(wall_overlap, wall_floe(i));
-      if constexpr (kKick) {
-        if (!fixed) {
-          floes_.v[i] = f_prev_[i] + half_kick<kAddedMass>(i, dt);
-          floes_.l[i] = tau_prev_[i] + 0.5 * dt * floes_.tau[i];
-        }
-        if (!state_ok(i)) first_bad = std::min(first_bad, i);
-      }
-    }
-    if (owners > 1) owner_s_[o] += omp_get_wtime() - t0;
-  }
-  if (hydro) stats_.dry_floes = dry;
-  stats_.max_wall_overlap_m = wall_overlap;
-  // Summed in floe order: the same at every thread count.
-  double barrier = 0.0;
-  for (long i = 0; i < n; ++i) barrier += barrier_fx_[i];
-  stats_.barrier_force_n = barrier;
-  return first_bad;
-}
-
-int Simulation::owner_count(long n) { return n > kMinParallelItems ? omp_get_max_threads() : 1; }
-
-void Simulation::update_ownership(int owners, bool force) {
-  const std::size_t parts = static_cast<std::size_t>(owners);
-  if (owner_s_.size() != parts) {  // a new owner count: equal shares, a fresh window
-    owner_shares_.assign(parts, 1.0 / parts);
-    owner_work_.assign(parts, 0.0);
-    owner_s_.assign(parts, 0.0);
-    balance_steps_ = 0;
-    force = true;
-  }
-  if (!force && floe_bounds_.size() == parts + 1) return;
-  ownership_ranges(static_cast<long>(floes_.size()), owners, kFloeWorkInPairs, broad_.pairs(),
-                   owner_shares_, floe_bounds_, pair_bounds_);
-}
-
-void Simulation::account_owners() {
-  const int owners = static_cast<int>(floe_bounds_.size()) - 1;
-  if (owners < 2 || pair_bounds_.size() != floe_bounds_.size()) return;
-  const long n = static_cast<long>(floes_.size());
-  for (int c = 0; c < owners; ++c) {
-    const long floes = (c + 1 == owners ? n : floe_bounds_[c + 1]) - floe_bounds_[c];
-    owner_work_[c] += kFloeWorkInPairs * floes + (pair_bounds_[c + 1] - pair_bounds_[c]);
-  }
-  if (++balance_steps_ < kBalanceEverySteps) return;
-  rebalance_shares(owner_work_, owner_s_, owner_shares_);
-  std::fill(owner_work_.begin(), owner_work_.end(), 0.0);
-  std::fill(owner_s_.begin(), owner_s_.end(), 0.0);
-  balance_steps_ = 0;
-  update_ownership(owners, true);
-}
-
-void Simulation::sort_floes() {
-  const std::size_t n = floes_.size();
-  if (spatial_sort_) {
-    const double cutoff = 2.0 * shape_.bounding_radius_m() * (1.0 + kSkinFraction);
-    spatial_order(floes_.x, cutoff, scene_.domain.width_m,
-                  scene_.domain.sides == SideBoundary::kPeriodic, order_);
-  } else {
-    order_.resize(n);
-    std::iota(order_.begin(), order_.end(), 0u);
-  }
-  // Every per-floe array; the passes' caches and scratch too (sort_now in step_with comes
-  // between the drift loop, which fills poses_, omega_ and the half-step velocities in f_prev_ /
-  // tau_prev_, and the force pass that reads them). Shorter ones are refilled before use.
-  auto carry = [&](auto& v) {
-    if (v.size() == n) apply_order(v, order_);
-  };
-  carry(floes_.x);
-  carry(floes_.v);
-  carry(floes_.l);
-  carry(floes_.q);
-  carry(floes_.f);
-  carry(floes_.tau);
-  carry(floes_.fixed);
-  carry(floes_.has_floe_below);
-  carry(floes_.in_contact);
-  carry(floes_.wall_spawned);
-  carry(floes_.id);
-  carry(f_prev_);
-  carry(tau_prev_);
-  carry(inv_m_);
-  carry(poses_);
-  carry(omega_);
-  carry(barrier_fx_);
-  broad_.renumber(order_);
-  floe_bounds_.clear();
-  pair_bounds_.clear();
-  cert_rebuild_ = -1;  // the spin sums and the certificates' floes are in the old numbering
-}
-
-std::vector<std::size_t> Simulation::index_by_id() const {
-  std::vector<std::size_t> index(floes_.size());
-  for (std::size_t i = 0; i < floes_.size(); ++i) index[floes_.id[i]] = i;
-  return index;
-}
-
 void Simulation::compute_forces() {
   cert_rebuild_ = -1;  // the state may have been set from outside: no certificate survives
   refresh_rotations();
@@ -698,17 +216,6 @@ void Simulation::step() {
 }
 
 template <bool kAddedMass>
-Eigen::Vector3d Simulation::half_kick(long i, double dt) const {
-  // dt/2 x the acceleration of floe i: force over the dry mass, or with added mass over the
-  // effective mass per direction evaluated with the force (one state: Verlet stays order 2).
-  if constexpr (kAddedMass) {
-    return 0.5 * dt * floes_.f[i].cwiseProduct(inv_m_[i]);
-  } else {
-    return 0.5 * dt * inv_mass_ * floes_.f[i];
-  }
-}
-
-template <bool kAddedMass>
 void Simulation::step_with() {
   const double dt = derived_.dt_s;
   const long n = static_cast<long>(floes_.size());
@@ -725,7 +232,7 @@ void Simulation::step_with() {
   // (at the sorts' steps above the parallel threshold, where the sort drops them anyway).
   const bool certify = certificates_;
   if (certify) spin_.resize(floes_.size(), 0.0);
-  if (steps_ % kCertifyRestartSteps == 0) cert_rebuild_ = -1;
+  if (steps_ % detail::kCertifyRestartSteps == 0) cert_rebuild_ = -1;
   // The core's farthest point from the centre (the gap is the cores' distance less the reach,
   // so only core points count; the subtraction's ulp is within the certificates' eps).
   const double core_radius = shape_.bounding_radius_m() - shape_.margin_m;
@@ -760,7 +267,7 @@ void Simulation::step_with() {
   }
   t_ += dt;
   // At a step count (not at a rebuild): a resumed run sorts at the same steps as the whole run.
-  const bool sort_now = n > kMinParallelItems && steps_ % sort_every_ == 0;
+  const bool sort_now = n > detail::kMinParallelItems && steps_ % sort_every_ == 0;
   if (sort_now) sort_floes();
   contact_pass(sort_now || broad_.needs_rebuild(floes_.x));
   // Forces, the second half kick and the state check in one pass over the floes.
@@ -769,11 +276,6 @@ void Simulation::step_with() {
   account_owners();
   ++steps_;
   if (first_bad < n) throw_bad_state(first_bad);
-}
-
-bool Simulation::state_ok(long i) const {
-  const double speed = floes_.v[i].norm();
-  return std::isfinite(speed) && floes_.x[i].allFinite() && speed <= runaway_speed_;
 }
 
 void Simulation::throw_bad_state(long i) const {
@@ -868,120 +370,6 @@ void Simulation::place_initial_cover() {
       }
     }
   }
-}
-
-std::string Simulation::serialize() const {
-  std::ostringstream out(std::ios::binary);
-  auto put = [&](const void* p, std::size_t bytes) {
-    out.write(static_cast<const char*>(p), bytes);
-  };
-  const std::uint64_t n = floes_.size();
-  put(&t_, sizeof t_);
-  put(&steps_, sizeof steps_);
-  put(&feeder_rows_, sizeof feeder_rows_);
-  put(&n, sizeof n);
-  for (std::size_t i = 0; i < n; ++i) {
-    put(floes_.x[i].data(), 3 * sizeof(double));
-    put(floes_.v[i].data(), 3 * sizeof(double));
-    put(floes_.l[i].data(), 3 * sizeof(double));
-    put(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    put(floes_.f[i].data(), 3 * sizeof(double));
-    put(floes_.tau[i].data(), 3 * sizeof(double));
-    put(&floes_.fixed[i], 1);
-    put(&floes_.has_floe_below[i], 1);
-    put(&floes_.in_contact[i], 1);
-    put(&floes_.wall_spawned[i], 1);
-    put(&floes_.id[i], sizeof floes_.id[i]);
-  }
-  std::uint64_t histories = 0;
-  for (const PairEntry& e : broad_.pairs()) histories += e.has_history() ? 1 : 0;
-  put(&histories, sizeof histories);
-  for (const PairEntry& e : broad_.pairs()) {
-    if (!e.has_history()) continue;
-    put(&e.i, sizeof e.i);
-    put(&e.j, sizeof e.j);
-    put(e.spring.data(), 3 * sizeof(double));
-    put(&e.spawned, sizeof e.spawned);
-  }
-  std::ostringstream rng;
-  rng << rng_;
-  const std::string r = rng.str();
-  const std::uint64_t rl = r.size();
-  put(&rl, sizeof rl);
-  put(r.data(), r.size());
-  return out.str();
-}
-
-void Simulation::deserialize(const std::string& bytes) {
-  std::size_t pos = 0;
-  auto get = [&](void* p, std::size_t count) {
-    if (pos + count > bytes.size()) throw InputError("", "checkpoint", "truncated checkpoint data");
-    if (count == 0) return;  // empty vectors: data() may be null, memcpy(null, ..., 0) is UB
-    std::memcpy(p, bytes.data() + pos, count);
-    pos += count;
-  };
-  std::uint64_t n = 0;
-  get(&t_, sizeof t_);
-  get(&steps_, sizeof steps_);
-  get(&feeder_rows_, sizeof feeder_rows_);
-  get(&n, sizeof n);
-  floes_ = FloeArrays{};
-  f_prev_.clear();
-  tau_prev_.clear();
-  for (std::uint64_t i = 0; i < n; ++i) {
-    add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-    get(floes_.x[i].data(), 3 * sizeof(double));
-    get(floes_.v[i].data(), 3 * sizeof(double));
-    get(floes_.l[i].data(), 3 * sizeof(double));
-    get(floes_.q[i].coeffs().data(), 4 * sizeof(double));
-    get(floes_.f[i].data(), 3 * sizeof(double));
-    get(floes_.tau[i].data(), 3 * sizeof(double));
-    get(&floes_.fixed[i], 1);
-    get(&floes_.has_floe_below[i], 1);
-    get(&floes_.in_contact[i], 1);
-    get(&floes_.wall_spawned[i], 1);
-    get(&floes_.id[i], sizeof floes_.id[i]);
-  }
-  std::vector<unsigned char> seen(n, 0);
-  for (std::uint32_t id : floes_.id) {
-    if (id >= n || seen[id]) throw InputError("", "checkpoint", "floe ids are not 0..n-1");
-    seen[id] = 1;
-  }
-  std::uint64_t histories = 0;
-  get(&histories, sizeof histories);
-  broad_.rebuild(floes_.x);
-  fresh_id_from_ = static_cast<std::uint32_t>(n);  // restored, not placed: none is fresh
-  floe_bounds_.clear();
-  pair_bounds_.clear();
-  auto& pairs = broad_.pairs();
-  for (std::uint64_t s = 0; s < histories; ++s) {
-    std::uint32_t i = 0, j = 0;
-    Eigen::Vector3d spring;
-    std::uint8_t spawned = 0;
-    get(&i, sizeof i);
-    get(&j, sizeof j);
-    get(spring.data(), 3 * sizeof(double));
-    get(&spawned, sizeof spawned);
-    for (PairEntry& e : pairs) {
-      if (e.i == i && e.j == j) {
-        e.spring = spring;
-        e.spawned = spawned;
-      }
-    }
-  }
-  std::uint64_t rl = 0;
-  get(&rl, sizeof rl);
-  std::string r(rl, '\0');
-  get(r.data(), rl);
-  std::istringstream rng(r);
-  rng >> rng_;
-  const std::size_t np = pairs.size();
-  pair_force_.assign(np, Eigen::Vector3d::Zero());
-  pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
-  pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
-  pair_below_.assign(np, 0);
-  // The effective masses belong to the restored forces: recomputed from the same state.
-  if (added_mass_.any()) update_added_mass();
 }
 
 }  // namespace wavetank::twin
