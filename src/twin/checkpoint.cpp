@@ -46,6 +46,8 @@ std::string serialize(const Accumulators& a) {
   put_vector(out, a.compression_sum_n);
   out.write(reinterpret_cast<const char*>(&a.compression_steps), sizeof a.compression_steps);
   out.write(reinterpret_cast<const char*>(&a.max_wall_overlap), sizeof a.max_wall_overlap);
+  out.write(reinterpret_cast<const char*>(&a.crossed_contact_steps),
+            sizeof a.crossed_contact_steps);
   return out.str();
 }
 
@@ -100,6 +102,7 @@ Accumulators deserialize_accumulators(BlockReader& r) {
     r.get(&a.compression_steps, sizeof a.compression_steps);
   }
   if (r.more()) r.get(&a.max_wall_overlap, sizeof a.max_wall_overlap);
+  if (r.more()) r.get(&a.crossed_contact_steps, sizeof a.crossed_contact_steps);
   if (a.barrier_n_per_m.size() != a.t.size() || a.porosity.size() != a.t.size()) {
     a.barrier_n_per_m.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());
     a.porosity.assign(a.t.size(), std::numeric_limits<double>::quiet_NaN());

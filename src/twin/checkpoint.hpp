@@ -27,6 +27,8 @@ struct Accumulators {
   double contacts_per_floe_sum = 0.0;
   // The deepest pair and wall contacts over every step (StepStats).
   double max_overlap = 0.0, max_wall_overlap = 0.0;
+  // Pair contacts whose cores crossed, summed over the steps (StepStats::crossed_contacts).
+  std::int64_t crossed_contact_steps = 0;
   // Floe-steps by kind: free = touching nothing (the single-layer drift), touching = in a
   // contact (the pile), dry = out of the water.
   std::int64_t floe_steps[3] = {0, 0, 0};

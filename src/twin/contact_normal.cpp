@@ -806,6 +806,7 @@ ContactGeometry crossed_contact(const CorePenetration& pen, double reach, ForceP
   g.touching = true;
   g.normal = pen.normal;
   g.overlap_m = reach + pen.depth_m;
+  g.crossed = pen.depth_m > 0.0;
   g.point = point(Eigen::Vector3d(0.5 * (pen.on_a + pen.on_b)), g.overlap_m);
   return g;
 }
@@ -1037,6 +1038,7 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   if (pen.depth_m > -kSquareHandover * reach) {
     g.normal = pen.normal;
     g.overlap_m = reach + pen.depth_m;
+    g.crossed = pen.depth_m > 0.0;
     exact_point = 0.5 * (pen.on_a + pen.on_b);
   } else {
     g.overlap_m = reach - best;

@@ -27,6 +27,8 @@ struct ContactGeometry {
   double overlap_m = 0.0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from A towards B
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world point where the force acts
+  /// The cores cross (plates): overlap_m is reach + their penetration depth (core_penetration.hpp).
+  bool crossed = false;
   /// Not touching: a proven lower bound (>= 0, up to the rounding of the poses' arithmetic,
   /// ~1e-15 of the floe size) on the gap, the distance between the two rounded shapes (core
   /// distance less twice the margin); 0 when the exit that found the pair apart proves no

@@ -93,10 +93,10 @@ void Simulation::contact_pass(bool rebuild) {
   const double reach2 = 4.0 * bound * bound;
   const double spawn_allowance = spawn_allowance_m_;
   const std::uint32_t fresh_from = fresh_id_from_;
-  long contacts = 0, narrow_calls = 0, certified = 0;
+  long contacts = 0, crossed = 0, narrow_calls = 0, certified = 0;
   double max_overlap = 0.0;
   // Owner c takes the pairs whose first floe is in its floe range (ownership_ranges).
-#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts, narrow_calls, certified) reduction(max : max_overlap) if (owners > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(owners) reduction(+ : contacts, crossed, narrow_calls, certified) reduction(max : max_overlap) if (owners > 1)
   for (int c = 0; c < owners; ++c) {
     const double t0 = owners > 1 ? omp_get_wtime() : 0.0;
     const long p_begin = pair_bounds_[c], p_end = pair_bounds_[c + 1];
@@ -188,12 +188,14 @@ void Simulation::contact_pass(bool rebuild) {
           g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
       touching.push_back(p);
       ++contacts;
+      crossed += g.crossed ? 1 : 0;
       max_overlap = std::max(max_overlap, g.overlap_m);
     }
     if (owners > 1) owner_s_[c] += omp_get_wtime() - t0;
   }
   stats_.contacts = contacts;
   stats_.max_overlap_m = max_overlap;
+  stats_.crossed_contacts = crossed;
   stats_.narrow_phase_calls = narrow_calls;
   stats_.certified_apart = certified;
   // The touching pairs in pair order (the owners' ranges follow each other), and per floe its

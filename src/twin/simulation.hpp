@@ -59,6 +59,7 @@ struct FloeArrays {
 struct StepStats {
   long contacts = 0;
   double max_overlap_m = 0.0;  // the deepest pair contact of the last contact pass
+  long crossed_contacts = 0;   // of its pair contacts, those whose cores cross
   // The deepest wall contact of the last force pass felt in full: a floe spawned into a wall
   // beyond the allowance (the far feeder's rows) is left out until it is within it.
   double max_wall_overlap_m = 0.0;

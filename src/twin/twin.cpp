@@ -297,6 +297,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       // Every step: a contact's deepest moment lasts a few steps and falls between samples.
       acc.max_overlap = std::max(acc.max_overlap, sim.last_stats().max_overlap_m);
       acc.max_wall_overlap = std::max(acc.max_wall_overlap, sim.last_stats().max_wall_overlap_m);
+      acc.crossed_contact_steps += sim.last_stats().crossed_contacts;
       if (sim.time_s() >= compression_from_s) {
         add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
         ++acc.compression_steps;
@@ -490,7 +491,8 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       {"max_overlap_m", acc.max_overlap},
       {"max_overlap_fraction_of_thickness", acc.max_overlap / sim.shape().thickness_m()},
       {"max_wall_overlap_m", acc.max_wall_overlap},
-      {"max_wall_overlap_fraction_of_thickness", acc.max_wall_overlap / sim.shape().thickness_m()}};
+      {"max_wall_overlap_fraction_of_thickness", acc.max_wall_overlap / sim.shape().thickness_m()},
+      {"crossed_contact_steps", acc.crossed_contact_steps}};
   out["energy"] = {{"kinetic_final_j", sim.kinetic_energy_j()}, {"kinetic_max_j", acc.kinetic_max}};
   out["warnings"] = warnings;
   out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -111,6 +111,7 @@ double worst_relative_drift(Simulation& sim, double t_end_s, Energy energy) {
 struct DropEnergy {
   double ratio = 0.0;
   int crossed_steps = 0;
+  long crossed_contacts = 0;  // the contact passes' own count (StepStats::crossed_contacts)
 };
 inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s) {
   constexpr double kThick = 0.167;
@@ -132,6 +133,7 @@ inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_pe
   while (sim.time_s() < 1.0) {
     sim.step();
     out.crossed_steps += sim.last_stats().max_overlap_m > kThick;
+    out.crossed_contacts += sim.last_stats().crossed_contacts;
   }
   out.ratio = sim.last_stats().contacts > 0 ? -1.0 : sim.kinetic_energy_j() / before;
   return out;

@@ -64,7 +64,7 @@ void expect_matches_brute(const BroadPhase& broad, const std::vector<Eigen::Vect
     ASSERT_EQ(broad.pair_floes()[p].j, pairs[p].j) << "pair " << p;
   }
   // Each floe is in exactly the pairs of its brute-force neighbours, counted over the compact
-  // copy the engine builds its per-floe lists from (simulation.cpp), and that copy is in strict
+  // copy the engine builds its per-floe lists from (contact_pass.cpp), and that copy is in strict
   // (i, j) order with i < j: every pair once, in the order a floe's pairs are gathered.
   std::vector<std::uint32_t> listed(x.size(), 0), expected(x.size(), 0);
   for (const PairFloes& f : broad.pair_floes()) {

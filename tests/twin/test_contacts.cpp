@@ -773,9 +773,9 @@ TEST(Contacts, CrossingCoresAreTouchingAfterTheRimSearch) {
   EXPECT_GE(crossing, 300);
 }
 
-// The separation certificates' spin (simulation.cpp): rotation_chord_m is the largest
-// displacement of a point within R of the centre, 2 R sin(theta / 2), for any turn and either
-// sign of either quaternion; and no point within R moves farther (sampled points).
+// The separation certificates' spin (contact_pass.cpp, simulation.cpp): rotation_chord_m is the
+// largest displacement of a point within R of the centre, 2 R sin(theta / 2), for any turn and
+// either sign of either quaternion; and no point within R moves farther (sampled points).
 TEST(Contacts, RotationChordIsTheLargestDisplacementOfTheTurn) {
   std::mt19937_64 rng(41);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include "twin/contact_normal.hpp"
 #include "twin/core_penetration.hpp"
 #include "twin/simulation.hpp"
+#include "twin/twin.hpp"
 
 using namespace wavetank::twin;
 using namespace wavetank::twin::testing;
@@ -292,9 +294,44 @@ TEST(Crossing, ADiscDrivenThroughAnotherGivesBackTheEnergyItBrought) {
     for (const double speed : {9.0, 11.0}) {
       const DropEnergy e = drop_energy(ShapeKind::kDisc, tilt_deg, speed, 3e-4);
       ASSERT_GT(e.crossed_steps, 50) << tilt_deg << " " << speed;
+      EXPECT_EQ(e.crossed_contacts, e.crossed_steps);  // one pair: crossed iff beyond the reach
       std::printf("tilt %.0f deg at %.0f m/s: %d steps crossed, energy after / before %.5f\n",
                   tilt_deg, speed, e.crossed_steps, e.ratio);
       EXPECT_NEAR(e.ratio, 1.0, 0.005) << tilt_deg << " " << speed;
     }
+  }
+}
+
+// The run's JSON counts the pair contact-steps whose cores crossed (contacts.crossed_contact_steps)
+// and reports their depth past the thickness; a run whose plates never cross counts none.
+TEST(Crossing, TheRunReportsItsCrossedContactSteps) {
+  for (const double speed : {9.0, 1.0}) {
+    Scene s = basin(ShapeKind::kDisc, 1.0, 0.167);
+    dry(s);
+    s.floes.collision_time_s.reset();
+    s.floes.stiffness_n_per_m = 1.67e5;
+    s.floes.restitution = 1.0;
+    s.run.duration_s = 1.0;
+    PlacedFloe fixed, moving;
+    fixed.fixed = true;
+    moving.x_m = 0.1;
+    moving.z_m = 0.7;
+    moving.vz_m_per_s = -speed;
+    moving.tilt_rad = 0.5 * kPi;  // edge-on
+    s.supply.placed = {fixed, moving};
+    SimulationOptions o;
+    o.threads = 1;
+    const nlohmann::json j = simulate(s, o);
+    const long crossed = j["contacts"]["crossed_contact_steps"].get<long>();
+    const double deepest = j["contacts"]["max_overlap_fraction_of_thickness"].get<double>();
+    if (speed > 5.0) {
+      EXPECT_GT(crossed, 5) << speed;
+      EXPECT_GT(deepest, 1.0) << speed;
+    } else {
+      EXPECT_EQ(crossed, 0) << speed;
+      EXPECT_LT(deepest, 1.0) << speed;
+    }
+    std::printf("%.0f m/s edge-on: %ld crossed contact-steps of %ld steps, deepest %.3f d\n", speed,
+                crossed, j["steps"].get<long>(), deepest);
   }
 }
