@@ -17,8 +17,8 @@ using waves::kPi;
 constexpr int kRefineSteps = 22;
 // Cores closer than this fraction of the margin are treated as intersecting (degenerate).
 constexpr double kIntersectFraction = 1e-9;
-// Square cores whose facet separation is below this fraction of the reach take the crossed
-// rule (their sampled closest pair is good to ~1e-6 m there, its direction no longer).
+// Square cores closer than this fraction of the reach take the crossed rule (their sampled
+// closest pair is good to ~1e-6 m there, its direction no longer).
 constexpr double kSquareHandover = 1e-3;
 
 struct PointCore {
@@ -1033,9 +1033,22 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   // Crossed cores (the overlap along every direction positive; exact, from the zonotope's
   // facets), or cores within kSquareHandover of the reach of each other, where the sampled pair's
   // refinement error (~2.5e-5 of a sample spacing) would turn its normal: as crossed discs.
-  const CorePenetration pen = square_core_penetration(shape.core_half_m, a, b);
+  // Crossed cores overlap along either plate's normal (a facet normal of A - B), so a pair
+  // separated along one (a stacked pair's usual case) is not searched.
+  auto along_normal = [&](const Pose& p, const Pose& q) {
+    const Eigen::Vector3d n = p.r.col(2);
+    const double spread =
+        shape.core_half_m * (std::fabs(q.r.col(0).dot(n)) + std::fabs(q.r.col(1).dot(n)));
+    return spread - std::fabs((q.x - p.x).dot(n));
+  };
+  const bool near = best <= kSquareHandover * reach;
+  CorePenetration pen;
+  pen.depth_m = -std::numeric_limits<double>::infinity();
+  if (near || (along_normal(a, b) > 0.0 && along_normal(b, a) > 0.0)) {
+    pen = square_core_penetration(shape.core_half_m, a, b);
+  }
   Eigen::Vector3d exact_point;
-  if (pen.depth_m > -kSquareHandover * reach) {
+  if (pen.depth_m > 0.0 || near) {
     g.normal = pen.normal;
     g.overlap_m = reach + pen.depth_m;
     g.crossed = pen.depth_m > 0.0;

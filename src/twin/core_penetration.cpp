@@ -1,6 +1,6 @@
 #include "twin/core_penetration.hpp"
 
-#include "twin/contact_normal.hpp"
+#include "twin/contact_normal.hpp"  // Pose
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@ namespace {
 constexpr double kFlat = 1e-9;
 
 struct DiscPair {
-  Eigen::Vector3d ca, a, b, d;  // A's centre, the axes, B's centre - A's
+  Eigen::Vector3d a, b, d;  // the axes, B's centre - A's
   double r = 0.0;
 };
 
@@ -127,7 +127,6 @@ void facing_points(const Eigen::Vector3d& centres_mid, double depth, const Eigen
 
 CorePenetration disc_core_penetration(double r, const Pose& a, const Pose& b) {
   DiscPair p;
-  p.ca = a.x;
   p.a = a.r.col(2);
   p.b = b.r.col(2);
   p.d = b.x - a.x;
@@ -202,13 +201,19 @@ CorePenetration square_core_penetration(double half, const Pose& a, const Pose& 
       }
     }
   };
-  // The zonotope's facet normals, and for coplanar cores (a flat A - B) its in-plane edge
-  // normals, the plates' normals crossed with each edge direction.
+  // The zonotope's facet normals (every facet of a 3-D zonotope is spanned by two generators;
+  // parallel ones, skipped, span none of their own), and for near-parallel plates, where A - B
+  // is flat or nearly (the facets of its thin sides are spanned by near-parallel generators, whose
+  // cross products are lost to rounding), its in-plane edge normals too: the plates' normals
+  // crossed with each edge direction.
   for (int i = 0; i < 4; ++i) {
     for (int j = i + 1; j < 4; ++j) consider(edges[i].cross(edges[j]));
   }
-  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(a.r.col(2)), Eigen::Vector3d(b.r.col(2))}) {
-    for (const Eigen::Vector3d& e : edges) consider(axis.cross(e));
+  const Eigen::Vector3d na = a.r.col(2), nb = b.r.col(2);
+  if (na.cross(nb).squaredNorm() < 1e-12) {
+    for (const Eigen::Vector3d& axis : {na, nb}) {
+      for (const Eigen::Vector3d& e : edges) consider(axis.cross(e));
+    }
   }
   // Each core's extreme set along n: its centre plus half times the signs of its two edge
   // directions' components, a zero sign for an edge direction normal to n (an edge or a face).

@@ -35,8 +35,8 @@ CorePenetration disc_core_penetration(double core_radius_m, const Pose& a, const
 
 /// Flat square cores of half side `core_half_m`: A - B is a zonotope of the four edge
 /// directions, so the overlap along n is least at one of its facet normals (the cross products
-/// of two edge directions) when the cores cross: exact, from those (and the in-plane edge
-/// normals, for coplanar cores).
+/// of two edge directions) when the cores cross: exact, from those (and, for near-parallel
+/// plates, the in-plane edge normals).
 CorePenetration square_core_penetration(double core_half_m, const Pose& a, const Pose& b);
 
 }  // namespace wavetank::twin
