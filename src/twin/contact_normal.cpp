@@ -1033,7 +1033,7 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   // Crossed cores (the overlap along every direction positive; exact, from the zonotope's
   // facets), or cores within kSquareHandover of the reach of each other, where the sampled pair's
   // refinement error (~2.5e-5 of a sample spacing) would turn its normal: as crossed discs.
-  // Crossed cores overlap along either plate's normal (a facet normal of A - B), so a pair
+  // Crossed cores overlap along both plates' normals (facet normals of A - B), so a pair
   // separated along one (a stacked pair's usual case) is not searched.
   auto along_normal = [&](const Pose& p, const Pose& q) {
     const Eigen::Vector3d n = p.r.col(2);
