@@ -92,6 +92,11 @@ Simulation::Simulation(const Scene& scene)
   }
   derived_.limit = stability_limit(si);
   if (scene.run.dt_s) {
+    // The YAML reader takes only positive steps; a scene built in code must too (a zero step
+    // would never reach the end of the run).
+    if (!(*scene.run.dt_s > 0.0) || !std::isfinite(*scene.run.dt_s)) {
+      throw InputError(scene.source, "run.dt_s", "the step must be positive and finite");
+    }
     if (*scene.run.dt_s > derived_.limit.dt_limit_s) {
       std::ostringstream msg;
       msg << "dt " << *scene.run.dt_s << " s exceeds the stability limit "

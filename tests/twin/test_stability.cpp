@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <string>
 
 #include "core/error.hpp"
 #include "resume_helpers.hpp"
@@ -156,4 +158,19 @@ TEST(Stability, CheckpointResumeIsBitwise) {
       stop_and_resume(small_tank(), {.checkpoint_every_s = 1.0, .stop_after_s = 1.0});
   expect_resumed_equal(
       r, {"/thickness_history", "/profile", "/energy/kinetic_final_j", "/steps", "/contacts"});
+}
+
+// A scene built in code with a zero or non-finite step is refused naming run.dt_s (the YAML reader
+// already takes only positive ones): a zero step would never reach the end of the run.
+TEST(Stability, AStepThatIsNotPositiveIsRefused) {
+  for (const double dt : {0.0, -1e-3, std::numeric_limits<double>::quiet_NaN()}) {
+    Scene s = basin(ShapeKind::kDisc, 1.0, 0.167);
+    s.run.dt_s = dt;
+    try {
+      Simulation sim(s);
+      ADD_FAILURE() << "dt " << dt << " accepted";
+    } catch (const wavetank::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("run.dt_s"), std::string::npos) << e.what();
+    }
+  }
 }
