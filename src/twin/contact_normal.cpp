@@ -1047,21 +1047,15 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   if (near || (along_normal(a, b) > 0.0 && along_normal(b, a) > 0.0)) {
     pen = square_core_penetration(shape.core_half_m, a, b);
   }
-  Eigen::Vector3d exact_point;
-  if (pen.depth_m > 0.0 || near) {
-    g.normal = pen.normal;
-    g.overlap_m = reach + pen.depth_m;
-    g.crossed = pen.depth_m > 0.0;
-    exact_point = 0.5 * (pen.on_a + pen.on_b);
-  } else {
-    g.overlap_m = reach - best;
-    const Eigen::Vector3d n_pq = (on_q - on_p) / best;
-    g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
-    exact_point = 0.5 * (on_p + on_q);
-  }
-  weighted += g.overlap_m * exact_point;
-  weight += g.overlap_m;
-  g.point = weighted / weight;
+  // The force at the overlap-weighted centroid of the touching samples and the exact point.
+  auto centroid = [&](const Eigen::Vector3d& exact_point, double overlap) {
+    return Eigen::Vector3d((weighted + overlap * exact_point) / (weight + overlap));
+  };
+  if (pen.depth_m > 0.0 || near) return crossed_contact(pen, reach, centroid);
+  g.overlap_m = reach - best;
+  const Eigen::Vector3d n_pq = (on_q - on_p) / best;
+  g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
+  g.point = centroid(0.5 * (on_p + on_q), g.overlap_m);
   return g;
 }
 

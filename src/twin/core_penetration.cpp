@@ -218,28 +218,26 @@ CorePenetration square_core_penetration(double half, const Pose& a, const Pose& 
   // Each core's extreme set along n: its centre plus half times the signs of its two edge
   // directions' components, a zero sign for an edge direction normal to n (an edge or a face).
   const Eigen::Vector3d& n = out.normal;
-  int free_a = -1, free_b = -1, flat_a = 0, flat_b = 0;
+  bool flat[4];
   out.on_a = a.x;
   out.on_b = b.x;
   for (int k = 0; k < 4; ++k) {
     const double c = edges[k].dot(n);
-    const bool on_a = k < 2;
-    if (std::fabs(c) < kFlat) {
-      (on_a ? flat_a : flat_b) += 1;
-      (on_a ? free_a : free_b) = k;
-      continue;
-    }
+    flat[k] = std::fabs(c) < kFlat;
+    if (flat[k]) continue;
     const double s = c > 0.0 ? half : -half;
-    if (on_a) {
+    if (k < 2) {
       out.on_a += s * edges[k];
     } else {
       out.on_b -= s * edges[k];
     }
   }
+  const int flat_a = flat[0] + flat[1], flat_b = flat[2] + flat[3];
   if (flat_a == 1 && flat_b == 1) {
     // Edge against edge: the closest points of the two edges (segments of half length `half`
     // along unit directions u, v about the midpoints found).
-    const Eigen::Vector3d u = edges[free_a], v = edges[free_b], w = out.on_a - out.on_b;
+    const Eigen::Vector3d u = edges[flat[0] ? 0 : 1], v = edges[flat[2] ? 2 : 3],
+                          w = out.on_a - out.on_b;
     const double uv = u.dot(v), denom = 1.0 - uv * uv;
     double s = 0.0, t = 0.0;
     if (denom > 1e-12) {
@@ -252,21 +250,20 @@ CorePenetration square_core_penetration(double half, const Pose& a, const Pose& 
   } else if (flat_a > 0 || flat_b > 0) {
     // A face or an edge against a face or an edge: a point of A's extreme set whose partner
     // depth_m back along n is in B's (their projections meet), by alternating projections onto
-    // the two sets (convex: it converges to a point of their intersection).
-    auto project = [&](const Eigen::Vector3d& centre, int first, bool free0, bool free1,
-                       const Eigen::Vector3d& p) {
+    // the two sets (convex: it converges to a point of their intersection). Each set: its
+    // centroid plus its edge directions normal to n, clamped to the half side.
+    auto project = [&](const Eigen::Vector3d& centre, int first, const Eigen::Vector3d& p) {
       Eigen::Vector3d q = centre;
       const Eigen::Vector3d rel = p - centre;
-      if (free0) q += std::clamp(rel.dot(edges[first]), -half, half) * edges[first];
-      if (free1) q += std::clamp(rel.dot(edges[first + 1]), -half, half) * edges[first + 1];
+      for (int k = first; k < first + 2; ++k) {
+        if (flat[k]) q += std::clamp(rel.dot(edges[k]), -half, half) * edges[k];
+      }
       return q;
     };
-    const bool a0 = std::fabs(edges[0].dot(n)) < kFlat, a1 = std::fabs(edges[1].dot(n)) < kFlat;
-    const bool b0 = std::fabs(edges[2].dot(n)) < kFlat, b1 = std::fabs(edges[3].dot(n)) < kFlat;
     const Eigen::Vector3d shift = out.depth_m * n, centre_a = out.on_a, centre_b = out.on_b + shift;
     Eigen::Vector3d x = 0.5 * (centre_a + centre_b);
     for (int it = 0; it < 200; ++it) {
-      const Eigen::Vector3d next = project(centre_a, 0, a0, a1, project(centre_b, 2, b0, b1, x));
+      const Eigen::Vector3d next = project(centre_a, 0, project(centre_b, 2, x));
       const bool done = (next - x).squaredNorm() < 1e-30;
       x = next;
       if (done) break;

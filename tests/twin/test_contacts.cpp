@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "plate_poses.hpp"
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/core_penetration.hpp"
@@ -244,17 +245,6 @@ double reference_distance(const Pose& a, const Pose& b, double r) {
         w, 64);
   };
   return golden_min(inner, -r, r, 64);
-}
-
-// Largest extent of a flat disc along `dir` (its support value).
-double disc_support(const Pose& q, double a, const Eigen::Vector3d& dir) {
-  const Eigen::Vector3d n = q.r.col(2);
-  return q.x.dot(dir) + a * (dir - dir.dot(n) * n).norm();
-}
-
-Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
 struct PosePair {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "floe_experiments.hpp"
+#include "plate_poses.hpp"
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/core_penetration.hpp"
@@ -30,14 +31,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Largest extent of a core along the unit `n`, from its support function: a flat disc of
-// radius r, or a flat square of half side h (body x-y plane).
+// Largest extent of a core along the unit `n`: a flat disc of radius `size`, or a flat square
+// of half side `size` (body x-y plane).
 double support(const Pose& q, ShapeKind kind, double size, const Eigen::Vector3d& n) {
-  if (kind == ShapeKind::kDisc) {
-    const Eigen::Vector3d axis = q.r.col(2);
-    return q.x.dot(n) + size * (n - n.dot(axis) * axis).norm();
-  }
-  return q.x.dot(n) + size * (std::fabs(n.dot(q.r.col(0))) + std::fabs(n.dot(q.r.col(1))));
+  return kind == ShapeKind::kDisc ? disc_support(q, size, n) : square_support(q, size, n);
 }
 
 // The overlap of the two cores' projections on n (A's extent past B's start).
@@ -130,11 +127,6 @@ double least_square_overlap(const Pose& a, const Pose& b, double h) {
     }
   }
   return least;
-}
-
-Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
 // Is the point on the flat core (within `tol`)?
