@@ -12,6 +12,7 @@
 #include "twin/buoyancy.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/drag.hpp"
+#include "twin/face_contact.hpp"
 #include "twin/floe_order.hpp"
 #include "twin/granular.hpp"
 #include "twin/hooke_history.hpp"
@@ -145,6 +146,23 @@ static void BM_DiscForcePoint(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DiscForcePoint);
+
+// The face-to-face join of the same stacked pair (contact.face join, face_contact.hpp) on top
+// of its closest pair.
+static void BM_FaceJoin(benchmark::State& state) {
+  const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
+  Pose a, b;
+  a.x = Eigen::Vector3d(300.0, 1.0, 0.0);
+  b.x = a.x + Eigen::Vector3d(0.3, 0.1, 0.15);
+  b.r = Eigen::AngleAxisd(0.052, Eigen::Vector3d(0.6, 0.8, 0.0)).toRotationMatrix();
+  const ContactGeometry closest = closest_contact(s, {}, a, b);
+  for (auto _ : state) {
+    ContactGeometry g = closest;
+    join_face_contact(s, a, b, g);
+    benchmark::DoNotOptimize(g);
+  }
+}
+BENCHMARK(BM_FaceJoin);
 
 static void BM_TankStep(benchmark::State& state) {
   wavetank::RunSpec run;

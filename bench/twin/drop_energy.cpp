@@ -4,7 +4,8 @@
 // every contact over before (1 for a contact whose force derives from one potential, up to the
 // integrator's error) for each tilt and speed.
 //
-//   drop_energy [disc|square] [dt_s]     (dt_s 0: the scene's auto step)
+//   drop_energy [disc|square] [dt_s] [centroid|join]   (dt_s 0: the scene's auto step;
+//                                                       contact.face, default centroid)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,15 +18,18 @@ int main(int argc, char** argv) {
   const ShapeKind kind =
       argc > 1 && std::strcmp(argv[1], "square") == 0 ? ShapeKind::kSquare : ShapeKind::kDisc;
   const double dt_s = argc > 2 ? std::atof(argv[2]) : 3e-4;
+  const FaceLaw face =
+      argc > 3 && std::strcmp(argv[3], "join") == 0 ? FaceLaw::kJoin : FaceLaw::kCentroid;
   const double tilts[] = {5, 10, 20, 30, 45, 60, 75, 90};
   const double speeds[] = {1, 3, 7, 11};
-  std::printf("%s, dt %s: energy after / before (steps with crossed cores)\n",
-              kind == ShapeKind::kDisc ? "disc" : "square", dt_s > 0.0 ? argv[2] : "auto");
+  std::printf("%s, dt %s, contact.face %s: energy after / before (steps with crossed cores)\n",
+              kind == ShapeKind::kDisc ? "disc" : "square", dt_s > 0.0 ? argv[2] : "auto",
+              face == FaceLaw::kJoin ? "join" : "centroid");
   std::printf("| tilt | 1 m/s | 3 m/s | 7 m/s | 11 m/s |\n|---|---|---|---|---|\n");
   for (const double tilt : tilts) {
     std::printf("| %.0f deg |", tilt);
     for (const double v : speeds) {
-      const testing::DropEnergy e = testing::drop_energy(kind, tilt, v, dt_s);
+      const testing::DropEnergy e = testing::drop_energy(kind, tilt, v, dt_s, face);
       std::printf(" %.4f (%d) |", e.ratio, e.crossed_steps);
     }
     std::printf("\n");

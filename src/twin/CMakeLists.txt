@@ -2,6 +2,7 @@ add_library(wavetank_twin
   shapes.cpp
   contact_normal.cpp
   core_penetration.cpp
+  face_contact.cpp
   contact_friction.cpp
   hooke_history.cpp
   granular.cpp

@@ -1,6 +1,7 @@
 #include "twin/contact_normal.hpp"
 #include "core/cpu.hpp"
 #include "twin/core_penetration.hpp"
+#include "twin/face_contact.hpp"
 #include "waves/dispersion.hpp"
 
 #include <algorithm>
@@ -48,8 +49,8 @@ double distance_in_frame(const Shape& shape, const Eigen::Vector3d& local) {
 }
 
 // Closest approach of A's boundary curve to B's core near parameter s0 (within +-half_width).
-double refine(const Shape& shape, const Relative& rel, double s0, double half_width,
-              double& best_s) {
+double refine(const Shape& shape, const Relative& rel, double s0, double half_width, double& best_s,
+              bool exact) {
   auto f = [&](double s) { return distance_in_frame(shape, rel(core_boundary_point(shape, s))); };
   constexpr double kInvPhi = 0.6180339887498949;
   double lo = s0 - half_width, hi = s0 + half_width;
@@ -71,7 +72,27 @@ double refine(const Shape& shape, const Relative& rel, double s0, double half_wi
     }
   }
   best_s = 0.5 * (lo + hi);
-  return f(best_s);
+  const double fm = f(best_s);
+  if (!exact) return fm;
+  // Within one feature of B's core (face, edge or corner) the squared distance along A's
+  // straight edge is a quadratic in s: the parabola through c, the middle and d has its vertex
+  // at the exact minimum (the golden section leaves the normal ~1e-4 off next to B's rim;
+  // FaceLaw::kJoin's gradient needs it exact).
+  const double gc = fc * fc, gm = fm * fm, gd = fd * fd;
+  const double num =
+      (best_s - c) * (best_s - c) * (gm - gd) - (best_s - d) * (best_s - d) * (gm - gc);
+  const double den = (best_s - c) * (gm - gd) - (best_s - d) * (gm - gc);
+  if (den != 0.0) {
+    const double v = best_s - 0.5 * num / den;
+    if (v > lo && v < hi) {
+      const double fv = f(v);
+      if (fv < fm) {
+        best_s = v;
+        return fv;
+      }
+    }
+  }
+  return fm;
 }
 
 // ---- Disc-disc: exact distance between two flat discs of core radius a (docs/twin.md).
@@ -811,7 +832,9 @@ ContactGeometry crossed_contact(const CorePenetration& pen, double reach, ForceP
   return g;
 }
 
-ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, IsaChoice isa) {
+// `exact`: the force at the closest pair's midpoint (or the crossed rule's point), not the lens.
+ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, IsaChoice isa,
+                             bool exact) {
   ContactGeometry g;
   const double r = shape.core_half_m, reach = 2.0 * shape.margin_m;
   const Eigen::Vector3d d = b.x - a.x;
@@ -855,10 +878,10 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
   // Crossed, or touching cores (their pair gives no normal): the crossed rule (at depth ~ -dist).
   if (best.f <= kIntersectFraction * shape.margin_m ||
       discs_intersect(d, na, nb, r, kIntersectFraction * shape.margin_m)) {
-    return crossed_contact(disc_core_penetration(r, a, b), reach,
-                           [&](const Eigen::Vector3d& at, double overlap) {
-                             return force_point(a.x, d, na, nb, cos_ab, r, reach, overlap, at, isa);
-                           });
+    return crossed_contact(
+        disc_core_penetration(r, a, b), reach, [&](const Eigen::Vector3d& at, double overlap) {
+          return exact ? at : force_point(a.x, d, na, nb, cos_ab, r, reach, overlap, at, isa);
+        });
   }
   const bool on_a = best.rim == 0;
   const double dist = best.f;
@@ -870,8 +893,9 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
   g.overlap_m = reach - dist;
   const Eigen::Vector3d n_pq = (on_q - on_p) / dist;
   g.normal = on_a ? n_pq : Eigen::Vector3d(-n_pq);
-  const Eigen::Vector3d exact = 0.5 * (on_p + on_q);
-  g.point = force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, exact, isa);
+  const Eigen::Vector3d pair_mid = 0.5 * (on_p + on_q);
+  g.point =
+      exact ? pair_mid : force_point(a.x, d, na, nb, cos_ab, r, reach, g.overlap_m, pair_mid, isa);
   return g;
 }
 
@@ -931,10 +955,14 @@ double NormalLaw::force(double felt, double approach, double m_eff) const {
   return stiffness_n_per_m * felt + c * approach;
 }
 
-ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
-                                const Pose& a, const Pose& b, IsaChoice isa) {
+namespace {
+
+// The closest pair's geometry with the force point of FaceLaw::kCentroid, or with `exact` the
+// closest pair's own (closest_contact).
+ContactGeometry point_contact(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                              const Pose& a, const Pose& b, IsaChoice isa, bool exact) {
   if (shape.kind == ShapeKind::kDisc && shape.core_half_m > 0.0) {
-    return disc_contact(shape, a, b, isa);
+    return disc_contact(shape, a, b, isa, exact);
   }
   ContactGeometry g;
   const double reach = 2.0 * shape.margin_m;
@@ -1016,7 +1044,7 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   const Pose& q = best_side == 0 ? b : a;
   const double s0 = period * best_index / n;
   double s = s0;
-  const double refined = refine(shape, rel[best_side], s0, period / n, s);
+  const double refined = refine(shape, rel[best_side], s0, period / n, s, exact);
   Eigen::Vector3d on_p, on_q;
   if (refined < best) {
     on_p = p.x + p.r * core_boundary_point(shape, s);
@@ -1049,13 +1077,34 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
   }
   // The force at the overlap-weighted centroid of the touching samples and the exact point.
   auto centroid = [&](const Eigen::Vector3d& exact_point, double overlap) {
-    return Eigen::Vector3d((weighted + overlap * exact_point) / (weight + overlap));
+    return exact ? exact_point
+                 : Eigen::Vector3d((weighted + overlap * exact_point) / (weight + overlap));
   };
   if (pen.depth_m > 0.0 || near) return crossed_contact(pen, reach, centroid);
   g.overlap_m = reach - best;
   const Eigen::Vector3d n_pq = (on_q - on_p) / best;
   g.normal = best_side == 0 ? n_pq : Eigen::Vector3d(-n_pq);
   g.point = centroid(0.5 * (on_p + on_q), g.overlap_m);
+  return g;
+}
+
+}  // namespace
+
+ContactGeometry closest_contact(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                                const Pose& a, const Pose& b, IsaChoice isa) {
+  ContactGeometry g = point_contact(shape, samples, a, b, isa, true);
+  if (!g.touching) return g;
+  g.push = g.normal;
+  g.turn_a = (g.point - a.x).cross(-g.normal);
+  g.turn_b = (g.point - b.x).cross(g.normal);
+  return g;
+}
+
+ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                                const Pose& a, const Pose& b, IsaChoice isa, FaceLaw face) {
+  if (face == FaceLaw::kCentroid) return point_contact(shape, samples, a, b, isa, false);
+  ContactGeometry g = closest_contact(shape, samples, a, b, isa);
+  join_face_contact(shape, a, b, g);
   return g;
 }
 

@@ -27,6 +27,15 @@ struct ContactGeometry {
   double overlap_m = 0.0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from A towards B
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world point where the force acts
+  /// FaceLaw::kJoin only (face_contact.hpp): the exact gradient of the felt distance G = reach -
+  /// overlap_m over the poses (the normal spring's potential is k/2 overlap_m^2): dG/dx_B
+  /// (= -dG/dx_A) and dG/dtheta of A and of B about their centres. A normal force f acts as
+  /// f push on B, -f push on A and torques f turn_a, f turn_b; the approach speed is
+  /// -(push . (v_B - v_A) + turn_a . w_A + turn_b . w_B); `point` is then where the tangential
+  /// force acts. For a force along `normal` at `point`: push = normal, turn_b = (point - x_B) x
+  /// normal.
+  Eigen::Vector3d push = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d turn_a = Eigen::Vector3d::Zero(), turn_b = Eigen::Vector3d::Zero();
   /// The cores cross (plates): overlap_m is reach + their penetration depth (core_penetration.hpp).
   bool crossed = false;
   /// Not touching: a proven lower bound (>= 0, up to the rounding of the poses' arithmetic,
@@ -43,9 +52,25 @@ using ::wavetank::IsaChoice;  // core/cpu.hpp, for the ISA arguments below
 /// quadrature's strips) take `isa` (core/cpu.hpp IsaChoice: AVX where the CPU has it, or the
 /// baseline x86-64 code; the same bits, tested).
 
+/// How face-to-face plates carry their force (scene key `contact.face`, docs/twin.md "The
+/// face-to-face contact"): kCentroid, the closest pair's overlap at the overlap's centroid (the
+/// lens' pressure centroid for discs, the touching samples' for squares; the default; not one
+/// potential: tilted landings gain or lose energy); kJoin, the felt distance of
+/// face_contact.hpp through its exact gradient (one potential; needs dt_safety <= 0.3 in thick
+/// frictional piles).
+enum class FaceLaw { kCentroid, kJoin };
+
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
 /// (used by squares; discs have their own exact path and ignore them).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
+                                const Pose& a, const Pose& b, IsaChoice isa = IsaChoice::kAuto,
+                                FaceLaw face = FaceLaw::kCentroid);
+
+/// The closest pair's contact alone: overlap_m = reach - the cores' distance (crossed: reach +
+/// their penetration depth), the force along the normal at the pair's midpoint (the crossed
+/// rule's point for crossed cores), its gradient fields set; the squares' pair refined to the
+/// exact minimum. What FaceLaw::kJoin starts from.
+ContactGeometry closest_contact(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b, IsaChoice isa = IsaChoice::kAuto);
 
 /// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.

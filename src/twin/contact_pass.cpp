@@ -24,6 +24,7 @@ constexpr double kStackedNormalZ = 0.5;
 
 void Simulation::contact_pass(bool rebuild) {
   const bool certify = certificates_;
+  const FaceLaw face = scene_.contact.face;
   if (rebuild) {
     // The certificates of the pairs still listed carry over (matched by their floes: both lists
     // are in (i, j) order; a certificate is a statement about floes i and j whatever the pair's
@@ -147,7 +148,7 @@ void Simulation::contact_pass(bool rebuild) {
       // is to do.
       const Pose& a = cached_pose(f.i);
       const Pose b{a.x + d, poses_[f.j].r};
-      const ContactGeometry g = contact_between(shape_, samples_, a, b);
+      const ContactGeometry g = contact_between(shape_, samples_, a, b, IsaChoice::kAuto, face);
       ++narrow_calls;
       if (!g.touching) {
         if (friction) pairs[p].spring.setZero();
@@ -178,12 +179,32 @@ void Simulation::contact_pass(bool rebuild) {
       } else if (pairs[p].spawned) {
         pairs[p].spawned = 0;
       }
-      const double f_n = normal_.force(felt, -v_rel.dot(g.normal), m_eff);
-      Eigen::Vector3d force = f_n * g.normal;  // on B
-      if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
-      pair_force_[p] = force;
-      pair_torque_i_[p] = (g.point - a.x).cross(-force);
-      pair_torque_j_[p] = (g.point - b.x).cross(force);
+      if (face == FaceLaw::kJoin) {
+        // The normal force through the felt distance's gradient (face_contact.hpp), the
+        // tangential one at g.point.
+        const double approach =
+            -(g.push.dot(floes_.v[f.j] - floes_.v[f.i]) + g.turn_a.dot(wa) + g.turn_b.dot(wb));
+        const double f_n = normal_.force(felt, approach, m_eff);
+        Eigen::Vector3d force = f_n * g.push;  // on B
+        Eigen::Vector3d torque_i = f_n * g.turn_a, torque_j = f_n * g.turn_b;
+        if (friction) {
+          const Eigen::Vector3d f_t =
+              tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
+          force += f_t;
+          torque_i += (g.point - a.x).cross(-f_t);
+          torque_j += (g.point - b.x).cross(f_t);
+        }
+        pair_force_[p] = force;
+        pair_torque_i_[p] = torque_i;
+        pair_torque_j_[p] = torque_j;
+      } else {
+        const double f_n = normal_.force(felt, -v_rel.dot(g.normal), m_eff);
+        Eigen::Vector3d force = f_n * g.normal;  // on B
+        if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
+        pair_force_[p] = force;
+        pair_torque_i_[p] = (g.point - a.x).cross(-force);
+        pair_torque_j_[p] = (g.point - b.x).cross(force);
+      }
       pair_below_[p] =
           g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
       touching.push_back(p);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/run_file.hpp"
+#include "twin/contact_normal.hpp"
 #include "twin/shapes.hpp"
 
 namespace wavetank::twin {
@@ -74,6 +75,7 @@ struct ContactSpec {
   double kn_n_per_m = 0.0, kt_n_per_m = 0.0;
   double gamma_n_per_s = 0.0, gamma_t_per_s = 0.0;
   double skin_m = 0.0;  // neighbour-list skin (0: a tenth of the diameter)
+  FaceLaw face = FaceLaw::kCentroid;  // spring_dashpot plates: contact_normal.hpp
 };
 
 // Where the feed line is (docs/scenes.md `supply.feeder.follow`).

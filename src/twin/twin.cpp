@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "twin/checkpoint.hpp"
+#include "twin/face_contact.hpp"
 #include "twin/feeder.hpp"
 #include "twin/granular.hpp"
 #include "twin/probes.hpp"
@@ -454,6 +455,16 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       << " (soft contacts: raise stiffness for accuracy)";
     warnings.push_back(w.str());
   }
+  // The join's stiffest modes (a loaded, tilted stack) ring faster than the step rule assumes:
+  // thick frictional piles went unstable at 0.4 of the limit, not at 0.3 (docs/twin.md).
+  const double step_fraction = d.limit.dt_limit_s > 0 ? d.dt_s / d.limit.dt_limit_s : 0.0;
+  if (scene.contact.face == FaceLaw::kJoin && step_fraction > kJoinStepFraction + 1e-9) {
+    std::ostringstream w;
+    w << "contact.face join at a step of " << step_fraction
+      << " of the stability limit: thick frictional piles went unstable above " << kJoinStepFraction
+      << " (run.dt_safety; docs/twin.md \"The face-to-face contact\")";
+    warnings.push_back(w.str());
+  }
   out["settings"] = {{"fidelity", fidelity_name(scene.fidelity)},
                      {"dispersion", std::isinf(depth) ? "deep" : "finite_depth"},
                      {"wave_number_rad_per_m", d.wave_number_rad_per_m},
@@ -482,6 +493,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   models["second_order_amplitude_m"] = sim.wave().second_order_amplitude_m();
   models["attenuation_per_m"] = scene.wave.attenuation_per_m;
   models["attenuation_from_x_m"] = scene.wave.attenuation_from_x_m;
+  models["contact_face"] = scene.contact.face == FaceLaw::kJoin ? "join" : "centroid";
   models["added_mass_coefficients"] = {{"surge", scene.hydro.added_mass_surge},
                                        {"sway", scene.hydro.added_mass_sway},
                                        {"heave", scene.hydro.added_mass_heave}};

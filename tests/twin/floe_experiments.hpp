@@ -113,10 +113,12 @@ struct DropEnergy {
   int crossed_steps = 0;
   long crossed_contacts = 0;  // the contact passes' own count (StepStats::crossed_contacts)
 };
-inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s) {
+inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s,
+                              FaceLaw face = FaceLaw::kCentroid) {
   constexpr double kThick = 0.167;
   Scene s = basin(kind, 1.0, kThick);
   dry(s);
+  s.contact.face = face;
   s.floes.collision_time_s.reset();
   s.floes.stiffness_n_per_m = 1.67e5;
   s.floes.restitution = 1.0;
@@ -137,6 +139,28 @@ inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_pe
   }
   out.ratio = sim.last_stats().contacts > 0 ? -1.0 : sim.kinetic_energy_j() / before;
   return out;
+}
+
+/// A 5 cm floe resting off-centre (its centre over the base's edge region, 1.5 cm off) on a
+/// fixed one of the same shape, in air, friction 0.5, for 1 s: the contact's force point must
+/// come under the floe's centre, so it neither tips nor slides. Returns its axis' z component
+/// and its x.
+struct Resting {
+  double axis_z = 0.0, x_m = 0.0;
+};
+inline Resting rest_off_centre(ShapeKind shape, FaceLaw face = FaceLaw::kCentroid) {
+  Scene s = basin(shape, 0.05, 0.006);
+  dry(s);
+  s.contact.face = face;
+  s.floes.friction = 0.5;
+  s.floes.collision_time_s.reset();
+  s.floes.stiffness_n_per_m = 1.0e4;
+  Simulation sim(s);
+  sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
+  sim.add_floe({0.015, 0.0, 0.006}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  sim.compute_forces();
+  while (sim.time_s() < 1.0) sim.step();
+  return {sim.floes().q[1].toRotationMatrix().col(2).z(), sim.floes().x[1].x()};
 }
 
 }  // namespace wavetank::twin::testing

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "floe_experiments.hpp"
 #include "plate_poses.hpp"
 #include "scene_helpers.hpp"
 #include "twin/contact_normal.hpp"
@@ -180,23 +181,12 @@ TEST(Contacts, SlidingFloeStopsAtTheCoulombDistance) {
 
 namespace {
 
-// A 5 cm floe resting off-centre (its centre over the base) on a fixed one of the same shape,
-// in air, for 1 s: the contact force must act at the overlap's centroid, so the resting floe
-// neither tips nor slides.
+// A 5 cm floe resting off-centre on a fixed one of the same shape (floe_experiments.hpp): the
+// contact force must act at the overlap's centroid, so the resting floe neither tips nor slides.
 void expect_off_centre_stack_rests(ShapeKind shape) {
-  Scene s = basin(shape, 0.05, 0.006);
-  dry(s);
-  s.floes.friction = 0.5;
-  s.floes.collision_time_s.reset();
-  s.floes.stiffness_n_per_m = 1.0e4;
-  Simulation sim(s);
-  sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
-  sim.add_floe({0.015, 0.0, 0.006}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
-  sim.compute_forces();
-  while (sim.time_s() < 1.0) sim.step();
-  const Eigen::Vector3d axis = sim.floes().q[1].toRotationMatrix().col(2);
-  EXPECT_GT(axis.z(), 0.99999);                    // not tipped (tilt < 0.26 degrees)
-  EXPECT_NEAR(sim.floes().x[1].x(), 0.015, 1e-4);  // not slid
+  const Resting r = rest_off_centre(shape);
+  EXPECT_GT(r.axis_z, 0.99999);     // not tipped (tilt < 0.26 degrees)
+  EXPECT_NEAR(r.x_m, 0.015, 1e-4);  // not slid
 }
 
 }  // namespace

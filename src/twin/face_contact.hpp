@@ -1,0 +1,53 @@
+#pragma once
+// The energy-conserving face-to-face contact of plates (contact.face: join; the default is the
+// centroid law of contact_normal.hpp). The felt distance G of two plates is one function of
+// their poses: the closest pair's distance D where the pair is well apart from parallel, the
+// distance of two reference points in the overlap (the midpoint of the centres projected onto
+// each plate) where the plates lie face to face, joined smoothly in between:
+//
+//   G = z_ref - psi(z_ref - D),   psi(s) = s^2 (2 s1 - s) / s1^2 on [0, s1], s beyond,
+//
+// with z_ref the mean of the two reference points' distances to the other core (>= D: they lie
+// on the cores). The join's length s1 = c o D / (o + D), o = reach - z_ref the overlap at the
+// references, grows with the load as a compliant plate's touching region does and closes as
+// the cores come to touch (crossed cores feel their penetration depth alone,
+// core_penetration.hpp). The normal force k (reach - G) acts through G's exact gradient (a force
+// and a torque on each plate), so with the spring the contact is one potential, k/2 (reach -
+// G)^2, and makes no work; a stack of parallel plates carries its load through the reference
+// points (no rocking on a rim; a load off the references tilts the plate until the force point
+// is under it), and a plate tilted so that the drop from the references to the closest pair is
+// s1 or more feels the closest pair alone, as a rigid plate touches (docs/twin.md "The
+// face-to-face contact, session 14").
+
+#include "twin/contact_normal.hpp"
+#include "twin/shapes.hpp"
+
+namespace wavetank::twin {
+
+/// The join's length s1 = kFaceJoinPerOverlap x o D / (o + D), o the overlap at the reference
+/// points and D the cores' distance: c o for light loads, never more than c D, 0 while the
+/// references do not touch or the cores cross. The felt overlap of a tilted pair is at most 4/27 s1
+/// below its closest pair's (at a third of the join). A loaded, tilted pair rocks at up to
+/// 3.5 k R^2 (measured, docs/twin.md), above the 2 k R^2 the step rule assumes (integrator.cpp):
+/// hence kJoinStepFraction.
+inline constexpr double kFaceJoinPerOverlap = 4.0;
+
+/// The largest step, as a fraction of the stability limit, at which thick frictional piles
+/// stayed stable with the join (0.4 did not: docs/twin.md); the twin warns above it.
+inline constexpr double kJoinStepFraction = 0.3;
+
+/// psi of the join for the drop s from the reference distance to D and the join length s1:
+/// its value, dpsi/ds and dpsi/ds1.
+struct FaceJoin {
+  double psi = 0.0, slope = 0.0, per_join = 0.0;
+};
+FaceJoin face_join(double drop_m, double join_m);
+
+/// Replaces the point law in `g` (touching plates: g.overlap_m = reach - D, the force along
+/// g.normal at g.point, the gradient fields set from them) by the felt distance G above: sets
+/// g.overlap_m = reach - G, the gradient (push, turn_a, turn_b), g.point between the reference
+/// points' midpoint and the closest pair's (for the friction), and g.touching = false with
+/// gap_lower_m = 0 when G reaches the reach. Spheres are left alone.
+void join_face_contact(const Shape& shape, const Pose& a, const Pose& b, ContactGeometry& g);
+
+}  // namespace wavetank::twin
