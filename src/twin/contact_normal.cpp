@@ -22,17 +22,6 @@ constexpr double kIntersectFraction = 1e-9;
 // closest pair is good to ~1e-6 m there, its direction no longer).
 constexpr double kSquareHandover = 1e-3;
 
-struct PointCore {
-  double distance;
-  Eigen::Vector3d on_core;  // world
-};
-
-PointCore distance_to_core(const Shape& shape, const Pose& body, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d local = body.r.transpose() * (p - body.x);
-  const Eigen::Vector3d q = body.x + body.r * closest_on_core(shape, local);
-  return {(p - q).norm(), q};
-}
-
 // A's pose in B's body frame: a point s of A's body maps to m s + t in B's. Rotations keep
 // distances, so A's boundary can be measured against B's core without going through world
 // coordinates (the contact kernel's inner loop: 3 x fewer matrix products).
@@ -900,6 +889,12 @@ ContactGeometry disc_contact(const Shape& shape, const Pose& a, const Pose& b, I
 }
 
 }  // namespace
+
+PointCore distance_to_core(const Shape& shape, const Pose& body, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d local = body.r.transpose() * (p - body.x);
+  const Eigen::Vector3d q = body.x + body.r * closest_on_core(shape, local);
+  return {(p - q).norm(), q};
+}
 
 CorePair disc_core_distance(const Shape& shape, const Pose& a, const Pose& b) {
   CorePair out;

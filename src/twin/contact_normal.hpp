@@ -73,6 +73,13 @@ ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vec
 ContactGeometry closest_contact(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b, IsaChoice isa = IsaChoice::kAuto);
 
+/// Distance from a world point to a body's core and the core's closest point (world).
+struct PointCore {
+  double distance;
+  Eigen::Vector3d on_core;
+};
+PointCore distance_to_core(const Shape& shape, const Pose& body, const Eigen::Vector3d& p);
+
 /// Closest pair of two disc cores (flat discs of radius shape.core_half_m), world frame.
 struct CorePair {
   bool intersecting = false;  // the cores cross or touch: distance 0, on_a = on_b = midpoint

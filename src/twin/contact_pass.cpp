@@ -179,14 +179,16 @@ void Simulation::contact_pass(bool rebuild) {
       } else if (pairs[p].spawned) {
         pairs[p].spawned = 0;
       }
+      Eigen::Vector3d force, torque_i, torque_j;  // on B, on floe i, on floe j
       if (face == FaceLaw::kJoin) {
         // The normal force through the felt distance's gradient (face_contact.hpp), the
         // tangential one at g.point.
         const double approach =
             -(g.push.dot(floes_.v[f.j] - floes_.v[f.i]) + g.turn_a.dot(wa) + g.turn_b.dot(wb));
         const double f_n = normal_.force(felt, approach, m_eff);
-        Eigen::Vector3d force = f_n * g.push;  // on B
-        Eigen::Vector3d torque_i = f_n * g.turn_a, torque_j = f_n * g.turn_b;
+        force = f_n * g.push;
+        torque_i = f_n * g.turn_a;
+        torque_j = f_n * g.turn_b;
         if (friction) {
           const Eigen::Vector3d f_t =
               tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
@@ -194,17 +196,17 @@ void Simulation::contact_pass(bool rebuild) {
           torque_i += (g.point - a.x).cross(-f_t);
           torque_j += (g.point - b.x).cross(f_t);
         }
-        pair_force_[p] = force;
-        pair_torque_i_[p] = torque_i;
-        pair_torque_j_[p] = torque_j;
       } else {
+        // The whole force at g.point (the centroid law's bits: its torques from the sum).
         const double f_n = normal_.force(felt, -v_rel.dot(g.normal), m_eff);
-        Eigen::Vector3d force = f_n * g.normal;  // on B
+        force = f_n * g.normal;
         if (friction) force += tangential_.force(pairs[p].spring, g.normal, v_rel, f_n, m_eff, dt);
-        pair_force_[p] = force;
-        pair_torque_i_[p] = (g.point - a.x).cross(-force);
-        pair_torque_j_[p] = (g.point - b.x).cross(force);
+        torque_i = (g.point - a.x).cross(-force);
+        torque_j = (g.point - b.x).cross(force);
       }
+      pair_force_[p] = force;
+      pair_torque_i_[p] = torque_i;
+      pair_torque_j_[p] = torque_j;
       pair_below_[p] =
           g.normal.z() > kStackedNormalZ ? 1 : (g.normal.z() < -kStackedNormalZ ? 2 : 0);
       touching.push_back(p);

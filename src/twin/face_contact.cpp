@@ -50,12 +50,11 @@ Reference reference(const Shape& shape, const Pose& p, const Pose& q, const Eige
   }
   const Eigen::Vector3d offset = p.r * Eigen::Vector3d(cx, cy, 0.0);
   out.point = p.x + offset;
-  const Eigen::Vector3d local = q.r.transpose() * (out.point - q.x);
-  const Eigen::Vector3d y = q.x + q.r * closest_on_core(shape, local);
-  const Eigen::Vector3d diff = out.point - y;
-  out.z = diff.norm();
+  const PointCore closest = distance_to_core(shape, q, out.point);
+  const Eigen::Vector3d& y = closest.on_core;
+  out.z = closest.distance;
   const Eigen::Vector3d u =
-      out.z > kOnCoreFraction * shape.margin_m ? Eigen::Vector3d(diff / out.z) : away;
+      out.z > kOnCoreFraction * shape.margin_m ? Eigen::Vector3d((out.point - y) / out.z) : away;
   // w = M u: the reference point's motion per unit change of `half`, seen along u.
   const Eigen::Vector3d ul = p.r.transpose() * u;
   const Eigen::Vector3d w =
@@ -84,12 +83,11 @@ void join_face_contact(const Shape& shape, const Pose& a, const Pose& b, Contact
   const Reference ra = reference(shape, a, b, half, -g.normal);
   const Reference rb = reference(shape, b, a, Eigen::Vector3d(-half), g.normal);
   const double z_ref = 0.5 * (ra.z + rb.z);
-  // The join's length grows with the overlap at the references, none while they do not touch
-  // (s1 = 0: psi(s) = s, the closest pair alone); and it stays below the cores' distance D, so
-  // it closes as the cores come to touch and crossed cores feel their penetration depth alone
-  // (the references' distances are unsigned: through the other core they would grow again).
-  // s1 = c (o D) / (o + D), o = reach - z_ref the overlap at the references: c o while D is
-  // the larger, c D at most.
+  // The join's length s1 = c o D / (o + D), o = reach - z_ref the overlap at the references:
+  // c o for light loads, never more than c D, so it closes as the cores come to touch and
+  // crossed cores feel their penetration depth alone (the references' distances are unsigned:
+  // through the other core they would grow again); 0 while the references do not touch (psi(s)
+  // = s, the closest pair alone).
   const double o = reach - z_ref, c = kFaceJoinPerOverlap;
   const bool open = o > 0.0 && d > 0.0;
   const double sum = o + d;
