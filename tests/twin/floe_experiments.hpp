@@ -103,18 +103,24 @@ double worst_relative_drift(Simulation& sim, double t_end_s, Energy energy) {
   return worst / e0;
 }
 
-/// A plate driven through another (docs/twin.md "Crossed cores"): a field plate (1 m x 0.167 m,
-/// Table 4's stiffness, restitution 1: no dashpot) in air, tilted by `tilt_deg` about x and
-/// 0.1 m off centre, starting 0.7 m above a fixed flat one at `speed_m_per_s` towards it; run
-/// for 1 s, by when it has left for good. Returns the kinetic energy after over before (-1 if
-/// still touching), and the steps with crossed cores (overlap beyond the thickness).
+/// A field plate (1 m x 0.167 m, Table 4's stiffness, restitution 1: no dashpot) in air, its
+/// weight cancelled, starting at `offset_m` from a fixed flat one (0.7 m above it) with
+/// `velocity_m_per_s` towards it; run for 1 s, by when it has left for good. Returns the kinetic
+/// energy after over before (-1 if still touching), and the steps with crossed cores (overlap
+/// beyond the thickness).
+struct Landing {
+  Eigen::Vector3d offset_m{0.1, 0.0, 0.7};
+  Eigen::Vector3d velocity_m_per_s{0.0, 0.0, -1.0};
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  double friction = 0.0;
+};
 struct DropEnergy {
   double ratio = 0.0;
   int crossed_steps = 0;
   long crossed_contacts = 0;  // the contact passes' own count (StepStats::crossed_contacts)
 };
-inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s,
-                              FaceLaw face = FaceLaw::kCentroid) {
+inline DropEnergy landing_energy(ShapeKind kind, const Landing& landing, double dt_s,
+                                 FaceLaw face = FaceLaw::kCentroid) {
   constexpr double kThick = 0.167;
   Scene s = basin(kind, 1.0, kThick);
   dry(s);
@@ -122,12 +128,11 @@ inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_pe
   s.floes.collision_time_s.reset();
   s.floes.stiffness_n_per_m = 1.67e5;
   s.floes.restitution = 1.0;
+  s.floes.friction = landing.friction;
   if (dt_s > 0.0) s.run.dt_s = dt_s;
   Simulation sim(s);
-  const Eigen::Quaterniond tilt(
-      Eigen::AngleAxisd(tilt_deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitX()));
   sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
-  sim.add_floe({0.1, 0, 0.7}, {0, 0, -speed_m_per_s}, tilt);
+  sim.add_floe(landing.offset_m, landing.velocity_m_per_s, landing.orientation);
   sim.set_body_force_n({0, 0, sim.derived().mass.mass_kg * 9.81});  // weight cancelled
   sim.compute_forces();
   const double before = sim.kinetic_energy_j();
@@ -139,6 +144,17 @@ inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_pe
   }
   out.ratio = sim.last_stats().contacts > 0 ? -1.0 : sim.kinetic_energy_j() / before;
   return out;
+}
+
+/// A plate driven through another (docs/twin.md "Crossed cores"): the landing above, tilted by
+/// `tilt_deg` about x, 0.1 m off centre, straight down at `speed_m_per_s`, no friction.
+inline DropEnergy drop_energy(ShapeKind kind, double tilt_deg, double speed_m_per_s, double dt_s,
+                              FaceLaw face = FaceLaw::kCentroid) {
+  Landing landing;
+  landing.velocity_m_per_s = {0.0, 0.0, -speed_m_per_s};
+  landing.orientation = Eigen::Quaterniond(
+      Eigen::AngleAxisd(tilt_deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitX()));
+  return landing_energy(kind, landing, dt_s, face);
 }
 
 /// A 5 cm floe resting off-centre (its centre over the base's edge region, 1.5 cm off) on a

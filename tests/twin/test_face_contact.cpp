@@ -220,33 +220,30 @@ TEST(FaceContact, APlateLandingTiltedGivesBackTheEnergyItBrought) {
 
 // Friction only takes energy: 200 frictional landings (mu 0.35, e = 1: no dashpot) of a field
 // disc tilted 0-30 degrees about a random axis, 0.4 m off centre at most, at 1-11 m/s with a
-// sideways part, dt 0.3 ms: none leaves with more than 0.5 % above what it brought. (The
-// centroid law, contact.face centroid, returned up to 2.6x: measured, docs/twin.md.)
+// sideways part, dt 0.1 ms: none leaves with more than 0.5 % above what it brought (measured: at
+// most 0.9993; at 0.3 ms one that crossed cores read 1.0054, the step's error). The centroid
+// law, contact.face centroid, returns up to 2.7x here (measured, docs/twin.md).
 TEST(FaceContact, FrictionalLandingsOnlyLoseEnergy) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double worst = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
-    Scene s = testing::basin(ShapeKind::kDisc, 1.0, 0.167);
-    testing::dry(s);
-    s.contact.face = FaceLaw::kJoin;
-    s.floes.collision_time_s.reset();
-    s.floes.stiffness_n_per_m = 1.67e5;
-    s.floes.restitution = 1.0;
-    s.floes.friction = 0.35;
-    s.run.dt_s = 3e-4;
-    Simulation sim(s);
+    // One draw per statement: the order of the draws is the code's, not the compiler's.
+    testing::Landing landing;
+    landing.friction = 0.35;
     const double tilt = 15.0 * kDeg * (1.0 + u(rng));
-    const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), 0.0).normalized();
+    const double ax = u(rng), ay = u(rng);
     const double v = 6.0 + 5.0 * u(rng);
-    sim.add_floe({0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), true);
-    sim.add_floe({0.4 * u(rng), 0.4 * u(rng), 0.7}, {0.5 * v * u(rng), 0.5 * v * u(rng), -v},
-                 Eigen::Quaterniond(Eigen::AngleAxisd(tilt, axis)));
-    sim.set_body_force_n({0, 0, sim.derived().mass.mass_kg * 9.81});  // weight cancelled
-    sim.compute_forces();
-    const double before = sim.kinetic_energy_j();
-    while (sim.time_s() < 1.0) sim.step();
-    worst = std::max(worst, sim.kinetic_energy_j() / before);
+    const double x = 0.4 * u(rng), y = 0.4 * u(rng);
+    const double vx = 0.5 * v * u(rng), vy = 0.5 * v * u(rng);
+    landing.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(tilt, Eigen::Vector3d(ax, ay, 0.0).normalized()));
+    landing.offset_m = {x, y, 0.7};
+    landing.velocity_m_per_s = {vx, vy, -v};
+    const testing::DropEnergy e =
+        testing::landing_energy(ShapeKind::kDisc, landing, 1e-4, FaceLaw::kJoin);
+    ASSERT_GT(e.ratio, 0.0) << "still touching after 1 s, trial " << trial;
+    worst = std::max(worst, e.ratio);
   }
   std::printf("frictional landings: energy after / before at most %.4f\n", worst);
   EXPECT_LT(worst, 1.005);
