@@ -114,13 +114,33 @@ void Simulation::feed() {
   // The far feeder: a row on the line when every floe's mean position (displaced position
   // minus the orbital excursion) lies at least one row spacing downwave of it.
   const double spacing = feeder_row_spacing_m(scene_);
-  double upwave_most = std::numeric_limits<double>::infinity();
+  double upwave_most = std::numeric_limits<double>::infinity();  // mean positions
   for (std::size_t i = 0; i < floes_.size(); ++i) {
-    const double mean_x = floes_.x[i].x() - wave_.surface_displacement_x_m(floes_.x[i].x(), t_);
-    upwave_most = std::min(upwave_most, mean_x);
+    const double x = floes_.x[i].x();
+    upwave_most = std::min(upwave_most, x - wave_.surface_displacement_x_m(x, t_));
   }
   if (upwave_most < feed_line_x_ + spacing) return;
-  place_fed_row(feed_line_x_, wave_.stokes_drift_m_per_s());
+  // The water's excursion converges by up to A k coth(kh) of the distance between two mean
+  // positions (9 % in the tank's steepest run), so a row one spacing upwave of the cover in
+  // mean position can land inside the floe ahead in displaced position (by up to 0.8 d in the
+  // tank's closed cover, where spacing = size; a yawed square reaches further). It then enters
+  // upwave of its place instead: its floes (within their jitter's reach of the row, level and
+  // square to the tank) just clear the cover's upwave-most surface point.
+  double ahead = std::numeric_limits<double>::infinity();  // the cover's upwave-most point
+  for (std::size_t i = 0; i < floes_.size(); ++i) {
+    const Eigen::Vector3d upwave_body = floes_.q[i].conjugate() * Eigen::Vector3d(-1.0, 0.0, 0.0);
+    ahead = std::min(ahead, floes_.x[i].x() - shape_.support_m(upwave_body));
+  }
+  const double size = scene_.floes.size_m;
+  const double reach = scene_.supply.position_jitter * (spacing - size);
+  const double limit = ahead - 0.5 * size;
+  double row_x = feed_line_x_;
+  if (fed_position_x_m(row_x + reach) > limit) {
+    double m = limit;
+    for (int it = 0; it < kMeanPositionIterations; ++it) m = limit - (fed_position_x_m(m) - m);
+    row_x = m - reach;
+  }
+  place_fed_row(row_x, wave_.stokes_drift_m_per_s());
 }
 
 void Simulation::set_feed_clock(const NearFeederClock& clock) {

@@ -84,6 +84,19 @@ double Shape::bounding_radius_m() const {
   return margin_m;
 }
 
+double Shape::support_m(const Eigen::Vector3d& body_dir) const {
+  switch (kind) {
+    case ShapeKind::kSphere:
+      return margin_m;
+    case ShapeKind::kDisc:
+      return core_half_m * std::sqrt(body_dir.x() * body_dir.x() + body_dir.y() * body_dir.y()) +
+             margin_m;
+    case ShapeKind::kSquare:
+      return core_half_m * (std::fabs(body_dir.x()) + std::fabs(body_dir.y())) + margin_m;
+  }
+  return margin_m;
+}
+
 double Shape::footprint_area_m2() const {
   const double r = margin_m, a = core_half_m;
   switch (kind) {

@@ -23,6 +23,9 @@ struct Shape {
   double thickness_m() const { return 2.0 * margin_m; }
   /// Largest distance from the centre to the surface (for the broad phase).
   double bounding_radius_m() const;
+  /// Largest distance from the centre to the surface along the unit vector `body_dir` (body
+  /// frame): the solid's support function (the far feeder's room in the cover).
+  double support_m(const Eigen::Vector3d& body_dir) const;
   /// Area of the footprint (projection on the core plane).
   double footprint_area_m2() const;
 };

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -18,7 +20,9 @@
 #include "scene_helpers.hpp"
 #include "support/cli.hpp"
 #include "twin/buoyancy.hpp"
+#include "twin/contact_normal.hpp"
 #include "twin/feeder.hpp"
+#include "twin/shapes.hpp"
 #include "twin/simulation.hpp"
 #include "twin/study.hpp"
 #include "twin/twin.hpp"
@@ -459,6 +463,72 @@ TEST(FeedChecks, FarFeederFeedsTheSameRowsAtHalfTheStep) {
   RecordProperty("rows_dt", std::to_string(fa.row_times_s.size()));
   RecordProperty("v_dt_m_per_s", std::to_string(fa.speed_m_per_s));
   RecordProperty("v_half_dt_m_per_s", std::to_string(fb.speed_m_per_s));
+}
+
+// The far feeder in the tank's closed cover (C = 1: spacing = size). The water's excursion
+// converges where d xi / dx < 0 (by up to A k coth kh = 9 % here), so a row one spacing upwave
+// in mean position lands up to 4.7 mm (0.8 d) inside the floe ahead in displaced position; the
+// row then enters upwave of its place, clear of the cover's upwave-most point, also when that
+// floe is yawed (a yawed square reaches further upwave). Without that the new floes overlapped
+// the cover by up to 0.8 d (felt as the spawn allowance) and once threw a floe onto its edge.
+TEST(FarFeeder, RowInAConvergingPhaseClearsTheCoverAhead) {
+  const std::string yaml =
+      "name: closed\n"
+      "domain: {x_min_m: 0, barrier_x_m: 3, width_m: 0.2, sides: periodic, water_depth_m: 0.56}\n"
+      "wave: {amplitude_m: 0.028, frequency_hz: 0.86, ramp_periods: 0}\n"
+      "floes: {shape: square, size_m: 0.05, thickness_m: 0.006, collision_time_s: 0.015}\n"
+      "supply:\n  feeder: {concentration: 1.0, x_m: LINE}\n"
+      "  placed: [{position_m: [FLOE, 0.1, 0]}]\n"
+      "run: {duration_s: 1}\n";
+  auto scene_at = [&](double line, double floe) {
+    std::string y = yaml;
+    y.replace(y.find("LINE"), 4, std::to_string(line));
+    y.replace(y.find("FLOE"), 4, std::to_string(floe));
+    return parse_scene(y, "closed.scene.yaml");
+  };
+  const double size = 0.05;
+  // The line where the excursion converges most at t = 0 (over one wavelength, ~2 m).
+  const Simulation probe(scene_at(0.5, 1.0));
+  double line = 0.5, steepest = 0.0;
+  for (double x = 0.5; x < 2.5; x += 1e-3) {
+    const double slope = (probe.wave().surface_displacement_x_m(x + size, 0.0) -
+                          probe.wave().surface_displacement_x_m(x, 0.0)) /
+                         size;
+    if (slope < steepest) {
+      steepest = slope;
+      line = x;
+    }
+  }
+  ASSERT_LT(steepest, -0.08) << "the wave's excursion must converge somewhere";
+  for (const double yaw_deg : {0.0, 10.0}) {
+    // The cover's floe: its mean position just one spacing downwave of the line, so a row is due.
+    double x = line + size;
+    for (int it = 0; it < 50; ++it)
+      x = line + size + 1e-6 + probe.wave().surface_displacement_x_m(x, 0.0);
+    Simulation sim(scene_at(line, x));
+    sim.place_initial_cover();
+    ASSERT_EQ(sim.floes().size(), 1u);
+    sim.floes().q[0] = Eigen::Quaterniond(
+        Eigen::AngleAxisd(yaw_deg * waves::kPi / 180.0, Eigen::Vector3d::UnitZ()));
+    // The row's place in displaced position overlaps that floe (what the rule used to do).
+    const double old_place = line + sim.wave().surface_displacement_x_m(line, 0.0);
+    ASSERT_GT(old_place + size, x + 1e-3) << "the setup must put the row's place in the floe";
+    sim.feed();
+    ASSERT_EQ(sim.floes().size(), 5u) << "a row of 4 is due";
+    const Shape& shape = sim.shape();
+    const std::vector<Eigen::Vector3d> samples = core_boundary_samples(shape, 16);
+    for (std::size_t k = 1; k < 5; ++k) {
+      const Pose fed{sim.floes().x[k], sim.floes().q[k].toRotationMatrix()};
+      // The cover's floe at the fed floe's height (it floats on the same surface there).
+      Pose ahead{sim.floes().x[0], sim.floes().q[0].toRotationMatrix()};
+      ahead.x.z() = fed.x.z();
+      const ContactGeometry g = contact_between(shape, samples, ahead, fed);
+      EXPECT_TRUE(!g.touching || g.overlap_m < 1e-9)
+          << "yaw " << yaw_deg << ", fed floe " << k << " overlaps by " << g.overlap_m << " m";
+      EXPECT_LT(sim.floes().x[k].x(), old_place) << "the row enters upwave of its place";
+      EXPECT_GT(sim.floes().x[k].x(), old_place - 0.01) << "but only by the overlap";
+    }
+  }
 }
 
 // ---- dry floes ------------------------------------------------------------------------------

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "twin/shapes.hpp"
 
@@ -121,4 +123,24 @@ TEST(Shapes, ClosestPointOnCore) {
   const Eigen::Vector3d p = closest_on_core(disc, {3.0, 4.0, -1.0});
   EXPECT_NEAR(p.norm(), 0.4, 1e-15);
   EXPECT_NEAR(p.x() / p.y(), 0.75, 1e-15);
+}
+
+// The support function against the solid itself: the farthest of many boundary points of the
+// core along the direction, plus the margin (the swept sphere's reach in every direction).
+TEST(Shapes, SupportIsTheFarthestSurfacePointAlongTheDirection) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (const ShapeKind kind : {ShapeKind::kSphere, ShapeKind::kDisc, ShapeKind::kSquare}) {
+    const Shape s = Shape::make(kind, 0.05, 0.006);
+    const std::vector<Eigen::Vector3d> boundary = core_boundary_samples(s, 4000);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      double farthest = -1e9;
+      for (const Eigen::Vector3d& p : boundary) farthest = std::max(farthest, p.dot(dir));
+      const double truth = farthest + s.margin_m;
+      EXPECT_GE(s.support_m(dir), truth - 1e-12) << static_cast<int>(kind);
+      EXPECT_NEAR(s.support_m(dir), truth, 1e-6) << static_cast<int>(kind);  // sample spacing
+    }
+    EXPECT_NEAR(s.support_m(Eigen::Vector3d::UnitX()), 0.025, 1e-15);  // half the size
+  }
 }
