@@ -44,12 +44,15 @@ TABLE4_HYDRODYNAMICS = """hydrodynamics:
 
 # The near feeder's gap (docs/scenes.md supply.feeder.gap_m): 30 m upwave of the rafted zone.
 NEAR_FEEDER_GAP_M = 30
-# The near feeder's step: dt_safety 0.3 (3.62 ms) passed the ensemble dt check (h_eq within 5 %
-# of dt / 4 beyond the seed noise) on the frictionless cases (12 seeds on the tiny case and on
-# field_mu0_H4.5_L80 at 2300 s, docs/performance.md 2a "Ensemble dt check, session 8") and on
-# the frictional ones (58 + 33 seeds of field_mu035_H4.5_L100 at 1840 s: d -0.91 +- 1.20 %,
-# 90 % interval -2.91 to +1.09 %; "Frictional dt check, session 11").
-NEAR_DT_SAFETY = 0.3
+# The near feeder's step: 3.62 ms (dt_safety 0.3 under the centroid face law) passed the
+# ensemble dt check (h_eq within 5 % of dt / 4 beyond the seed noise) on the frictionless cases
+# (12 seeds on the tiny case and on field_mu0_H4.5_L80 at 2300 s, docs/performance.md 2a
+# "Ensemble dt check, session 8") and on the frictional ones (58 + 33 seeds of
+# field_mu035_H4.5_L100 at 1840 s: d -0.91 +- 1.20 %, 90 % interval -2.91 to +1.09 %;
+# "Frictional dt check, session 11"). Under the join (the default face law since session 15,
+# whose stiffer rocking shortens the limit by 1 / sqrt(2)) dt_safety 0.4 is 3.41 ms, below the
+# checked step; the check itself has not been re-run under the join.
+NEAR_DT_SAFETY = 0.4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
 # 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).

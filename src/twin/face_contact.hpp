@@ -27,14 +27,15 @@ namespace wavetank::twin {
 /// The join's length s1 = kFaceJoinPerOverlap x o D / (o + D), o the overlap at the reference
 /// points and D the cores' distance: c o for light loads, never more than c D, 0 while the
 /// references do not touch or the cores cross. The felt overlap of a tilted pair is at most 4/27 s1
-/// below its closest pair's (at a third of the join). A loaded, tilted pair rocks at up to
-/// 3.5 k R^2 (measured, docs/twin.md), above the 2 k R^2 the step rule assumes (integrator.cpp):
-/// hence kJoinStepFraction.
+/// below its closest pair's (at a third of the join).
 inline constexpr double kFaceJoinPerOverlap = 4.0;
 
-/// The largest step, as a fraction of the stability limit, at which thick frictional piles
-/// stayed stable with the join (0.4 did not: docs/twin.md); the twin warns above it.
-inline constexpr double kJoinStepFraction = 0.3;
+/// The join's contact rocking mode is this much stiffer than the point law's in the step rule
+/// (integrator.cpp): a loaded, tilted pair rocks at 0.7-1.7 k R^2 up to 30 mm of overlap and
+/// 3.5 k R^2 at 60 mm (measured, docs/twin.md), and thick piles went unstable at 0.4 of the point
+/// law's limit, not at 0.3 (a ratio of (0.4 / 0.3)^2 = 1.8 in stiffness); 2 so that the presets'
+/// 0.4 is 0.28 of the point law's limit.
+inline constexpr double kJoinRockingFactor = 2.0;
 
 /// psi of the join for the drop s from the reference distance to D and the join length s1:
 /// its value, dpsi/ds and dpsi/ds1.

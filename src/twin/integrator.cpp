@@ -81,8 +81,8 @@ StabilityLimit stability_limit(const StabilityInputs& in) {
              in.contact_damping_ratio, "contact");
     const double lever2 = in.bounding_radius_m * in.bounding_radius_m;
     if (in.inertia_lateral_kg_m2 > 0) {
-      consider(std::sqrt(kContactModeFactor * in.contact_stiffness_n_per_m * lever2 /
-                         in.inertia_lateral_kg_m2),
+      consider(std::sqrt(kContactModeFactor * in.rocking_stiffness_factor *
+                         in.contact_stiffness_n_per_m * lever2 / in.inertia_lateral_kg_m2),
                in.contact_damping_ratio, "contact rocking");
     }
   }

@@ -16,6 +16,7 @@ struct StabilityInputs {
   double inertia_lateral_kg_m2 = 0.0;
   double inertia_axial_kg_m2 = 0.0;
   double bounding_radius_m = 0.0;
+  double rocking_stiffness_factor = 1.0;  // the face law's (face_contact.hpp kJoinRockingFactor)
   double hydrostatic_stiffness_n_per_m = 0.0;  // rho_w g A_footprint
   double hydro_damping_n_s_per_m = 0.0;
 };

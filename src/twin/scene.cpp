@@ -89,9 +89,8 @@ void parse_contact(const YamlMap& root, Scene& s) {
   if (!root.has("contact")) return;
   YamlMap c = root.map("contact");
   const std::string law = c.choice_or("law", {"spring_dashpot", "hooke_history"}, "spring_dashpot");
-  if (c.choice_or("face", {"centroid", "join"}, "centroid") == "join") {
-    s.contact.face = FaceLaw::kJoin;
-  }
+  s.contact.face = c.choice_or("face", {"centroid", "join"}, "join") == "join" ? FaceLaw::kJoin
+                                                                               : FaceLaw::kCentroid;
   if (law == "hooke_history") {
     s.contact.law = ContactLawKind::kHookeHistory;
     s.contact.kn_n_per_m = c.number("kn_n_per_m", Range::positive());

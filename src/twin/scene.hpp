@@ -74,8 +74,8 @@ struct ContactSpec {
   ContactLawKind law = ContactLawKind::kSpringDashpot;
   double kn_n_per_m = 0.0, kt_n_per_m = 0.0;
   double gamma_n_per_s = 0.0, gamma_t_per_s = 0.0;
-  double skin_m = 0.0;  // neighbour-list skin (0: a tenth of the diameter)
-  FaceLaw face = FaceLaw::kCentroid;  // spring_dashpot plates: contact_normal.hpp
+  double skin_m = 0.0;            // neighbour-list skin (0: a tenth of the diameter)
+  FaceLaw face = FaceLaw::kJoin;  // spring_dashpot plates: contact_normal.hpp
 };
 
 // Where the feed line is (docs/scenes.md `supply.feeder.follow`).

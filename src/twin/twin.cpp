@@ -15,7 +15,6 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "twin/checkpoint.hpp"
-#include "twin/face_contact.hpp"
 #include "twin/feeder.hpp"
 #include "twin/granular.hpp"
 #include "twin/probes.hpp"
@@ -453,16 +452,6 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     w << "largest contact overlap " << 100 * deepest / sim.shape().thickness_m() << " % of the "
       << (acc.max_wall_overlap > acc.max_overlap ? "floe thickness, at a wall" : "floe thickness")
       << " (soft contacts: raise stiffness for accuracy)";
-    warnings.push_back(w.str());
-  }
-  // The join's stiffest modes (a loaded, tilted stack) ring faster than the step rule assumes:
-  // thick frictional piles went unstable at 0.4 of the limit, not at 0.3 (docs/twin.md).
-  const double step_fraction = d.limit.dt_limit_s > 0 ? d.dt_s / d.limit.dt_limit_s : 0.0;
-  if (scene.contact.face == FaceLaw::kJoin && step_fraction > kJoinStepFraction + 1e-9) {
-    std::ostringstream w;
-    w << "contact.face join at a step of " << step_fraction
-      << " of the stability limit: thick frictional piles went unstable above " << kJoinStepFraction
-      << " (run.dt_safety; docs/twin.md \"The face-to-face contact\")";
     warnings.push_back(w.str());
   }
   out["settings"] = {{"fidelity", fidelity_name(scene.fidelity)},

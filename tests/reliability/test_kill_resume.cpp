@@ -39,7 +39,8 @@ using wavetank::testing::ScratchDir;
 using wavetank::testing::write_text;
 namespace fs = std::filesystem;
 
-// 28 floes in a 1 m tank section, 8 s at 1 Hz (24,523 steps): 1-3 s of wall time.
+// 28 floes in a 1 m tank section, 8 s at 1 Hz (34,680 steps under the join face law, 24,523
+// under the centroid one): 1-4 s of wall time.
 constexpr double kDurationS = 8.0;
 const char* const kScene =
     "name: kill\n"
@@ -145,7 +146,7 @@ class KillResume : public ::testing::Test {
     wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_EQ(r.exit_code, 0) << r.err;
     whole_ = comparable(dir_.file("whole.json"));
-    ASSERT_EQ(whole_["steps"], 24523);
+    ASSERT_EQ(whole_["steps"], 34680);
   }
 
   // Resumes from `ckpt` to the end and compares with the uninterrupted run.

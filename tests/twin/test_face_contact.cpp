@@ -259,33 +259,43 @@ TEST(FaceContact, AFloeRestingOffCentreNeitherTipsNorSlides) {
   }
 }
 
-// The scene key: `contact.face: join` is read, reported in settings.contact_face and warned
-// about when the step is above 0.3 of the stability limit; another value is refused naming the
-// field; the default is centroid.
+// The scene key: `contact.face` is join by default, `centroid` on request, reported in
+// settings.contact_face; the join's stiffer rocking halves the rocking mode's share of the step
+// rule (kJoinRockingFactor: the step 1 / sqrt(2) of the point law's where rocking sets it, as for
+// every plate); another value is refused naming the field.
 TEST(FaceContact, TheSceneChoosesTheFaceLawAndTheRunSaysWhich) {
   const std::string base =
       "name: t\ndomain: {x_min_m: -2, barrier_x_m: 2, width_m: 4, sides: periodic, "
-      "water_depth_m: 10}\nwave: {amplitude_m: 0, frequency_hz: 1}\nfloes: {shape: disc, "
+      "water_depth_m: 10}\nwave: {amplitude_m: 0, frequency_hz: 1}\nfloes: {shape: SHAPE, "
       "size_m: 1, thickness_m: 0.167, density_kg_m3: 900, stiffness_n_per_m: 167000}\n"
-      "supply: {placed: [{position_m: [0, 0, 0]}]}\nrun: {duration_s: 0.05, dt_safety: ";
+      "supply: {placed: [{position_m: [0, 0, 0]}]}\nrun: {duration_s: 0.05, dt_safety: 0.4}\n";
   SimulationOptions o;
   o.threads = 1;
-  for (const char* safety : {"0.4", "0.3"}) {
-    const Scene s = parse_scene(base + safety + "}\ncontact: {face: join}\n", "t.scene.yaml");
-    EXPECT_EQ(s.contact.face, FaceLaw::kJoin);
-    const nlohmann::json j = simulate(s, o);
-    EXPECT_EQ(j["settings"]["contact_face"], "join");
-    bool warned = false;
-    for (const auto& w : j["warnings"]) {
-      warned = warned || w.get<std::string>().find("contact.face join") != std::string::npos;
-    }
-    EXPECT_EQ(warned, std::string(safety) == "0.4") << safety;
+  for (const char* shape : {"disc", "square", "sphere"}) {
+    std::string scene = base;
+    scene.replace(scene.find("SHAPE"), 5, shape);
+    const Scene d = parse_scene(scene, "t.scene.yaml");
+    EXPECT_EQ(d.contact.face, FaceLaw::kJoin);
+    const nlohmann::json join = simulate(d, o);
+    EXPECT_EQ(join["settings"]["contact_face"], "join");
+    const Scene c = parse_scene(scene + "contact: {face: centroid}\n", "t.scene.yaml");
+    EXPECT_EQ(c.contact.face, FaceLaw::kCentroid);
+    const nlohmann::json centroid = simulate(c, o);
+    EXPECT_EQ(centroid["settings"]["contact_face"], "centroid");
+    EXPECT_EQ(parse_scene(scene + "contact: {face: join}\n", "t.scene.yaml").contact.face,
+              FaceLaw::kJoin);
+    const double ratio = join["settings"]["dt_limit_s"].get<double>() /
+                         centroid["settings"]["dt_limit_s"].get<double>();
+    ASSERT_EQ(centroid["settings"]["dt_limited_by"], "contact rocking") << shape;
+    // Spheres keep the point law (no face), so their step does not move.
+    EXPECT_NEAR(ratio, std::string(shape) == "sphere" ? 1.0 : 1.0 / std::sqrt(kJoinRockingFactor),
+                1e-12)
+        << shape;
   }
-  const Scene d = parse_scene(base + "0.4}\n", "t.scene.yaml");
-  EXPECT_EQ(d.contact.face, FaceLaw::kCentroid);
-  EXPECT_EQ(simulate(d, o)["settings"]["contact_face"], "centroid");
   try {
-    parse_scene(base + "0.4}\ncontact: {face: lens}\n", "t.scene.yaml");
+    std::string scene = base;
+    scene.replace(scene.find("SHAPE"), 5, "disc");
+    parse_scene(scene + "contact: {face: lens}\n", "t.scene.yaml");
     FAIL() << "contact.face: lens accepted";
   } catch (const wavetank::InputError& e) {
     EXPECT_EQ(e.field().rfind("contact.face", 0), 0u) << e.field();
@@ -293,34 +303,4 @@ TEST(FaceContact, TheSceneChoosesTheFaceLawAndTheRunSaysWhich) {
 }
 
 }  // namespace
-}  // namespace wavetank::twin
-namespace wavetank::twin {
-TEST(FaceDebug, RockingStiffness) {
-  const Shape shape = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const double reach = 0.167, k = 1.67e5;
-  double all = 0;
-  for (double d0 : {0.002, 0.01, 0.03, 0.06, 0.1})
-    for (double off : {0.0, 0.2, 0.4}) {
-      double worst = 0, at = 0;
-      for (double th = 0; th < 0.3; th += 0.0005) {
-        auto U = [&](double t) {
-          Pose a, b;
-          b.r = Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix();
-          b.x = Eigen::Vector3d(off, 0, reach - d0);
-          const ContactGeometry g = contact_between(shape, {}, a, b);
-          return g.touching ? 0.5 * k * g.overlap_m * g.overlap_m : 0.0;
-        };
-        const double h = 1e-5;
-        const double kr = (U(th + h) - 2 * U(th) + U(th - h)) / (h * h);
-        if (kr > worst) {
-          worst = kr;
-          at = th;
-        }
-      }
-      all = std::max(all, worst / (k * 0.25));
-      std::printf("overlap %.3f offset %.1f: max %.2f x k R^2 at %.3f rad\n", d0, off,
-                  worst / (k * 0.25), at);
-    }
-  std::printf("ALL %.2f\n", all);
-}
 }  // namespace wavetank::twin

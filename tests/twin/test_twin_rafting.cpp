@@ -56,13 +56,16 @@ TEST(TwinRafting, SteepTankRunRaftsAgainstTheBarrier) {
   EXPECT_GT(j["equilibrium_thickness_m"].get<double>(), 0.006);
 }
 
-TEST(TwinRafting, DefaultFidelitySampleRunPilesUpToAPlateau) {
+TEST(TwinRafting, DefaultFidelitySampleRunPilesUpAgainstTheBarrier) {
   // Sample run 5 (A from truth.json, 0.86 Hz) at the default fidelity: closed cover against
   // the barrier (docs/twin.md). The pile near the barrier must be 30 % thicker than the single
   // closed layer upwave as the same probe reads it (~5 mm: rims and gaps; the twin's piles at
   // these amplitudes are 1.1-1.4 block thicknesses, docs/twin.md lists them against the
-  // theory's 2-6) and the zone
-  // thickness must reach its plateau: the equilibrium the twin predicts, not a transient.
+  // theory's 2-6), and the run's plateau verdict must be its own statistic's. Whether one seed
+  // passes the 5 % plateau test is a draw, not a property of the run (docs/twin.md "Seed
+  // ensembles of the tank presets": run 5 in 2 of 5 seeds under the centroid face law, 1 of 5
+  // under the join), so this test no longer asserts the verdict (until session 15 it did, on
+  // the one seed that passed).
   ScratchDir dir;
   auto r = run_cli("twin " + wavetank::testing::source_path("sample_data/runs/run5") +
                    " --threads 1 -q --json " + dir.file("out.json"));
@@ -70,7 +73,11 @@ TEST(TwinRafting, DefaultFidelitySampleRunPilesUpToAPlateau) {
   const auto j = nlohmann::json::parse(read_text(dir.file("out.json")));
   EXPECT_EQ(j["settings"]["fidelity"], "default");
   EXPECT_EQ(j["settings"]["initial_concentration"].get<double>(), 1.0);
-  EXPECT_TRUE(j["equilibrium_reached"].get<bool>()) << j["plateau"].dump();
+  EXPECT_EQ(j["equilibrium_reached"].get<bool>(),
+            j["plateau"]["relative_change"].get<double>() < j["plateau"]["tolerance"].get<double>())
+      << j["plateau"].dump();
+  EXPECT_GE(j["plateau"]["window_s"].get<double>(), 10.0 / 0.86 - 1e-9)  // 10 periods at least
+      << j["plateau"].dump();
   const double d = 0.006;
   const double gap = j["settings"]["barrier_gap_m"].get<double>();
   const auto& x = j["profile"]["x_m"];
