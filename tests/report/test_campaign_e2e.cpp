@@ -50,19 +50,21 @@ nlohmann::json run_entry(const nlohmann::json& results, const std::string& id) {
 }  // namespace
 
 TEST(CampaignE2E, TwoRunsLowFidelityRecoverTheTruth) {
+  // Runs 6 and 5: the video check below needs a standing pile in the window (> 5 cm of it);
+  // since session 15's render (the join face law) run 1's window has 3 cm (run 6: 36 cm).
   ScratchDir dir;
-  copy_run("run1", dir);
+  copy_run("run6", dir);
   copy_run("run5", dir);
   const std::string out = dir.file("out");
   auto r = run_cli("campaign " + dir.path().string() + " --out " + out + " --fidelity low -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f :
        {"report.md", "report.html", "results.json", "results.csv", "figures/regression.png",
-        "figures/twin_vs_lab.png", "figures/run_run1.png", "figures/run_run5.png"}) {
+        "figures/twin_vs_lab.png", "figures/run_run6.png", "figures/run_run5.png"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   }
   auto results = nlohmann::json::parse(read_text(out + "/results.json"));
-  for (const char* id : {"run1", "run5"}) {
+  for (const char* id : {"run6", "run5"}) {
     auto run = run_entry(results, id);
     ASSERT_FALSE(run.is_null()) << id;
     EXPECT_EQ(run["status"], "ok") << run["errors"];
