@@ -54,14 +54,15 @@ using ::wavetank::IsaChoice;  // core/cpu.hpp, for the ISA arguments below
 
 /// How face-to-face plates carry their force (scene key `contact.face`, docs/twin.md "The
 /// face-to-face contact"): kCentroid, the closest pair's overlap at the overlap's centroid (the
-/// lens' pressure centroid for discs, the touching samples' for squares; the default; not one
-/// potential: tilted landings gain or lose energy); kJoin, the felt distance of
-/// face_contact.hpp through its exact gradient (one potential; needs dt_safety <= 0.3 in thick
-/// frictional piles).
+/// lens' pressure centroid for discs, the touching samples' for squares; not one potential:
+/// tilted landings gain or lose energy); kJoin, the scenes' default since session 15, the felt
+/// distance of face_contact.hpp through its exact gradient (one potential; its stiffer rocking
+/// is in the step rule, kJoinRockingFactor).
 enum class FaceLaw { kCentroid, kJoin };
 
 /// Geometry of the contact between floes A and B. `samples` are core_boundary_samples(shape)
-/// (used by squares; discs have their own exact path and ignore them).
+/// (used by squares; discs have their own exact path and ignore them). `face` defaults to the
+/// centroid law here (the geometry tests' law); scenes default to kJoin (scene.hpp).
 ContactGeometry contact_between(const Shape& shape, const std::vector<Eigen::Vector3d>& samples,
                                 const Pose& a, const Pose& b, IsaChoice isa = IsaChoice::kAuto,
                                 FaceLaw face = FaceLaw::kCentroid);

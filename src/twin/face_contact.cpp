@@ -76,7 +76,7 @@ FaceJoin face_join(double s, double s1) {
 }
 
 void join_face_contact(const Shape& shape, const Pose& a, const Pose& b, ContactGeometry& g) {
-  if (shape.kind == ShapeKind::kSphere || shape.core_half_m <= 0.0 || !g.touching) return;
+  if (!join_acts_on(shape) || !g.touching) return;
   const double reach = 2.0 * shape.margin_m;
   const double d = reach - g.overlap_m;  // the closest pair's (signed, crossed: -depth)
   const Eigen::Vector3d half = 0.5 * (b.x - a.x);

@@ -1,9 +1,10 @@
 #pragma once
-// The energy-conserving face-to-face contact of plates (contact.face: join; the default is the
-// centroid law of contact_normal.hpp). The felt distance G of two plates is one function of
-// their poses: the closest pair's distance D where the pair is well apart from parallel, the
-// distance of two reference points in the overlap (the midpoint of the centres projected onto
-// each plate) where the plates lie face to face, joined smoothly in between:
+// The energy-conserving face-to-face contact of plates (contact.face: join, the scenes' default
+// since session 15; contact.face: centroid is the older law of contact_normal.hpp). The felt
+// distance G of two plates is one function of their poses: the closest pair's distance D where the
+// pair is well apart from parallel, the distance of two reference points in the overlap (the
+// midpoint of the centres projected onto each plate) where the plates lie face to face, joined
+// smoothly in between:
 //
 //   G = z_ref - psi(z_ref - D),   psi(s) = s^2 (2 s1 - s) / s1^2 on [0, s1], s beyond,
 //
@@ -36,6 +37,11 @@ inline constexpr double kFaceJoinPerOverlap = 4.0;
 /// law's limit, not at 0.3 (a ratio of (0.4 / 0.3)^2 = 1.8 in stiffness); 2 so that the presets'
 /// 0.4 is 0.28 of the point law's limit.
 inline constexpr double kJoinRockingFactor = 2.0;
+
+/// Whether the join replaces the point law for this shape: plates (a flat core), not spheres.
+inline bool join_acts_on(const Shape& shape) {
+  return shape.kind != ShapeKind::kSphere && shape.core_half_m > 0.0;
+}
 
 /// psi of the join for the drop s from the reference distance to D and the join length s1:
 /// its value, dpsi/ds and dpsi/ds1.

@@ -104,6 +104,12 @@ double Simulation::fed_position_x_m(double x_mean) const {
   return x_mean + wave_.surface_displacement_x_m(x_mean, t_);
 }
 
+double Simulation::fed_mean_x_m(double x) const {
+  double m = x;
+  for (int it = 0; it < kMeanPositionIterations; ++it) m = x - (fed_position_x_m(m) - m);
+  return m;
+}
+
 void Simulation::feed() {
   const SupplySpec& s = scene_.supply;
   if (!s.feeder) return;
@@ -135,11 +141,7 @@ void Simulation::feed() {
   const double reach = scene_.supply.position_jitter * (spacing - size);
   const double limit = ahead - 0.5 * size;
   double row_x = feed_line_x_;
-  if (fed_position_x_m(row_x + reach) > limit) {
-    double m = limit;
-    for (int it = 0; it < kMeanPositionIterations; ++it) m = limit - (fed_position_x_m(m) - m);
-    row_x = m - reach;
-  }
+  if (fed_position_x_m(row_x + reach) > limit) row_x = fed_mean_x_m(limit) - reach;
   place_fed_row(row_x, wave_.stokes_drift_m_per_s());
 }
 
@@ -200,9 +202,7 @@ void Simulation::feed_near() {
     const double limit = upwave_most - size;
     if (fed_position_x_m(row_x + reach) > limit) {
       if (row_x - feed_line_x_ < patience_m) return;
-      double m = limit;
-      for (int it = 0; it < kMeanPositionIterations; ++it) m = limit - (fed_position_x_m(m) - m);
-      row_x = m - reach;
+      row_x = fed_mean_x_m(limit) - reach;
       if (row_x - reach < s.feeder_x_m) return;  // backed up to the far line: it waits
     }
     const std::size_t first = floes_.size();

@@ -87,7 +87,7 @@ Simulation::Simulation(const Scene& scene)
   si.inertia_axial_kg_m2 = derived_.mass.inertia_axial_kg_m2;
   si.bounding_radius_m = shape_.bounding_radius_m();
   if (scene.contact.face == FaceLaw::kJoin && scene.contact.law == ContactLawKind::kSpringDashpot &&
-      shape_.kind != ShapeKind::kSphere) {
+      join_acts_on(shape_)) {
     si.rocking_stiffness_factor = kJoinRockingFactor;
   }
   if (scene.hydro.buoyancy) {

@@ -216,6 +216,8 @@ class Simulation {
   const LoneFloeState& orbit_state(double x_mean_m) const;
   // Where a fed floe with mean position x_mean enters (displaced position).
   double fed_position_x_m(double x_mean_m) const;
+  // The mean position whose fed floe enters at displaced position x (fed_position_x_m inverted).
+  double fed_mean_x_m(double x_m) const;
   // The step with or without added mass (the per-floe effective mass; the flag is hoisted).
   template <bool kAddedMass>
   void step_with();
