@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/output.hpp"
 #include "twin/checkpoint.hpp"
+#include "twin/face_contact.hpp"
 #include "twin/feeder.hpp"
 #include "twin/granular.hpp"
 #include "twin/probes.hpp"
@@ -482,7 +483,10 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   models["second_order_amplitude_m"] = sim.wave().second_order_amplitude_m();
   models["attenuation_per_m"] = scene.wave.attenuation_per_m;
   models["attenuation_from_x_m"] = scene.wave.attenuation_from_x_m;
-  models["contact_face"] = scene.contact.face == FaceLaw::kJoin ? "join" : "centroid";
+  // The face law in force: spheres have no face and keep the point law whatever the scene says.
+  models["contact_face"] = !join_acts_on(sim.shape())             ? "point"
+                           : scene.contact.face == FaceLaw::kJoin ? "join"
+                                                                  : "centroid";
   models["added_mass_coefficients"] = {{"surge", scene.hydro.added_mass_surge},
                                        {"sway", scene.hydro.added_mass_sway},
                                        {"heave", scene.hydro.added_mass_heave}};

@@ -260,9 +260,9 @@ TEST(FaceContact, AFloeRestingOffCentreNeitherTipsNorSlides) {
 }
 
 // The scene key: `contact.face` is join by default, `centroid` on request, reported in
-// settings.contact_face; the join's stiffer rocking halves the rocking mode's share of the step
-// rule (kJoinRockingFactor: the step 1 / sqrt(2) of the point law's where rocking sets it, as for
-// every plate); another value is refused naming the field.
+// settings.contact_face (the law in force: `point` for spheres); the join's stiffer rocking halves
+// the rocking mode's share of the step rule (kJoinRockingFactor: the step 1 / sqrt(2) of the point
+// law's where rocking sets it, as for every plate); another value is refused naming the field.
 TEST(FaceContact, TheSceneChoosesTheFaceLawAndTheRunSaysWhich) {
   const std::string base =
       "name: t\ndomain: {x_min_m: -2, barrier_x_m: 2, width_m: 4, sides: periodic, "
@@ -276,21 +276,21 @@ TEST(FaceContact, TheSceneChoosesTheFaceLawAndTheRunSaysWhich) {
     scene.replace(scene.find("SHAPE"), 5, shape);
     const Scene d = parse_scene(scene, "t.scene.yaml");
     EXPECT_EQ(d.contact.face, FaceLaw::kJoin);
+    const bool sphere = std::string(shape) == "sphere";
     const nlohmann::json join = simulate(d, o);
-    EXPECT_EQ(join["settings"]["contact_face"], "join");
+    // The law in force: a sphere has no face, so it reports the point law under either key.
+    EXPECT_EQ(join["settings"]["contact_face"], sphere ? "point" : "join") << shape;
     const Scene c = parse_scene(scene + "contact: {face: centroid}\n", "t.scene.yaml");
     EXPECT_EQ(c.contact.face, FaceLaw::kCentroid);
     const nlohmann::json centroid = simulate(c, o);
-    EXPECT_EQ(centroid["settings"]["contact_face"], "centroid");
+    EXPECT_EQ(centroid["settings"]["contact_face"], sphere ? "point" : "centroid") << shape;
     EXPECT_EQ(parse_scene(scene + "contact: {face: join}\n", "t.scene.yaml").contact.face,
               FaceLaw::kJoin);
     const double ratio = join["settings"]["dt_limit_s"].get<double>() /
                          centroid["settings"]["dt_limit_s"].get<double>();
     ASSERT_EQ(centroid["settings"]["dt_limited_by"], "contact rocking") << shape;
     // Spheres keep the point law (no face), so their step does not move.
-    EXPECT_NEAR(ratio, std::string(shape) == "sphere" ? 1.0 : 1.0 / std::sqrt(kJoinRockingFactor),
-                1e-12)
-        << shape;
+    EXPECT_NEAR(ratio, sphere ? 1.0 : 1.0 / std::sqrt(kJoinRockingFactor), 1e-12) << shape;
   }
   try {
     std::string scene = base;
