@@ -1,5 +1,6 @@
 #include "twin/checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <initializer_list>
 #include <limits>
@@ -238,6 +239,22 @@ Checkpoint read_checkpoint(const std::string& path, const Scene& scene) {
     throw InputError(path, e.field(), e.problem());  // the blocks' readers do not know the file
   }
   return c;
+}
+
+void check_resumed_step(const std::string& path, double time_s, long steps, double clock_start_s,
+                        double dt_s) {
+  if (steps <= 0) return;
+  // The clock adds dt every step: its rounding is ~steps x eps relative, far below 1e-6.
+  const double written_dt_s = (time_s - clock_start_s) / static_cast<double>(steps);
+  if (std::abs(written_dt_s - dt_s) <= 1e-6 * dt_s) return;
+  std::ostringstream m;
+  m.precision(6);
+  m << "written at a step of " << 1e3 * written_dt_s << " ms (t = " << time_s << " s after "
+    << steps << " steps from " << clock_start_s << " s), this scene steps " << 1e3 * dt_s
+    << " ms: resume with the scene as it was written (run.dt_s, run.dt_safety and contact.face set "
+       "the step; the join's step rule, session 15, shortened the auto step of plates by "
+       "1/sqrt(2)), or start again without --resume";
+  throw InputError(path, "run.dt_s", m.str());
 }
 
 void restore_simulation(const Checkpoint& c, Simulation& sim) {

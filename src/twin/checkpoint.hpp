@@ -74,4 +74,12 @@ Checkpoint read_checkpoint(const std::string& path, const Scene& scene);
 /// the checkpoint file.
 void restore_simulation(const Checkpoint& c, Simulation& sim);
 
+/// Throws InputError naming the checkpoint file and run.dt_s when the restored clock (time_s
+/// after `steps` steps from clock_start_s) was not stepped at this scene's dt_s: the run's end,
+/// probes and feeder checks count steps, so a checkpoint resumed at another step (a changed
+/// run.dt_s or dt_safety, another contact.face, or a wavetank whose step rule changed) would run
+/// to the wrong time. A longer or shorter run.duration_s is fine.
+void check_resumed_step(const std::string& path, double time_s, long steps, double clock_start_s,
+                        double dt_s);
+
 }  // namespace wavetank::twin

@@ -175,6 +175,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   sim.set_feed_clock(clock);  // the near feeder's schedule (the scene's, or the checkpoint's V)
   if (resumed) {
+    check_resumed_step(options.resume_path, sim.time_s(), sim.steps(), clock.start_s, dt);
     // The near feeder's line is the running minimum of the fronts seen (minus the gap): replay.
     for (double x0 : acc.x0) sim.follow_front(x0);
   } else {

@@ -160,6 +160,36 @@ TEST(Stability, CheckpointResumeIsBitwise) {
       r, {"/thickness_history", "/profile", "/energy/kinetic_final_j", "/steps", "/contacts"});
 }
 
+// A checkpoint resumed at another step is refused naming the file and run.dt_s (the run's end,
+// probes and feeder checks count steps: resumed at 0.9 dt it would have run 11 % past its end);
+// the same step with a longer run is the documented continuation and is accepted.
+TEST(Stability, ACheckpointResumedAtAnotherStepIsRefused) {
+  const wavetank::testing::ScratchDir dir;
+  const Scene s = small_tank();
+  SimulationOptions first;
+  first.checkpoint_path = dir.file("run.ckpt");
+  first.checkpoint_every_s = 0.5;
+  first.stop_after_s = 0.5;
+  const nlohmann::json stopped = simulate(s, first);
+  SimulationOptions second;
+  second.resume_path = first.checkpoint_path;
+  Scene finer = s;
+  finer.run.dt_s = 0.9 * stopped["dt_s"].get<double>();
+  try {
+    simulate(finer, second);
+    ADD_FAILURE() << "resumed at another step";
+  } catch (const wavetank::InputError& e) {
+    EXPECT_EQ(e.field(), "run.dt_s");
+    EXPECT_EQ(e.file(), first.checkpoint_path);
+    EXPECT_NE(std::string(e.what()).find("ms"), std::string::npos) << e.what();
+  }
+  Scene longer = s;
+  longer.run.duration_s = s.run.duration_s + 0.5;
+  const nlohmann::json resumed = simulate(longer, second);
+  EXPECT_NEAR(resumed["simulated_s"].get<double>(), longer.run.duration_s,
+              resumed["dt_s"].get<double>());
+}
+
 // A scene built in code with a zero or non-finite step is refused naming run.dt_s (the YAML reader
 // already takes only positive ones): a zero step would never reach the end of the run.
 TEST(Stability, AStepThatIsNotPositiveIsRefused) {
