@@ -50,8 +50,10 @@ NEAR_FEEDER_GAP_M = 30
 # "Ensemble dt check, session 8") and on the frictional ones (58 + 33 seeds of
 # field_mu035_H4.5_L100 at 1840 s: d -0.91 +- 1.20 %, 90 % interval -2.91 to +1.09 %;
 # "Frictional dt check, session 11"). Under the join (the default face law since session 15,
-# whose stiffer rocking shortens the limit by 1 / sqrt(2)) dt_safety 0.4 is 3.41 ms, below the
-# checked step; the check itself has not been re-run under the join.
+# whose stiffer rocking shortens the limit by 1 / sqrt(2)) dt_safety 0.4 is 3.41 ms. Re-run under
+# the join in session 16 (12 seeds a row of field_mu0_H4.5_L80, "Ensemble dt check under the
+# join"): h_eq +4.1 +- 0.9 % over dt / 4 at 0.4 (90 % interval to +5.6 %), +3.5 +- 1.4 % at 0.3
+# (to +5.8 %): undecided at both, 0.3 not shown better, so 0.4 stays, NOT justified at 5 %.
 NEAR_DT_SAFETY = 0.4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
@@ -166,8 +168,8 @@ def field(index, height, wavelength, duration, friction, feeder):
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
                   f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
-        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # justified by the ensemble "
-                     "dt check (make_scenes.py)")
+        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # the ensemble dt check: undecided "
+                     "under the join (make_scenes.py)")
         note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
 # the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
 # pre-run of ~35 periods on this strip measures it), and the clock starts when the paper's
