@@ -53,7 +53,9 @@ NEAR_FEEDER_GAP_M = 30
 # whose stiffer rocking shortens the limit by 1 / sqrt(2)) dt_safety 0.4 is 3.41 ms. Re-run under
 # the join in session 16 (12 seeds a row of field_mu0_H4.5_L80, "Ensemble dt check under the
 # join"): h_eq +4.1 +- 0.9 % over dt / 4 at 0.4 (90 % interval to +5.6 %), +3.5 +- 1.4 % at 0.3
-# (to +5.8 %): undecided at both, 0.3 not shown better, so 0.4 stays, NOT justified at 5 %.
+# (to +5.8 %): undecided at both, 0.3 not shown better, so 0.4 stays, NOT justified at 5 % for
+# the frictionless cases; the frictional one passes at 0.4 (field_mu035_H4.5_L100 at 1840 s,
+# 52 + 26 seeds: -1.35 +- 1.26 %, 90 % interval -3.46 to +0.77 %).
 NEAR_DT_SAFETY = 0.4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
