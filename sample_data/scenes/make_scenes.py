@@ -170,7 +170,8 @@ def field(index, height, wavelength, duration, friction, feeder):
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
                   f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
-        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # the ensemble dt check: undecided "
+        verdict = "passed" if friction > 0 else "undecided"
+        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # the ensemble dt check: {verdict} "
                      "under the join (make_scenes.py)")
         note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
 # the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
