@@ -43,6 +43,26 @@ inline bool join_acts_on(const Shape& shape) {
   return shape.kind != ShapeKind::kSphere && shape.core_half_m > 0.0;
 }
 
+/// The face law that acts on a scene's pairs: spheres have no face and keep the point law
+/// whatever contact.face says; plates take the scene's. The one answer for the step rule
+/// (kJoinRockingFactor) and the run's report (settings.contact_face), so they cannot disagree.
+enum class FaceInForce { kPoint, kCentroid, kJoin };
+inline FaceInForce face_in_force(const Shape& shape, FaceLaw face) {
+  if (!join_acts_on(shape)) return FaceInForce::kPoint;
+  return face == FaceLaw::kJoin ? FaceInForce::kJoin : FaceInForce::kCentroid;
+}
+inline const char* face_in_force_name(FaceInForce f) {
+  switch (f) {
+    case FaceInForce::kPoint:
+      return "point";
+    case FaceInForce::kCentroid:
+      return "centroid";
+    case FaceInForce::kJoin:
+      return "join";
+  }
+  return "point";
+}
+
 /// psi of the join for the drop s from the reference distance to D and the join length s1:
 /// its value, dpsi/ds and dpsi/ds1.
 struct FaceJoin {

@@ -86,10 +86,7 @@ Simulation::Simulation(const Scene& scene)
   si.inertia_lateral_kg_m2 = derived_.mass.inertia_lateral_kg_m2;
   si.inertia_axial_kg_m2 = derived_.mass.inertia_axial_kg_m2;
   si.bounding_radius_m = shape_.bounding_radius_m();
-  if (scene.contact.face == FaceLaw::kJoin && scene.contact.law == ContactLawKind::kSpringDashpot &&
-      join_acts_on(shape_)) {
-    si.rocking_stiffness_factor = kJoinRockingFactor;
-  }
+  if (face_in_force() == FaceInForce::kJoin) si.rocking_stiffness_factor = kJoinRockingFactor;
   if (scene.hydro.buoyancy) {
     si.hydrostatic_stiffness_n_per_m =
         scene.hydro.water_density_kg_m3 * scene.run.gravity_m_per_s2 * shape_.footprint_area_m2();

@@ -18,6 +18,7 @@
 #include "twin/contact_friction.hpp"
 #include "twin/contact_normal.hpp"
 #include "twin/drag.hpp"
+#include "twin/face_contact.hpp"
 #include "twin/feeder.hpp"
 #include "twin/integrator.hpp"
 #include "twin/pair_distance.hpp"
@@ -89,6 +90,8 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const Derived& derived() const { return derived_; }
   const Shape& shape() const { return shape_; }
+  /// The face law the contact pass applies to this scene's pairs (face_contact.hpp).
+  FaceInForce face_in_force() const { return twin::face_in_force(shape_, scene_.contact.face); }
   const WaveField& wave() const { return wave_; }
   /// Writable for tests and drivers that move floes between steps: a change of q (not of x,
   /// which the certificates compare directly) must be followed by compute_forces(), which drops
