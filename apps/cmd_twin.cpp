@@ -16,7 +16,7 @@ namespace {
 
 struct TwinOptions {
   std::string input;
-  std::optional<double> amplitude_m, frequency_hz, duration_s;
+  std::optional<double> amplitude_m, frequency_hz, duration_s, max_duration_s;
   std::string fidelity = "default";
   std::string vtk_dir, checkpoint, resume;
   double every_s = 0.0;
@@ -60,6 +60,15 @@ twin::Scene scene_for(const TwinOptions& o) {
   if (o.duration_s) {
     if (!(*o.duration_s > 0)) throw InputError("", "--duration-s", "expected a positive duration");
     scene.run.duration_s = *o.duration_s;
+    scene.run.max_duration_s.reset();  // this long exactly, unless --max-duration-s says more
+  }
+  if (o.max_duration_s) {
+    if (!(*o.max_duration_s >= scene.run.duration_s)) {
+      throw InputError(
+          "", "--max-duration-s",
+          "expected at least the duration, " + std::to_string(scene.run.duration_s) + " s");
+    }
+    scene.run.max_duration_s = *o.max_duration_s;
   }
   return scene;
 }
@@ -78,7 +87,10 @@ void register_twin(CLI::App& app, AppState& /*state*/) {
   sub->add_option("--frequency-hz", o->frequency_hz, "wave frequency (RUN_DIR; default run.yaml)");
   sub->add_option("--fidelity", o->fidelity, "low | default | full (RUN_DIR)")
       ->capture_default_str();
-  sub->add_option("--duration-s", o->duration_s, "override the simulated duration");
+  sub->add_option("--duration-s", o->duration_s,
+                  "override the simulated duration (and run exactly that long)");
+  sub->add_option("--max-duration-s", o->max_duration_s,
+                  "without a plateau at the duration, go on a plateau window at a time to this");
   sub->add_option("--vtk", o->vtk_dir, "write ParaView .vtp frames to DIR");
   sub->add_option("--checkpoint", o->checkpoint, "write a checkpoint to FILE (with --every)");
   sub->add_option("--every", o->every_s, "simulated seconds between checkpoints");

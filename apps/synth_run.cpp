@@ -171,6 +171,9 @@ nlohmann::json run_synth(RunArgs& a, const CommonOptions& common) {
       throw InputError("", "--duration-s", "expected a positive duration (s)");
     scene.run.duration_s = *a.duration_s;
   }
+  // A rendered run has the length it was asked for (the campaign's twin may run on to its
+  // plateau: run.max_duration_s).
+  scene.run.max_duration_s.reset();
   scene.supply.seed = a.seed;
   const double duration = scene.run.duration_s;
   auto& s = a.spec;

@@ -20,6 +20,8 @@ class Progress {
 
   /// Reports that `done` units are complete; `detail` is appended (e.g. "1234 floes").
   void update(double done, const std::string& detail = "");
+  /// The work grew (a twin run going on to its plateau): later updates count against `total`.
+  void set_total(double total) { total_ = total; }
   /// Final line; called by the destructor if not called explicitly.
   void finish(const std::string& detail = "");
 

@@ -303,6 +303,7 @@ CampaignOutcome run_campaign(const CampaignOptions& o) {
         const double f = record.waves["frequency_hz"].get<double>();
         ContentHash key = base;
         key.add(kTwin).add(o.fidelity).add(std::to_string(a)).add(std::to_string(f));
+        key.add("runs_to_plateau");  // since session 17: a cached twin of before ran a fixed length
         // The seed count is part of the key (N = 1 keeps the key of before the option).
         if (o.twin_seeds > 1) key.add("twin_seeds=" + std::to_string(o.twin_seeds));
         record.twin = run_stage(

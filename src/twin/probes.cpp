@@ -237,4 +237,11 @@ Plateau plateau(const std::vector<double>& t, const std::vector<double>& h, doub
   return p;
 }
 
+int ExtensionPlan::extensions() const {
+  if (!(window_s > 0.0) || !(max_duration_s > duration_s)) return 0;
+  // Relative slack for the sum of windows against a max given as duration + n window.
+  const double n = std::floor((max_duration_s - duration_s) / window_s + 1e-9);
+  return static_cast<int>(std::min(n, static_cast<double>(kMaxExtensions)));
+}
+
 }  // namespace wavetank::twin

@@ -69,6 +69,18 @@ WindowStats window_stats(const std::vector<double>& t_s, const std::vector<doubl
 Plateau plateau(const std::vector<double>& t_s, const std::vector<double>& h_m, double window_s,
                 double tolerance);
 
+/// Where a run may end (run.max_duration_s, docs/twin.md "Runs to the plateau"): at duration_s +
+/// n window_s for n = 0 .. extensions(), the ends not beyond max_duration_s (a part-window
+/// end would average the compression profile over less than the plateau window). The run stops
+/// at the first end whose last window is a plateau.
+struct ExtensionPlan {
+  double duration_s = 0.0, window_s = 0.0, max_duration_s = 0.0;
+  /// Whole windows that fit between duration_s and max_duration_s (at most kMaxExtensions).
+  int extensions() const;
+  double end_s(int n) const { return duration_s + n * window_s; }
+  static constexpr int kMaxExtensions = 100000;
+};
+
 /// Least-squares slope of y(t) (NaN when fewer than 3 points).
 double trend(const std::vector<double>& t, const std::vector<double>& y);
 

@@ -62,6 +62,10 @@ const TankPreset& tank_preset(Fidelity fidelity) {
 constexpr double kZoneTargetSizes = 3.0;
 // ... and the plateau window (a quarter of the run) must span at least this many periods.
 constexpr double kPlateauPeriods = 10.0;
+// A tank run without a plateau at its duration may go on to this many times it
+// (run.max_duration_s): on the sample runs at default fidelity, 2 of the 3 piles still thickening
+// at 60 periods (runs 1 and 6) reach their plateau within 1.5x, run 8 not within 2x (docs/twin.md).
+constexpr double kPlateauExtension = 2.0;
 // Cover beyond what the target zone consumes, in floe sizes (the zone must not starve).
 constexpr double kSpareCoverSizes = 4.0;
 // The closed-cover presets' pose perturbation (supply.heave_jitter_m, tilt_jitter_deg): a heave
@@ -215,6 +219,10 @@ Fidelity parse_fidelity(const std::string& text) {
 }
 
 void validate_scene(const Scene& s) {
+  if (s.run.max_duration_s && !(*s.run.max_duration_s >= s.run.duration_s)) {
+    fail(s, "run.max_duration_s",
+         "expected at least run.duration_s = " + std::to_string(s.run.duration_s) + " s");
+  }
   const double rho_w = s.hydro.water_density_kg_m3;
   if (!(s.floes.density_kg_m3 > 0)) fail(s, "floes.density_kg_m3", "expected a positive density");
   if (s.hydro.buoyancy && !(s.floes.density_kg_m3 < rho_w)) {
@@ -466,6 +474,8 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (root.has("run")) {
     YamlMap r = root.map("run");
     s.run.duration_s = r.number("duration_s", Range::positive());
+    if (r.has("max_duration_s"))
+      s.run.max_duration_s = r.number("max_duration_s", Range::positive());
     if (r.has("dt_s") && r.node()["dt_s"].IsScalar() && r.node()["dt_s"].Scalar() == "auto") {
       r.text("dt_s");
     } else if (r.has("dt_s")) {
@@ -577,6 +587,9 @@ Scene scene_from_run(const RunSpec& run, double amplitude_m, double frequency_hz
   s.supply.feeder = true;
   s.supply.feeder_x_m = s.domain.x_min_m + run.floes.size_m;
   s.run.duration_s = duration;
+  // Runs to the plateau: a pile still thickening at the end goes on, a plateau window at a
+  // time, up to kPlateauExtension x its duration (docs/twin.md "Runs to the plateau").
+  s.run.max_duration_s = kPlateauExtension * duration;
   apply_tank_numerics(s, fidelity);
   s.probes.interval_s = 0.25 / frequency_hz;
   validate_scene(s);

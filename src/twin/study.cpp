@@ -368,6 +368,9 @@ nlohmann::json run_twin_study(const StudyOptions& o) {
       cases.emplace_back("full",
                          scene_from_run(tank_run(), o.tank_amplitude_m, 0.86, Fidelity::kFull));
     }
+    // Every row runs its preset's duration exactly (not on to its plateau: run.max_duration_s),
+    // so the numerics are compared over the same simulated time.
+    for (auto& c : cases) c.second.run.max_duration_s.reset();
     std::vector<nlohmann::json> tank_rows;
     for (const auto& [label, scene] : cases) {
       SimulationOptions so;

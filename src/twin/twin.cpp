@@ -185,13 +185,15 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   }
   nlohmann::json warnings = nlohmann::json::array();
   const double period = sim.wave().period_s();
-  const long total =
-      static_cast<long>(std::ceil((scene.run.duration_s - clock.start_s) / dt - 1e-9));
-  const long stop =
+  // The steps from the clock's start to t (the run's end and its extensions' ends).
+  auto steps_to = [&](double t) {
+    return static_cast<long>(std::ceil((t - clock.start_s) / dt - 1e-9));
+  };
+  const long stop_after =
       options.stop_after_s > 0
-          ? std::min(total, std::max(0L, static_cast<long>(std::llround(
-                                             (options.stop_after_s - clock.start_s) / dt))))
-          : total;
+          ? std::max(0L,
+                     static_cast<long>(std::llround((options.stop_after_s - clock.start_s) / dt)))
+          : std::numeric_limits<long>::max();
   const long probe_every = steps_for(scene.probes.interval_s, dt);
   const long vtk_every =
       steps_for(options.vtk_every_s > 0 ? options.vtk_every_s : scene.probes.interval_s, dt);
@@ -259,7 +261,16 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   // The compression profile is averaged over the plateau window (the last `window` seconds).
   const double window = scene.probes.plateau_window_s > 0 ? scene.probes.plateau_window_s
                                                           : 0.25 * scene.run.duration_s;
-  const double compression_from_s = scene.run.duration_s - window;
+  // The run ends at duration_s, or, with run.max_duration_s, at the first of duration_s + n
+  // window (n = 0, 1, ...; not beyond max_duration_s) whose last window is a plateau. A resumed
+  // run takes up the end it was running to: the first whose step count is not behind it.
+  const ExtensionPlan plan{scene.run.duration_s, window,
+                           scene.run.max_duration_s.value_or(scene.run.duration_s)};
+  int extension = 0;
+  while (extension < plan.extensions() && steps_to(plan.end_s(extension)) < sim.steps()) {
+    ++extension;
+  }
+  double compression_from_s = plan.end_s(extension) - window;
   const double compression_spacing = 0.5 * scene.floes.size_m;
   const std::size_t sections = static_cast<std::size_t>(
       std::ceil((scene.domain.barrier_x_m - scene.domain.x_min_m) / compression_spacing - 1e-9));
@@ -267,8 +278,28 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
     acc.compression_sum_n.assign(sections, 0.0);
     acc.compression_steps = 0;
   }
-  Progress progress("twin " + scene.name, scene.run.duration_s, options.verbosity);
-  while (sim.steps() < stop) {
+  Progress progress("twin " + scene.name, plan.end_s(extension), options.verbosity);
+  long stop = std::min(steps_to(plan.end_s(extension)), stop_after);
+  while (true) {
+    if (sim.steps() >= stop) {
+      // The end: the run's (or its extension's), unless the thickness is still moving and the
+      // scene allows another window; stop_after_s (tests) ends it where it is.
+      if (stop == stop_after || extension >= plan.extensions() ||
+          plateau(acc.t, acc.h, window, scene.probes.plateau_tolerance).reached) {
+        break;
+      }
+      ++extension;
+      compression_from_s = plan.end_s(extension) - window;  // now: the new last window
+      acc.compression_sum_n.assign(sections, 0.0);
+      acc.compression_steps = 0;
+      if (sim.time_s() >= compression_from_s) {  // this step is in the new window too
+        add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
+        ++acc.compression_steps;
+      }
+      stop = std::min(steps_to(plan.end_s(extension)), stop_after);
+      progress.set_total(plan.end_s(extension));
+      continue;
+    }
     // The feeder's checks at the fixed times clock.start_s + k P / 20 (a resumed run's clock is
     // the checkpoint's: the same checks); new floes start with zero force: their first half kick
     // is a free drift.
@@ -352,12 +383,16 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   out["equilibrium_reached"] = pl.reached;
   out["plateau"] = {{"window_s", pl.window_s},
                     {"relative_change", pl.relative_change},
-                    {"tolerance", scene.probes.plateau_tolerance}};
+                    {"tolerance", scene.probes.plateau_tolerance},
+                    {"extensions", extension},
+                    {"max_duration_s", plan.max_duration_s}};
   if (!pl.reached) {
     std::ostringstream w;
     w << "no plateau: the rafted-zone thickness changed by " << 100 * pl.relative_change
       << " % over the last " << window << " s (tolerance " << 100 * scene.probes.plateau_tolerance
-      << " %); equilibrium_thickness_m is the mean over that window";
+      << " %)";
+    if (extension > 0) w << " after " << extension << " extension(s) of the run to its maximum";
+    w << "; equilibrium_thickness_m is the mean over that window";
     warnings.push_back(w.str());
   }
   out["force_balance"] = force_balance(scene, d, acc, pl);
@@ -477,6 +512,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
                      {"initial_concentration", scene.supply.initial_concentration},
                      {"domain_width_m", scene.domain.width_m},
                      {"duration_s", scene.run.duration_s},
+                     {"max_duration_s", plan.max_duration_s},
                      {"threads", options.threads > 0 ? options.threads : omp_get_max_threads()}};
   // The switchable wave and added-mass models (docs/twin.md; all off by default).
   nlohmann::json& models = out["settings"];

@@ -2,6 +2,7 @@ wavetank_add_test(test_twin
   SOURCES test_shapes.cpp test_hydrostatics.cpp test_contacts.cpp test_waves_response.cpp
           test_stability.cpp test_broad_phase.cpp test_tank_presets.cpp test_floe_order.cpp
           test_integrator.cpp test_spawn_allowance.cpp test_crossing.cpp test_face_contact.cpp
+          test_run_to_plateau.cpp
   LIBS wavetank_twin GSL::gsl nlohmann_json::nlohmann_json)
 wavetank_add_test(test_twin_cli
   SOURCES test_twin_cli.cpp

@@ -34,7 +34,8 @@ struct ResumedRun {
 /// are replaced). The checkpoint lives in a scratch directory removed on return.
 inline ResumedRun stop_and_resume(const Scene& s, const StopAt& at,
                                   const SimulationOptions& options = {}) {
-  EXPECT_LT(at.stop_after_s, s.run.duration_s) << "the interrupted run would not stop early";
+  EXPECT_LT(at.stop_after_s, s.run.max_duration_s.value_or(s.run.duration_s))
+      << "the interrupted run would not stop early";
   const wavetank::testing::ScratchDir dir;
   ResumedRun r;
   SimulationOptions whole = options;

@@ -57,6 +57,20 @@ TEST(TankPresets, FullNumericsOnTheDefaultStripChangeOnlyTheNumerics) {
   EXPECT_EQ(again.probes.points, full.probes.points);
 }
 
+// Every preset may run on to its plateau, to twice its duration (docs/twin.md "Runs to the
+// plateau"), and the full numerics on the default strip keep the default's maximum.
+TEST(TankPresets, RunsMayGoOnToTwiceTheirDuration) {
+  for (const Fidelity f : {Fidelity::kLow, Fidelity::kDefault, Fidelity::kFull}) {
+    const Scene s = scene_from_run(run5(), 0.0264, 0.86, f);
+    ASSERT_TRUE(s.run.max_duration_s.has_value());
+    EXPECT_DOUBLE_EQ(*s.run.max_duration_s, 2.0 * s.run.duration_s);
+  }
+  Scene fine = scene_from_run(run5(), 0.0264, 0.86, Fidelity::kDefault);
+  const double max = fine.run.max_duration_s.value();
+  apply_tank_numerics(fine, Fidelity::kFull);
+  EXPECT_EQ(fine.run.max_duration_s.value(), max);
+}
+
 TEST(TankPresets, ClosedCoverPresetsSeedThePoseAndDriftInKeepsItsJitter) {
   // At C = 1 on the exact grid the in-plane jitter has no room; low and default seed the pose
   // instead: heave offsets and tilts lifting an edge by up to 2 % of the 6 mm thickness

@@ -81,3 +81,25 @@ TEST(TwinCli, RunDirectoryNeedsAnAmplitude) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--amplitude-m"), std::string::npos) << r.err;
 }
+
+// A run directory's preset may run on to its plateau (run.max_duration_s = 2 x its duration);
+// --duration-s means exactly that long unless --max-duration-s says more, and a maximum below
+// the duration is bad input (exit 2 naming the option).
+TEST(TwinCli, DurationOptionsSetTheRunsEndAndItsMaximum) {
+  ScratchDir dir;
+  write_text(dir.file("run.yaml"),
+             "id: r\nwater_depth_m: 0.515\nwave: {frequency_hz: 0.86}\n"
+             "barrier_x_m: 15.0\nfloes: {size_m: 0.05, thickness_m: 0.006}\n");
+  const std::string base = "twin " + dir.path().string() + " --amplitude-m 0.01 --fidelity low -q";
+  auto r = run_cli(base + " --duration-s 0.5 --json " + dir.file("a.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = nlohmann::json::parse(read_text(dir.file("a.json")));
+  EXPECT_EQ(a["settings"]["max_duration_s"].get<double>(), 0.5);
+  r = run_cli(base + " --duration-s 0.5 --max-duration-s 0.75 --json " + dir.file("b.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto b = nlohmann::json::parse(read_text(dir.file("b.json")));
+  EXPECT_EQ(b["settings"]["max_duration_s"].get<double>(), 0.75);
+  r = run_cli(base + " --duration-s 0.5 --max-duration-s 0.25");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--max-duration-s"), std::string::npos) << r.err;
+}
