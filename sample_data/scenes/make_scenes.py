@@ -15,6 +15,9 @@ TANK = [  # run, water depth, frequency, paddle stroke (PHYSICS.md Table 1)
     (5, 0.515, 0.86, "maximum"), (2, 0.515, 0.90, "middle"), (8, 0.515, 0.90, "middle"),
     (6, 0.515, 1.02, "middle"), (7, 0.515, 1.13, "low"),
 ]
+# The tank presets' runs to the plateau (run.max_duration_s = this x the sized duration;
+# kPlateauExtension in src/twin/scene.cpp, docs/twin.md "Runs to the plateau").
+PLATEAU_EXTENSION = 2.0
 # Nominal amplitudes per paddle stroke: placeholders until the measured waves replace them
 # (`wavetank twin RUN_DIR --amplitude-m`, or the campaign); chosen for a steepness ak ~ 0.05-0.08.
 STROKE_AMPLITUDE_M = {"maximum": 0.025, "middle": 0.018, "low": 0.012}
@@ -154,6 +157,7 @@ hydrodynamics:
   quadrature: 1
 run:
   duration_s: {round(duration, 3)}
+  max_duration_s: {round(PLATEAU_EXTENSION * round(duration, 3), 3)}   # on to the plateau, as the preset
   dt_s: auto
   dt_safety: 0.4
 probes:

@@ -33,6 +33,7 @@ hydrodynamics:
   quadrature: 1
 run:
   duration_s: 51.282
+  max_duration_s: 102.564   # on to the plateau, as the preset
   dt_s: auto
   dt_safety: 0.4
 probes:

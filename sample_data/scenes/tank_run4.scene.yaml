@@ -33,6 +33,7 @@ hydrodynamics:
   quadrature: 1
 run:
   duration_s: 50.815
+  max_duration_s: 101.63   # on to the plateau, as the preset
   dt_s: auto
   dt_safety: 0.4
 probes:

@@ -33,6 +33,7 @@ hydrodynamics:
   quadrature: 1
 run:
   duration_s: 58.824
+  max_duration_s: 117.648   # on to the plateau, as the preset
   dt_s: auto
   dt_safety: 0.4
 probes:
