@@ -63,8 +63,8 @@ constexpr double kZoneTargetSizes = 3.0;
 // ... and the plateau window (a quarter of the run) must span at least this many periods.
 constexpr double kPlateauPeriods = 10.0;
 // A tank run without a plateau at its duration may go on to this many times it
-// (run.max_duration_s): on the sample runs at default fidelity, 2 of the 3 piles still thickening
-// at 60 periods (runs 1 and 6) reach their plateau within 1.5x, run 8 not within 2x (docs/twin.md).
+// (run.max_duration_s): on the sample runs at default fidelity the 3 piles still thickening at
+// their duration reach their plateau at 1.5x (runs 1 and 6) and 2x (run 8; docs/twin.md).
 constexpr double kPlateauExtension = 2.0;
 // Cover beyond what the target zone consumes, in floe sizes (the zone must not starve).
 constexpr double kSpareCoverSizes = 4.0;

@@ -147,7 +147,7 @@ struct ProbeSpec {
 struct RunControl {
   double duration_s = 10.0;
   // Runs to the plateau: without a plateau at duration_s the run goes on a plateau window at a
-  // time, to at most this (none: it ends at duration_s; twin.cpp ExtensionPlan).
+  // time, to at most this (none: it ends at duration_s; ExtensionPlan in probes.hpp).
   std::optional<double> max_duration_s;
   std::optional<double> dt_s;  // none: auto
   double dt_safety = 0.2;      // auto dt = safety x stability limit
