@@ -282,6 +282,23 @@ std::string markdown_report(const nlohmann::json& results, const std::vector<Fig
           "are shown but not fitted: "
        << unfitted << ".";
   }
+  // The twin runs that went on past their sized duration to their plateau (run.max_duration_s).
+  std::string extended;
+  for (const auto& row : results["runs"]) {
+    const nlohmann::json& twin = member(row, "twin");
+    const nlohmann::json& added = member(member(twin, "plateau"), "extensions");
+    const int windows = added.is_number_integer() ? added.get<int>() : 0;
+    if (windows <= 0) continue;
+    std::ostringstream one;
+    one << row["id"].get<std::string>() << " (+" << windows << " to " << num(twin, "simulated_s", 4)
+        << " s)";
+    extended += (extended.empty() ? "" : ", ") + one.str();
+  }
+  if (!extended.empty()) {
+    md << " Twin runs that went on past their sized duration, a plateau window at a time, to "
+          "reach their plateau or their maximum (docs/twin.md \"Runs to the plateau\"): "
+       << extended << ".";
+  }
   if (ensemble) {
     md << " h twin ens. is the mean +- standard error of the twin's h_eq over the usable seeds of "
           "its seed ensemble (`--twin-seeds`), the h_eq the analysis uses; the other twin columns "

@@ -49,6 +49,30 @@ TEST(Document, MarkdownHasTablesBrokenRunsAndUnits) {
   EXPECT_NE(md.find("![caption x](figures/x.png)"), std::string::npos);
 }
 
+// The twin runs that went on to their plateau (run.max_duration_s) are named with the windows
+// added and the time simulated; a run without the key (an older result) or with none added is
+// not.
+TEST(Document, MarkdownNamesTheTwinRunsThatWentOnToTheirPlateau) {
+  auto results = sample_results();
+  results["runs"][0]["twin"] = {{"simulated_s", 97.71},
+                                {"plateau", {{"extensions", 2}, {"max_duration_s", 130.3}}}};
+  nlohmann::json other = results["runs"][0];
+  other["id"] = "run6";
+  other["twin"]["plateau"]["extensions"] = 0;
+  results["runs"].push_back(other);
+  nlohmann::json old = results["runs"][0];
+  old["id"] = "run7";
+  old["twin"] = {{"simulated_s", 50.0}, {"plateau", {{"window_s", 12.5}}}};
+  results["runs"].push_back(old);
+  const std::string md = r::markdown_report(results, {});
+  EXPECT_NE(md.find("to reach their plateau or their maximum"), std::string::npos) << md;
+  EXPECT_NE(md.find("run5 (+2 to 97.71 s)."), std::string::npos) << md;
+  EXPECT_EQ(md.find("run6 (+"), std::string::npos) << md;
+  EXPECT_EQ(md.find("run7 (+"), std::string::npos) << md;
+  EXPECT_EQ(r::markdown_report(sample_results(), {}).find("to reach their plateau"),
+            std::string::npos);
+}
+
 TEST(Document, HtmlEscapesAndEmbeds) {
   auto results = sample_results();
   results["warnings"] = {"<script>"};
