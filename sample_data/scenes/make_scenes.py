@@ -56,9 +56,12 @@ NEAR_FEEDER_GAP_M = 30
 # whose stiffer rocking shortens the limit by 1 / sqrt(2)) dt_safety 0.4 is 3.41 ms. Re-run under
 # the join in session 16 (12 seeds a row of field_mu0_H4.5_L80, "Ensemble dt check under the
 # join"): h_eq +4.1 +- 0.9 % over dt / 4 at 0.4 (90 % interval to +5.6 %), +3.5 +- 1.4 % at 0.3
-# (to +5.8 %): undecided at both, 0.3 not shown better, so 0.4 stays, NOT justified at 5 % for
-# the frictionless cases; the frictional one passes at 0.4 (field_mu035_H4.5_L100 at 1840 s,
-# 52 + 26 seeds: -1.35 +- 1.26 %, 90 % interval -3.46 to +0.77 %).
+# (to +5.8 %): undecided at both, 0.3 not shown better, so 0.4 stayed; the frictional one passes
+# at 0.4 (field_mu035_H4.5_L100 at 1840 s, 52 + 26 seeds: -1.35 +- 1.26 %, 90 % interval -3.46 to
+# +0.77 %). Session 17's second look at the frictionless case at 0.4 (a rule fixed before its
+# first run: 59 near + 36 quarter seeds in all, a 95 % interval for the second look): d = +3.89
+# +- 0.46 %, 95 % interval +2.98 to +4.80 %: passed. So 0.4 is justified at 5 % for both, the
+# frictionless cases' h_eq read ~4 % thick by the step.
 NEAR_DT_SAFETY = 0.4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
@@ -174,8 +177,7 @@ def field(index, height, wavelength, duration, friction, feeder):
     if feeder == "near":
         supply = (f"feeder: {{concentration: 0.8, x_m: 1.0, follow: pile, "
                   f"gap_m: {NEAR_FEEDER_GAP_M}, drift: far_flux}}")
-        verdict = "passed" if friction > 0 else "undecided"
-        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # the ensemble dt check: {verdict} "
+        dt_safety = (f"\n  dt_safety: {NEAR_DT_SAFETY}   # the ensemble dt check: passed "
                      "under the join (make_scenes.py)")
         note = f"""# Near feeder (make_scenes.py --feeder near): the cover enters {NEAR_FEEDER_GAP_M} m upwave of
 # the rafted zone at C0 = 0.8 and at the far feeder's own flux (drift: far_flux: a far-feeder
