@@ -274,10 +274,18 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   const double compression_spacing = 0.5 * scene.floes.size_m;
   const std::size_t sections = static_cast<std::size_t>(
       std::ceil((scene.domain.barrier_x_m - scene.domain.x_min_m) / compression_spacing - 1e-9));
-  if (acc.compression_sum_n.size() != sections) {  // a fresh run (or an older checkpoint)
+  auto reset_compression = [&] {
     acc.compression_sum_n.assign(sections, 0.0);
     acc.compression_steps = 0;
-  }
+  };
+  // The step just taken counts in the profile when it lies in the last window (the run's, or
+  // after an extension the new one's: the extended run is then the run of that length).
+  auto add_compression_in_window = [&] {
+    if (sim.time_s() < compression_from_s) return;
+    add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
+    ++acc.compression_steps;
+  };
+  if (acc.compression_sum_n.size() != sections) reset_compression();  // fresh (or older checkpoint)
   Progress progress("twin " + scene.name, plan.end_s(extension), options.verbosity);
   long stop = std::min(steps_to(plan.end_s(extension)), stop_after);
   while (true) {
@@ -290,12 +298,8 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       }
       ++extension;
       compression_from_s = plan.end_s(extension) - window;  // now: the new last window
-      acc.compression_sum_n.assign(sections, 0.0);
-      acc.compression_steps = 0;
-      if (sim.time_s() >= compression_from_s) {  // this step is in the new window too
-        add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
-        ++acc.compression_steps;
-      }
+      reset_compression();
+      add_compression_in_window();  // the step just taken may lie in the new window too
       stop = std::min(steps_to(plan.end_s(extension)), stop_after);
       progress.set_total(plan.end_s(extension));
       continue;
@@ -331,10 +335,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
       acc.max_overlap = std::max(acc.max_overlap, sim.last_stats().max_overlap_m);
       acc.max_wall_overlap = std::max(acc.max_wall_overlap, sim.last_stats().max_wall_overlap_m);
       acc.crossed_contact_steps += sim.last_stats().crossed_contacts;
-      if (sim.time_s() >= compression_from_s) {
-        add_compression(sim, scene.domain.barrier_x_m, compression_spacing, acc.compression_sum_n);
-        ++acc.compression_steps;
-      }
+      add_compression_in_window();
     }
     if (s % probe_every == 0) {
       const Profile p =
