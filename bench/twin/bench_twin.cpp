@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
@@ -181,6 +182,49 @@ static void BM_TankStep(benchmark::State& state) {
       static_cast<double>(sim.floes().size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_TankStep)->Arg(1)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+// One step of a field cover with the hydrodynamic loads every `range(0)` steps
+// (hydrodynamics.every_steps; docs/twin.md "Field cases at speed"): 1 m discs of Table 4 in
+// three layers at C 0.8 over 100 m of a 3.75 m periodic strip (801 floes, one thread: below
+// the parallel threshold) in the H 2.5 m, lambda 100 m deep-water wave, the field scenes' water
+// (bottom-layer drag, quadrature 2) and near step (dt_safety 0.4); timed after 500 steps.
+static void BM_FieldStepHeldHydro(benchmark::State& state) {
+  Scene scene;
+  scene.name = "bench_field";
+  scene.domain.x_min_m = 0.0;
+  scene.domain.barrier_x_m = 200.0;
+  scene.domain.width_m = 3.75;
+  scene.domain.sides = SideBoundary::kPeriodic;
+  scene.domain.water_depth_m = std::numeric_limits<double>::infinity();
+  scene.wave.amplitude_m = 1.25;
+  scene.wave.frequency_hz = 1.0 / std::sqrt(2.0 * 3.14159265358979323846 * 100.0 / 9.81);
+  scene.wave.ramp_periods = 0.0;
+  scene.floes.shape = ShapeKind::kDisc;
+  scene.floes.size_m = 1.0;
+  scene.floes.thickness_m = 0.167;
+  scene.floes.density_kg_m3 = 900.0;
+  scene.floes.friction = 0.35;
+  scene.floes.restitution = 0.25;
+  scene.floes.collision_time_s.reset();
+  scene.floes.stiffness_n_per_m = 167000.0;
+  scene.supply.initial_concentration = 0.8;
+  scene.supply.initial_x_from_m = 90.0;
+  scene.supply.initial_x_to_m = 190.0;
+  scene.supply.initial_layers = 3;
+  scene.hydro.drag_on = DragOn::kBottomLayer;
+  scene.hydro.quadrature = 2;
+  scene.hydro.every_steps = static_cast<int>(state.range(0));
+  scene.run.dt_safety = 0.4;
+  Simulation sim(scene);
+  sim.place_initial_cover();
+  sim.compute_forces();
+  for (int i = 0; i < 500; ++i) sim.step();
+  for (auto _ : state) sim.step();
+  state.counters["floes"] = static_cast<double>(sim.floes().size());
+  state.counters["floe_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.floes().size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_FieldStepHeldHydro)->Arg(1)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 // ---- Kernels listed in issue 7: narrow phase per shape pair, contact forces, hydrodynamics,
 // integrator, broad phase, and the granular engine of the LAMMPS peer benchmark.

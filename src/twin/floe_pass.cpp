@@ -80,8 +80,9 @@ long Simulation::floe_pass() {
   if (added) inv_m_.resize(floes_.size());
   barrier_fx_.resize(floes_.size());
 
-  // Buoyancy / Froude-Krylov, added mass and drag on free floe i; false when it is dry.
-  auto hydro_floe = [&](long i) {
+  // Buoyancy / Froude-Krylov, added mass and drag on free floe i, added to f and tau; false
+  // when it is dry.
+  auto hydro_floe = [&](long i, Eigen::Vector3d& f, Eigen::Vector3d& tau) {
     const Pose& p = cached_pose(i);
     const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
     if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
@@ -92,22 +93,51 @@ long Simulation::floe_pass() {
         b.force -= hydrostatic;
         b.torque -= (wet.centre - p.x).cross(hydrostatic);
       }
-      floes_.f[i] += b.force;
-      floes_.tau[i] += b.torque;
+      f += b.force;
+      tau += b.torque;
     }
     if (added) {  // the water-acceleration part here, the floe's in the effective mass
       const Eigen::Vector3d m_a = added_mass_kg(added_mass_, wet);
       const Eigen::Vector3d f_a = added_mass_water_force(m_a, wet);
-      floes_.f[i] += f_a;
-      floes_.tau[i] += (wet.centre - p.x).cross(f_a);
+      f += f_a;
+      tau += (wet.centre - p.x).cross(f_a);
       inv_m_[i] = inverse_effective_mass(m, m_a);
     }
     if (drag && !(bottom_only && floes_.has_floe_below[i])) {
       const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
-      floes_.f[i] += d.force;
-      floes_.tau[i] += d.torque;
+      f += d.force;
+      tau += d.torque;
     }
     return true;
+  };
+  // Hydrodynamics every N steps: the quadrature on the grid of step counts k N (and for a floe
+  // with nothing held), the held load extrapolated linearly off it; false when the floe was dry
+  // at its last quadrature. The pass is for the state after step `pass_step`.
+  const int every = hydro_every_;
+  const long pass_step = kKick ? steps_ + 1 : steps_;
+  const long since_grid = pass_step % every;
+  auto held_floe = [&](long i) {
+    HeldHydro& held = held_[i];
+    if (since_grid == 0 || held_kind_[i] == kHeldNone) {
+      Eigen::Vector3d f = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
+      const bool wet = hydro_floe(i, f, tau);
+      // The slope only between two quadratures N steps apart, wet at both: a floe entering or
+      // leaving the water holds its load (no extrapolation across the change).
+      const bool slope = since_grid == 0 && held_kind_[i] == kHeldOnGrid && wet && held_wet_[i];
+      held.df = slope ? Eigen::Vector3d((f - held.f) / every) : Eigen::Vector3d::Zero();
+      held.dtau = slope ? Eigen::Vector3d((tau - held.tau) / every) : Eigen::Vector3d::Zero();
+      held.f = f;
+      held.tau = tau;
+      held_kind_[i] = since_grid == 0 ? kHeldOnGrid : kHeldOffGrid;
+      held_wet_[i] = wet ? 1 : 0;
+      if (added) held_inv_m_[i] = inv_m_[i];
+    } else if (added) {
+      inv_m_[i] = held_inv_m_[i];
+    }
+    const double j = static_cast<double>(since_grid);
+    floes_.f[i] += held.f + j * held.df;
+    floes_.tau[i] += held.tau + j * held.dtau;
+    return held_wet_[i] != 0;
   };
   // The forces of floe i's touching pairs, and its stacking and contact flags.
   auto gather_floe = [&](long i) {
@@ -187,7 +217,10 @@ long Simulation::floe_pass() {
       barrier_fx_[i] = 0.0;
       if (added) inv_m_[i] = Eigen::Vector3d::Constant(inv_mass_);
       // Hydrodynamics first: the drag's bottom-layer test reads the last pass's stacking flag.
-      if (hydro && !fixed && !hydro_floe(i)) ++dry;
+      if (hydro && !fixed) {
+        const bool wet = every == 1 ? hydro_floe(i, floes_.f[i], floes_.tau[i]) : held_floe(i);
+        if (!wet) ++dry;
+      }
       gather_floe(i);
       if (!fixed) wall_overlap = std::max(wall_overlap, wall_floe(i));
       if constexpr (kKick) {

@@ -466,6 +466,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
             ? DragOn::kBottomLayer
             : DragOn::kAllWetted;
     s.hydro.quadrature = static_cast<int>(h.integer_or("quadrature", 2, {1, 5}));
+    s.hydro.every_steps = static_cast<int>(h.integer_or("every_steps", 1, {1, 64}));
     if (h.has("added_mass")) parse_added_mass(h, s.hydro);
     h.finish();
   }

@@ -32,6 +32,11 @@ constexpr int kBoundarySamples = 16;
 constexpr double kRunawayFactor = 50.0;
 // Bisection steps for the still-water draft: 2^-60 of the bracket is round-off.
 constexpr int kDraftBisections = 60;
+// Hydrodynamics every N steps: the longest hold, as the turn of the floe's hydrostatic heave
+// over N dt. The linear extrapolation's error in the held restoring force is O((omega N dt)^2)
+// of its oscillating part (0.06 at this bound) and its phase error, the damping it adds or
+// removes, O((omega N dt)^3).
+constexpr double kMaxHeldHydroTurnRad = 0.25;
 
 }  // namespace
 
@@ -110,6 +115,23 @@ Simulation::Simulation(const Scene& scene)
   } else {
     derived_.dt_s = scene.run.dt_safety * derived_.limit.dt_limit_s;
   }
+  hydro_every_ = scene.hydro.every_steps;
+  if (hydro_every_ < 1) {
+    throw InputError(scene.source, "hydrodynamics.every_steps", "must be 1 or more");
+  }
+  if (hydro_every_ > 1 && scene.hydro.buoyancy) {
+    const double omega = std::sqrt(si.hydrostatic_stiffness_n_per_m / m);
+    const double turn = omega * hydro_every_ * derived_.dt_s;
+    if (turn > kMaxHeldHydroTurnRad) {
+      std::ostringstream msg;
+      msg << hydro_every_ << " steps of " << derived_.dt_s << " s hold the loads over " << turn
+          << " rad of the floes' heave (omega " << omega << " rad/s), more than "
+          << kMaxHeldHydroTurnRad << ": at most "
+          << std::max(1, static_cast<int>(kMaxHeldHydroTurnRad / (omega * derived_.dt_s)))
+          << " at this step";
+      throw InputError(scene.source, "hydrodynamics.every_steps", msg.str());
+    }
+  }
   // The dashpot's damping ratio is calibrated so that the integrator's binary collision at this
   // dt rebounds at e on average over the touch phase (integrator.hpp); the stability limit
   // above uses the analytic ratio (the calibrated one is smaller: a slightly safer limit).
@@ -181,6 +203,12 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   f_prev_.push_back(Eigen::Vector3d::Zero());
   tau_prev_.push_back(Eigen::Vector3d::Zero());
   if (added_mass_.any()) inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
+  if (hydro_every_ > 1) {
+    held_.push_back({});
+    held_kind_.push_back(kHeldNone);
+    held_wet_.push_back(0);
+    if (added_mass_.any()) held_inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
+  }
 }
 
 void Simulation::refresh_rotations() {
@@ -197,6 +225,8 @@ void Simulation::refresh_rotations() {
 void Simulation::compute_forces() {
   cert_rebuild_ = -1;  // the state may have been set from outside: no certificate survives
   refresh_rotations();
+  // Held hydrodynamic loads belong to the old state: every floe's are taken again.
+  std::fill(held_kind_.begin(), held_kind_.end(), kHeldNone);
   contact_pass(broad_.needs_rebuild(floes_.x));
   floe_pass<false, false>();
   fresh_id_from_ = static_cast<std::uint32_t>(floes_.size());  // each floe had its first pass

@@ -147,6 +147,8 @@ class Simulation {
   long feeder_rows() const { return feeder_rows_; }
   /// Sets the clock before the first step (the near feeder's shifted start).
   void start_clock(double t_s);
+  /// The hydrodynamic loads' step in contact steps (the scene's hydrodynamics.every_steps).
+  int hydro_every_steps() const { return hydro_every_; }
   /// Floes out of the water skip the quadrature (on by default; off only to test that the
   /// skip changes nothing).
   void skip_dry_floes(bool on) { skip_dry_ = on; }
@@ -250,6 +252,18 @@ class Simulation {
   DragModel drag_;
   AddedMassModel added_mass_;
   std::vector<Eigen::Vector3d> inv_m_;  // with added mass: 1 / (m + m_a) per direction
+  // Hydrodynamics every N steps (hydro_every_ = N > 1; docs/twin.md): per floe the load of its
+  // last quadrature and its change per step since the one before (zero unless both were on the
+  // grid of step counts k N and the floe was wet at both), how it was taken (HeldKind), whether
+  // the floe was wet, and with added mass its inverse effective mass then. Empty when N = 1.
+  struct HeldHydro {
+    Eigen::Vector3d f, tau, df, dtau;
+  };
+  enum HeldKind : unsigned char { kHeldNone = 0, kHeldOffGrid = 1, kHeldOnGrid = 2 };
+  int hydro_every_ = 1;
+  std::vector<HeldHydro> held_;
+  std::vector<unsigned char> held_kind_, held_wet_;
+  std::vector<Eigen::Vector3d> held_inv_m_;
   BroadPhase broad_;
   FloeArrays floes_;
   // Per-pair results of the contact pass (indexed like the pair list).

@@ -34,6 +34,20 @@ void floe_fields(Floes& floes, std::size_t i, Io& io) {
   io(&floes.id[i], sizeof floes.id[i]);
 }
 
+// The held hydrodynamic loads of floe i (hydrodynamics every N > 1 steps), in their order, one
+// list for serialize (const arrays) and deserialize; the effective mass only with added mass.
+template <class Held, class Kinds, class InvMass, class Io>
+void held_fields(Held& held, Kinds& kind, Kinds& wet, InvMass& inv_m, bool added, std::size_t i,
+                 Io& io) {
+  io(held[i].f.data(), 3 * sizeof(double));
+  io(held[i].tau.data(), 3 * sizeof(double));
+  io(held[i].df.data(), 3 * sizeof(double));
+  io(held[i].dtau.data(), 3 * sizeof(double));
+  io(&kind[i], 1);
+  io(&wet[i], 1);
+  if (added) io(inv_m[i].data(), 3 * sizeof(double));
+}
+
 }  // namespace
 
 std::string Simulation::serialize() const {
@@ -65,6 +79,14 @@ std::string Simulation::serialize() const {
   const std::uint64_t rl = r.size();
   put(&rl, sizeof rl);
   put(r.data(), r.size());
+  // Hydrodynamics every N steps: the held loads (only then: the bytes of N = 1 are unchanged).
+  if (hydro_every_ > 1) {
+    const std::uint32_t every = static_cast<std::uint32_t>(hydro_every_);
+    put(&every, sizeof every);
+    for (std::size_t i = 0; i < n; ++i) {
+      held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, put);
+    }
+  }
   return out.str();
 }
 
@@ -84,6 +106,11 @@ void Simulation::deserialize(const std::string& bytes) {
   floes_ = FloeArrays{};
   f_prev_.clear();
   tau_prev_.clear();
+  inv_m_.clear();
+  held_.clear();
+  held_kind_.clear();
+  held_wet_.clear();
+  held_inv_m_.clear();
   for (std::uint64_t i = 0; i < n; ++i) {
     add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
     floe_fields(floes_, i, get);
@@ -121,13 +148,35 @@ void Simulation::deserialize(const std::string& bytes) {
   get(r.data(), rl);
   std::istringstream rng(r);
   rng >> rng_;
+  // The held hydrodynamic loads: present exactly when the scene holds them.
+  std::uint32_t every = 1;
+  if (pos < bytes.size()) get(&every, sizeof every);
+  if (every != static_cast<std::uint32_t>(hydro_every_)) {
+    std::ostringstream m;
+    m << "written with hydrodynamics.every_steps " << every << ", this scene has " << hydro_every_
+      << ": resume with the scene as it was written";
+    throw InputError("", "hydrodynamics.every_steps", m.str());
+  }
+  if (hydro_every_ > 1) {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, get);
+    }
+  }
   const std::size_t np = pairs.size();
   pair_force_.assign(np, Eigen::Vector3d::Zero());
   pair_torque_i_.assign(np, Eigen::Vector3d::Zero());
   pair_torque_j_.assign(np, Eigen::Vector3d::Zero());
   pair_below_.assign(np, 0);
-  // The effective masses belong to the restored forces: recomputed from the same state.
-  if (added_mass_.any()) update_added_mass();
+  // The effective masses belong to the restored forces: recomputed from the same state, or
+  // with held loads the held ones (those of the floes' last quadrature).
+  if (added_mass_.any()) {
+    update_added_mass();
+    if (hydro_every_ > 1) {
+      for (std::uint64_t i = 0; i < n; ++i) {
+        if (held_kind_[i] != kHeldNone && !floes_.fixed[i]) inv_m_[i] = held_inv_m_[i];
+      }
+    }
+  }
 }
 
 }  // namespace wavetank::twin

@@ -523,6 +523,7 @@ nlohmann::json simulate(const Scene& scene, const SimulationOptions& options) {
   models["attenuation_from_x_m"] = scene.wave.attenuation_from_x_m;
   // The face law in force: spheres have no face and keep the point law whatever the scene says.
   models["contact_face"] = face_in_force_name(sim.face_in_force());
+  models["hydro_every_steps"] = sim.hydro_every_steps();
   models["added_mass_coefficients"] = {{"surge", scene.hydro.added_mass_surge},
                                        {"sway", scene.hydro.added_mass_sway},
                                        {"heave", scene.hydro.added_mass_heave}};

@@ -8,10 +8,11 @@ wavetank_add_test(test_twin_cli
   SOURCES test_twin_cli.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json
   LABELS e2e)
-# The switchable models (added mass, damping by the ice, second-order Stokes kinematics).
+# The switchable models (added mass, damping by the ice, second-order Stokes kinematics),
+# hydrodynamics every N steps (hydrodynamics.every_steps).
 wavetank_add_test(test_twin_models
-  SOURCES test_added_mass.cpp test_wave_models.cpp
-  LIBS wavetank_twin)
+  SOURCES test_added_mass.cpp test_wave_models.cpp test_held_hydro.cpp
+  LIBS wavetank_twin nlohmann_json::nlohmann_json)
 wavetank_add_test(test_twin_rafting
   SOURCES test_twin_rafting.cpp
   LIBS wavetank_twin nlohmann_json::nlohmann_json

@@ -14,6 +14,7 @@
 #include <random>
 #include <utility>
 
+#include "order_helpers.hpp"
 #include "scene_helpers.hpp"
 #include "twin/floe_order.hpp"
 #include "twin/simulation.hpp"
@@ -29,16 +30,6 @@ Scene layered_strip() {
   Scene s = layered_disc_strip();
   s.floes.friction = 0.3;
   return s;
-}
-
-// Runs `steps` steps (feeding at the first and at the middle one) with a sort every
-// `sort_every` steps.
-void run(Simulation& sim, int steps, long sort_every) {
-  sim.set_sort_interval_steps(sort_every);
-  for (int k = 0; k < steps; ++k) {
-    if (k == 0 || k == steps / 2) sim.feed();
-    sim.step();
-  }
 }
 
 // Tangential springs by floe ids (id of the pair's i, id of its j): j's displacement against i.
@@ -163,7 +154,7 @@ TEST(FloeOrder, SortCarriesEveryFloeStateIdAndTangentialHistory) {
   sim.set_spatial_sort(false);  // step()'s sorts keep the order: ids are indices
   sim.place_initial_cover();
   sim.compute_forces();
-  run(sim, 40, 20);
+  run_with_feeds(sim, 40, 20);
   const FloeArrays before = sim.floes();
   for (std::size_t i = 0; i < before.size(); ++i) ASSERT_EQ(before.id[i], i);
   const auto springs = springs_by_id(sim);
@@ -207,27 +198,20 @@ TEST(FloeOrder, SortedRunAgreesWithTheIdentityOrderToRounding) {
     sim.set_spatial_sort(sort);
     sim.place_initial_cover();
     sim.compute_forces();
-    run(sim, 60, 10);
+    run_with_feeds(sim, 60, 10);
     return sim;
   };
   const Simulation a = final_state(true);
   const Simulation b = final_state(false);
   ASSERT_EQ(a.floes().size(), b.floes().size());
   EXPECT_GT(a.last_stats().contacts, 300);
-  const std::vector<std::size_t> ia = a.index_by_id(), ib = b.index_by_id();
-  long reordered = 0;
-  double dx = 0.0, dv = 0.0;
-  for (std::size_t id = 0; id < ia.size(); ++id) {
-    reordered += ia[id] != ib[id];
-    dx = std::max(dx, (a.floes().x[ia[id]] - b.floes().x[ib[id]]).norm());
-    dv = std::max(dv, (a.floes().v[ia[id]] - b.floes().v[ib[id]]).norm());
-  }
-  EXPECT_GT(reordered, static_cast<long>(ia.size()) / 2) << "the sort did reorder";
+  const ByIdDifference d = difference_by_id(a, b);
+  EXPECT_GT(d.reordered, static_cast<long>(a.floes().size()) / 2) << "the sort did reorder";
   // Rounding: positions are ~4 m (one ulp 8.9e-16 m), measured 1.3e-15 m and 5.8e-14 m/s
   // after the 60 steps; allowed 1000 times that. A physics slip (a lost spring, a flag on the
   // wrong floe) moves a floe by its force x dt^2 / m, above 1e-6 m here.
-  EXPECT_LT(dx, 1e-12);
-  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(d.dx_m, 1e-12);
+  EXPECT_LT(d.dv_m_per_s, 1e-10);
   const double ke_a = a.kinetic_energy_j(), ke_b = b.kinetic_energy_j();
   EXPECT_NEAR(ke_a, ke_b, 1e-12 * ke_b);  // measured 1.1e-15 relative
 }
@@ -237,33 +221,10 @@ TEST(FloeOrder, CheckpointAfterASortContinuesBitwiseAtAnyThreadCount) {
   // restore into a fresh simulation, and both continue past the sort at 40 to step 60: the same
   // bytes. The continuation on 1 and on 2 threads is bitwise the same too.
   const Scene s = layered_strip();
-  auto continued = [&](int threads) {
-    const int previous = omp_get_max_threads();
-    omp_set_num_threads(threads);
-    Simulation whole(s);
-    whole.place_initial_cover();
-    whole.compute_forces();
-    run(whole, 30, 20);
-    const std::string checkpoint = whole.serialize();
-    Simulation resumed(s);
-    resumed.deserialize(checkpoint);
-    resumed.set_sort_interval_steps(20);
-    EXPECT_EQ(resumed.serialize(), checkpoint);
-    const std::vector<std::size_t> at = resumed.index_by_id();
-    long moved = 0;
-    for (std::size_t id = 0; id < at.size(); ++id) moved += at[id] != id;
-    EXPECT_GT(moved, static_cast<long>(at.size()) / 2);
-    for (int k = 0; k < 30; ++k) {
-      whole.step();
-      resumed.step();
-    }
-    omp_set_num_threads(previous);
-    EXPECT_TRUE(whole.serialize() == resumed.serialize()) << threads << " threads";
-    return whole.serialize();
-  };
-  const std::string one = continued(1);
-  const std::string two = continued(2);
-  EXPECT_TRUE(one == two) << "the 2-thread state differs from the 1-thread state";
+  const Continued one = continued_after_checkpoint(s, 1);
+  const Continued two = continued_after_checkpoint(s, 2);
+  EXPECT_GT(one.moved, one.floes / 2);
+  EXPECT_TRUE(one.state == two.state) << "the 2-thread state differs from the 1-thread state";
 }
 
 TEST(FloeOrder, SeparationCertificatesChangeNothingBitwise) {

@@ -1,0 +1,234 @@
+// Hydrodynamics every N steps (hydrodynamics.every_steps, docs/twin.md): the quadrature on the
+// grid of step counts k N, the held load extrapolated linearly in between. Against the analytic
+// heave and the extrapolation's predicted phase error, and the held state's bookkeeping (sorts,
+// checkpoints, threads, bad input).
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "floe_experiments.hpp"
+#include "order_helpers.hpp"
+#include "resume_helpers.hpp"
+#include "scene_helpers.hpp"
+#include "twin/simulation.hpp"
+#include "twin/twin.hpp"
+
+using namespace wavetank::twin;
+using namespace wavetank::twin::testing;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Undamped mid-plane heave (E = m v^2 / 2 + rho g A z^2 / 2 conserved by the exact motion)
+// at dt with the loads every `every` steps: the energy's growth rate (1/s, a least-squares
+// slope of ln E over [t_from, t_end]) and the mean period of the up-crossings.
+struct Heave {
+  double energy_rate_per_s, period_s, omega_rad_per_s;
+};
+Heave heave(double dt, int every, double t_end_s) {
+  Scene s = mid_plane_heave(dt);
+  s.hydro.every_steps = every;
+  Simulation sim(s);
+  sim.add_floe({0, 0, 0.005}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  sim.compute_forces();
+  const double area = column_area_m2(sim, s.hydro.quadrature);
+  const double m = sim.derived().mass.mass_kg, k = 1000 * 9.81 * area;
+  double st = 0, se = 0, stt = 0, ste = 0, count = 0;
+  std::vector<double> up;
+  double z_prev = sim.floes().x[0].z(), t_prev = sim.time_s();
+  while (sim.time_s() < t_end_s) {
+    sim.step();
+    const auto& f = sim.floes();
+    const double z = f.x[0].z(), t = sim.time_s();
+    if (z_prev < 0 && z >= 0) up.push_back(t_prev + (t - t_prev) * (-z_prev) / (z - z_prev));
+    z_prev = z;
+    t_prev = t;
+    const double e = std::log(0.5 * m * f.v[0].squaredNorm() + 0.5 * k * z * z);
+    st += t;
+    se += e;
+    stt += t * t;
+    ste += t * e;
+    ++count;
+  }
+  Heave h;
+  h.energy_rate_per_s = (count * ste - st * se) / (count * stt - st * st);
+  h.period_s = (up.back() - up.front()) / (up.size() - 1);
+  h.omega_rad_per_s = std::sqrt(k / m);
+  return h;
+}
+
+// The extrapolation's delay of the restoring force, as a phase: the load at step j of a hold of
+// N (sigma = j / N) is F_k + sigma (F_k - F_{k-N}); for F ~ exp(i omega t) its phase lag behind
+// the true force is (omega N dt)^3 (sigma^3 / 3 + sigma^2 / 2 + sigma / 6) to leading order,
+// averaged over the hold's steps. A lag tau of the spring force grows the energy at omega^2 tau.
+// Its in-phase error, a^2 (sigma / 2 + sigma^2 / 2), stiffens the spring: the period shortens by
+// half the mean of that.
+struct HoldPrediction {
+  double energy_rate_per_s, period_ratio;
+};
+HoldPrediction predicted(double omega, double dt, int every) {
+  const double a = omega * every * dt;
+  double lag = 0.0, stiffening = 0.0;
+  for (int j = 0; j < every; ++j) {
+    const double sigma = static_cast<double>(j) / every;
+    lag += sigma * sigma * sigma / 3 + sigma * sigma / 2 + sigma / 6;
+    stiffening += sigma / 2 + sigma * sigma / 2;
+  }
+  lag *= a * a * a / every;  // radians
+  stiffening *= a * a / every;
+  return {omega * lag, 1.0 - 0.5 * stiffening};  // omega^2 x (lag / omega)
+}
+
+// The layered disc strip (three layers, bottom-layer drag, waves, a feeder; above the parallel
+// threshold, so step() sorts) with friction and the loads every 4 steps.
+Scene held_strip() {
+  Scene s = layered_disc_strip();
+  s.floes.friction = 0.3;
+  s.hydro.every_steps = 4;
+  return s;
+}
+
+}  // namespace
+
+TEST(HeldHydro, UndampedHeaveKeepsItsPeriodAndGrowsAtThePredictedRate) {
+  // omega = 14.6 rad/s, dt 2 ms: every 4 steps hold 0.117 rad, every 8 0.234 (the bound is 0.25).
+  const double dt = 2e-3, t_end = 20.0;
+  const Heave one = heave(dt, 1, t_end);
+  const double period = 2 * kPi / one.omega_rad_per_s;
+  // Every step: Verlet's energy error is bounded (no trend) and its period exact to 1e-3.
+  EXPECT_LT(std::fabs(one.energy_rate_per_s), 2e-5);
+  EXPECT_NEAR(one.period_s / period, 1.0, 1e-3);
+  for (int every : {4, 8}) {
+    const Heave held = heave(dt, every, t_end);
+    const HoldPrediction p = predicted(held.omega_rad_per_s, dt, every);
+    std::printf(
+        "every %d (omega %.3f rad/s): energy rate %.4g /s (predicted %.4g), period / analytic "
+        "%.6f (%.6f)\n",
+        every, held.omega_rad_per_s, held.energy_rate_per_s, p.energy_rate_per_s,
+        held.period_s / period, p.period_ratio);
+    // The period shortens as predicted (-0.20 % at 4 steps, -0.97 % at 8; measured -0.21 %
+    // and -0.91 %: the shift within 10 %, the next order's at 8).
+    EXPECT_NEAR((1.0 - held.period_s / period) / (1.0 - p.period_ratio), 1.0, 0.1) << every;
+    // The energy grows by the extrapolation's third-order lag, at its predicted rate (4 steps
+    // 5.1e-3 /s, 8 steps 5.1e-2 /s; measured within 1 % and 3 %: allowed 10 %). A zero-order
+    // hold's lag (N - 1) dt / 2 would grow it at omega^2 (N - 1) dt / 2 (0.64 /s at 4 steps);
+    // the field scenes' heave damping (0.4 of critical, 2 zeta omega = 6.7 /s at 8.4 rad/s) is
+    // three orders above the 4-step rate there.
+    EXPECT_NEAR(held.energy_rate_per_s / p.energy_rate_per_s, 1.0, 0.1) << every;
+  }
+}
+
+TEST(HeldHydro, SortCarriesTheHeldLoads) {
+  // A sort every 10 steps against the identity order: only rounding may differ (as
+  // FloeOrder.SortedRunAgreesWithTheIdentityOrderToRounding); a held load left on the wrong
+  // floe moves floes by its force x dt^2 / m, far above 1e-12 m.
+  auto final_state = [](bool sort) {
+    Simulation sim(held_strip());
+    sim.set_spatial_sort(sort);
+    sim.place_initial_cover();
+    sim.compute_forces();
+    run_with_feeds(sim, 62, 10);
+    return sim;
+  };
+  const Simulation a = final_state(true);
+  const Simulation b = final_state(false);
+  ASSERT_EQ(a.floes().size(), b.floes().size());
+  const ByIdDifference d = difference_by_id(a, b);
+  EXPECT_GT(d.reordered, static_cast<long>(a.floes().size()) / 2) << "the sort did reorder";
+  EXPECT_LT(d.dx_m, 1e-12);
+  EXPECT_LT(d.dv_m_per_s, 1e-10);
+}
+
+TEST(HeldHydro, ACheckpointInsideAHoldContinuesBitwiseAtAnyThreadCount) {
+  // Checkpoint at step 30 (2 steps into a hold of 4), after sorts at 0 and 20; both go on past
+  // the sort at 40 and two grid steps to step 60: the same bytes, on 1 and on 2 threads; with
+  // added mass too (the held effective masses).
+  for (const double heave_added_mass : {0.0, 1.0}) {
+    SCOPED_TRACE(heave_added_mass);
+    Scene s = held_strip();
+    s.hydro.added_mass_heave = heave_added_mass;
+    const Continued one = continued_after_checkpoint(s, 1);
+    const Continued two = continued_after_checkpoint(s, 2);
+    EXPECT_TRUE(one.state == two.state) << "the 2-thread state differs from the 1-thread state";
+  }
+}
+
+TEST(HeldHydro, HoldsChangeTheRunOnlyByTheHoldsError) {
+  // The same strip with the loads every step and every 4: not the same run (the held loads
+  // differ from the quadrature by the extrapolation's error), but within that error after 60
+  // steps (~0.2 s): 1e-4 m, against the floes' ~1e-2 m motion over them.
+  auto final_state = [](int every) {
+    Scene s = held_strip();
+    s.hydro.every_steps = every;
+    Simulation sim(s);
+    sim.place_initial_cover();
+    sim.compute_forces();
+    run_with_feeds(sim, 60, 200);
+    return sim;
+  };
+  const Simulation a = final_state(1), b = final_state(4);
+  ASSERT_EQ(a.floes().size(), b.floes().size());
+  const std::vector<std::size_t> ia = a.index_by_id(), ib = b.index_by_id();
+  double dx = 0.0;
+  for (std::size_t id = 0; id < ia.size(); ++id) {
+    dx = std::max(dx, (a.floes().x[ia[id]] - b.floes().x[ib[id]]).norm());
+  }
+  EXPECT_GT(dx, 0.0) << "the holds changed nothing: were they applied?";
+  EXPECT_LT(dx, 1e-4);
+}
+
+TEST(HeldHydro, TheRunReportsItsHoldAndResumesBitwise) {
+  Scene s = small_tank();
+  s.hydro.every_steps = 4;
+  const ResumedRun r = stop_and_resume(s, {.checkpoint_every_s = 0.25, .stop_after_s = 1.3});
+  EXPECT_EQ(r.whole["settings"]["hydro_every_steps"], 4);
+  expect_resumed_equal(r, {"/thickness_history", "/profile", "/steps", "/force_balance",
+                           "/equilibrium_thickness_m"});
+}
+
+TEST(HeldHydro, BadHoldsAreRefusedNamingTheKey) {
+  // Out of range in the scene file.
+  const std::string base =
+      "domain: {x_min_m: 14.2, barrier_x_m: 15.0, width_m: 0.2, water_depth_m: 0.515}\n"
+      "wave: {height_m: 0.04, frequency_hz: 0.86}\n"
+      "floes: {shape: disc, size_m: 0.05, thickness_m: 0.006}\n";
+  auto refused = [&](const std::string& hydro) {
+    return refused_field(base + "hydrodynamics: {" + hydro + "}\n", "s.yaml");
+  };
+  for (const char* bad : {"every_steps: 0", "every_steps: 65", "every_steps: 1.5"}) {
+    EXPECT_EQ(refused(bad).rfind("hydrodynamics.every_steps", 0), 0u)
+        << bad << ": " << refused(bad);
+  }
+  EXPECT_EQ(refused("every_steps: 4"), "");
+  // A hold beyond 0.25 rad of the heave at this step: 14.6 rad/s x 20 x 2 ms = 0.58 rad.
+  Scene s = mid_plane_heave(2e-3);
+  s.hydro.every_steps = 20;
+  try {
+    Simulation sim(s);
+    ADD_FAILURE() << "a 0.58 rad hold was accepted";
+  } catch (const wavetank::InputError& e) {
+    EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
+    EXPECT_NE(std::string(e.what()).find("at most 8"), std::string::npos) << e.what();
+  }
+  // A checkpoint of one hold is not resumed under another.
+  Scene held = held_strip();
+  Simulation a(held);
+  a.place_initial_cover();
+  a.compute_forces();
+  a.step();
+  held.hydro.every_steps = 1;
+  Simulation b(held);
+  try {
+    b.deserialize(a.serialize());
+    ADD_FAILURE() << "a held checkpoint was resumed every step";
+  } catch (const wavetank::InputError& e) {
+    EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
+  }
+}
