@@ -63,6 +63,16 @@ NEAR_FEEDER_GAP_M = 30
 # +- 0.46 %, 95 % interval +2.98 to +4.80 %: passed. So 0.4 is justified at 5 % for both, the
 # frictionless cases' h_eq read ~4 % thick by the step.
 NEAR_DT_SAFETY = 0.4
+# The frictional paper-grade field scenes' hydrodynamic loads every 4 steps
+# (hydrodynamics.every_steps, docs/twin.md "Field cases at speed"; 0.114 rad of heave per hold
+# at the near step). Checked in session 18 against every step at the near step, 40 + 40 seeds a
+# case by a rule fixed before the first run (docs/performance.md section 10): frictional
+# field_mu035_H4.5_L100 d = +0.83 +- 1.25 % (90 % interval -1.26 to +2.91 %), 1.34x less CPU;
+# frictionless field_mu0_H4.5_L80 +3.39 +- 0.61 % (+2.38 to +4.40 %), 1.31x. Both pass at 5 %,
+# but the frictionless bias adds to its step's +3.9 % over the quarter step (the issue's
+# check), ~+7 % together, so the frictionless scenes keep every step. The reduced preset keeps
+# every step too (its shipped sweep was run so).
+FRICTIONAL_HYDRO_EVERY_STEPS = 4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
 # 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).
@@ -172,6 +182,8 @@ probes:
 def field(index, height, wavelength, duration, friction, feeder):
     tag = "mu035" if friction > 0 else "mu0"
     dt_safety = ""
+    every_steps = (f"\n  every_steps: {FRICTIONAL_HYDRO_EVERY_STEPS}   # checked against every "
+                   "step (make_scenes.py)" if friction > 0 else "")
     if feeder == "near" and height <= FAR_ONLY_MAX_HEIGHT_M:
         feeder = "far_only"
     if feeder == "near":
@@ -222,7 +234,7 @@ floes:
   stiffness_n_per_m: 167000
 supply:
   {supply}
-{TABLE4_HYDRODYNAMICS}
+{TABLE4_HYDRODYNAMICS}{every_steps}
 run:
   duration_s: {duration}
   dt_s: auto{dt_safety}
