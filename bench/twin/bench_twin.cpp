@@ -20,6 +20,7 @@
 #include "twin/integrator.hpp"
 #include "twin/simulation.hpp"
 #include "twin/twin.hpp"
+#include "waves/dispersion.hpp"
 
 using namespace wavetank::twin;
 
@@ -197,7 +198,7 @@ static void BM_FieldStepHeldHydro(benchmark::State& state) {
   scene.domain.sides = SideBoundary::kPeriodic;
   scene.domain.water_depth_m = std::numeric_limits<double>::infinity();
   scene.wave.amplitude_m = 1.25;
-  scene.wave.frequency_hz = 1.0 / std::sqrt(2.0 * 3.14159265358979323846 * 100.0 / 9.81);
+  scene.wave.frequency_hz = 1.0 / std::sqrt(2.0 * wavetank::waves::kPi * 100.0 / 9.81);
   scene.wave.ramp_periods = 0.0;
   scene.floes.shape = ShapeKind::kDisc;
   scene.floes.size_m = 1.0;
@@ -294,7 +295,7 @@ BENCHMARK(BM_ContactDiscsOffsetStack);
 static void rafted_tilted_pairs(double extra_off_m, double min_m, double max_m,
                                 std::vector<Pose>& lower, std::vector<Pose>& upper) {
   const Shape s = Shape::make(ShapeKind::kDisc, 1.0, 0.167);
-  const double a = s.core_half_m, reach = 2.0 * s.margin_m, pi = 3.14159265358979323846;
+  const double a = s.core_half_m, reach = 2.0 * s.margin_m, pi = wavetank::waves::kPi;
   std::mt19937_64 rng(29);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   while (lower.size() < 64) {
@@ -480,7 +481,7 @@ static void BM_GranularStep(benchmark::State& state) {
   s.domain.floor_friction = 0.5;
   s.floes.shape = ShapeKind::kSphere;
   s.floes.size_m = 1.0;
-  s.floes.density_kg_m3 = 6.0 / 3.14159265358979323846;
+  s.floes.density_kg_m3 = 6.0 / wavetank::waves::kPi;
   s.floes.friction = 0.5;
   s.contact.law = ContactLawKind::kHookeHistory;
   s.contact = {ContactLawKind::kHookeHistory, 2.0e4, 2.0 / 7.0 * 2.0e4, 161.4, 80.7, 0.1};

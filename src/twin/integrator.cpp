@@ -87,11 +87,16 @@ StabilityLimit stability_limit(const StabilityInputs& in) {
     }
   }
   if (in.hydrostatic_stiffness_n_per_m > 0 && in.mass_kg > 0) {
-    const double omega = std::sqrt(in.hydrostatic_stiffness_n_per_m / in.mass_kg);
+    const double omega = heave_omega_rad_per_s(in);
     const double zeta = in.hydro_damping_n_s_per_m / (2.0 * in.mass_kg * omega);
     consider(omega, zeta, "hydrostatic");
   }
   return s;
+}
+
+double heave_omega_rad_per_s(const StabilityInputs& in) {
+  if (in.hydrostatic_stiffness_n_per_m <= 0 || in.mass_kg <= 0) return 0.0;
+  return std::sqrt(in.hydrostatic_stiffness_n_per_m / in.mass_kg);
 }
 
 Eigen::Quaterniond rotate(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega, double dt) {

@@ -30,6 +30,10 @@ struct StabilityLimit {
 /// Stability limit of velocity Verlet for the scene's stiffest mode.
 StabilityLimit stability_limit(const StabilityInputs& in);
 
+/// The floe's hydrostatic heave frequency sqrt(rho_w g A / m) (0 without buoyancy): one of the
+/// modes stability_limit considers, and the scale of the held hydrodynamics' bound.
+double heave_omega_rad_per_s(const StabilityInputs& in);
+
 /// Mean rebound ratio of a head-on binary collision as this integrator computes it: the 1-D
 /// relative motion (effective mass m_eff, spring k, dashpot 2 zeta sqrt(k m_eff) acting on the
 /// predicted velocity, force only while the overlap is positive) stepped with velocity Verlet
