@@ -80,12 +80,10 @@ long Simulation::floe_pass() {
   if (added) inv_m_.resize(floes_.size());
   barrier_fx_.resize(floes_.size());
 
-  // Buoyancy / Froude-Krylov, added mass and drag on free floe i, added to f and tau; false
-  // when it is dry.
-  auto hydro_floe = [&](long i, Eigen::Vector3d& f, Eigen::Vector3d& tau) {
-    const Pose& p = cached_pose(i);
-    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
-    if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
+  // The pressure loads on wet free floe i (buoyancy / Froude-Krylov, the added mass's water
+  // force; the floe's part of the added mass in its effective mass), added to f and tau.
+  auto pressure_floe = [&](long i, const Pose& p, const WetState& wet, Eigen::Vector3d& f,
+                           Eigen::Vector3d& tau) {
     if (h.buoyancy || h.froude_krylov) {
       HydroLoad b = buoyancy_load(wet, p, rho, g, h.froude_krylov);
       if (!h.buoyancy) {  // Froude-Krylov alone: drop the hydrostatic part
@@ -103,41 +101,75 @@ long Simulation::floe_pass() {
       tau += (wet.centre - p.x).cross(f_a);
       inv_m_[i] = inverse_effective_mass(m, m_a);
     }
+  };
+  // The drag on wet free floe i at its velocity now, added to f and tau.
+  auto drag_floe = [&](long i, const Pose& p, const WetState& wet, Eigen::Vector3d& f,
+                       Eigen::Vector3d& tau) {
     if (drag && !(bottom_only && floes_.has_floe_below[i])) {
       const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
       f += d.force;
       tau += d.torque;
     }
+  };
+  // Buoyancy / Froude-Krylov, added mass and drag on free floe i, added to f and tau; false
+  // when it is dry.
+  auto hydro_floe = [&](long i, Eigen::Vector3d& f, Eigen::Vector3d& tau) {
+    const Pose& p = cached_pose(i);
+    const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
+    if (wet.volume_m3 <= 0.0) return false;  // out of the water: no buoyancy, no drag
+    pressure_floe(i, p, wet, f, tau);
+    drag_floe(i, p, wet, f, tau);
     return true;
   };
-  // Hydrodynamics every N steps: the quadrature on the grid of step counts k N (and for a floe
-  // with nothing held), the held load extrapolated linearly off it; false when the floe was dry
-  // at its last quadrature. The pass is for the state after step `pass_step`.
+  // Hydrodynamics every N steps: the quadrature on the grid of step counts k N, and every step
+  // for a floe in contact at the last pass (a collision moves its wet state within a step) or
+  // with nothing held; in between, the held pressure load extrapolated linearly off the last
+  // two quadratures. The drag is not held: it is taken every step at the floe's velocity and
+  // the water's then (at the held centre of buoyancy), on the last quadrature's wet volume and
+  // area. False when the floe was dry at its last quadrature.
+  // The pass is for the state after step `pass_step`.
   const int every = hydro_every_;
   const long pass_step = kKick ? steps_ + 1 : steps_;
   const long since_grid = pass_step % every;
   auto held_floe = [&](long i) {
     HeldHydro& held = held_[i];
-    if (since_grid == 0 || held_kind_[i] == kHeldNone) {
+    const Pose& p = cached_pose(i);
+    if (since_grid == 0 || held_kind_[i] == kHeldNone || floes_.in_contact[i]) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
-      const bool wet = hydro_floe(i, f, tau);
-      // The slope only between two quadratures N steps apart, wet at both: a floe entering or
-      // leaving the water holds its load (no extrapolation across the change).
-      const bool slope = since_grid == 0 && held_kind_[i] == kHeldOnGrid && wet && held_wet_[i];
-      held.df = slope ? Eigen::Vector3d((f - held.f) / every) : Eigen::Vector3d::Zero();
-      held.dtau = slope ? Eigen::Vector3d((tau - held.tau) / every) : Eigen::Vector3d::Zero();
+      WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
+      const bool is_wet = wet.volume_m3 > 0.0;
+      if (is_wet) pressure_floe(i, p, wet, f, tau);
+      // The slope only between two wet quadratures: a floe entering or leaving the water holds
+      // its load (no extrapolation across the change).
+      const long apart = pass_step - held.step;
+      const bool slope = held_kind_[i] == kHeldTaken && is_wet && held_wet_[i] && apart > 0;
+      const double per_step = slope ? 1.0 / static_cast<double>(apart) : 0.0;
+      held.df = slope ? Eigen::Vector3d((f - held.f) * per_step) : Eigen::Vector3d::Zero();
+      held.dtau = slope ? Eigen::Vector3d((tau - held.tau) * per_step) : Eigen::Vector3d::Zero();
       held.f = f;
       held.tau = tau;
-      held_kind_[i] = since_grid == 0 ? kHeldOnGrid : kHeldOffGrid;
-      held_wet_[i] = wet ? 1 : 0;
+      held.step = pass_step;
+      held_kind_[i] = kHeldTaken;
+      held_wet_[i] = is_wet ? 1 : 0;
       if (added) held_inv_m_[i] = inv_m_[i];
-    } else if (added) {
-      inv_m_[i] = held_inv_m_[i];
+      if (!is_wet) return false;
+      floes_.f[i] += f;
+      floes_.tau[i] += tau;
+      drag_floe(i, p, wet, floes_.f[i], floes_.tau[i]);
+      wet.centre -= p.x;
+      held.wet = wet;
+      return true;
     }
-    const double j = static_cast<double>(since_grid);
+    if (added) inv_m_[i] = held_inv_m_[i];
+    if (held_wet_[i] == 0) return false;
+    const double j = static_cast<double>(pass_step - held.step);
     floes_.f[i] += held.f + j * held.df;
     floes_.tau[i] += held.tau + j * held.dtau;
-    return held_wet_[i] != 0;
+    WetState wet = held.wet;
+    wet.centre += p.x;
+    wet.water = wave_.kinematics(wet.centre.x(), wet.centre.z(), wave_now);
+    drag_floe(i, p, wet, floes_.f[i], floes_.tau[i]);
+    return true;
   };
   // The forces of floe i's touching pairs, and its stacking and contact flags.
   auto gather_floe = [&](long i) {

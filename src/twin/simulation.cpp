@@ -119,8 +119,10 @@ Simulation::Simulation(const Scene& scene)
   if (hydro_every_ < 1) {
     throw InputError(scene.source, "hydrodynamics.every_steps", "must be 1 or more");
   }
+  // The bound is the heave's: the drag is taken every step (on the held wet state), so a scene
+  // without buoyancy holds no restoring force.
   if (hydro_every_ > 1 && scene.hydro.buoyancy) {
-    const double omega = std::sqrt(si.hydrostatic_stiffness_n_per_m / m);
+    const double omega = heave_omega_rad_per_s(si);
     const double turn = omega * hydro_every_ * derived_.dt_s;
     if (turn > kMaxHeldHydroTurnRad) {
       std::ostringstream msg;

@@ -252,14 +252,18 @@ class Simulation {
   DragModel drag_;
   AddedMassModel added_mass_;
   std::vector<Eigen::Vector3d> inv_m_;  // with added mass: 1 / (m + m_a) per direction
-  // Hydrodynamics every N steps (hydro_every_ = N > 1; docs/twin.md): per floe the load of its
-  // last quadrature and its change per step since the one before (zero unless both were on the
-  // grid of step counts k N and the floe was wet at both), how it was taken (HeldKind), whether
-  // the floe was wet, and with added mass its inverse effective mass then. Empty when N = 1.
+  // Hydrodynamics every N steps (hydro_every_ = N > 1; docs/twin.md): per floe the pressure
+  // load (buoyancy, Froude-Krylov, added mass's water force) of its last quadrature, the step
+  // count it was taken at, its change per step since the quadrature before (zero unless the
+  // floe was wet at both), the wet state the drag reads every step (its centre relative to the
+  // floe's), whether anything is held (HeldKind), whether the floe was wet, and with added mass
+  // its inverse effective mass then. Empty when N = 1.
   struct HeldHydro {
     Eigen::Vector3d f, tau, df, dtau;
+    long step = 0;
+    WetState wet;
   };
-  enum HeldKind : unsigned char { kHeldNone = 0, kHeldOffGrid = 1, kHeldOnGrid = 2 };
+  enum HeldKind : unsigned char { kHeldNone = 0, kHeldTaken = 1 };
   int hydro_every_ = 1;
   std::vector<HeldHydro> held_;
   std::vector<unsigned char> held_kind_, held_wet_;

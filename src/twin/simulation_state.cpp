@@ -43,10 +43,20 @@ void held_fields(Held& held, Kinds& kind, Kinds& wet, InvMass& inv_m, bool added
   io(held[i].tau.data(), 3 * sizeof(double));
   io(held[i].df.data(), 3 * sizeof(double));
   io(held[i].dtau.data(), 3 * sizeof(double));
+  io(&held[i].step, sizeof held[i].step);
+  io(&held[i].wet.volume_m3, sizeof(double));
+  io(held[i].wet.centre.data(), 3 * sizeof(double));
+  io(&held[i].wet.wetted_area_m2, sizeof(double));
+  io(&held[i].wet.water, sizeof held[i].wet.water);
   io(&kind[i], 1);
   io(&wet[i], 1);
   if (added) io(inv_m[i].data(), 3 * sizeof(double));
 }
+
+// The held state's layout, written after N: 2 since session 19 (the drag every step on the
+// held wet state, the quadrature every step for floes in contact); layout 1 (session 18, no
+// tag) held the drag with the pressure loads.
+constexpr std::uint32_t kHeldLayout = 2;
 
 }  // namespace
 
@@ -83,6 +93,7 @@ std::string Simulation::serialize() const {
   if (hydro_every_ > 1) {
     const std::uint32_t every = static_cast<std::uint32_t>(hydro_every_);
     put(&every, sizeof every);
+    put(&kHeldLayout, sizeof kHeldLayout);
     for (std::size_t i = 0; i < n; ++i) {
       held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, put);
     }
@@ -158,6 +169,13 @@ void Simulation::deserialize(const std::string& bytes) {
     throw InputError("", "hydrodynamics.every_steps", m.str());
   }
   if (hydro_every_ > 1) {
+    std::uint32_t layout = 0;
+    get(&layout, sizeof layout);
+    if (layout != kHeldLayout) {
+      throw InputError("", "hydrodynamics.every_steps",
+                       "the held loads were written by an older wavetank (the drag held with "
+                       "them): this checkpoint cannot be resumed; run the case again");
+    }
     for (std::uint64_t i = 0; i < n; ++i) {
       held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, get);
     }

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -125,6 +127,75 @@ TEST(HeldHydro, UndampedHeaveKeepsItsPeriodAndGrowsAtThePredictedRate) {
   }
 }
 
+TEST(HeldHydro, TheDragReadsTheVelocityOfEveryStep) {
+  // A floating plate drifting at 1 m/s through still water against form drag and the heave and
+  // pitch damping, turned to -1 m/s at step 11 (three steps into a hold of 8), as a collision
+  // would. The drag is taken every step at the velocity then, so the held run follows the
+  // every-step run; only the pitch the drag's lever arm starts (the pressure loads' hold) differs.
+  // A drag held with the pressure loads (session 18's hold) pushes the wrong way until the next
+  // quadrature and extrapolates the turn's jump over the hold after it: 7e-4 m and 4e-4 m/s off
+  // after 1 s, against 8e-18 m and 4e-17 m/s with the drag every step.
+  auto run = [](int every) {
+    Scene s = mid_plane_heave(2e-3);
+    s.hydro.form_drag = 0.6;
+    s.hydro.linear_damping = 0.4;
+    s.hydro.every_steps = every;
+    Simulation sim(s);
+    sim.add_floe({0, 0, 0}, {1, 0, 0}, Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    for (int k = 0; k < 500; ++k) {
+      if (k == 11) sim.floes().v[0].x() = -1.0;
+      sim.step();
+    }
+    return sim.floes();
+  };
+  const FloeArrays one = run(1), held = run(8);
+  const double dx = (one.x[0] - held.x[0]).norm(), dv = (one.v[0] - held.v[0]).norm();
+  std::printf("after 1 s: |dx| %.3g m, |dv| %.3g m/s (x %.4f m)\n", dx, dv, one.x[0].x());
+  EXPECT_LT(one.x[0].x(), -0.2) << "the turned plate drifts back";
+  EXPECT_LT(dx, 1e-6);
+  EXPECT_LT(dv, 1e-6);
+}
+
+TEST(HeldHydro, AFloeInContactTakesItsQuadratureEveryStep) {
+  // Two discs pressed against the barrier by a body force, touching each other at every pass,
+  // in a wave, and a third disc floating free far from them. With the loads every 4 steps the
+  // touching pair's run is the every-step run bit for bit (a floe in contact at the last pass
+  // takes its quadrature at once: a collision moves its wet state within a step); the free
+  // disc's is not (its loads are held).
+  auto run = [](int every) {
+    Scene s = basin(ShapeKind::kDisc, 1.0, 0.167);
+    s.wave.amplitude_m = 0.01;
+    s.wave.frequency_hz = 0.5;
+    s.domain.sides = SideBoundary::kPeriodic;
+    s.hydro.every_steps = every;
+    Simulation sim(s);
+    sim.set_body_force_n({400.0, 0, 0});  // far above the wave's push (~10 N)
+    sim.add_floe({19.5001, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.add_floe({18.5002, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.add_floe({-10.0, 0, 0}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    int lost = -1;  // the first step after which the pair did not touch, or the lone disc did
+    for (int k = 0; k < 400; ++k) {
+      sim.step();
+      const FloeArrays& f = sim.floes();
+      const bool as_set = f.in_contact[0] && f.in_contact[1] && !f.in_contact[2];
+      if (!as_set && lost < 0) lost = k;
+    }
+    EXPECT_EQ(lost, -1) << "every " << every;
+    return sim.floes();
+  };
+  const FloeArrays one = run(1), held = run(4);
+  for (int i : {0, 1}) {
+    EXPECT_EQ(one.x[i], held.x[i]) << i;
+    EXPECT_EQ(one.v[i], held.v[i]) << i;
+    EXPECT_EQ(one.q[i].coeffs(), held.q[i].coeffs()) << i;
+  }
+  EXPECT_NE(one.x[2], held.x[2]) << "the free disc's loads were not held";
+  // ... but only by the hold's error: it was placed 7 cm above its draft and heaves by that.
+  EXPECT_LT((one.x[2] - held.x[2]).norm(), 1e-4);
+}
+
 TEST(HeldHydro, SortCarriesTheHeldLoads) {
   // A sort every 10 steps against the identity order: only rounding may differ (as
   // FloeOrder.SortedRunAgreesWithTheIdentityOrderToRounding); a held load left on the wrong
@@ -230,5 +301,28 @@ TEST(HeldHydro, BadHoldsAreRefusedNamingTheKey) {
     ADD_FAILURE() << "a held checkpoint was resumed every step";
   } catch (const wavetank::InputError& e) {
     EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
+  }
+  // Nor one of session 18's held layout (the drag held too; the layout tag 2 after N then).
+  // The held state is the checkpoint's tail: per floe f, tau, df, dtau, the step of the last
+  // quadrature, the wet state (volume,
+  // centre, wetted area, water motion: 10 doubles) and two flags (no added mass here).
+  std::string bytes = a.serialize();
+  const std::size_t per_floe = 4 * 3 * sizeof(double) + sizeof(long) + 10 * sizeof(double) + 2;
+  const std::size_t tag = bytes.size() - a.floes().size() * per_floe - sizeof(std::uint32_t);
+  std::uint32_t every = 0, layout = 0;
+  std::memcpy(&every, bytes.data() + tag - sizeof every, sizeof every);
+  std::memcpy(&layout, bytes.data() + tag, sizeof layout);
+  ASSERT_EQ(every, 4u);
+  ASSERT_EQ(layout, 2u);
+  layout = 1;
+  std::memcpy(bytes.data() + tag, &layout, sizeof layout);
+  held.hydro.every_steps = 4;
+  Simulation c(held);
+  try {
+    c.deserialize(bytes);
+    ADD_FAILURE() << "a checkpoint of the old held layout was resumed";
+  } catch (const wavetank::InputError& e) {
+    EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
+    EXPECT_NE(std::string(e.what()).find("older wavetank"), std::string::npos) << e.what();
   }
 }
