@@ -63,16 +63,17 @@ NEAR_FEEDER_GAP_M = 30
 # +- 0.46 %, 95 % interval +2.98 to +4.80 %: passed. So 0.4 is justified at 5 % for both, the
 # frictionless cases' h_eq read ~4 % thick by the step.
 NEAR_DT_SAFETY = 0.4
-# The frictional paper-grade field scenes' hydrodynamic loads every 4 steps
-# (hydrodynamics.every_steps, docs/twin.md "Field cases at speed"; 0.114 rad of heave per hold
-# at the near step). Checked in session 18 against every step at the near step, 40 + 40 seeds a
-# case by a rule fixed before the first run (docs/performance.md section 10): frictional
-# field_mu035_H4.5_L100 d = +0.83 +- 1.25 % (90 % interval -1.26 to +2.91 %), 1.34x less CPU;
-# frictionless field_mu0_H4.5_L80 +3.39 +- 0.61 % (+2.38 to +4.40 %), 1.31x. Both pass at 5 %,
-# but the frictionless bias adds to its step's +3.9 % over the quarter step (the issue's
-# check), ~+7 % together, so the frictionless scenes keep every step. The reduced preset keeps
-# every step too (its shipped sweep was run so).
-FRICTIONAL_HYDRO_EVERY_STEPS = 4
+# The paper-grade field scenes' hydrodynamic loads every N steps (hydrodynamics.every_steps,
+# docs/twin.md "Field cases at speed"): every step (1). Session 18 gave the frictional scenes 4
+# (checked on field_mu035_H4.5_L100: +0.83 %); session 19 found that pass to be two biases of
+# ~5 % cancelling (the held drag against the held pressure loads, docs/performance.md section
+# 10a) and changed the hold: the drag every step at the water's and the floe's velocity then,
+# the quadrature every step for floes in contact. Checked again by a rule fixed before the first
+# run, 40 + 40 seeds a case at the near step: frictional +1.79 +- 1.17 % (90 % interval -0.15 to
+# +3.73 %), frictionless +0.58 +- 0.59 % (-0.40 to +1.56 %): both within 5 %, but no faster than
+# every step on these piles (the water's kinematics each step cost what the held quadrature
+# saves), so the scenes take every step.
+HYDRO_EVERY_STEPS = 1
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
 # 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).
@@ -182,8 +183,8 @@ probes:
 def field(index, height, wavelength, duration, friction, feeder):
     tag = "mu035" if friction > 0 else "mu0"
     dt_safety = ""
-    every_steps = (f"\n  every_steps: {FRICTIONAL_HYDRO_EVERY_STEPS}   # checked against every "
-                   "step (make_scenes.py)" if friction > 0 else "")
+    every_steps = (f"\n  every_steps: {HYDRO_EVERY_STEPS}   # checked against every step "
+                   "(make_scenes.py)" if HYDRO_EVERY_STEPS > 1 else "")
     if feeder == "near" and height <= FAR_ONLY_MAX_HEIGHT_M:
         feeder = "far_only"
     if feeder == "near":
