@@ -134,39 +134,40 @@ long Simulation::floe_pass() {
   auto held_floe = [&](long i) {
     HeldHydro& held = held_[i];
     const Pose& p = cached_pose(i);
-    if (since_grid == 0 || held_kind_[i] == kHeldNone || floes_.in_contact[i]) {
+    if (since_grid == 0 || held.step == kNoQuadrature || floes_.in_contact[i]) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
-      WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
+      const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
       const bool is_wet = wet.volume_m3 > 0.0;
       if (is_wet) pressure_floe(i, p, wet, f, tau);
       // The slope only between two wet quadratures: a floe entering or leaving the water holds
       // its load (no extrapolation across the change).
       const long apart = pass_step - held.step;
-      const bool slope = held_kind_[i] == kHeldTaken && is_wet && held_wet_[i] && apart > 0;
+      const bool slope = held.step != kNoQuadrature && is_wet && held.volume_m3 > 0.0 && apart > 0;
       const double per_step = slope ? 1.0 / static_cast<double>(apart) : 0.0;
       held.df = slope ? Eigen::Vector3d((f - held.f) * per_step) : Eigen::Vector3d::Zero();
       held.dtau = slope ? Eigen::Vector3d((tau - held.tau) * per_step) : Eigen::Vector3d::Zero();
       held.f = f;
       held.tau = tau;
       held.step = pass_step;
-      held_kind_[i] = kHeldTaken;
-      held_wet_[i] = is_wet ? 1 : 0;
+      held.volume_m3 = wet.volume_m3;
+      held.wetted_area_m2 = wet.wetted_area_m2;
+      held.centre_offset_m = wet.centre - p.x;
       if (added) held_inv_m_[i] = inv_m_[i];
       if (!is_wet) return false;
       floes_.f[i] += f;
       floes_.tau[i] += tau;
       drag_floe(i, p, wet, floes_.f[i], floes_.tau[i]);
-      wet.centre -= p.x;
-      held.wet = wet;
       return true;
     }
     if (added) inv_m_[i] = held_inv_m_[i];
-    if (held_wet_[i] == 0) return false;
+    if (held.volume_m3 <= 0.0) return false;
     const double j = static_cast<double>(pass_step - held.step);
     floes_.f[i] += held.f + j * held.df;
     floes_.tau[i] += held.tau + j * held.dtau;
-    WetState wet = held.wet;
-    wet.centre += p.x;
+    WetState wet;
+    wet.volume_m3 = held.volume_m3;
+    wet.wetted_area_m2 = held.wetted_area_m2;
+    wet.centre = p.x + held.centre_offset_m;
     wet.water = wave_.kinematics(wet.centre.x(), wet.centre.z(), wave_now);
     drag_floe(i, p, wet, floes_.f[i], floes_.tau[i]);
     return true;

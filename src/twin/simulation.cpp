@@ -207,8 +207,6 @@ void Simulation::add_floe(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
   if (added_mass_.any()) inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
   if (hydro_every_ > 1) {
     held_.push_back({});
-    held_kind_.push_back(kHeldNone);
-    held_wet_.push_back(0);
     if (added_mass_.any()) held_inv_m_.push_back(Eigen::Vector3d::Constant(inv_mass_));
   }
 }
@@ -228,7 +226,7 @@ void Simulation::compute_forces() {
   cert_rebuild_ = -1;  // the state may have been set from outside: no certificate survives
   refresh_rotations();
   // Held hydrodynamic loads belong to the old state: every floe's are taken again.
-  std::fill(held_kind_.begin(), held_kind_.end(), kHeldNone);
+  for (HeldHydro& held : held_) held.step = kNoQuadrature;
   contact_pass(broad_.needs_rebuild(floes_.x));
   floe_pass<false, false>();
   fresh_id_from_ = static_cast<std::uint32_t>(floes_.size());  // each floe had its first pass

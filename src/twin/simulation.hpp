@@ -254,19 +254,19 @@ class Simulation {
   std::vector<Eigen::Vector3d> inv_m_;  // with added mass: 1 / (m + m_a) per direction
   // Hydrodynamics every N steps (hydro_every_ = N > 1; docs/twin.md): per floe the pressure
   // load (buoyancy, Froude-Krylov, added mass's water force) of its last quadrature, the step
-  // count it was taken at, its change per step since the quadrature before (zero unless the
-  // floe was wet at both), the wet state the drag reads every step (its centre relative to the
-  // floe's), whether anything is held (HeldKind), whether the floe was wet, and with added mass
-  // its inverse effective mass then. Empty when N = 1.
+  // count it was taken at (kNoQuadrature: nothing held), its change per step since the
+  // quadrature before (zero unless the floe was wet at both), the wet geometry the drag reads
+  // every step (volume, 0 when the floe was dry; wetted area; centre of buoyancy less the
+  // floe's centre), and with added mass its inverse effective mass then. Empty when N = 1.
+  static constexpr long kNoQuadrature = -1;
   struct HeldHydro {
     Eigen::Vector3d f, tau, df, dtau;
-    long step = 0;
-    WetState wet;
+    long step = kNoQuadrature;
+    double volume_m3 = 0.0, wetted_area_m2 = 0.0;
+    Eigen::Vector3d centre_offset_m = Eigen::Vector3d::Zero();
   };
-  enum HeldKind : unsigned char { kHeldNone = 0, kHeldTaken = 1 };
   int hydro_every_ = 1;
   std::vector<HeldHydro> held_;
-  std::vector<unsigned char> held_kind_, held_wet_;
   std::vector<Eigen::Vector3d> held_inv_m_;
   BroadPhase broad_;
   FloeArrays floes_;

@@ -97,8 +97,6 @@ void Simulation::sort_floes() {
   carry(omega_);
   carry(barrier_fx_);
   carry(held_);
-  carry(held_kind_);
-  carry(held_wet_);
   carry(held_inv_m_);
   broad_.renumber(order_);
   floe_bounds_.clear();

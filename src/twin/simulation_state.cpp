@@ -36,27 +36,25 @@ void floe_fields(Floes& floes, std::size_t i, Io& io) {
 
 // The held hydrodynamic loads of floe i (hydrodynamics every N > 1 steps), in their order, one
 // list for serialize (const arrays) and deserialize; the effective mass only with added mass.
-template <class Held, class Kinds, class InvMass, class Io>
-void held_fields(Held& held, Kinds& kind, Kinds& wet, InvMass& inv_m, bool added, std::size_t i,
-                 Io& io) {
+template <class Held, class InvMass, class Io>
+void held_fields(Held& held, InvMass& inv_m, bool added, std::size_t i, Io& io) {
   io(held[i].f.data(), 3 * sizeof(double));
   io(held[i].tau.data(), 3 * sizeof(double));
   io(held[i].df.data(), 3 * sizeof(double));
   io(held[i].dtau.data(), 3 * sizeof(double));
   io(&held[i].step, sizeof held[i].step);
-  io(&held[i].wet.volume_m3, sizeof(double));
-  io(held[i].wet.centre.data(), 3 * sizeof(double));
-  io(&held[i].wet.wetted_area_m2, sizeof(double));
-  io(&held[i].wet.water, sizeof held[i].wet.water);
-  io(&kind[i], 1);
-  io(&wet[i], 1);
+  io(&held[i].volume_m3, sizeof(double));
+  io(&held[i].wetted_area_m2, sizeof(double));
+  io(held[i].centre_offset_m.data(), 3 * sizeof(double));
   if (added) io(inv_m[i].data(), 3 * sizeof(double));
 }
 
-// The held state's layout, written after N: 2 since session 19 (the drag every step on the
-// held wet state, the quadrature every step for floes in contact); layout 1 (session 18, no
-// tag) held the drag with the pressure loads.
-constexpr std::uint32_t kHeldLayout = 2;
+// The held state's layout, written after N: 3 since session 19 (the drag every step on the
+// held wet geometry, the quadrature every step for floes in contact). Layout 1 (session 18, no
+// tag) held the drag with the pressure loads; 2 (session 19's first) also kept the water's
+// kinematics, which the drag no longer reads, and two flags now derived from the step and the
+// volume.
+constexpr std::uint32_t kHeldLayout = 3;
 
 }  // namespace
 
@@ -95,7 +93,7 @@ std::string Simulation::serialize() const {
     put(&every, sizeof every);
     put(&kHeldLayout, sizeof kHeldLayout);
     for (std::size_t i = 0; i < n; ++i) {
-      held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, put);
+      held_fields(held_, held_inv_m_, added_mass_.any(), i, put);
     }
   }
   return out.str();
@@ -119,8 +117,6 @@ void Simulation::deserialize(const std::string& bytes) {
   tau_prev_.clear();
   inv_m_.clear();
   held_.clear();
-  held_kind_.clear();
-  held_wet_.clear();
   held_inv_m_.clear();
   for (std::uint64_t i = 0; i < n; ++i) {
     add_floe(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
@@ -172,12 +168,14 @@ void Simulation::deserialize(const std::string& bytes) {
     std::uint32_t layout = 0;
     get(&layout, sizeof layout);
     if (layout != kHeldLayout) {
-      throw InputError("", "hydrodynamics.every_steps",
-                       "the held loads were written by an older wavetank (the drag held with "
-                       "them): this checkpoint cannot be resumed; run the case again");
+      std::ostringstream m;
+      m << "the held loads were written by an older wavetank (held layout " << layout
+        << ", this one reads " << kHeldLayout << "): this checkpoint cannot be resumed; run the "
+        << "case again";
+      throw InputError("", "hydrodynamics.every_steps", m.str());
     }
     for (std::uint64_t i = 0; i < n; ++i) {
-      held_fields(held_, held_kind_, held_wet_, held_inv_m_, added_mass_.any(), i, get);
+      held_fields(held_, held_inv_m_, added_mass_.any(), i, get);
     }
   }
   const std::size_t np = pairs.size();
@@ -191,7 +189,7 @@ void Simulation::deserialize(const std::string& bytes) {
     update_added_mass();
     if (hydro_every_ > 1) {
       for (std::uint64_t i = 0; i < n; ++i) {
-        if (held_kind_[i] != kHeldNone && !floes_.fixed[i]) inv_m_[i] = held_inv_m_[i];
+        if (held_[i].step != kNoQuadrature && !floes_.fixed[i]) inv_m_[i] = held_inv_m_[i];
       }
     }
   }

@@ -302,18 +302,18 @@ TEST(HeldHydro, BadHoldsAreRefusedNamingTheKey) {
   } catch (const wavetank::InputError& e) {
     EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
   }
-  // Nor one of session 18's held layout (the drag held too; the layout tag 2 after N then).
-  // The held state is the checkpoint's tail: per floe f, tau, df, dtau, the step of the last
-  // quadrature, the wet state (volume,
-  // centre, wetted area, water motion: 10 doubles) and two flags (no added mass here).
+  // Nor one of an older held layout (session 18's held the drag too; the layout tag 3 after N
+  // now). The held state is the checkpoint's tail: per floe f, tau, df, dtau, the step of the
+  // last quadrature and the wet geometry (volume, wetted area, centre offset: 5 doubles; no
+  // added mass here).
   std::string bytes = a.serialize();
-  const std::size_t per_floe = 4 * 3 * sizeof(double) + sizeof(long) + 10 * sizeof(double) + 2;
+  const std::size_t per_floe = 4 * 3 * sizeof(double) + sizeof(long) + 5 * sizeof(double);
   const std::size_t tag = bytes.size() - a.floes().size() * per_floe - sizeof(std::uint32_t);
   std::uint32_t every = 0, layout = 0;
   std::memcpy(&every, bytes.data() + tag - sizeof every, sizeof every);
   std::memcpy(&layout, bytes.data() + tag, sizeof layout);
   ASSERT_EQ(every, 4u);
-  ASSERT_EQ(layout, 2u);
+  ASSERT_EQ(layout, 3u);
   layout = 1;
   std::memcpy(bytes.data() + tag, &layout, sizeof layout);
   held.hydro.every_steps = 4;
