@@ -32,6 +32,7 @@ hydrodynamics:
   linear_damping: 0.4
   drag_on: bottom_layer   # only the bottom layer felt drag in the original model
   quadrature: 2
+  every_steps: 4   # checked against every step (make_scenes.py)
 run:
   duration_s: 8000
   dt_s: auto

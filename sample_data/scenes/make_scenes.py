@@ -64,16 +64,16 @@ NEAR_FEEDER_GAP_M = 30
 # frictionless cases' h_eq read ~4 % thick by the step.
 NEAR_DT_SAFETY = 0.4
 # The paper-grade field scenes' hydrodynamic loads every N steps (hydrodynamics.every_steps,
-# docs/twin.md "Field cases at speed"): every step (1). Session 18 gave the frictional scenes 4
-# (checked on field_mu035_H4.5_L100: +0.83 %); session 19 found that pass to be two biases of
-# ~5 % cancelling (the held drag against the held pressure loads, docs/performance.md section
-# 10a) and changed the hold: the drag every step at the water's and the floe's velocity then,
-# the quadrature every step for floes in contact. Checked again by a rule fixed before the first
-# run, 40 + 40 seeds a case at the near step: frictional +1.79 +- 1.17 % (90 % interval -0.15 to
-# +3.73 %), frictionless +0.58 +- 0.59 % (-0.40 to +1.56 %): both within 5 %, but no faster than
-# every step on these piles (the water's kinematics each step cost what the held quadrature
-# saves), so the scenes take every step.
-HYDRO_EVERY_STEPS = 1
+# docs/twin.md "Field cases at speed"): 4. Session 18 gave the frictional scenes 4; session 19
+# found that pass to be two biases of ~5 % cancelling (docs/performance.md 10a) and changed the
+# hold, which then passed but was no faster (every scene back to every step). Session 20's hold
+# (section 10b): the pressure loads of every floe, touching or not, held 4 steps; the drag every
+# step at the floe's velocity and the water's then (the quadrature's local expansion). Checked
+# by a rule fixed before the first run, 40 + 40 seeds a case at the near step: frictional
+# +0.04 +- 1.27 % (90 % interval -2.07 to +2.16 %), frictionless +0.48 +- 0.52 % (-0.40 to
+# +1.35 %; with its step's +3.9 % over a quarter step still within 5 %), and 1.20x and 1.22x
+# less CPU (medians of 10 paired seeds, same session).
+HYDRO_EVERY_STEPS = 4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
 # 25800-33500 s, beyond the run; they keep the far feeder (the paper's setup, no pile expected).

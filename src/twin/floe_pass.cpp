@@ -121,12 +121,12 @@ long Simulation::floe_pass() {
     drag_floe(i, p, wet, f, tau);
     return true;
   };
-  // Hydrodynamics every N steps: the quadrature on the grid of step counts k N, and every step
-  // for a floe in contact at the last pass (a collision moves its wet state within a step) or
-  // with nothing held; in between, the held pressure load extrapolated linearly off the last
+  // Hydrodynamics every N steps: the quadrature on the grid of step counts k N (and for a floe
+  // with nothing held); in between, the held pressure load extrapolated linearly off the last
   // two quadratures. The drag is not held: it is taken every step at the floe's velocity and
-  // the water's then (at the held centre of buoyancy), on the last quadrature's wet volume and
-  // area. False when the floe was dry at its last quadrature.
+  // the water's then (at the held centre of buoyancy, by the local expansion of the wave about
+  // the floe: no library call), on the last quadrature's wet volume and area. False when the
+  // floe was dry at its last quadrature.
   // The pass is for the state after step `pass_step`.
   const int every = hydro_every_;
   const long pass_step = kKick ? steps_ + 1 : steps_;
@@ -134,7 +134,7 @@ long Simulation::floe_pass() {
   auto held_floe = [&](long i) {
     HeldHydro& held = held_[i];
     const Pose& p = cached_pose(i);
-    if (since_grid == 0 || held.step == kNoQuadrature || floes_.in_contact[i]) {
+    if (since_grid == 0 || held.step == kNoQuadrature) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), tau = Eigen::Vector3d::Zero();
       const WetState wet = wet_state(shape_, column_arrays_, p, wave_, wave_now, extent);
       const bool is_wet = wet.volume_m3 > 0.0;
@@ -168,7 +168,8 @@ long Simulation::floe_pass() {
     wet.volume_m3 = held.volume_m3;
     wet.wetted_area_m2 = held.wetted_area_m2;
     wet.centre = p.x + held.centre_offset_m;
-    wet.water = wave_.kinematics(wet.centre.x(), wet.centre.z(), wave_now);
+    const LocalSurface surface = wave_.local(p.x.x(), wave_now, shape_.bounding_radius_m());
+    wet.water = wave_.kinematics_near(surface, wet.centre.x(), wet.centre.z(), wave_now);
     drag_floe(i, p, wet, floes_.f[i], floes_.tau[i]);
     return true;
   };

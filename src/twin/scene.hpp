@@ -131,9 +131,9 @@ struct HydroSpec {
   DragOn drag_on = DragOn::kAllWetted;
   int quadrature = 2;  // Gauss points per direction in core and rim regions
   // The hydrodynamic loads' own step, in contact steps (docs/twin.md "Field cases at speed",
-  // hydrodynamics every N steps): 1 computes them every step; N > 1 takes a free floe's
+  // hydrodynamics every N steps): 1 computes them every step; N > 1 takes each floe's
   // quadrature and pressure loads at step counts that are multiples of N, extrapolated linearly
-  // from its last two in between, a floe in contact's every step, and the drag every step.
+  // from its last two in between, and the drag every step (at the water's velocity then).
   int every_steps = 1;
   // Added mass coefficients C_a per world direction (x surge, y sway, z heave): the added mass
   // is C_a rho_w V_submerged (docs/twin.md "Added mass"); 0 everywhere: the model is off.

@@ -49,12 +49,12 @@ void held_fields(Held& held, InvMass& inv_m, bool added, std::size_t i, Io& io) 
   if (added) io(inv_m[i].data(), 3 * sizeof(double));
 }
 
-// The held state's layout, written after N: 3 since session 19 (the drag every step on the
-// held wet geometry, the quadrature every step for floes in contact). Layout 1 (session 18, no
-// tag) held the drag with the pressure loads; 2 (session 19's first) also kept the water's
-// kinematics, which the drag no longer reads, and two flags now derived from the step and the
-// volume.
-constexpr std::uint32_t kHeldLayout = 3;
+// The held state's layout (and model), written after N: 4 since session 20 (the same bytes as 3,
+// but floes in contact hold like free ones: a layout-3 checkpoint would go on under another
+// model). Layout 1 (session 18, no tag) held the drag with the pressure loads; 2 (session 19's
+// first) also kept the water's kinematics and two flags now derived from the step and the
+// volume; 3 (session 19) took the quadrature every step for floes in contact.
+constexpr std::uint32_t kHeldLayout = 4;
 
 }  // namespace
 

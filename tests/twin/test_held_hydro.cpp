@@ -157,12 +157,50 @@ TEST(HeldHydro, TheDragReadsTheVelocityOfEveryStep) {
   EXPECT_LT(dv, 1e-6);
 }
 
-TEST(HeldHydro, AFloeInContactTakesItsQuadratureEveryStep) {
+TEST(HeldHydro, TheDragReadsTheWaterOfEveryStep) {
+  // A disc kept 0.5 m under water by a body force that cancels its weight, buoyancy and
+  // Froude-Krylov off, carried by the form drag and the linear damping alone in a wave (A 0.1 m,
+  // 0.5 Hz, 10 m deep: the orbital velocity ~0.19 m/s there). With no pressure load, all a hold
+  // keeps is the wet state, and under water that is the whole disc, the same every step: so the
+  // held run follows the every-step run to rounding when the drag reads the water at the held
+  // centre every step: 3e-18 m off after 4 s. The water of the last quadrature's instant (1.5
+  // steps late on average) puts it 2.3e-4 m off (measured with such a hold).
+  auto run = [](int every) {
+    Scene s = basin(ShapeKind::kDisc, 1.0, 0.167);
+    s.wave.amplitude_m = 0.1;
+    s.wave.frequency_hz = 0.5;
+    s.wave.ramp_periods = 1.0;
+    s.hydro.buoyancy = false;
+    s.hydro.froude_krylov = false;
+    s.hydro.form_drag = 0.6;
+    s.hydro.linear_damping = 0.4;
+    s.floes.collision_time_s.reset();
+    s.floes.stiffness_n_per_m = 1.0;  // a lone floe: keep the contact limit out of the way
+    s.run.dt_s = 2e-3;
+    s.hydro.every_steps = every;
+    Simulation sim(s);
+    sim.set_body_force_n({0, 0, sim.derived().mass.mass_kg * s.run.gravity_m_per_s2});
+    sim.add_floe({0, 0, -0.5}, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    sim.compute_forces();
+    for (int k = 0; k < 2000; ++k) sim.step();
+    return sim.floes();
+  };
+  const FloeArrays one = run(1), held = run(4);
+  const double dx = (one.x[0] - held.x[0]).norm(), dv = (one.v[0] - held.v[0]).norm();
+  std::printf("after 4 s: |dx| %.3g m, |dv| %.3g m/s (moved %.4f m)\n", dx, dv,
+              (one.x[0] - Eigen::Vector3d(0, 0, -0.5)).norm());
+  EXPECT_GT((one.x[0] - Eigen::Vector3d(0, 0, -0.5)).norm(), 0.05) << "the wave carries it";
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(dv, 1e-12);
+}
+
+TEST(HeldHydro, AFloeInContactHoldsLikeAFreeOne) {
   // Two discs pressed against the barrier by a body force, touching each other at every pass,
-  // in a wave, and a third disc floating free far from them. With the loads every 4 steps the
-  // touching pair's run is the every-step run bit for bit (a floe in contact at the last pass
-  // takes its quadrature at once: a collision moves its wet state within a step); the free
-  // disc's is not (its loads are held).
+  // in a wave, and a third disc floating free far from them. With the loads every 4 steps every
+  // floe holds its pressure loads, touching or not (a contact rule taking the quadrature every
+  // step for touching floes cost most of the hold's saving in a pile, where 65 % of the floes
+  // touch, and moved the piles' h_eq by ~1 %: docs/performance.md 10a, 10b): each run differs
+  // from every step, by the hold's error only.
   auto run = [](int every) {
     Scene s = basin(ShapeKind::kDisc, 1.0, 0.167);
     s.wave.amplitude_m = 0.01;
@@ -186,14 +224,11 @@ TEST(HeldHydro, AFloeInContactTakesItsQuadratureEveryStep) {
     return sim.floes();
   };
   const FloeArrays one = run(1), held = run(4);
-  for (int i : {0, 1}) {
-    EXPECT_EQ(one.x[i], held.x[i]) << i;
-    EXPECT_EQ(one.v[i], held.v[i]) << i;
-    EXPECT_EQ(one.q[i].coeffs(), held.q[i].coeffs()) << i;
+  for (int i : {0, 1, 2}) {
+    EXPECT_NE(one.x[i], held.x[i]) << i << ": its loads were held";
+    // ... by the hold's error: the discs were placed 7 cm above their draft and heave by that.
+    EXPECT_LT((one.x[i] - held.x[i]).norm(), 1e-4) << i;
   }
-  EXPECT_NE(one.x[2], held.x[2]) << "the free disc's loads were not held";
-  // ... but only by the hold's error: it was placed 7 cm above its draft and heaves by that.
-  EXPECT_LT((one.x[2] - held.x[2]).norm(), 1e-4);
 }
 
 TEST(HeldHydro, SortCarriesTheHeldLoads) {
@@ -302,10 +337,10 @@ TEST(HeldHydro, BadHoldsAreRefusedNamingTheKey) {
   } catch (const wavetank::InputError& e) {
     EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
   }
-  // Nor one of an older held layout (session 18's held the drag too; the layout tag 3 after N
-  // now). The held state is the checkpoint's tail: per floe f, tau, df, dtau, the step of the
-  // last quadrature and the wet geometry (volume, wetted area, centre offset: 5 doubles; no
-  // added mass here).
+  // Nor one of an older held layout (session 18's held the drag too, session 19's took the
+  // quadrature every step in contact; the layout tag 4 after N now). The held state is the
+  // checkpoint's tail: per floe f, tau, df, dtau, the step of the last quadrature and the wet
+  // geometry (volume, wetted area, centre offset: 5 doubles; no added mass here).
   std::string bytes = a.serialize();
   const std::size_t per_floe = 4 * 3 * sizeof(double) + sizeof(long) + 5 * sizeof(double);
   const std::size_t tag = bytes.size() - a.floes().size() * per_floe - sizeof(std::uint32_t);
@@ -313,16 +348,17 @@ TEST(HeldHydro, BadHoldsAreRefusedNamingTheKey) {
   std::memcpy(&every, bytes.data() + tag - sizeof every, sizeof every);
   std::memcpy(&layout, bytes.data() + tag, sizeof layout);
   ASSERT_EQ(every, 4u);
-  ASSERT_EQ(layout, 3u);
-  layout = 1;
-  std::memcpy(bytes.data() + tag, &layout, sizeof layout);
-  held.hydro.every_steps = 4;
-  Simulation c(held);
-  try {
-    c.deserialize(bytes);
-    ADD_FAILURE() << "a checkpoint of the old held layout was resumed";
-  } catch (const wavetank::InputError& e) {
-    EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
-    EXPECT_NE(std::string(e.what()).find("older wavetank"), std::string::npos) << e.what();
+  ASSERT_EQ(layout, 4u);
+  for (const std::uint32_t old_layout : {1u, 3u}) {
+    std::memcpy(bytes.data() + tag, &old_layout, sizeof old_layout);
+    held.hydro.every_steps = 4;
+    Simulation c(held);
+    try {
+      c.deserialize(bytes);
+      ADD_FAILURE() << "a checkpoint of held layout " << old_layout << " was resumed";
+    } catch (const wavetank::InputError& e) {
+      EXPECT_EQ(e.field(), "hydrodynamics.every_steps");
+      EXPECT_NE(std::string(e.what()).find("older wavetank"), std::string::npos) << e.what();
+    }
   }
 }
