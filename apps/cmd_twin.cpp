@@ -63,6 +63,10 @@ twin::Scene scene_for(const TwinOptions& o) {
     scene.run.max_duration_s.reset();  // this long exactly, unless --max-duration-s says more
   }
   if (o.max_duration_s) {
+    if (scene.contact.law == twin::ContactLawKind::kHookeHistory) {
+      throw InputError("", "--max-duration-s",
+                       "a granular scene runs its duration exactly (no pile plateau to run on to)");
+    }
     if (!(*o.max_duration_s >= scene.run.duration_s)) {
       throw InputError(
           "", "--max-duration-s",

@@ -156,6 +156,14 @@ void validate_granular(const Scene& s) {
   if (s.supply.initial_concentration > 0 || s.supply.feeder) {
     fail(s, "supply", "granular scenes start from supply.state_csv or supply.placed");
   }
+  // Keys the granular engine has nothing to apply to: refused rather than ignored.
+  if (s.run.max_duration_s) {
+    fail(s, "run.max_duration_s",
+         "a granular scene runs run.duration_s exactly (no pile plateau to run on to)");
+  }
+  if (s.hydro.every_steps != 1) {
+    fail(s, "hydrodynamics.every_steps", "a granular scene has no hydrodynamics to hold (1)");
+  }
 }
 
 // supply.heave_jitter_m and tilt_jitter_deg: small against the thickness, one layer only.

@@ -216,6 +216,14 @@ TEST(Granular, SceneValidationNamesTheKey) {
                              "{law: hooke_history, kn_n_per_m: 2.0e4, gamma_n_per_s: 161.4}",
                              "{law: spring_dashpot}")),
             "domain.periodic_x");
+  // Keys the engine would ignore are refused.
+  EXPECT_EQ(field_of(replace(kGranularScene, "run: {duration_s: 0.01,",
+                             "run: {duration_s: 0.01, max_duration_s: 0.02,")),
+            "run.max_duration_s");
+  EXPECT_EQ(
+      field_of(replace(kGranularScene, "linear_damping: 0}", "linear_damping: 0, every_steps: 2}")),
+      "hydrodynamics.every_steps");
+  EXPECT_EQ(field_of(kGranularScene), "");
   // dt above a tenth of the collision time (0.0172 s) is refused when the engine starts.
   Scene s = parse_scene(replace(kGranularScene, "dt_s: 5.0e-4", "dt_s: 0.005"), "g.scene.yaml");
   try {
