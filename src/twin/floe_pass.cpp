@@ -102,10 +102,13 @@ long Simulation::floe_pass() {
       inv_m_[i] = inverse_effective_mass(m, m_a);
     }
   };
+  // Does free floe i feel the drag (on if any drag term is, and then on the bottom layer only
+  // when the scene says so)?
+  auto feels_drag = [&](long i) { return drag && !(bottom_only && floes_.has_floe_below[i]); };
   // The drag on wet free floe i at its velocity now, added to f and tau.
   auto drag_floe = [&](long i, const Pose& p, const WetState& wet, Eigen::Vector3d& f,
                        Eigen::Vector3d& tau) {
-    if (drag && !(bottom_only && floes_.has_floe_below[i])) {
+    if (feels_drag(i)) {
       const HydroLoad d = drag_load(drag_, wet, p, floes_.v[i], omega_[i], k_omega);
       f += d.force;
       tau += d.torque;
@@ -164,6 +167,7 @@ long Simulation::floe_pass() {
     const double j = static_cast<double>(pass_step - held.step);
     floes_.f[i] += held.f + j * held.df;
     floes_.tau[i] += held.tau + j * held.dtau;
+    if (!feels_drag(i)) return true;  // the water below is the drag's alone
     WetState wet;
     wet.volume_m3 = held.volume_m3;
     wet.wetted_area_m2 = held.wetted_area_m2;
