@@ -171,18 +171,7 @@ TEST(Granular, FrictionalGasConservesMomentumThroughRebuildsAndSorting) {
   EXPECT_LT(energy, 0.9 * e0);  // collisions happened
 }
 
-const char* kGranularScene = R"(
-name: g
-domain: {x_min_m: 0, barrier_x_m: 10, width_m: 10, periodic_x: true, water_depth_m: deep,
-         floor: {z_m: 0, friction: 0.5}}
-wave: {amplitude_m: 0, frequency_hz: 1}
-floes: {shape: sphere, size_m: 1, density_kg_m3: 1.9, friction: 0.5}
-contact: {law: hooke_history, kn_n_per_m: 2.0e4, gamma_n_per_s: 161.4}
-supply: {placed: [{position_m: [1, 1, 0.5]}]}
-hydrodynamics: {buoyancy: false, froude_krylov: false, form_drag: 0, skin_drag: 0,
-                linear_damping: 0}
-run: {duration_s: 0.01, dt_s: 5.0e-4, gravity_m_per_s2: 1}
-)";
+using testing::kGranularScene;
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
   const auto pos = text.find(from);

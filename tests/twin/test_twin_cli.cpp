@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene_helpers.hpp"
 #include "support/cli.hpp"
 
 using wavetank::testing::read_text;
@@ -108,17 +109,7 @@ TEST(TwinCli, DurationOptionsSetTheRunsEndAndItsMaximum) {
 // refused for it (exit 2 naming the option), not ignored.
 TEST(TwinCli, AGranularSceneRefusesAMaximumDuration) {
   ScratchDir dir;
-  write_text(dir.file("g.scene.yaml"),
-             "name: g\n"
-             "domain: {x_min_m: 0, barrier_x_m: 10, width_m: 10, periodic_x: true, "
-             "water_depth_m: deep}\n"
-             "wave: {amplitude_m: 0, frequency_hz: 1}\n"
-             "floes: {shape: sphere, size_m: 1, density_kg_m3: 1.9, friction: 0.5}\n"
-             "contact: {law: hooke_history, kn_n_per_m: 2.0e4, gamma_n_per_s: 161.4}\n"
-             "supply: {placed: [{position_m: [1, 1, 0.5]}]}\n"
-             "hydrodynamics: {buoyancy: false, froude_krylov: false, form_drag: 0, skin_drag: 0, "
-             "linear_damping: 0}\n"
-             "run: {duration_s: 0.01, dt_s: 5.0e-4, gravity_m_per_s2: 1}\n");
+  write_text(dir.file("g.scene.yaml"), wavetank::twin::testing::kGranularScene);
   const std::string base = "twin " + dir.file("g.scene.yaml") + " -q";
   auto r = run_cli(base + " --json " + dir.file("g.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
