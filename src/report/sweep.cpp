@@ -1,10 +1,16 @@
 #include "report/sweep.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -45,6 +51,55 @@ std::optional<int> env_int(const char* name) {
   return static_cast<int>(x);
 }
 
+std::string env_text(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+// The name every rank of one launch shares, from the launcher that gave the rank ("": none).
+std::string launch_name(std::string_view source) {
+  const std::string given = env_text("WAVETANK_SWEEP_LAUNCH");
+  if (!given.empty()) return given;
+  if (source == "OMPI_COMM_WORLD_RANK") {
+    std::string job = env_text("PMIX_NAMESPACE");
+    if (job.empty()) job = env_text("OMPI_MCA_ess_base_jobid");
+    // A job id can come again in a later launch; mpirun's contact URI (address and port) tells
+    // the two apart.
+    return job.empty() ? "" : "ompi:" + job + ":" + env_text("OMPI_MCA_orte_hnp_uri");
+  }
+  if (source == "SLURM_PROCID") {
+    const std::string job = env_text("SLURM_JOB_ID");
+    return job.empty() ? "" : "slurm:" + job + "." + env_text("SLURM_STEP_ID");
+  }
+  return "";
+}
+
+std::string claims_dir(const std::string& out_dir) { return out_dir + "/claims"; }
+
+// Claims case c for this rank's launch by creating its claim file exclusively: true if this
+// rank now holds it, false if another rank of the launch does.
+bool claim(const std::string& out_dir, const SweepCase& c, const RankInfo& rank) {
+  ensure_directory(claims_dir(out_dir));
+  const std::string path =
+      claims_dir(out_dir) + "/" + c.name + "." + ContentHash().add(rank.launch).hex();
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) {
+    if (errno == EEXIST) return false;
+    throw InputError(path, "",
+                     std::string("cannot create the case's claim: ") + std::strerror(errno));
+  }
+  // For a reader only: the file's existence is the claim.
+  const std::string note = nlohmann::json{{"case", c.name},
+                                          {"launch", rank.launch},
+                                          {"rank", rank.rank},
+                                          {"pid", static_cast<long>(::getpid())}}
+                               .dump() +
+                           "\n";
+  [[maybe_unused]] const ssize_t written = ::write(fd, note.data(), note.size());
+  ::close(fd);
+  return true;
+}
+
 }  // namespace
 
 std::vector<SweepCase> read_cases(const std::string& path) {
@@ -82,7 +137,7 @@ RankInfo detect_rank() {
   for (auto [r, s] : sources) {
     auto rank = env_int(r);
     auto size = env_int(s);
-    if (rank && size && *size > 0 && *rank < *size) return {*rank, *size, r};
+    if (rank && size && *size > 0 && *rank < *size) return {*rank, *size, r, launch_name(r)};
   }
   return {};
 }
@@ -93,9 +148,11 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
   ensure_directory(out_dir + "/cases");
   SweepOutcome outcome;
   nlohmann::json failures = nlohmann::json::array();
+  // The ranks of a named launch claim cases as they come free; otherwise a fixed round robin.
+  const bool claims = rank.size > 1 && !rank.launch.empty();
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto& c = cases[i];
-    if (static_cast<int>(i % rank.size) != rank.rank) {
+    if (!claims && static_cast<int>(i % rank.size) != rank.rank) {
       ++outcome.other_ranks;
       continue;
     }
@@ -103,6 +160,19 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
       ++outcome.skipped;
       continue;
     }
+    if (claims) {
+      if (!claim(out_dir, c, rank)) {
+        ++outcome.other_ranks;
+        continue;
+      }
+      // Finished between the look above and the claim (its claim already removed with the
+      // table): nothing to run.
+      if (!finished(out_dir, c).is_null()) {
+        ++outcome.skipped;
+        continue;
+      }
+    }
+    outcome.ran_cases.push_back(c.name);
     const auto start = std::chrono::steady_clock::now();
     try {
       nlohmann::json result = run_case(c);
@@ -163,6 +233,11 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
                      {"rank", rank.rank},
                      {"ranks", rank.size},
                      {"rank_source", rank.source},
+                     {"distribution", rank.size == 1 ? "local"
+                                      : claims       ? "claims"
+                                                     : "round_robin"},
+                     {"launch", rank.launch},
+                     {"ran_cases", outcome.ran_cases},
                      {"complete", complete},
                      {"failures", failures}};
   if (complete) {
@@ -170,6 +245,8 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     write_json_atomic(out_dir + "/results.json",
                       {{"cases", rows}, {"total_case_wall_s", total_wall}});
     outcome.table_written = true;
+    std::error_code ignored;  // every case is done: no claim is needed any more
+    fs::remove_all(claims_dir(out_dir), ignored);
     outcome.summary["results_csv"] = out_dir + "/results.csv";
     outcome.summary["total_case_wall_s"] = total_wall;
   }

@@ -6,8 +6,14 @@
 // Each finished case is DIR/cases/<name>.json, written atomically with the hash of its scene
 // file: a killed sweep restarted skips every case whose file exists with a matching hash.
 // Ranks: under mpirun (OMPI_COMM_WORLD_RANK/SIZE), an MPICH/Hydra launcher (PMI_RANK/SIZE) or
-// Slurm (SLURM_PROCID/NTASKS), case i runs on rank i mod size, with no MPI library needed;
-// whichever rank finds every case done writes DIR/results.csv and DIR/results.json.
+// Slurm (SLURM_PROCID/NTASKS), with no MPI library needed. When the launcher also names the
+// launch (OpenMPI's PMIX_NAMESPACE, Slurm's job and step; WAVETANK_SWEEP_LAUNCH for any
+// launcher), the ranks claim cases in file order, each taking the next unclaimed one when it
+// is free (an exclusively created DIR/claims/<name>.<launch> file), so a rank that drew short
+// cases goes on to others: list the longest cases first. Claims of another launch are ignored,
+// so a killed sweep's cases run again on the next launch. Without a launch name case i runs on
+// rank i mod size. Whichever rank finds every case done writes DIR/results.csv and
+// DIR/results.json (and removes DIR/claims).
 // results.csv columns: name, group, wave_height_m, wavelength_m, floe_diameter_m, thickness_m
 // (h_eq), case_wall_s, steps, floes, equilibrium_reached (1 / 0: the twin's plateau test);
 // `wavetank fit` and `wavetank campaign --field` read it as it is.
@@ -33,8 +39,12 @@ struct RankInfo {
   int rank = 0;
   int size = 1;
   std::string source = "local";  // which environment variables gave the rank
+  std::string launch;            // the same in every rank of one launch ("": unknown, round robin)
 };
-/// The rank of this process from the launcher's environment; local (0 of 1) otherwise.
+/// The rank of this process from the launcher's environment; local (0 of 1) otherwise. The
+/// launch name from WAVETANK_SWEEP_LAUNCH if set, else from the launcher (OpenMPI:
+/// PMIX_NAMESPACE or OMPI_MCA_ess_base_jobid, with OMPI_MCA_orte_hnp_uri; Slurm: SLURM_JOB_ID
+/// and SLURM_STEP_ID).
 RankInfo detect_rank();
 
 /// Runs one case; returns the twin's JSON.
@@ -45,6 +55,7 @@ using RowExtractor = std::function<nlohmann::json(const SweepCase&, const nlohma
 
 struct SweepOutcome {
   std::size_t ran = 0, skipped = 0, failed = 0, other_ranks = 0;
+  std::vector<std::string> ran_cases;  // the names this rank ran (or tried: failures too)
   bool table_written = false;
   nlohmann::json summary;
 };

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "support/cli.hpp"
@@ -70,9 +71,10 @@ TEST(SweepCli, BadCasesFileExitsTwo) {
   EXPECT_NE(r.err.find("cases[0].scene"), std::string::npos) << r.err;
 }
 
-// `mpirun -np 2 wavetank sweep` (issue 7): the launcher's OMPI_COMM_WORLD_RANK/SIZE split the
-// cases (case i on rank i mod 2), every case runs exactly once, whichever rank finds every case
-// file written assembles the table, and a second mpirun skips everything. `--mca plm isolated`
+// `mpirun -np 2 wavetank sweep` (issue 7): the launcher's OMPI_COMM_WORLD_RANK/SIZE give the
+// ranks and its PMIX_NAMESPACE names the launch, so the ranks claim the cases as they come free;
+// every case runs exactly once, whichever rank finds every case file written assembles the
+// table (and removes the claims), and a second mpirun skips everything. `--mca plm isolated`
 // launches the two local ranks without an ssh/rsh agent (containers, CI); as root OpenMPI needs
 // --allow-run-as-root. Each rank writes its own summary (--json summary_<rank>.json).
 TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
@@ -109,17 +111,26 @@ TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
   }
   EXPECT_EQ(r0["rank"], 0);
   EXPECT_EQ(r1["rank"], 1);
-  // Exactly once: rank 0 ran a and c, rank 1 ran b, and each left the others alone.
-  EXPECT_EQ(r0["ran"], 2);
-  EXPECT_EQ(r0["on_other_ranks"], 1);
-  EXPECT_EQ(r1["ran"], 1);
-  EXPECT_EQ(r1["on_other_ranks"], 2);
+  // Exactly once: each case is in one rank's ran_cases, and its file names that rank.
+  std::map<std::string, int> ran_by;
+  for (int rank : {0, 1}) {
+    const nlohmann::json& s = rank == 0 ? r0 : r1;
+    EXPECT_EQ(s["distribution"], "claims") << s.dump();
+    EXPECT_NE(s["launch"], "") << s.dump();
+    EXPECT_EQ(s["ran"].get<int>() + s["on_other_ranks"].get<int>(), 3) << s.dump();
+    for (const auto& name : s["ran_cases"]) {
+      EXPECT_TRUE(ran_by.emplace(name.get<std::string>(), rank).second) << name << " ran twice";
+    }
+  }
+  EXPECT_EQ(r0["launch"], r1["launch"]);
+  ASSERT_EQ(ran_by.size(), 3u);
+  for (const auto& [name, rank] : ran_by) {
+    EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/" + name + ".json"))["rank"], rank);
+  }
   // The rank finishing last sees every case file (each rank writes its cases before it
   // looks), so at least one rank assembled the table.
   EXPECT_TRUE(r0["complete"].get<bool>() || r1["complete"].get<bool>());
-  EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/a.json"))["rank"], 0);
-  EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/b.json"))["rank"], 1);
-  EXPECT_EQ(nlohmann::json::parse(read_text(out + "/cases/c.json"))["rank"], 0);
+  EXPECT_FALSE(std::filesystem::exists(out + "/claims"));
   const std::string csv = read_text(out + "/results.csv");
   ASSERT_EQ(count_lines(csv), 4) << csv;  // header + 3 cases, in case order
   EXPECT_EQ(csv.find("\na,small,"), csv.find('\n')) << csv;
@@ -136,7 +147,7 @@ TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
   for (int rank : {0, 1}) {
     const nlohmann::json s = summary("2", rank);
     EXPECT_EQ(s["ran"], 0) << s.dump();
-    EXPECT_EQ(s["skipped_finished"], rank == 0 ? 2 : 1) << s.dump();
+    EXPECT_EQ(s["skipped_finished"], 3) << s.dump();  // every rank looks at every case
     EXPECT_TRUE(s["complete"]) << s.dump();
   }
   EXPECT_EQ(read_text(out + "/results.csv"), csv);

@@ -1,7 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include "core/error.hpp"
 #include "report/sweep.hpp"
@@ -16,10 +22,19 @@ using wavetank::testing::write_text;
 
 namespace {
 
+// Scene file i ("c<i>.scene.yaml", content "x: <i>").
+std::string write_scene(const ScratchDir& dir, int i) {
+  const std::string index = std::to_string(i);
+  std::string name = "c";
+  name += index;
+  name += ".scene.yaml";
+  write_text(dir.file(name), "x: " + index + "\n");
+  return name;
+}
+
 // Three scene files and a CASES.yaml; the fake runner returns h = 0.1 * (index + 1).
 std::vector<r::SweepCase> make_cases(const ScratchDir& dir) {
-  for (int i = 0; i < 3; ++i)
-    write_text(dir.file("c" + std::to_string(i) + ".scene.yaml"), "x: " + std::to_string(i) + "\n");
+  for (int i = 0; i < 3; ++i) write_scene(dir, i);
   write_text(dir.file("cases.yaml"),
              "cases:\n  - {scene: c0.scene.yaml, group: frictionless}\n  - {scene: c1.scene.yaml}\n"
              "  - {scene: c2.scene.yaml, name: third, group: friction}\n");
@@ -84,25 +99,121 @@ TEST(Sweep, RanksSplitTheCasesAndTheLastWritesTheTable) {
   auto cases = make_cases(dir);
   auto runner = [](const r::SweepCase&) { return nlohmann::json{{"h", 0.5}}; };
   const std::string out = dir.file("out");
-  auto rank1 = r::run_sweep(cases, out, {1, 2, "test"}, runner, row);
+  auto rank1 = r::run_sweep(cases, out, {1, 2, "test", ""}, runner, row);
   EXPECT_EQ(rank1.ran, 1u);  // case 1 of 0..2
   EXPECT_EQ(rank1.other_ranks, 2u);
   EXPECT_FALSE(rank1.table_written);
-  auto rank0 = r::run_sweep(cases, out, {0, 2, "test"}, runner, row);
+  auto rank0 = r::run_sweep(cases, out, {0, 2, "test", ""}, runner, row);
   EXPECT_EQ(rank0.ran, 2u);
   EXPECT_TRUE(rank0.table_written);
+}
+
+// Two ranks of one launch, run side by side: the rank that drew a long case (it returns only
+// once the other rank has run three cases) leaves every other case to the free rank. Under the
+// round robin the free rank would run two, and the long case would wait out its 20 s.
+TEST(Sweep, RanksOfOneLaunchClaimTheNextCaseWhenFree) {
+  ScratchDir dir;
+  std::string list = "cases:\n";
+  for (int i = 0; i < 4; ++i) list += "  - {scene: " + write_scene(dir, i) + "}\n";
+  write_text(dir.file("cases.yaml"), list);
+  const auto cases = r::read_cases(dir.file("cases.yaml"));
+  const std::string out = dir.file("out");
+  std::mutex m;
+  std::condition_variable cv;
+  int short_done = 0;
+  bool long_drawn = false, long_waited_out = false;
+  auto runner = [&](const r::SweepCase&) {
+    std::unique_lock lock(m);
+    if (!long_drawn) {  // the first case drawn is the long one
+      long_drawn = true;
+      long_waited_out =
+          !cv.wait_for(lock, std::chrono::seconds(20), [&] { return short_done == 3; });
+    } else {
+      ++short_done;
+      cv.notify_all();
+    }
+    return nlohmann::json{{"h", 0.5}};
+  };
+  r::SweepOutcome outcome[2];
+  std::thread ranks[2];
+  for (int k = 0; k < 2; ++k) {
+    ranks[k] = std::thread([&, k] {
+      outcome[k] = r::run_sweep(cases, out, {k, 2, "test", "launch-1"}, runner, row);
+    });
+  }
+  for (auto& t : ranks) t.join();
+  EXPECT_FALSE(long_waited_out) << "the free rank did not take the other three cases";
+  std::multiset<std::string> ran;
+  for (const auto& o : outcome) {
+    ran.insert(o.ran_cases.begin(), o.ran_cases.end());
+    EXPECT_EQ(o.ran + o.other_ranks + o.skipped, 4u);
+    EXPECT_EQ(o.summary["distribution"], "claims");
+  }
+  EXPECT_EQ(ran, (std::multiset<std::string>{"c0", "c1", "c2", "c3"}));  // each exactly once
+  EXPECT_EQ(std::min(outcome[0].ran, outcome[1].ran), 1u);
+  EXPECT_TRUE(outcome[0].table_written || outcome[1].table_written);
+  EXPECT_FALSE(std::filesystem::exists(out + "/claims"));  // removed with the table
+}
+
+// A claim holds a case only within its launch: a failed case's claim keeps another rank of the
+// same launch off it, and a later launch runs it.
+TEST(Sweep, ClaimsHoldACaseOnlyWithinTheirLaunch) {
+  ScratchDir dir;
+  const auto cases = make_cases(dir);
+  const std::string out = dir.file("out");
+  auto fails_c1 = [](const r::SweepCase& c) {
+    if (c.name == "c1") throw wavetank::NumericalError("blew up", "case c1");
+    return nlohmann::json{{"h", 0.5}};
+  };
+  auto first = r::run_sweep(cases, out, {0, 2, "test", "launch-1"}, fails_c1, row);
+  EXPECT_EQ(first.ran, 2u);
+  EXPECT_EQ(first.failed, 1u);
+  EXPECT_EQ(first.ran_cases, (std::vector<std::string>{"c0", "c1", "third"}));
+  int calls = 0;
+  auto counts = [&](const r::SweepCase&) {
+    ++calls;
+    return nlohmann::json{{"h", 0.5}};
+  };
+  auto other_rank = r::run_sweep(cases, out, {1, 2, "test", "launch-1"}, counts, row);
+  EXPECT_EQ(calls, 0);
+  EXPECT_EQ(other_rank.skipped, 2u);
+  EXPECT_EQ(other_rank.other_ranks, 1u);  // c1: claimed in this launch
+  EXPECT_FALSE(other_rank.table_written);
+  auto next_launch = r::run_sweep(cases, out, {1, 2, "test", "launch-2"}, counts, row);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(next_launch.ran_cases, (std::vector<std::string>{"c1"}));
+  EXPECT_TRUE(next_launch.table_written);
 }
 
 TEST(Sweep, DetectsRankFromLauncherEnvironment) {
   ::setenv("OMPI_COMM_WORLD_RANK", "1", 1);
   ::setenv("OMPI_COMM_WORLD_SIZE", "4", 1);
+  ::unsetenv("PMIX_NAMESPACE");
+  ::unsetenv("OMPI_MCA_ess_base_jobid");
+  ::unsetenv("WAVETANK_SWEEP_LAUNCH");
   auto info = r::detect_rank();
   EXPECT_EQ(info.rank, 1);
   EXPECT_EQ(info.size, 4);
+  EXPECT_EQ(info.launch, "");  // no job id: the round robin
+  ::setenv("PMIX_NAMESPACE", "1974272001", 1);
+  ::setenv("OMPI_MCA_orte_hnp_uri", "1974272000.0;tcp://192.0.2.2:56011", 1);
+  EXPECT_EQ(r::detect_rank().launch, "ompi:1974272001:1974272000.0;tcp://192.0.2.2:56011");
+  ::setenv("WAVETANK_SWEEP_LAUNCH", "mine", 1);
+  EXPECT_EQ(r::detect_rank().launch, "mine");
   ::setenv("OMPI_COMM_WORLD_RANK", "9", 1);  // rank >= size: not trusted
   EXPECT_EQ(r::detect_rank().size, 1);
-  ::unsetenv("OMPI_COMM_WORLD_RANK");
-  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE", "PMIX_NAMESPACE",
+                           "OMPI_MCA_orte_hnp_uri", "WAVETANK_SWEEP_LAUNCH"})
+    ::unsetenv(name);
+  ::setenv("SLURM_PROCID", "0", 1);
+  ::setenv("SLURM_NTASKS", "2", 1);
+  ::setenv("SLURM_JOB_ID", "4242", 1);
+  ::setenv("SLURM_STEP_ID", "3", 1);
+  info = r::detect_rank();
+  EXPECT_EQ(info.source, "SLURM_PROCID");
+  EXPECT_EQ(info.launch, "slurm:4242.3");
+  for (const char* name : {"SLURM_PROCID", "SLURM_NTASKS", "SLURM_JOB_ID", "SLURM_STEP_ID"})
+    ::unsetenv(name);
 }
 
 TEST(Sweep, ShippedFieldCasesAreThePapers27InTheirFrictionGroups) {
