@@ -26,6 +26,10 @@ nlohmann::json fit_row(const report::SweepCase& c, const nlohmann::json& result)
     if (result.contains(key))
       row[key == std::string("equilibrium_thickness_m") ? "thickness_m" : key] = result[key];
   }
+  // Every floe-step is free or touching (dry ones are counted among those too).
+  const nlohmann::json& counts = result.value("floe_steps", nlohmann::json::object());
+  if (counts.contains("free") && counts.contains("touching"))
+    row["floe_steps"] = counts["free"].get<double>() + counts["touching"].get<double>();
   return row;
 }
 

@@ -1,6 +1,7 @@
 #include "report/sweep.hpp"
 
 #include <fcntl.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -72,6 +73,13 @@ std::string launch_name(std::string_view source) {
     return job.empty() ? "" : "slurm:" + job + "." + env_text("SLURM_STEP_ID");
   }
   return "";
+}
+
+// This process's CPU time (all its threads), s.
+double process_cpu_s() {
+  timespec t{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 std::string claims_dir(const std::string& out_dir) { return out_dir + "/claims"; }
@@ -174,16 +182,19 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     }
     outcome.ran_cases.push_back(c.name);
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_s();
     try {
       nlohmann::json result = run_case(c);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double cpu = process_cpu_s() - cpu_start;
       write_json_atomic(case_file(out_dir, c), {{"name", c.name},
                                                 {"scene", c.scene_path},
                                                 {"group", c.group},
                                                 {"scene_hash", scene_hash(c)},
                                                 {"rank", rank.rank},
                                                 {"case_wall_s", wall},
+                                                {"case_cpu_s", cpu},
                                                 {"result", result}});
       ++outcome.ran;
     } catch (const std::exception& e) {
@@ -199,7 +210,7 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
   csv << "name,group,wave_height_m,wavelength_m,floe_diameter_m,thickness_m,case_wall_s,steps,"
          "floes,equilibrium_reached\n";
   bool complete = true;
-  double total_wall = 0.0;
+  double total_wall = 0.0, total_cpu = 0.0;
   for (const auto& c : cases) {
     nlohmann::json done = finished(out_dir, c);
     if (done.is_null()) {
@@ -211,6 +222,10 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
     row["group"] = c.group;
     row["case_wall_s"] = done["case_wall_s"];
     total_wall += done["case_wall_s"].get<double>();
+    if (done.contains("case_cpu_s")) {  // case files of before session 21 have none
+      row["case_cpu_s"] = done["case_cpu_s"];
+      total_cpu += done["case_cpu_s"].get<double>();
+    }
     rows.push_back(row);
     auto cell = [&](const char* key) -> std::string {
       if (row.contains(key) && row[key].is_boolean()) return row[key].get<bool>() ? "1" : "0";
@@ -242,13 +257,15 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
                      {"failures", failures}};
   if (complete) {
     write_text_atomic(out_dir + "/results.csv", csv.str());
-    write_json_atomic(out_dir + "/results.json",
-                      {{"cases", rows}, {"total_case_wall_s", total_wall}});
+    write_json_atomic(
+        out_dir + "/results.json",
+        {{"cases", rows}, {"total_case_wall_s", total_wall}, {"total_case_cpu_s", total_cpu}});
     outcome.table_written = true;
     std::error_code ignored;  // every case is done: no claim is needed any more
     fs::remove_all(claims_dir(out_dir), ignored);
     outcome.summary["results_csv"] = out_dir + "/results.csv";
     outcome.summary["total_case_wall_s"] = total_wall;
+    outcome.summary["total_case_cpu_s"] = total_cpu;
   }
   return outcome;
 }

@@ -16,6 +16,9 @@
 // DIR/results.json (and removes DIR/claims).
 // results.csv columns: name, group, wave_height_m, wavelength_m, floe_diameter_m, thickness_m
 // (h_eq), case_wall_s, steps, floes, equilibrium_reached (1 / 0: the twin's plateau test);
+// results.json's rows add case_cpu_s (the rank's process CPU over the case, all threads; also
+// in the case file) and floe_steps (the twin's free + touching floe-steps), and its
+// total_case_cpu_s sums the first;
 // `wavetank fit` and `wavetank campaign --field` read it as it is.
 
 #include <nlohmann/json.hpp>

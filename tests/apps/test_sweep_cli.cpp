@@ -54,6 +54,19 @@ TEST(SweepCli, RunsEveryCaseThenResumesWithoutRedoingAny) {
   EXPECT_EQ(count_lines(csv), 4) << csv;  // header + 3 cases
   // Wave height is 2 A, the wavelength the finite-depth value for 1 Hz in 0.5 m (1.513 m).
   EXPECT_NE(csv.find("a,small,0.02,1.51298"), std::string::npos) << csv;
+  // results.json's rows carry each case's CPU and floe-steps (free + touching of its result).
+  const auto results = nlohmann::json::parse(read_text(out + "/results.json"));
+  double cpu = 0.0;
+  for (const auto& row : results["cases"]) {
+    const auto result = nlohmann::json::parse(
+        read_text(out + "/cases/" + row["name"].get<std::string>() + ".json"))["result"];
+    const auto& counts = result["floe_steps"];
+    EXPECT_EQ(row["floe_steps"], counts["free"].get<double>() + counts["touching"].get<double>());
+    EXPECT_GT(row["floe_steps"].get<double>(), 0.0);
+    EXPECT_GT(row["case_cpu_s"].get<double>(), 0.0);
+    cpu += row["case_cpu_s"].get<double>();
+  }
+  EXPECT_DOUBLE_EQ(results["total_case_cpu_s"].get<double>(), cpu);
   auto second = run_cli("sweep " + dir.file("cases.yaml") + " --out " + out + " --json " +
                         dir.file("s2.json"));
   ASSERT_EQ(second.exit_code, 0) << second.err;
