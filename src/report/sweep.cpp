@@ -31,6 +31,21 @@ std::string scene_hash(const SweepCase& c) {
   return ContentHash().add_file(c.scene_path).add(c.group).hex();
 }
 
+std::string case_checkpoint(const std::string& out_dir, const SweepCase& c) {
+  return out_dir + "/cases/" + c.name + "." + scene_hash(c) + ".ckpt";
+}
+
+// Removes every checkpoint of case c (of its scene now and of any earlier one).
+void remove_checkpoints(const std::string& out_dir, const SweepCase& c) {
+  std::error_code ec;
+  const std::string prefix = c.name + ".";
+  for (const auto& e : fs::directory_iterator(out_dir + "/cases", ec)) {
+    const std::string f = e.path().filename().string();
+    if (f.size() == prefix.size() + 16 + 5 && f.rfind(prefix, 0) == 0 && f.ends_with(".ckpt"))
+      fs::remove(e.path(), ec);
+  }
+}
+
 // A finished case file with the current scene hash, or null.
 nlohmann::json finished(const std::string& out_dir, const SweepCase& c) {
   const std::string path = case_file(out_dir, c);
@@ -181,10 +196,12 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
       }
     }
     outcome.ran_cases.push_back(c.name);
+    SweepCase job = c;
+    job.checkpoint_path = case_checkpoint(out_dir, c);
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = process_cpu_s();
     try {
-      nlohmann::json result = run_case(c);
+      nlohmann::json result = run_case(job);
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double cpu = process_cpu_s() - cpu_start;
@@ -195,7 +212,9 @@ SweepOutcome run_sweep(const std::vector<SweepCase>& cases, const std::string& o
                                                 {"rank", rank.rank},
                                                 {"case_wall_s", wall},
                                                 {"case_cpu_s", cpu},
+                                                {"resumed", job.resumed},
                                                 {"result", result}});
+      remove_checkpoints(out_dir, c);  // after the case file: a kill between keeps the work
       ++outcome.ran;
     } catch (const std::exception& e) {
       // A failed case is recorded and the sweep goes on; it is retried on the next start.

@@ -4,7 +4,10 @@
 // CASES.yaml:  cases: [{scene: path/to/a.scene.yaml, name: a, group: frictionless}, ...]
 // (paths relative to CASES.yaml; name defaults to the scene file's stem; group is optional).
 // Each finished case is DIR/cases/<name>.json, written atomically with the hash of its scene
-// file: a killed sweep restarted skips every case whose file exists with a matching hash.
+// file: a killed sweep restarted skips every case whose file exists with a matching hash. With
+// `--checkpoint-every S` a case writes DIR/cases/<name>.<scene hash>.ckpt every S simulated
+// seconds, and a restarted sweep continues an unfinished case from it (the case file then says
+// "resumed": true, and its case_cpu_s and case_wall_s are those of the last part).
 // Ranks: under mpirun (OMPI_COMM_WORLD_RANK/SIZE), an MPICH/Hydra launcher (PMI_RANK/SIZE) or
 // Slurm (SLURM_PROCID/NTASKS), with no MPI library needed. When the launcher also names the
 // launch (OpenMPI's PMIX_NAMESPACE, Slurm's job and step; WAVETANK_SWEEP_LAUNCH for any
@@ -33,6 +36,11 @@ struct SweepCase {
   std::string name;
   std::string scene_path;
   std::string group;
+  // Set by run_sweep for the runner: where the case's checkpoints go
+  // (DIR/cases/<name>.<scene hash>.ckpt; removed when the case finishes).
+  std::string checkpoint_path;
+  // Set by the runner: the case continued from that checkpoint (recorded in the case file).
+  bool resumed = false;
 };
 
 /// Reads and validates CASES.yaml (InputError naming the key on bad input).
@@ -50,8 +58,8 @@ struct RankInfo {
 /// and SLURM_STEP_ID).
 RankInfo detect_rank();
 
-/// Runs one case; returns the twin's JSON.
-using CaseRunner = std::function<nlohmann::json(const SweepCase&)>;
+/// Runs one case; returns the twin's JSON (and sets `resumed` if it continued a checkpoint).
+using CaseRunner = std::function<nlohmann::json(SweepCase&)>;
 /// Extracts the fit-table row (wave_height_m, wavelength_m, floe_diameter_m, thickness_m) from
 /// a case's result; fields it cannot find are left null.
 using RowExtractor = std::function<nlohmann::json(const SweepCase&, const nlohmann::json&)>;

@@ -354,6 +354,79 @@ TEST(SweepRestart, KilledDuringTheSecondCaseRedoesOnlyUnfinishedCases) {
   EXPECT_EQ(read_text(out + "/cases/a.json"), a_before);
 }
 
+// The case's checkpoint in DIR/cases ("" while it has none).
+std::string case_checkpoint(const std::string& out) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out + "/cases", ec)) {
+    if (e.path().extension() == ".ckpt") return e.path().string();
+  }
+  return "";
+}
+
+// A sweep with --checkpoint-every SIGKILLed in the middle of its one case, then started again:
+// the case continues from its last checkpoint, and ends as the case run whole alone.
+TEST(SweepRestart, AKilledCaseContinuesFromItsCheckpoint) {
+  ScratchDir dir;
+  write_text(dir.file("a.scene.yaml"),
+             "name: a\nwave: {amplitude_m: 0.012, frequency_hz: 1.0}\n"
+             "domain: {x_min_m: 0.0, barrier_x_m: 1.0, width_m: 0.3, sides: periodic, "
+             "water_depth_m: 0.5}\n"
+             "floes: {shape: square, size_m: 0.05, thickness_m: 0.006, density_kg_m3: 900}\n"
+             "supply: {initial: {concentration: 0.5, x_from_m: 0.5, x_to_m: 1.0}}\n"
+             "run: {duration_s: 12.0}\n");
+  write_text(dir.file("cases.yaml"), "cases:\n  - {scene: a.scene.yaml}\n");
+  const std::string out = dir.file("out");
+  const std::string sweep =
+      "sweep " + dir.file("cases.yaml") + " --out " + out + " --threads 1 -q --checkpoint-every 1";
+  const pid_t pid = spawn_wavetank({"sweep", dir.file("cases.yaml"), "--out", out, "--threads", "1",
+                                    "-q", "--checkpoint-every", "1"},
+                                   dir.file("s.log"));
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  bool exited = false;
+  while (case_checkpoint(out).empty()) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited) << read_text(dir.file("s.log"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past the first checkpoints
+  ::kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep ended before the kill";
+  ASSERT_FALSE(fs::exists(out + "/cases/a.json")) << "killed too late: the case had finished";
+  const std::string checkpoint = case_checkpoint(out);
+  ASSERT_FALSE(checkpoint.empty());
+
+  auto r = run_cli(sweep + " --json " + dir.file("restart.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir.file("restart.json")))["ran"], 1);
+  const auto done = nlohmann::json::parse(read_text(out + "/cases/a.json"));
+  EXPECT_TRUE(done["resumed"]);
+  EXPECT_TRUE(case_checkpoint(out).empty()) << "the finished case's checkpoint was left";
+  auto alone = run_cli("twin " + dir.file("a.scene.yaml") + " --threads 1 -q --json " +
+                       dir.file("a_alone.json"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  auto a_alone = nlohmann::json::parse(read_text(dir.file("a_alone.json")));
+  auto a_sweep = done["result"];
+  a_alone.erase("wall_s");
+  a_sweep.erase("wall_s");
+  EXPECT_EQ(a_sweep, a_alone);
+
+  // A damaged checkpoint is not trusted: the case starts again and ends the same.
+  fs::remove(out + "/cases/a.json");
+  write_text(checkpoint, "not a checkpoint");
+  auto again = run_cli(sweep + " --json " + dir.file("again.json"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto redone = nlohmann::json::parse(read_text(out + "/cases/a.json"));
+  EXPECT_FALSE(redone["resumed"]);
+  auto a_redone = redone["result"];
+  a_redone.erase("wall_s");
+  EXPECT_EQ(a_redone, a_alone);
+}
+
 }  // namespace
 
 namespace {
