@@ -72,7 +72,9 @@ NEAR_DT_SAFETY = 0.4
 # by a rule fixed before the first run, 40 + 40 seeds a case at the near step: frictional
 # +0.04 +- 1.27 % (90 % interval -2.07 to +2.16 %), frictionless +0.48 +- 0.52 % (-0.40 to
 # +1.35 %; with its step's +3.9 % over a quarter step still within 5 %), and 1.20x and 1.22x
-# less CPU (medians of 10 paired seeds, same session).
+# less CPU (medians of 10 paired seeds, same session). At the far feeder's default step
+# (dt_safety 0.2, 1.71 ms: the shipped scenes) session 21 re-checked the frictionless case:
+# +0.23 +- 0.53 % (-0.65 to +1.11 %), 1.20x (docs/performance.md 10c).
 HYDRO_EVERY_STEPS = 4
 # Cases the near feeder refuses: at their far flux (0.017-0.022 m/s, measured by the far_flux
 # pre-run, docs/performance.md 2a) the far feeder's cover reaches the near line only after
