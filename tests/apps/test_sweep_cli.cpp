@@ -118,7 +118,6 @@ TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
     EXPECT_EQ((*s)["ranks"], 2);
     EXPECT_EQ((*s)["rank_source"], "OMPI_COMM_WORLD_RANK");
     EXPECT_EQ((*s)["failed"], 0);
-    EXPECT_EQ((*s)["skipped_finished"], 0);
     // A rank that saw every case finished wrote the table, and says so.
     EXPECT_EQ((*s)["complete"].get<bool>(), s->contains("results_csv")) << s->dump();
   }
@@ -130,7 +129,10 @@ TEST(SweepCli, MpirunTwoRanksRunEachCaseOnceAndOneTableIsAssembled) {
     const nlohmann::json& s = rank == 0 ? r0 : r1;
     EXPECT_EQ(s["distribution"], "claims") << s.dump();
     EXPECT_NE(s["launch"], "") << s.dump();
-    EXPECT_EQ(s["ran"].get<int>() + s["on_other_ranks"].get<int>(), 3) << s.dump();
+    // Each case was run here, claimed by the other rank, or found finished by it already.
+    EXPECT_EQ(
+        s["ran"].get<int>() + s["on_other_ranks"].get<int>() + s["skipped_finished"].get<int>(), 3)
+        << s.dump();
     for (const auto& name : s["ran_cases"]) {
       EXPECT_TRUE(ran_by.emplace(name.get<std::string>(), rank).second) << name << " ran twice";
     }
