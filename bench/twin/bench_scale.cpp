@@ -20,8 +20,7 @@
 #include <string>
 #include <vector>
 
-#include <time.h>
-
+#include "core/cpu.hpp"
 #include "twin/broad_phase.hpp"
 #include "twin/scene.hpp"
 #include "twin/simulation.hpp"
@@ -44,12 +43,6 @@ constexpr int kRebuildRepeats = 3;
 // there: bench/twin/scaling.sh amortises the rebuild time with that interval at every size.
 constexpr long kIntervalCoverFloes = 1000;
 constexpr int kIntervalSteps = 1000;
-
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Resident set size of this process from /proc/self/statm, bytes.
 double rss_bytes() {
@@ -94,9 +87,9 @@ void BM_FieldCover(benchmark::State& state) {
   BroadPhase broad(reach, 0.15 * reach, scene.domain.width_m, true);
   std::vector<double> rebuild_cpu_s;
   for (int k = 0; k < kRebuildRepeats; ++k) {
-    const double start = cpu_seconds();
+    const double start = wavetank::process_cpu_s();
     broad.rebuild(sim.floes().x);
-    rebuild_cpu_s.push_back(cpu_seconds() - start);
+    rebuild_cpu_s.push_back(wavetank::process_cpu_s() - start);
   }
   std::sort(rebuild_cpu_s.begin(), rebuild_cpu_s.end());
   const double rebuild_s = rebuild_cpu_s[kRebuildRepeats / 2];

@@ -2,7 +2,8 @@
 // What the CPU the process runs on can do, asked once. The twin's vectorised loops (the
 // quadrature's columns, the disc rim's samples, the contact pass's pair sweep) are compiled
 // twice, for baseline x86-64 and for AVX or AVX2, with element-wise IEEE operations only, so
-// both give the same bits; this picks one.
+// both give the same bits; this picks one. And the process's own CPU time, for the costs the
+// commands report beside their wall times.
 
 namespace wavetank {
 
@@ -31,5 +32,9 @@ enum class IsaChoice { kAuto, kBaseline };
 
 /// Whether a loop with an AVX build runs it for `isa`: kAuto on a CPU with AVX.
 inline bool runs_avx(IsaChoice isa) { return isa == IsaChoice::kAuto && cpu_has_avx(); }
+
+/// CPU time of this process, all its threads, s (CLOCK_PROCESS_CPUTIME_ID): on a shared machine
+/// the wall time also holds the waits for a core.
+double process_cpu_s();
 
 }  // namespace wavetank

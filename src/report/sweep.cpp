@@ -1,7 +1,6 @@
 #include "report/sweep.hpp"
 
 #include <fcntl.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,6 +12,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/cpu.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/output.hpp"
@@ -88,13 +88,6 @@ std::string launch_name(std::string_view source) {
     return job.empty() ? "" : "slurm:" + job + "." + env_text("SLURM_STEP_ID");
   }
   return "";
-}
-
-// This process's CPU time (all its threads), s.
-double process_cpu_s() {
-  timespec t{};
-  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 std::string claims_dir(const std::string& out_dir) { return out_dir + "/claims"; }

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <sstream>
 
+#include "core/cpu.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "twin/twin.hpp"
@@ -29,13 +29,6 @@ inline double nearest_image(double d, double l, double half) {
   d -= d > half ? l : 0.0;
   d += d < -half ? l : 0.0;
   return d;
-}
-
-// CPU time of this process: on a shared machine the wall time includes waiting for a core.
-double process_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace

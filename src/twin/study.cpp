@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
+#include "core/cpu.hpp"
 #include "core/error.hpp"
 #include "core/gnuplot.hpp"
 #include "core/output.hpp"
@@ -94,15 +94,13 @@ Timed collision(double safety, int repeats) {
   return {ratio, median(walls)};
 }
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
 // One feeder-study run: the theory's quantities, the cost and where the floe-steps went.
 nlohmann::json feeder_row(const std::string& label, const Scene& scene) {
   SimulationOptions so;
   so.threads = 1;
-  const double cpu0 = cpu_seconds();
+  const double cpu0 = process_cpu_s();
   const auto j = simulate(scene, so);
-  const double cpu = cpu_seconds() - cpu0;
+  const double cpu = process_cpu_s() - cpu0;
   const auto& bt = j["boundary"]["t_s"];
   nlohmann::json row = {{"case", "feeder"},
                         {"setting", label},
