@@ -31,18 +31,26 @@ std::string scene_hash(const SweepCase& c) {
   return ContentHash().add_file(c.scene_path).add(c.group).hex();
 }
 
+constexpr std::string_view kCheckpointSuffix = ".ckpt";
+
+// DIR/cases/<name>.<scene hash>.ckpt
 std::string case_checkpoint(const std::string& out_dir, const SweepCase& c) {
-  return out_dir + "/cases/" + c.name + "." + scene_hash(c) + ".ckpt";
+  return out_dir + "/cases/" + c.name + "." + scene_hash(c) + std::string(kCheckpointSuffix);
 }
 
-// Removes every checkpoint of case c (of its scene now and of any earlier one).
+// Removes every checkpoint of case c (of its scene now and of any earlier one): the files
+// <name>.<hash>.ckpt, the hash without a dot (so not those of a case named <name>.<more>).
 void remove_checkpoints(const std::string& out_dir, const SweepCase& c) {
   std::error_code ec;
   const std::string prefix = c.name + ".";
   for (const auto& e : fs::directory_iterator(out_dir + "/cases", ec)) {
     const std::string f = e.path().filename().string();
-    if (f.size() == prefix.size() + 16 + 5 && f.rfind(prefix, 0) == 0 && f.ends_with(".ckpt"))
-      fs::remove(e.path(), ec);
+    if (f.size() <= prefix.size() + kCheckpointSuffix.size() || !f.starts_with(prefix) ||
+        !f.ends_with(kCheckpointSuffix))
+      continue;
+    const std::string_view hash = std::string_view(f).substr(
+        prefix.size(), f.size() - prefix.size() - kCheckpointSuffix.size());
+    if (hash.find('.') == std::string_view::npos) fs::remove(e.path(), ec);
   }
 }
 
